@@ -1,0 +1,35 @@
+# longtrack: two commands on a fresh machine (only python3 >= 3.11 and make assumed).
+#   make report   build the environment if needed, run the pipeline, write results/report/
+#   make test     build the environment if needed, run the whole test suite
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+CORES  ?= 2
+
+.PHONY: report test env bench bench-pipeline clean lint
+
+env: $(STAMP)
+
+# The environment is rebuilt whenever the pins or the package metadata change.
+$(STAMP): constraints.txt pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "longtrack needs Python >= 3.11")'
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet pip==26.3
+	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[pipeline,test]'
+	@touch $@
+
+report: $(STAMP)
+	$(BIN)/snakemake --profile profiles/default --cores $(CORES)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check .
+
+bench: $(STAMP)
+	$(BIN)/python benchmarks/bench_solver.py
+
+clean:
+	rm -rf results .snakemake

@@ -1,0 +1,127 @@
+"""Closed-form steady response on an infinite track (eqs. 5, 10, 12, 15).
+
+The Green's function of eq. (12) is a pair of exponentials, G(x) = G(0)·e^{r₋x} ahead of a unit
+point load (x > 0) and G(0)·e^{r₊x} behind it, G(0) = 1/(D(r₊ − r₋)), r± the roots of
+D r² + b r − a = 0 (:mod:`longtrack.cases`).  Convolved with a load uniform over the train, it
+gives on either side of each load edge one exponential; with c = 0 and ω = 0 it reduces to
+eq. (10).  Exact for any c ≥ 0 and ω (limiting absorption for c = 0 above cut-off).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .cases import STATUS_OK, Cases, Roots, characteristic_roots
+from .loads import LoadDistribution, UniformLoad
+from .maxima import search_grid
+from .solution import SUMMARY_FIELDS, summarise
+
+__all__ = ["paper_eq10", "summarise_closed", "closed_evaluator", "profile_grid"]
+
+_MIN_SEARCH_POINTS = 64
+#: Search-grid spacing as a fraction of the shortest length scale 1/max|r|.
+_SEARCH_SPACING = 0.2
+
+
+def paper_eq10(xi, theta0, foundation_stiffness, beta, half_length):
+    """Eq. (10): undamped steady response u(ξ) [m] to θ₀ [N/m] uniform over |ξ| ≤ l_t.
+
+    u = θ₀/k·(1 − ch(βξ)/(ch(βl) + sh(βl)))               for |ξ| ≤ l_t     (10a)
+    u = θ₀/k·sh(βl)/(ch(βl) + sh(βl))·e^{−β(|ξ|−l)}       for |ξ| > l_t     (10b)
+
+    with ch + sh = e^{βl} written as such to avoid overflow.  β [1/m] from eq. (6).
+    """
+    xi = np.abs(np.asarray(xi, dtype=float))
+    scale = theta0 / foundation_stiffness
+    inside = scale * (1 - 0.5 * (np.exp(beta * (xi - half_length))
+                                 + np.exp(-beta * (xi + half_length))))
+    outside = scale * 0.5 * (1 - np.exp(-2 * beta * half_length)) * np.exp(
+        -beta * (xi - half_length)
+    )
+    return np.where(xi <= half_length, inside, outside)
+
+
+def closed_evaluator(cases: Cases, static: Roots, dynamic: Roots, load: LoadDistribution):
+    """evaluate(ξ, orders) → [(d^q u₀/dξ^q, d^q U/dξ^q)] for the cases, ξ of shape (n, p)."""
+    theta0 = cases.theta0[:, None]
+    dtheta = cases.dtheta[:, None]
+
+    def evaluate(xi, orders):
+        u0 = load.green_convolution(static, cases.half_length, xi, orders)
+        u = load.green_convolution(dynamic, cases.half_length, xi, orders)
+        return [(theta0 * a.real, dtheta * b) for a, b in zip(u0, u, strict=True)]
+
+    return evaluate
+
+
+def _search_points(cases: Cases, static: Roots, dynamic: Roots) -> np.ndarray:
+    """Points per case of the search grid over the train: spacing ≤ 0.2/max|r|, ≥ 64 points,
+    rounded up to a power of two (cases sharing a size are solved together)."""
+    scale = np.maximum(static.largest_wavenumber, dynamic.largest_wavenumber)
+    needed = np.ceil(2 * cases.half_length * scale / _SEARCH_SPACING) + 1
+    needed = np.maximum(needed, _MIN_SEARCH_POINTS)
+    return (2 ** np.ceil(np.log2(needed))).astype(np.int64)
+
+
+def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict:
+    """Summary scalars of every case, closed form, vectorised (one row per case).
+
+    Returns the :data:`~longtrack.solution.SUMMARY_FIELDS` as float arrays (NaN where the status
+    is not 'ok'), ``status`` (object array), ``error_estimate`` (relative change of the maxima in
+    the last refinement step: the closed form itself is exact), ``omega0`` and ``v_cr``.
+    Each case's numbers depend on that case alone, never on the others in the batch.
+    """
+    load = UniformLoad() if load is None else load
+    if not load.closed_form:
+        raise ValueError(f"{type(load).__name__} has no closed form; use the spectral solver")
+    n = len(cases)
+    status = cases.status()
+    out = {name: np.full(n, np.nan) for name in SUMMARY_FIELDS}
+    out["error_estimate"] = np.full(n, np.nan)
+    ok = np.flatnonzero(status == STATUS_OK)
+    if ok.size:
+        sub = cases.subset(ok)
+        for half_length in np.unique(sub.half_length):
+            load.validate(half_length)
+        static = characteristic_roots(sub, np.zeros(len(sub)))
+        dynamic = characteristic_roots(sub, sub.omega)
+        points = _search_points(sub, static, dynamic)
+        for size in np.unique(points):
+            group = np.flatnonzero(points == size)
+            cases_g = sub.subset(group)
+            static_g = _take(static, group)
+            dynamic_g = _take(dynamic, group)
+            half = cases_g.half_length
+            breakpoints = np.stack([load.breakpoints(h) for h in half])
+            grid = search_grid(-half, half, int(size), breakpoints)
+            result = summarise(closed_evaluator(cases_g, static_g, dynamic_g, load), grid,
+                               cases_g.axial_stiffness)
+            for name in SUMMARY_FIELDS:
+                out[name][ok[group]] = result[name]
+            out["error_estimate"][ok[group]] = result["max_search_change"]
+    out["status"] = status
+    out["omega0"] = cases.cutoff_frequency
+    out["v_cr"] = cases.critical_speed
+    return out
+
+
+def _take(roots: Roots, index) -> Roots:
+    return Roots(
+        behind=roots.behind[index],
+        ahead=roots.ahead[index],
+        effective_stiffness=roots.effective_stiffness[index],
+        dynamic_stiffness=roots.dynamic_stiffness[index],
+        degenerate=roots.degenerate[index],
+    )
+
+
+def profile_grid(cases: Cases, static: Roots, dynamic: Roots, *, decay: float = 1e-4,
+                 max_points: int = 40001) -> np.ndarray:
+    """A default ξ grid [m] for plotting one case: the train plus the distance over which the
+    slowest wave decays by *decay* (at most 3 km) each side, resolving the shortest length."""
+    slowest = float(min(static.slowest_decay[0], dynamic.slowest_decay[0]))
+    tail = 3000.0 if slowest <= 0 else min(np.log(1 / decay) / slowest, 3000.0)
+    span = 2 * (float(cases.half_length[0]) + tail)
+    shortest = 1 / float(max(static.largest_wavenumber[0], dynamic.largest_wavenumber[0]))
+    points = int(min(max(span / (0.1 * shortest), 2001), max_points))
+    return np.linspace(-span / 2, span / 2, points)

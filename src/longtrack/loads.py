@@ -1,0 +1,248 @@
+"""Distributions of the longitudinal load along the train.
+
+A distribution is a dimensionless shape g(ξ) [–], non-zero only on the train |ξ| ≤ l_t, whose mean
+over the train is 1: the constant load is θ₀·g(ξ) and the varying load Δθ·g(ξ)·cos ωt [N/m]
+(eqs. 1, 13).  Each distribution gives its Fourier transform (spectral solvers) and, where it is
+made of uniform pieces or point loads, its convolution with the Green's function of eq. (12)
+(closed form).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .cases import Roots
+
+__all__ = [
+    "LoadDistribution",
+    "UniformLoad",
+    "AxleLoads",
+    "SampledLoad",
+    "emu250_axle_positions",
+    "EMU250_LAYOUT",
+]
+
+
+class LoadDistribution:
+    """Base class of load shapes g(ξ) [–] with mean 1 over the train."""
+
+    #: True if :meth:`green_convolution` is available (closed-form solver).
+    closed_form = False
+
+    def fourier_transform(self, wavenumber: np.ndarray, half_length: float) -> np.ndarray:
+        """ĝ(Ω) = ∫ g(ξ)·e^{−iΩξ} dξ [m] at wavenumbers Ω [rad/m] for a train of half-length l_t."""
+        raise NotImplementedError
+
+    def green_convolution(self, roots: Roots, half_length, xi, orders) -> list[np.ndarray]:
+        """[d^q/dξ^q ∫ G(ξ − s)·g(s) ds for q in orders] [m^{2−q}/N], G the Green's function of
+        eq. (12): the response to the load g(ξ) [N/m per unit θ].
+
+        *roots* and *half_length* have shape (n,), *xi* shape (n, p); returns complex (n, p).
+        """
+        raise NotImplementedError(f"{type(self).__name__} has no closed form; use 'spectral'")
+
+    def breakpoints(self, half_length: float) -> np.ndarray:
+        """Points ξ [m] where g or its derivative jumps (edges, axles): kept in maxima searches."""
+        return np.array([-half_length, half_length])
+
+    def validate(self, half_length: float) -> None:
+        """Raise ``ValueError`` if the shape does not fit a train of half-length l_t [m]."""
+
+
+@dataclass(frozen=True)
+class UniformLoad(LoadDistribution):
+    """g = 1 on |ξ| ≤ l_t: the paper's load, spread uniformly over the train (section 2)."""
+
+    closed_form = True
+
+    def fourier_transform(self, wavenumber, half_length):
+        # ∫_{−l}^{l} e^{−iΩξ} dξ = 2 sin(Ωl)/Ω
+        return (2.0 * half_length * np.sinc(np.asarray(wavenumber) * half_length / np.pi)).astype(
+            complex
+        )
+
+    def green_convolution(self, roots, half_length, xi, orders):
+        half_length = np.asarray(half_length)[:, None]
+        front = _primitive_of_green(roots, xi + half_length, orders)
+        rear = _primitive_of_green(roots, xi - half_length, orders)
+        return [f - r for f, r in zip(front, rear, strict=True)]
+
+
+def _green_exponentials(roots: Roots, x: np.ndarray, powers) -> list[np.ndarray]:
+    """[G(0)·r^p·e^{r x} for p in powers], r = r₋ for x ≥ 0 and r₊ for x < 0: the decaying
+    root on each side, so the exponential never overflows."""
+    root = np.where(x >= 0, roots.ahead[:, None], roots.behind[:, None])
+    base = roots.green_amplitude[:, None] * np.exp(root * x)
+    lowest = min(powers)
+    if lowest < -1:
+        raise ValueError("powers below -1 are not needed and not supported")
+    value = base / root if lowest == -1 else base
+    for _ in range(max(lowest, 0)):
+        value = value * root
+    by_power = {lowest: value}
+    for power in range(lowest + 1, max(powers) + 1):  # integer powers by products
+        value = value * root
+        by_power[power] = value
+    return [by_power[power] for power in powers]
+
+
+def _primitive_of_green(roots: Roots, x: np.ndarray, orders) -> list[np.ndarray]:
+    """d^q/dx^q of F(x) = ∫_{−∞}^{x} G: F = G(0)e^{r₊x}/r₊ (x < 0), 1/a + G(0)e^{r₋x}/r₋ (x ≥ 0)."""
+    values = _green_exponentials(roots, x, [order - 1 for order in orders])
+    return [
+        value + np.where(x >= 0, 1.0 / roots.dynamic_stiffness[:, None], 0.0) if order == 0
+        else value
+        for order, value in zip(orders, values, strict=True)
+    ]
+
+
+#: Assumed EMU-250 (ED250 / ETR 610 "Pendolino") layout: 7 cars of equal length, each on two
+#: two-axle bogies.  Bogie pivot spacing 19.0 m and bogie wheelbase 2.7 m are the ETR 610 values;
+#: the paper gives only the train length (185 m) and 28 axles, so this layout is an assumption.
+EMU250_LAYOUT = {"cars": 7, "bogie_pivot_spacing_m": 19.0, "bogie_wheelbase_m": 2.7}
+
+
+def emu250_axle_positions(train_length: float = 185.0) -> np.ndarray:
+    """Positions ξ [m] of the 28 axles of the assumed EMU-250 layout, centred on the train.
+
+    Parameters
+    ----------
+    train_length : float
+        2·l_t [m]; the cars share it equally.
+    """
+    cars = EMU250_LAYOUT["cars"]
+    car_length = train_length / cars
+    pivot = EMU250_LAYOUT["bogie_pivot_spacing_m"] / 2
+    wheel = EMU250_LAYOUT["bogie_wheelbase_m"] / 2
+    if pivot + wheel >= car_length / 2:
+        raise ValueError(
+            f"train_length {train_length} m is too short for {cars} cars with bogie pivots "
+            f"{2 * pivot} m apart"
+        )
+    centres = -train_length / 2 + car_length * (np.arange(cars) + 0.5)
+    in_car = np.array([-pivot - wheel, -pivot + wheel, pivot - wheel, pivot + wheel])
+    return (centres[:, None] + in_car[None, :]).ravel()
+
+
+@dataclass(frozen=True)
+class AxleLoads(LoadDistribution):
+    """Equal point loads at the axles: g = (2 l_t / N)·Σ δ(ξ − ξ_j) (mean 1 over the train).
+
+    Parameters
+    ----------
+    positions : tuple of float
+        ξ_j [m] of the N axles relative to the train centre; all within |ξ| ≤ l_t.
+    """
+
+    positions: tuple[float, ...] = field(default_factory=lambda: tuple(emu250_axle_positions()))
+    closed_form = True
+
+    def __post_init__(self) -> None:
+        positions = tuple(float(x) for x in self.positions)
+        if not positions or not all(math.isfinite(x) for x in positions):
+            raise ValueError("positions must be a non-empty sequence of finite axle positions [m]")
+        object.__setattr__(self, "positions", positions)
+
+    def validate(self, half_length):
+        outside = [x for x in self.positions if abs(x) > half_length * (1 + 1e-12)]
+        if outside:
+            raise ValueError(
+                f"axle positions {outside} m lie outside the train |xi| <= {half_length} m"
+            )
+
+    def _weight(self, half_length):
+        return 2.0 * np.asarray(half_length, dtype=float) / len(self.positions)
+
+    def fourier_transform(self, wavenumber, half_length):
+        wavenumber = np.asarray(wavenumber, dtype=float)
+        positions = np.asarray(self.positions)
+        phases = np.exp(-1j * wavenumber[..., None] * positions)
+        return self._weight(half_length) * phases.sum(axis=-1)
+
+    def green_convolution(self, roots, half_length, xi, orders):
+        totals = [np.zeros(xi.shape, dtype=complex) for _ in orders]
+        for position in self.positions:
+            for total, term in zip(totals, _green_exponentials(roots, xi - position, orders),
+                                   strict=True):
+                total += term
+        weight = self._weight(half_length)[:, None]
+        return [weight * total for total in totals]
+
+    def breakpoints(self, half_length):
+        return np.concatenate([[-half_length], np.asarray(self.positions), [half_length]])
+
+
+@dataclass(frozen=True)
+class SampledLoad(LoadDistribution):
+    """A piecewise-linear shape through the points (ξ_i, g_i), zero outside them.
+
+    Parameters
+    ----------
+    xi : tuple of float
+        ξ_i [m], non-decreasing, within the train; a repeated ξ makes a jump.
+    values : tuple of float
+        g_i [–]; rescaled so that the mean over the train is 1.
+    """
+
+    xi: tuple[float, ...]
+    values: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        xi = np.asarray(self.xi, dtype=float)
+        values = np.asarray(self.values, dtype=float)
+        if xi.ndim != 1 or xi.shape != values.shape or xi.size < 2:
+            raise ValueError("xi and values must be 1-D sequences of equal length >= 2")
+        if not (np.all(np.isfinite(xi)) and np.all(np.isfinite(values))):
+            raise ValueError("xi and values must be finite")
+        if np.any(np.diff(xi) < 0):
+            raise ValueError("xi must be non-decreasing")
+        integral = float(np.sum(np.diff(xi) * (values[1:] + values[:-1]) / 2))
+        if integral <= 0:
+            raise ValueError("the sampled load must have a positive integral")
+        object.__setattr__(self, "xi", tuple(xi))
+        object.__setattr__(self, "values", tuple(values))
+        object.__setattr__(self, "_integral", integral)
+
+    @classmethod
+    def from_callable(
+        cls, shape: Callable[[np.ndarray], np.ndarray], half_length: float, points: int = 2049
+    ) -> SampledLoad:
+        """Sample *shape*(ξ) at *points* evenly spaced ξ over the train |ξ| ≤ l_t [m]."""
+        xi = np.linspace(-half_length, half_length, points)
+        return cls(tuple(xi), tuple(np.asarray(shape(xi), dtype=float)))
+
+    def validate(self, half_length):
+        if abs(self.xi[0]) > half_length * (1 + 1e-12) or abs(self.xi[-1]) > half_length * (
+            1 + 1e-12
+        ):
+            raise ValueError(f"sampled load extends beyond the train |xi| <= {half_length} m")
+
+    def fourier_transform(self, wavenumber, half_length):
+        # g'' = Σ Δs_i δ(ξ − ξ_i) + Σ J_i δ'(ξ − ξ_i) (slope and value jumps, including the
+        # drops to zero at both ends), so ĝ(Ω) = −[Σ Δs_i e^{−iΩξ_i} + iΩ Σ J_i e^{−iΩξ_i}] / Ω².
+        scale = 2.0 * half_length / self._integral
+        xi = np.asarray(self.xi)
+        values = np.asarray(self.values)
+        nodes = np.concatenate([[xi[0]], xi, [xi[-1]]])
+        padded = np.concatenate([[0.0], values, [0.0]])
+        widths = np.diff(nodes)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slopes = np.where(widths > 0, np.diff(padded) / widths, 0.0)
+        jumps = np.where(widths == 0, np.diff(padded), 0.0)
+        slope_jumps = np.diff(slopes)  # at nodes[1:-1] == xi
+        jump_at = nodes[:-1]
+        wavenumber = np.asarray(wavenumber, dtype=float)
+        w = wavenumber[..., None]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            transform = -(
+                (slope_jumps * np.exp(-1j * w * xi)).sum(-1)
+                + 1j * wavenumber * (jumps * np.exp(-1j * w * jump_at)).sum(-1)
+            ) / wavenumber**2
+        return scale * np.where(wavenumber == 0, self._integral, transform)
+
+    def breakpoints(self, half_length):
+        return np.asarray(self.xi)

@@ -1,0 +1,120 @@
+"""Maxima over ξ of |a(ξ)| + |B(ξ)| for a real a (constant part) and a complex B (amplitude of
+the varying part), taken on the continuous functions: a grid locates the peak, safeguarded Newton
+steps on the derivative refine it.
+
+max over ξ and t of |a(ξ) + Re(B(ξ)·e^{iωt})| = max over ξ of (|a| + |B|), since the phase of
+B·e^{iωt} runs through every value in a period.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Maximum", "maximise", "search_grid"]
+
+#: evaluate(ξ, orders) → [(d^q a/dξ^q, d^q B/dξ^q) for q in orders], ξ of shape (n, p).
+Evaluator = Callable[[np.ndarray, tuple[int, ...]], list[tuple[np.ndarray, np.ndarray]]]
+
+_NEWTON_STEPS = 4
+
+
+@dataclass(frozen=True)
+class Maximum:
+    """Per-case maximum: value, the ξ [m] where it occurs, and |last Newton change| of value."""
+
+    value: np.ndarray
+    location: np.ndarray
+    change: np.ndarray
+
+
+def search_grid(lower, upper, points: int, breakpoints=None) -> np.ndarray:
+    """(n, points + len(breakpoints)) sorted search grid over [lower, upper] per case, holding the
+    breakpoints (edges, axles) of the load where the functions have kinks."""
+    lower = np.asarray(lower, dtype=float)[:, None]
+    upper = np.asarray(upper, dtype=float)[:, None]
+    grid = lower + (upper - lower) * np.linspace(0.0, 1.0, points)[None, :]
+    if breakpoints is not None:
+        grid = np.sort(np.concatenate([grid, np.atleast_2d(breakpoints)], axis=1), axis=1)
+    return grid
+
+
+def _value(a0, b0, static: bool, dynamic: bool):
+    """f = |a| + |B| (either part may be left out)."""
+    f = np.zeros(np.shape(a0))
+    if static:
+        f += np.abs(np.real(a0))
+    if dynamic:
+        f += np.abs(b0)
+    return f
+
+
+def _objective(evaluate: Evaluator, xi, order, static: bool, dynamic: bool):
+    """f, f', f'' of f = |a⁽ᵠ⁾| + |B⁽ᵠ⁾| (q = order)."""
+    (a0, b0), (a1, b1), (a2, b2) = evaluate(xi, (order, order + 1, order + 2))
+    f = np.zeros(xi.shape)
+    df = np.zeros(xi.shape)
+    d2f = np.zeros(xi.shape)
+    if static:
+        a0 = np.real(a0)
+        sign = np.sign(a0)
+        f += np.abs(a0)
+        df += sign * np.real(a1)
+        d2f += sign * np.real(a2)
+    if dynamic:
+        modulus = np.abs(b0)
+        safe = np.where(modulus > 0, modulus, 1.0)
+        cross = np.real(np.conj(b0) * b1)
+        f += modulus
+        df += np.where(modulus > 0, cross / safe, 0.0)
+        d2f += np.where(
+            modulus > 0,
+            (np.abs(b1) ** 2 + np.real(np.conj(b0) * b2)) / safe - cross**2 / safe**3,
+            0.0,
+        )
+    return f, df, d2f
+
+
+def maximise(
+    evaluate: Evaluator,
+    grid: np.ndarray,
+    *,
+    order: int = 0,
+    static: bool = True,
+    dynamic: bool = True,
+    grid_values: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Maximum:
+    """Maximum over ξ of |a⁽ᵠ⁾(ξ)| + |B⁽ᵠ⁾(ξ)| within each row of *grid* (n, p).
+
+    The grid must resolve the functions (spacing well below their shortest length scale); the
+    best grid point is refined by Newton steps on f' = 0, kept within its two neighbours and
+    only taken while f is concave.  The result is never below the best grid value.
+    *grid_values*, if given, are (a⁽ᵠ⁾, B⁽ᵠ⁾) on the grid already computed (e.g. by an FFT).
+    """
+    rows = np.arange(grid.shape[0])
+    if grid_values is None:
+        (grid_values,) = evaluate(grid, (order,))
+    f = _value(*grid_values, static, dynamic)
+    best = np.argmax(f, axis=1)
+    value = f[rows, best]
+    location = grid[rows, best]
+    lower = grid[rows, np.maximum(best - 1, 0)]
+    upper = grid[rows, np.minimum(best + 1, grid.shape[1] - 1)]
+    x = location.copy()
+    previous = value.copy()
+    change = np.zeros_like(value)
+    for _ in range(_NEWTON_STEPS):
+        fx, dfx, d2fx = _objective(evaluate, x[:, None], order, static, dynamic)
+        fx, dfx, d2fx = fx[:, 0], dfx[:, 0], d2fx[:, 0]
+        better = fx >= value
+        change = np.where(better, np.abs(fx - previous), change)
+        value = np.where(better, fx, value)
+        location = np.where(better, x, location)
+        previous = fx
+        concave = d2fx < 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = np.where(concave, -dfx / d2fx, 0.0)
+        x = np.clip(x + step, lower, upper)
+    return Maximum(value=value, location=location, change=change)

@@ -1,0 +1,62 @@
+"""The command line: defaults, JSON keys, errors naming the option."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+import longtrack as lt
+from longtrack.cli import main
+
+
+def test_json_output_has_si_keys_and_matches_library(capsys):
+    assert main(["solve", "--speed-kmh", "200", "--Ls", "0.9", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    expected = lt.solve(lt.PAPER_TRACK, lt.PAPER_TRAIN, 200 / 3.6,
+                        lt.Imperfection(0.9, 10e-6, 1.2e9, 0.2))
+    for key in ("v_cr_m_s", "omega_rad_s", "omega0_rad_s", "u_static_max_m", "u_dyn_amp_max_m",
+                "u_total_max_m", "xi_at_max_m", "N_static_max_N", "N_total_max_N",
+                "error_estimate", "solver"):
+        assert key in result
+    assert result["u_total_max_m"] == pytest.approx(expected.u_total_max, rel=1e-12)
+    assert result["omega_rad_s"] == pytest.approx(2 * 3.141592653589793 * 200 / 3.6 / 0.9)
+
+
+def test_human_output_is_labelled_in_engineering_units(capsys):
+    assert main(["solve"]) == 0
+    out = capsys.readouterr().out
+    assert "km/h" in out and "mm" in out and "kN" in out
+
+
+def test_dtheta_override_scales_the_varying_part(capsys):
+    main(["solve", "--json"])
+    base = json.loads(capsys.readouterr().out)
+    main(["solve", "--json", "--dtheta", "9600"])
+    doubled = json.loads(capsys.readouterr().out)
+    assert doubled["u_dyn_amp_max_m"] == pytest.approx(2 * base["u_dyn_amp_max_m"], rel=1e-12)
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["solve", "--k", "-5"], "--k"),
+    (["solve", "--mass", "0"], "--mass"),
+    (["solve", "--c", "nan"], "--c"),
+    (["solve", "--solver", "fem"], "--solver"),
+])
+def test_bad_options_exit_nonzero_naming_the_option(argv, option):
+    process = subprocess.run([sys.executable, "-m", "longtrack.cli", *argv],
+                             capture_output=True, text=True)
+    assert process.returncode != 0
+    assert option in process.stderr
+    assert len(process.stderr.strip().splitlines()) == 1
+
+
+def test_supercritical_speed_is_a_clear_error(capsys):
+    assert main(["solve", "--speed-kmh", "9000"]) == 2
+    assert "critical speed" in capsys.readouterr().err
+
+
+def test_critical_speed_command(capsys):
+    assert main(["critical-speed"]) == 0
+    out = capsys.readouterr().out
+    assert "rails_and_sleepers" in out and "8003" in out and "18673" in out

@@ -1,0 +1,116 @@
+"""Closed form: eq. (10), the differential equation itself, limits and regimes."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+import longtrack as lt
+from longtrack.cases import Cases, characteristic_roots
+from longtrack.closed import closed_evaluator, paper_eq10
+from longtrack.model import beta
+
+TRACK = lt.PAPER_TRACK
+TRAIN = lt.PAPER_TRAIN
+UNDAMPED = dataclasses.replace(TRACK, foundation_damping=0.0)
+
+
+def test_undamped_constant_load_equals_eq10():
+    v = 200 / 3.6
+    xi = np.linspace(-800, 800, 3201)
+    solution = lt.solve(UNDAMPED, TRAIN, v, omega=0.0, dtheta=0.0, xi=xi)
+    b = beta(UNDAMPED.foundation_stiffness, UNDAMPED.axial_stiffness, UNDAMPED.mass_per_length, v)
+    expected = paper_eq10(xi, TRAIN.theta0, UNDAMPED.foundation_stiffness, b, TRAIN.half_length)
+    assert np.max(np.abs(solution.u_static - expected)) <= 1e-12 * expected.max()
+    # Eq. (10a) at ξ = 0: θ₀/k·(1 − 1/(ch βl + sh βl)) = θ₀/k·(1 − e^{−βl}); the maximum.
+    assert solution.u_static_max == pytest.approx(
+        TRAIN.theta0 / UNDAMPED.foundation_stiffness * (1 - np.exp(-b * TRAIN.half_length)),
+        rel=1e-12)
+    assert solution.xi_at_max == pytest.approx(0.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("speed_kmh, damping, mass, length", [
+    (60, 9033, 653.3, 0.75), (200, 75000, 653.3, 0.3), (300, 0.0, 120.0, 1.2),
+    (120, 20000, 120.0, 3.0),
+])
+def test_closed_form_satisfies_eq12(speed_kmh, damping, mass, length):
+    """−D U'' − (cv + 2imvω) U' + (k − mω² + icω) U = Δθ·H(l − |ξ|), checked away from the
+    edges with independent finite differences of the closed-form U, and continuity of U and U'
+    at the edges."""
+    track = dataclasses.replace(TRACK, foundation_damping=damping, mass_per_length=mass)
+    imperfection = dataclasses.replace(lt.PAPER_IMPERFECTION, length=length)
+    v = speed_kmh / 3.6
+    cases = Cases.from_model(track, TRAIN, v, imperfection)
+    evaluate = closed_evaluator(cases, characteristic_roots(cases, np.zeros(1)),
+                                characteristic_roots(cases, cases.omega), lt.UniformLoad())
+    omega = cases.omega[0]
+    h = 1e-3
+    for centre in (-150.0, -40.0, 0.0, 60.0, 130.0):
+        xi = np.array([[centre - h, centre, centre + h]])
+        (u0, u), = evaluate(xi, (0,))
+        d2 = (u[0, 2] - 2 * u[0, 1] + u[0, 0]) / h**2
+        d1 = (u[0, 2] - u[0, 0]) / (2 * h)
+        d = track.axial_stiffness - mass * v**2
+        residual = (-d * d2 - (damping * v + 2j * mass * v * omega) * d1
+                    + (track.foundation_stiffness - mass * omega**2 + 1j * damping * omega)
+                    * u[0, 1])
+        load = imperfection.dtheta if abs(centre) < TRAIN.half_length else 0.0
+        scale = abs(track.foundation_stiffness * u[0, 1]) + imperfection.dtheta
+        assert abs(residual - load) < 1e-4 * scale
+    for edge in (-TRAIN.half_length, TRAIN.half_length):
+        xi = np.array([[edge - 1e-12, edge + 1e-12]])
+        (u0, u), (du0, du) = evaluate(xi, (0, 1))
+        assert abs(u[0, 1] - u[0, 0]) < 1e-9 * abs(u[0, 0])
+        assert abs(du[0, 1] - du[0, 0]) < 1e-6 * np.max(np.abs(du))
+
+
+def test_constant_load_deep_inside_long_train_tends_to_theta0_over_k():
+    long_train = lt.Train(length=5000.0, vertical_load=TRAIN.vertical_load,
+                          load_factor=TRAIN.load_factor)
+    solution = lt.solve(TRACK, long_train, 100 / 3.6, omega=0.0, dtheta=0.0, xi=np.array([0.0]))
+    assert solution.u_static[0] == pytest.approx(TRAIN.theta0 / TRACK.foundation_stiffness,
+                                                 rel=1e-12)
+
+
+def test_supercritical_speed_is_an_error():
+    with pytest.raises(lt.SupercriticalSpeedError, match="critical speed"):
+        lt.solve(TRACK, TRAIN, TRACK.critical_speed * 1.01, lt.PAPER_IMPERFECTION)
+    summary = lt.summarise_cases(
+        Cases.from_model(TRACK, TRAIN, np.array([50.0, 3000.0]), lt.PAPER_IMPERFECTION))
+    assert list(summary["status"]) == ["ok", "supercritical"]
+    assert np.isfinite(summary["u_total_max"][0]) and np.isnan(summary["u_total_max"][1])
+
+
+def test_undamped_radiating_load_is_the_limit_of_vanishing_damping():
+    """c = 0 with ω above cut-off: the closed form gives the limiting-absorption answer, the
+    limit c → 0⁺ of the damped one (outgoing waves), not a periodic resonance."""
+    v = 60 / 3.6
+    xi = np.linspace(-400, 400, 801)
+    undamped = lt.solve(UNDAMPED, TRAIN, v, lt.PAPER_IMPERFECTION, xi=xi)
+    assert undamped.omega > undamped.omega0
+    errors = []
+    for damping in (1.0, 0.1):
+        damped = lt.solve(dataclasses.replace(UNDAMPED, foundation_damping=damping), TRAIN, v,
+                          lt.PAPER_IMPERFECTION, xi=xi)
+        errors.append(np.max(np.abs(damped.u_dynamic - undamped.u_dynamic)))
+    scale = undamped.u_dyn_amp_max
+    assert errors[1] < 1e-3 * scale
+    assert errors[1] < errors[0] / 5  # converges as c → 0⁺
+    # Outgoing waves: |U| is constant ahead of and behind the train (no decay, no growth).
+    ahead = np.abs(undamped.u_dynamic[xi > 200])
+    assert np.ptp(ahead) < 1e-9 * ahead.max()
+    with pytest.raises(lt.NoDecayError):
+        lt.solve(UNDAMPED, TRAIN, v, lt.PAPER_IMPERFECTION, solver="spectral")
+
+
+def test_maxima_are_of_the_continuous_functions():
+    """The summary maxima equal a brute-force maximum on a very fine grid (1 mm), never less."""
+    track = dataclasses.replace(TRACK, foundation_damping=30000.0, mass_per_length=120.0)
+    solution = lt.solve(track, TRAIN, 250 / 3.6, lt.PAPER_IMPERFECTION,
+                        xi=np.arange(-TRAIN.half_length, TRAIN.half_length + 1e-9, 1e-3))
+    brute = np.max(np.abs(solution.u_static) + np.abs(solution.u_dynamic))
+    assert solution.u_total_max >= brute * (1 - 1e-13)
+    assert solution.u_total_max == pytest.approx(brute, rel=1e-8)
+    force = np.max(np.abs(solution.normal_force_static) + np.abs(solution.normal_force_dynamic))
+    assert solution.N_total_max == pytest.approx(force, rel=1e-8)
+    assert solution.N_total_max >= force * (1 - 1e-13)

@@ -1,0 +1,42 @@
+"""An independent check of the steady-state solvers: explicit central-difference integration of
+eq. (11) in the fixed frame, the load uniform over a train that moves over the grid."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def integrate_fixed_frame(*, axial_stiffness, mass, stiffness, damping, half_length, theta0,
+                          dtheta, omega, speed, duration, dx=0.5, ramp=0.3, courant=0.9):
+    """Integrate m u_tt + c u_t − EA u_xx + k u = (θ₀ + Δθ cos ωt)·H(l − |x − x_c(t)|)·r(t)
+    from rest, x_c(t) = v t, r(t) a smooth ramp over *ramp* s.  The domain is long enough that
+    waves reflected at its fixed ends never come back to the train.
+
+    Returns (x − x_c(T) [m], u(x, T) [m], T [s]) at the final instant T ≈ *duration*.
+    """
+    wave_speed = np.sqrt(axial_stiffness / mass)
+    pad = 0.5 * (wave_speed + speed) * duration + 4 * half_length + 600.0
+    x = np.arange(-pad, speed * duration + pad, dx)
+    dt = courant / np.sqrt((2 * wave_speed / dx) ** 2 + stiffness / mass) * 2
+    steps = int(np.ceil(duration / dt))
+    dt = duration / steps
+    left = mass / dt**2 + damping / (2 * dt)
+    u_old = np.zeros_like(x)
+    u = np.zeros_like(x)
+    edges = np.concatenate([x - dx / 2, [x[-1] + dx / 2]])
+    for n in range(steps):
+        t = n * dt
+        centre = speed * t
+        # Fraction of each cell under the train: a load that moves smoothly over the grid.
+        covered = np.clip(np.minimum(edges[1:], centre + half_length)
+                          - np.maximum(edges[:-1], centre - half_length), 0.0, None) / dx
+        factor = 0.5 * (1 - np.cos(np.pi * t / ramp)) if t < ramp else 1.0
+        load = factor * (theta0 + dtheta * np.cos(omega * t)) * covered
+        laplacian = np.zeros_like(u)
+        laplacian[1:-1] = (u[2:] - 2 * u[1:-1] + u[:-2]) / dx**2
+        u_new = (load + axial_stiffness * laplacian - stiffness * u
+                 + mass * (2 * u - u_old) / dt**2 + damping * u_old / (2 * dt)) / left
+        u_new[0] = u_new[-1] = 0.0
+        u_old, u = u, u_new
+    final_time = steps * dt
+    return x - speed * final_time, u, final_time
