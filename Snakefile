@@ -1,0 +1,33 @@
+# longtrack: parametric studies of the longitudinal track response (Czyczuła & Chudyba 2018).
+#   snakemake --profile profiles/default                       the report (rule all)
+#   snakemake --profile profiles/default results/grid/summary.parquet   one study
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "config/schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+
+
+wildcard_constraints:
+    study="|".join(STUDIES),
+    chunk=r"\d+",
+
+
+include: "workflow/rules/studies.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        "results/report/report.html",
+        "results/report/report.pdf",
+        expand("results/{study}/summary.parquet", study=DEFAULT_STUDIES),

@@ -1,0 +1,55 @@
+# longtrack configuration: the paper's section 5 example (Czyczuła & Chudyba 2018).
+# SI units unless a key names its unit (speed_kmh, k_kN_m2, ...).  Validated against schema.yaml.
+track: {E_Pa: 2.1e+11, A_m2: 0.015374}            # 60E1, A = 2 x 7687 mm²
+mass_variants_kg_m: {rails_and_sleepers: 653.3, rails_only: 120.0}
+train: {length_m: 185.0, q0_N_m: 24220.0, mu: 0.2}  # EMU-250; theta0 = mu q0 (eq. 1)
+imperfection: {amplitude_m: 10.0e-6, contact_stiffness_N_m: 1.2e+9, mu_v: 0.2}  # dtheta = mu_v 2 s0 k_c
+solver: {tolerance: 1.0e-4, paper_mode: {period_m: 780.0, modes: 1000}}
+chunk_size: 20000          # cases per job
+strict: false              # true: a case without a steady state fails the run
+
+studies:
+  fig1:                    # Fig. 1: distribution of displacement, v = 200 km/h, k = 6000 kN/m²
+    speed_kmh: [200]
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033]        # not stated in the paper: lower end of its range
+    Ls_m: [0.75]           # not stated in the paper: the Fig. 2 peak length
+    mass: [rails_and_sleepers]
+    solver: closed
+    profiles: true
+    profile_xi_m: {start: -390.0, stop: 390.0, step: 0.1}   # the paper's 0-780 m window
+    default: true
+  fig2:                    # Fig. 2: max displacement against imperfection length
+    speed_kmh: [60]
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 91}
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    profiles: false
+    default: true
+  fig2_paper_method:       # Fig. 2 by the paper's Fourier method (lambda = 780 m, n = 1000)
+    speed_kmh: [60]
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 91}
+    mass: [rails_and_sleepers, rails_only]
+    solver: spectral       # identical to the paper's 4x4 systems at equal period and modes
+    spectral_paper_mode: true
+    default: true
+  critical_speed:          # dynamic factor of the constant load, undamped, up to 300 km/h
+    speed_kmh: {start: 0, stop: 300, step: 5}
+    k_kN_m2: [4000, 6000]
+    c_Ns_m2: [0]
+    Ls_m: [1.0]
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    default: true
+  grid:                    # a moderate grid over the paper's ranges
+    speed_kmh: {start: 10, stop: 300, num: 30}
+    k_kN_m2: [4000, 5000, 6000]
+    c_Ns_m2: [9033, 30000, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 19}
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    default: true

@@ -1,0 +1,123 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: longtrack configuration
+description: >
+  SI units unless a key names its unit.  A study is the Cartesian product of its five axes
+  (speed_kmh, k_kN_m2, c_Ns_m2, Ls_m, mass); it may override track, train, imperfection,
+  mass_variants_kg_m, tolerance, paper_mode and chunk_size.
+type: object
+additionalProperties: false
+$defs:
+  positive: {type: number, exclusiveMinimum: 0}
+  nonnegative: {type: number, minimum: 0}
+  track:
+    type: object
+    additionalProperties: false
+    properties:
+      E_Pa: {$ref: "#/$defs/positive", description: "Young's modulus E [Pa]"}
+      A_m2: {$ref: "#/$defs/positive", description: "area of the two rails A [m²]"}
+  train:
+    type: object
+    additionalProperties: false
+    properties:
+      length_m: {$ref: "#/$defs/positive", description: "train length 2 l_t [m]"}
+      q0_N_m: {$ref: "#/$defs/nonnegative", description: "vertical load q0 [N/m]"}
+      mu: {$ref: "#/$defs/nonnegative", description: "longitudinal factor (eq. 1)"}
+  imperfection:
+    type: object
+    additionalProperties: false
+    properties:
+      amplitude_m: {$ref: "#/$defs/nonnegative", description: "s0 per rail [m]"}
+      contact_stiffness_N_m: {$ref: "#/$defs/nonnegative", description: "k_c [N/m]"}
+      mu_v: {$ref: "#/$defs/nonnegative", description: "factor of the varying load (eq. 2)"}
+  mass_variants:
+    type: object
+    minProperties: 1
+    additionalProperties: {$ref: "#/$defs/positive"}
+    description: "named masses per length m [kg/m]"
+  paper_mode:
+    type: object
+    additionalProperties: false
+    properties:
+      period_m: {$ref: "#/$defs/positive"}
+      modes: {type: integer, minimum: 1}
+  tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+  chunk_size: {type: integer, minimum: 1, maximum: 10000000}
+  range:
+    type: object
+    additionalProperties: false
+    required: [start, stop]
+    properties:
+      start: {type: number}
+      stop: {type: number}
+      num: {type: integer, minimum: 1}
+      step: {type: number, exclusiveMinimum: 0}
+    oneOf: [{required: [num]}, {required: [step]}]
+  positive_axis:
+    oneOf:
+      - {type: array, minItems: 1, items: {$ref: "#/$defs/positive"}}
+      - allOf: [{$ref: "#/$defs/range"},
+                {properties: {start: {exclusiveMinimum: 0}, stop: {exclusiveMinimum: 0}}}]
+  nonnegative_axis:
+    oneOf:
+      - {type: array, minItems: 1, items: {$ref: "#/$defs/nonnegative"}}
+      - allOf: [{$ref: "#/$defs/range"},
+                {properties: {start: {minimum: 0}, stop: {minimum: 0}}}]
+  study:
+    type: object
+    additionalProperties: false
+    required: [speed_kmh, k_kN_m2, c_Ns_m2, Ls_m, mass]
+    properties:
+      speed_kmh: {$ref: "#/$defs/nonnegative_axis", description: "train speed v [km/h]"}
+      k_kN_m2: {$ref: "#/$defs/positive_axis", description: "foundation stiffness k [kN/m²]"}
+      c_Ns_m2: {$ref: "#/$defs/nonnegative_axis", description: "foundation damping c [N·s/m²]"}
+      Ls_m: {$ref: "#/$defs/positive_axis", description: "imperfection length L_s [m]"}
+      mass: {type: array, minItems: 1, items: {type: string}, description: "mass variant names"}
+      solver: {enum: [closed, spectral, paper], default: closed}
+      spectral_paper_mode: {type: boolean, default: false, description: "spectral with the paper's fixed period and modes"}
+      profiles: {type: boolean, default: false, description: "also write per-case profiles"}
+      profile_xi_m: {$ref: "#/$defs/range", description: "xi grid of the profiles [m]"}
+      default: {type: boolean, default: true, description: "built by rule all"}
+      track: {$ref: "#/$defs/track"}
+      train: {$ref: "#/$defs/train"}
+      imperfection: {$ref: "#/$defs/imperfection"}
+      mass_variants_kg_m: {$ref: "#/$defs/mass_variants"}
+      tolerance: {$ref: "#/$defs/tolerance"}
+      paper_mode: {$ref: "#/$defs/paper_mode"}
+      chunk_size: {$ref: "#/$defs/chunk_size"}
+properties:
+  track:
+    $ref: "#/$defs/track"
+    default: {}
+    properties: {E_Pa: {default: 2.1e+11}, A_m2: {default: 0.015374}}
+  mass_variants_kg_m:
+    $ref: "#/$defs/mass_variants"
+    default: {rails_and_sleepers: 653.3, rails_only: 120.0}
+  train:
+    $ref: "#/$defs/train"
+    default: {}
+    properties: {length_m: {default: 185.0}, q0_N_m: {default: 24220.0}, mu: {default: 0.2}}
+  imperfection:
+    $ref: "#/$defs/imperfection"
+    default: {}
+    properties:
+      amplitude_m: {default: 10.0e-6}
+      contact_stiffness_N_m: {default: 1.2e+9}
+      mu_v: {default: 0.2}
+  solver:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      tolerance: {$ref: "#/$defs/tolerance", default: 1.0e-4}
+      paper_mode:
+        $ref: "#/$defs/paper_mode"
+        default: {}
+        properties: {period_m: {default: 780.0}, modes: {default: 1000}}
+  chunk_size: {$ref: "#/$defs/chunk_size", default: 20000}
+  strict: {type: boolean, default: false, description: "a case with no steady state fails the run"}
+  studies:
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
+    additionalProperties: {$ref: "#/$defs/study"}
+required: [studies]

@@ -1,0 +1,126 @@
+"""Bad configs fail before any job runs, with a message naming the key path and what is allowed.
+
+Each class of mistake goes through the same two steps as the Snakefile: the JSON schema
+(snakemake.utils.validate, defaults filled in) and longtrack.study.check_config."""
+
+import copy
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from snakemake.exceptions import WorkflowError
+from snakemake.utils import validate
+
+from longtrack.study import ConfigError, axis_values, check_config, study_settings, study_size
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = str(ROOT / "config" / "schema.yaml")
+BASE = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def checked(config):
+    config = copy.deepcopy(config)
+    validate(config, SCHEMA)
+    check_config(config)
+    return config
+
+
+def with_change(path, value):
+    config = copy.deepcopy(BASE)
+    node = config
+    for key in path[:-1]:
+        node = node[key]
+    if value is KeyError:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return config
+
+
+def test_default_config_is_valid_and_defaults_fill_in():
+    config = checked({"studies": {"one": {"speed_kmh": [60], "k_kN_m2": [6000],
+                                          "c_Ns_m2": [9033], "Ls_m": [0.75],
+                                          "mass": ["rails_only"]}}})
+    assert config["track"]["E_Pa"] == 2.1e11
+    assert config["solver"]["paper_mode"] == {"period_m": 780.0, "modes": 1000}
+    assert config["studies"]["one"]["solver"] == "closed"
+    checked(BASE)
+
+
+SCHEMA_MISTAKES = [
+    ("unknown key", ("studies", "fig2", "speeed_kmh"), [60], "speeed_kmh"),
+    ("unknown top-level key", ("tracks",), {}, "tracks"),
+    ("wrong type", ("train", "length_m"), "long", "length_m"),
+    ("negative stiffness", ("studies", "fig2", "k_kN_m2"), [-6000], "k_kN_m2"),
+    ("zero stiffness", ("studies", "fig2", "k_kN_m2"), [0], "k_kN_m2"),
+    ("zero mass", ("mass_variants_kg_m", "rails_only"), 0.0, "rails_only"),
+    ("zero length", ("studies", "fig2", "Ls_m"), [0.0, 0.5], "Ls_m"),
+    ("negative damping", ("studies", "fig2", "c_Ns_m2"), [-1.0], "c_Ns_m2"),
+    ("empty axis", ("studies", "fig2", "speed_kmh"), [], "speed_kmh"),
+    ("num below 1", ("studies", "fig2", "Ls_m"), {"start": 0.3, "stop": 1.2, "num": 0},
+     "Ls_m"),
+    ("unknown solver", ("studies", "fig2", "solver"), "fem", "solver"),
+    ("missing axis", ("studies", "fig2", "mass"), KeyError, "mass"),
+    ("zero train length", ("train", "length_m"), 0, "length_m"),
+    ("tolerance out of range", ("solver", "tolerance"), 0.5, "tolerance"),
+    ("no studies", ("studies",), {}, "studies"),
+]
+
+
+@pytest.mark.parametrize("what, path, value, key", SCHEMA_MISTAKES,
+                         ids=[m[0] for m in SCHEMA_MISTAKES])
+def test_schema_rejects_with_key_path(what, path, value, key):
+    with pytest.raises(WorkflowError) as error:
+        checked(with_change(path, value))
+    assert key in str(error.value)
+
+
+SEMANTIC_MISTAKES = [
+    ("start above stop", ("studies", "fig2", "Ls_m"), {"start": 1.2, "stop": 0.3, "num": 5},
+     "studies.fig2.Ls_m: start (1.2) must not exceed stop (0.3)"),
+    ("unknown mass variant", ("studies", "fig2", "mass"), ["concrete"],
+     "studies.fig2.mass: unknown mass variant 'concrete'"),
+    ("period shorter than the train", ("studies", "fig2_paper_method", "paper_mode"),
+     {"period_m": 100.0}, "studies.fig2_paper_method.paper_mode.period_m"),
+]
+
+
+@pytest.mark.parametrize("what, path, value, message", SEMANTIC_MISTAKES,
+                         ids=[m[0] for m in SEMANTIC_MISTAKES])
+def test_semantic_checks_name_the_key(what, path, value, message):
+    with pytest.raises(ConfigError, match="^" + re.escape(message)):
+        checked(with_change(path, value))
+
+
+def test_axis_forms():
+    assert list(axis_values([1, 2], "a")) == [1.0, 2.0]
+    assert axis_values({"start": 0.3, "stop": 1.2, "num": 91}, "a")[45] == pytest.approx(0.75)
+    assert list(axis_values({"start": 0, "stop": 300, "step": 100}, "a")) == [0, 100, 200, 300]
+    assert list(axis_values({"start": 0, "stop": 250, "step": 100}, "a")) == [0, 100, 200]
+    assert list(axis_values({"start": 5, "stop": 5, "num": 1}, "a")) == [5.0]
+
+
+def test_study_overrides_top_level_values():
+    config = copy.deepcopy(BASE)
+    config["studies"]["fig2"]["train"] = {"length_m": 100.0}
+    config = checked(config)
+    settings = study_settings(config, "fig2")
+    assert settings["train"] == {"length_m": 100.0, "q0_N_m": 24220.0, "mu": 0.2}
+    assert study_settings(config, "grid")["train"]["length_m"] == 185.0
+    assert study_size(settings) == 364
+
+
+def test_snakemake_stops_before_any_job_with_the_message(tmp_path):
+    bad = with_change(("studies", "fig2", "k_kN_m2"), [-6000])
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(bad))
+    process = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--cores", "1",
+                              "--configfile", str(path)], cwd=ROOT, capture_output=True,
+                             text=True)
+    assert process.returncode != 0
+    output = process.stdout + process.stderr
+    assert "k_kN_m2" in output and "minimum" in output.lower()
+    assert "Building DAG" not in output

@@ -1,0 +1,182 @@
+"""The Snakemake workflow: dry run, lint, a small config end to end, the report's contents."""
+
+import html.parser
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow.parquet as pq
+import pytest
+import yaml
+from pypdf import PdfReader
+
+import longtrack as lt
+from longtrack.cases import Cases
+
+ROOT = Path(__file__).resolve().parents[1]
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+SMALL_STUDIES = {
+    "fig1": {"speed_kmh": [200], "k_kN_m2": [6000], "c_Ns_m2": [9033], "Ls_m": [0.75],
+             "mass": ["rails_and_sleepers"], "profiles": True,
+             "profile_xi_m": {"start": -390.0, "stop": 390.0, "step": 1.0}},
+    "fig2": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033, 75000],
+             "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10},
+             "mass": ["rails_and_sleepers", "rails_only"], "chunk_size": 15},
+    "fig2_paper_method": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                          "Ls_m": [0.5, 0.75, 1.0], "mass": ["rails_only"],
+                          "solver": "spectral", "spectral_paper_mode": True},
+    "critical_speed": {"speed_kmh": {"start": 0, "stop": 300, "step": 100},
+                       "k_kN_m2": [6000], "c_Ns_m2": [0], "Ls_m": [1.0],
+                       "mass": ["rails_and_sleepers"]},
+    "grid": {"speed_kmh": {"start": 50, "stop": 300, "num": 4}, "k_kN_m2": [6000],
+             "c_Ns_m2": [9033], "Ls_m": [0.5, 1.0, 1.5], "mass": ["rails_and_sleepers"]},
+    "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
+              "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
+}
+
+
+def copy_workflow(target: Path) -> None:
+    for name in ("Snakefile", "workflow", "scripts", "report", "profiles"):
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(source, target / name)
+        else:
+            shutil.copy(source, target / name)
+    (target / "config").mkdir()
+    shutil.copy(ROOT / "config" / "schema.yaml", target / "config" / "schema.yaml")
+    shutil.copy(ROOT / "config" / "config.yaml", target / "config" / "config.yaml")
+
+
+def snakemake(directory: Path, *args, check=True):
+    process = subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=directory,
+                             capture_output=True, text=True)
+    if check and process.returncode != 0:
+        raise AssertionError(process.stdout[-3000:] + process.stderr[-3000:])
+    return process
+
+
+def test_dry_run_of_the_default_config_passes():
+    process = snakemake(ROOT, "-n", "--forceall", "--quiet", "rules")
+    assert "report" in process.stdout + process.stderr
+
+
+def test_lint_passes():
+    process = snakemake(ROOT, "--lint", check=False)
+    assert process.returncode == 0, process.stdout + process.stderr
+
+
+@pytest.fixture(scope="module")
+def small_run(tmp_path_factory):
+    directory = tmp_path_factory.mktemp("workflow")
+    copy_workflow(directory)
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["studies"] = SMALL_STUDIES
+    config["chunk_size"] = 4
+    (directory / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    snakemake(directory, "--profile", "profiles/default")
+    snakemake(directory, "results/extra/summary.parquet")
+    return directory
+
+
+def test_summary_agrees_with_direct_library_calls(small_run):
+    summary = pd.read_parquet(small_run / "results" / "fig2" / "summary.parquet")
+    assert len(summary) == 40 and list(summary["status"].unique()) == ["ok"]
+    assert summary["case_id"].is_unique
+    for row in summary.sample(6, random_state=0).itertuples():
+        track = lt.Track(2.1e11, 0.015374, row.m, row.k, row.c)
+        solution = lt.solve(track, lt.PAPER_TRAIN, 60 / 3.6,
+                            lt.Imperfection(row.Ls, 10e-6, 1.2e9, 0.2))
+        assert row.u_total_max == pytest.approx(solution.u_total_max, rel=1e-12)
+        assert row.N_total_max == pytest.approx(solution.N_total_max, rel=1e-12)
+        assert row.omega == pytest.approx(solution.omega, rel=1e-12)
+    schema = pq.read_schema(small_run / "results" / "fig2" / "summary.parquet")
+    assert schema.field("u_total_max").metadata[b"unit"] == b"m"
+    assert schema.field("speed_kmh").metadata[b"unit"] == b"km/h"
+
+
+def test_non_default_study_builds_on_request_with_status(small_run):
+    extra = pd.read_parquet(small_run / "results" / "extra" / "summary.parquet")
+    assert list(extra["status"]) == ["ok", "supercritical"]
+    assert np.isnan(extra["u_total_max"].iloc[1])
+    expected = lt.summarise_cases(Cases.from_model(
+        lt.Track(2.1e11, 0.015374, 120.0, 5e6, 20000.0), lt.PAPER_TRAIN, 100 / 3.6,
+        lt.Imperfection(0.6, 10e-6, 1.2e9, 0.2)))
+    assert extra["u_total_max"].iloc[0] == pytest.approx(expected["u_total_max"][0], rel=1e-12)
+
+
+def test_profiles_are_written_in_long_format(small_run):
+    profiles = pd.read_parquet(small_run / "results" / "fig1" / "profiles.parquet")
+    assert len(profiles) == 781
+    assert np.allclose(profiles["envelope_upper"],
+                       profiles["u_static"] + np.hypot(profiles["U_c"], profiles["U_s"]))
+
+
+class _Images(html.parser.HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.images, self.figures, self.headings, self._in_h2 = [], [], [], False
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag == "img":
+            self.images.append(attrs)
+        if tag == "figure":
+            self.figures.append(attrs.get("id"))
+        self._in_h2 = tag == "h2"
+
+    def handle_data(self, data):
+        if self._in_h2:
+            self.headings.append(data.strip())
+            self._in_h2 = False
+
+
+SECTIONS = ["What was computed and why", "The model", "Figures", "Critical speed",
+            "Paper versus reproduction", "Studies", "Provenance"]
+
+
+def test_html_report_parses_and_names_every_figure(small_run):
+    text = (small_run / "results" / "report" / "report.html").read_text()
+    parser = _Images()
+    parser.feed(text)
+    assert parser.figures == [f"figure-{name}" for name in
+                              ("fig1", "fig2", "dynamic_factor", "map_displacement",
+                               "map_force")]
+    assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
+    for section in SECTIONS:
+        assert any(section in heading for heading in parser.headings), section
+    assert "http" not in text.split("<body>")[0]  # nothing fetched from a network
+
+
+def test_pdf_report_has_pages_and_sections(small_run):
+    reader = PdfReader(small_run / "results" / "report" / "report.pdf")
+    assert len(reader.pages) >= 4
+    text = " ".join(page.extract_text() for page in reader.pages)
+    for section in SECTIONS:
+        assert section in text, section
+
+
+def test_second_run_does_nothing(small_run):
+    process = snakemake(small_run, "--profile", "profiles/default", "-n")
+    assert "Nothing to be done" in process.stdout + process.stderr
+
+
+def test_changing_one_study_reruns_only_it_and_what_reads_it(small_run, tmp_path):
+    directory = tmp_path / "copy"
+    shutil.copytree(small_run, directory, symlinks=True)
+    config_path = directory / "config" / "config.yaml"
+    config = yaml.safe_load(config_path.read_text())
+    config["studies"]["grid"]["c_Ns_m2"] = [20000]
+    config_path.write_text(yaml.safe_dump(config))
+    process = snakemake(directory, "--profile", "profiles/default", "-n", "--quiet", "rules")
+    output = process.stdout + process.stderr
+    rules = {line.split()[0] for line in output.splitlines()
+             if line.strip() and line.split()[0] in
+             {"solve_chunk", "merge_chunks", "solve_profiles", "figure", "report", "all"}}
+    assert rules == {"solve_chunk", "merge_chunks", "figure", "report", "all"}
+    counts = {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
+              if len(line.split()) == 2 and line.split()[1].isdigit()}
+    assert counts["solve_chunk"] == 3  # the grid's 12 cases in chunks of 4
+    assert counts["figure"] == 2  # the two maps

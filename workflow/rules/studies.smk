@@ -1,0 +1,53 @@
+rule solve_chunk:
+    output:
+        chunk="results/{study}/chunks/{chunk}.parquet",
+    params:
+        config=lambda wildcards: study_config(wildcards.study),
+    conda:
+        "../envs/longtrack.yaml"
+    log:
+        "results/{study}/logs/chunk_{chunk}.log",
+    resources:
+        mem_mb=1000,
+        runtime=30,
+        cpus_per_task=1,
+    script:
+        "../../scripts/solve_chunk.py"
+
+
+rule merge_chunks:
+    input:
+        chunks=lambda wildcards: expand(
+            "results/{study}/chunks/{chunk}.parquet",
+            study=wildcards.study,
+            chunk=range(CHUNKS[wildcards.study]),
+        ),
+    output:
+        summary="results/{study}/summary.parquet",
+    params:
+        config=lambda wildcards: study_config(wildcards.study),
+    conda:
+        "../envs/longtrack.yaml"
+    log:
+        "results/{study}/logs/merge.log",
+    resources:
+        mem_mb=2000,
+        runtime=15,
+    script:
+        "../../scripts/merge_chunks.py"
+
+
+rule solve_profiles:
+    output:
+        profiles="results/{study}/profiles.parquet",
+    params:
+        config=lambda wildcards: study_config(wildcards.study),
+    conda:
+        "../envs/longtrack.yaml"
+    log:
+        "results/{study}/logs/profiles.log",
+    resources:
+        mem_mb=2000,
+        runtime=30,
+    script:
+        "../../scripts/solve_profiles.py"
