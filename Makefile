@@ -31,5 +31,8 @@ lint: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_solver.py
 
+bench-pipeline: $(STAMP)
+	$(BIN)/python benchmarks/bench_pipeline.py
+
 clean:
 	rm -rf results .snakemake

@@ -53,3 +53,12 @@ studies:
     mass: [rails_and_sleepers, rails_only]
     solver: closed
     default: true
+  bigrid:                  # 10^6 cases over the paper's ranges, summaries only (benchmark)
+    speed_kmh: {start: 10, stop: 300, num: 50}
+    k_kN_m2: {start: 4000, stop: 6000, num: 5}
+    c_Ns_m2: {start: 9033, stop: 75000, num: 8}
+    Ls_m: {start: 0.3, stop: 1.2, num: 250}
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    chunk_size: 50000      # 20 jobs: job start-up < 5 % of the work, both cores busy
+    default: false

@@ -189,6 +189,10 @@ class Roots:
     dynamic_stiffness: np.ndarray
     degenerate: np.ndarray
 
+    def subset(self, index) -> Roots:
+        """The roots of the cases selected by *index*."""
+        return Roots(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+
     @property
     def green_amplitude(self) -> np.ndarray:
         """G(0) = 1/(D·(r₊ − r₋)) [m/N]: the Green's function of eq. (12) is

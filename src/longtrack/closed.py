@@ -21,6 +21,8 @@ __all__ = ["paper_eq10", "summarise_closed", "closed_evaluator", "profile_grid"]
 _MIN_SEARCH_POINTS = 64
 #: Search-grid spacing as a fraction of the shortest length scale 1/max|r|.
 _SEARCH_SPACING = 0.2
+#: Grid values per block of cases solved together (bounds memory; cache-friendly).
+_BLOCK_VALUES = 2**18
 
 
 def paper_eq10(xi, theta0, foundation_stiffness, beta, half_length):
@@ -87,32 +89,33 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
         dynamic = characteristic_roots(sub, sub.omega)
         points = _search_points(sub, static, dynamic)
         for size in np.unique(points):
-            group = np.flatnonzero(points == size)
-            cases_g = sub.subset(group)
-            static_g = _take(static, group)
-            dynamic_g = _take(dynamic, group)
-            half = cases_g.half_length
-            breakpoints = np.stack([load.breakpoints(h) for h in half])
-            grid = search_grid(-half, half, int(size), breakpoints)
-            result = summarise(closed_evaluator(cases_g, static_g, dynamic_g, load), grid,
-                               cases_g.axial_stiffness)
-            for name in SUMMARY_FIELDS:
-                out[name][ok[group]] = result[name]
-            out["error_estimate"][ok[group]] = result["max_search_change"]
+            for group in _blocks(np.flatnonzero(points == size), int(size)):
+                _summarise_block(out, ok[group], sub.subset(group), static.subset(group),
+                                 dynamic.subset(group), load, int(size))
     out["status"] = status
     out["omega0"] = cases.cutoff_frequency
     out["v_cr"] = cases.critical_speed
     return out
 
 
-def _take(roots: Roots, index) -> Roots:
-    return Roots(
-        behind=roots.behind[index],
-        ahead=roots.ahead[index],
-        effective_stiffness=roots.effective_stiffness[index],
-        dynamic_stiffness=roots.dynamic_stiffness[index],
-        degenerate=roots.degenerate[index],
-    )
+def _blocks(index: np.ndarray, points: int):
+    """Split *index* into blocks of at most _BLOCK_VALUES / points cases (bounded memory)."""
+    per_block = max(1, _BLOCK_VALUES // points)
+    for start in range(0, index.size, per_block):
+        yield index[start:start + per_block]
+
+
+def _summarise_block(out, rows, cases_g, static_g, dynamic_g, load, size):
+    """Fill *out* at *rows* with the summary of one block of cases sharing a grid size."""
+    half = cases_g.half_length
+    breakpoints = np.stack([load.breakpoints(h) for h in half])
+    grid = search_grid(-half, half, size, breakpoints)
+    result = summarise(closed_evaluator(cases_g, static_g, dynamic_g, load), grid,
+                       cases_g.axial_stiffness)
+    for name in SUMMARY_FIELDS:
+        out[name][rows] = result[name]
+    out["error_estimate"][rows] = np.maximum(result["max_search_change"],
+                                             result["force_search_change"])
 
 
 def profile_grid(cases: Cases, static: Roots, dynamic: Roots, *, decay: float = 1e-4,

@@ -159,9 +159,10 @@ class AxleLoads(LoadDistribution):
 
     def fourier_transform(self, wavenumber, half_length):
         wavenumber = np.asarray(wavenumber, dtype=float)
-        positions = np.asarray(self.positions)
-        phases = np.exp(-1j * wavenumber[..., None] * positions)
-        return self._weight(half_length) * phases.sum(axis=-1)
+        angles = wavenumber[..., None] * np.asarray(self.positions)
+        # Σ e^{−iΩξ_j} from real cosines and sines (several times faster than complex exp).
+        transform = np.cos(angles).sum(axis=-1) - 1j * np.sin(angles).sum(axis=-1)
+        return self._weight(half_length) * transform
 
     def green_convolution(self, roots, half_length, xi, orders):
         totals = [np.zeros(xi.shape, dtype=complex) for _ in orders]

@@ -40,8 +40,9 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
     Returns
     -------
     dict of ndarray (n,)
-        The summary fields plus ``max_search_change``, the largest relative change of a maximum
-        in the last Newton step (an estimate of the maximisation error).
+        The summary fields plus ``max_search_change`` and ``force_search_change``, the largest
+        relative change of a displacement (rail-force) maximum in the last Newton step: an
+        estimate of the maximisation error.
     """
     values, slopes = evaluate(grid, (0, 1)) if grid_values is None else grid_values
     static = maximise(evaluate, grid, static=True, dynamic=False, grid_values=values)
@@ -50,8 +51,9 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
     force_static = maximise(evaluate, grid, order=1, static=True, dynamic=False,
                             grid_values=slopes)
     force_total = maximise(evaluate, grid, order=1, grid_values=slopes)
-    changes = [m.change / np.where(m.value > 0, m.value, 1.0)
-               for m in (static, dynamic, total, force_static, force_total)]
+    def relative_change(*maxima):
+        return np.max([m.change / np.where(m.value > 0, m.value, 1.0) for m in maxima], axis=0)
+
     return {
         "u_static_max": static.value,
         "u_dyn_amp_max": dynamic.value,
@@ -60,7 +62,8 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
         "N_static_max": axial_stiffness * force_static.value,
         "N_total_max": axial_stiffness * force_total.value,
         "xi_at_N_max": force_total.location,
-        "max_search_change": np.max(changes, axis=0),
+        "max_search_change": relative_change(static, dynamic, total),
+        "force_search_change": relative_change(force_static, force_total),
     }
 
 

@@ -307,7 +307,8 @@ def _summarise_group(cases: Cases, load: LoadDistribution, disc: Discretisation)
     result["wrap_error"] = wrap / scale
     result["truncation_error"] = truncation / scale
     result["error_estimate"] = (wrap + truncation) / scale + result.pop("max_search_change")
-    result["force_error_estimate"] = (wrap_force + truncation_force) / force_scale
+    result["force_error_estimate"] = ((wrap_force + truncation_force) / force_scale
+                                      + result.pop("force_search_change"))
     result["period"] = np.full(len(cases), disc.period)
     result["modes"] = np.full(len(cases), disc.modes)
     return result

@@ -268,12 +268,19 @@ PROFILE_UNITS = {"case_id": "-", "xi": "m", "u_static": "m", "U_c": "m", "U_s": 
                  "N_s": "N", "N_envelope_upper": "N", "N_envelope_lower": "N"}
 
 
-def write_parquet(frame: pd.DataFrame, path, units: dict, metadata: dict | None = None) -> None:
-    """Write *frame* to *path* atomically (temporary file, then rename), with each column's
-    unit in the Parquet field metadata and the units, and *metadata*, in the schema metadata."""
+#: Rows per Parquet row group: column statistics per group let readers skip what a filter
+#: excludes without loading the whole table.
+ROW_GROUP_ROWS = 131072
+
+
+def write_parquet(table, path, units: dict, metadata: dict | None = None) -> None:
+    """Write *table* (pandas DataFrame or Arrow table) to *path* atomically (temporary file,
+    then rename), with each column's unit in the Parquet field metadata and the units, and
+    *metadata*, in the schema metadata; column statistics for every row group."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    table = pa.Table.from_pandas(frame, preserve_index=False)
+    if isinstance(table, pd.DataFrame):
+        table = pa.Table.from_pandas(table, preserve_index=False)
     fields = [field.with_metadata({"unit": units.get(field.name, "-")}) for field in table.schema]
     schema_metadata = {b"longtrack.units": json.dumps(units).encode()}
     for key, value in (metadata or {}).items():
@@ -285,17 +292,19 @@ def write_parquet(frame: pd.DataFrame, path, units: dict, metadata: dict | None 
                                              suffix=".tmp")
     os.close(descriptor)
     try:
-        pq.write_table(table, temporary, use_dictionary=strings, write_statistics=True)
+        pq.write_table(table, temporary, use_dictionary=strings, write_statistics=True,
+                       row_group_size=ROW_GROUP_ROWS)
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
 
 
-def merge_chunks(paths) -> tuple[pd.DataFrame, dict]:
-    """Concatenate chunk tables in chunk order; metadata: total solve time [s], chunk count."""
+def merge_chunks(paths) -> tuple[pa.Table, dict]:
+    """Concatenate chunk tables in chunk order (Arrow, no copy through pandas); metadata: total
+    solve time [s] and number of chunks."""
     tables = [pq.read_table(path) for path in paths]
     seconds = sum(float(json.loads(t.schema.metadata.get(b"longtrack.solve_seconds", b"0")))
                   for t in tables)
-    frame = pa.concat_tables(tables).to_pandas()
-    return frame, {"solve_seconds": seconds, "chunks": len(tables)}
+    table = pa.concat_tables([t.replace_schema_metadata(None) for t in tables])
+    return table, {"solve_seconds": seconds, "chunks": len(tables)}
