@@ -83,8 +83,6 @@ SEMANTIC_MISTAKES = [
      "studies.fig2.Ls_m: start (1.2) must not exceed stop (0.3)"),
     ("unknown mass variant", ("studies", "fig2", "mass"), ["concrete"],
      "studies.fig2.mass: unknown mass variant 'concrete'"),
-    ("period shorter than the train", ("studies", "fig2_paper_method", "paper_mode"),
-     {"period_m": 100.0}, "studies.fig2_paper_method.paper_mode.period_m"),
 ]
 
 

@@ -138,6 +138,6 @@ def test_paper_period_error_estimate_tracks_true_error_for_light_damping():
 
 
 def test_period_shorter_than_train_is_rejected():
-    with pytest.raises(ValueError, match="period"):
+    with pytest.raises(ValueError, match="period must exceed the train"):
         lt.solve(TRACK, TRAIN, 30.0, IMPERFECTION, solver="spectral",
                  discretisation=lt.Discretisation(period=150.0, modes=200))

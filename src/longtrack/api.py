@@ -19,7 +19,11 @@ from .paper import PaperSeries
 from .solution import SUMMARY_FIELDS, Solution, summarise
 from .spectral import (
     PAPER_DISCRETISATION,
+    STATUS_NO_DECAY,
+    STATUS_PERIOD_TOO_SHORT,
+    STATUS_TOLERANCE_NOT_MET,
     Discretisation,
+    NoDecayError,
     SpectralSeries,
     summarise_spectral,
 )
@@ -124,6 +128,7 @@ def solve(
     elif solver == "spectral":
         summary = summarise_spectral(cases, load, tolerance=tolerance,
                                      discretisation=discretisation)
+        _raise_for_status(summary["status"][0], tolerance)
         disc = Discretisation(float(summary["period"][0]), int(summary["modes"][0]))
         series = SpectralSeries.build(cases, load, disc)
         evaluate = series.evaluate
@@ -139,6 +144,7 @@ def solve(
         disc = discretisation or PAPER_DISCRETISATION
         summary = {key: np.atleast_1d(value)
                    for key, value in _paper_summary(cases, load, disc, p1).items()}
+        _raise_for_status(summary["status"][0], tolerance)
         series = PaperSeries.solve(cases, load, disc, p1)
         evaluate = _paper_evaluator(cases, load, series)
         size = disc.fft_size
@@ -162,6 +168,19 @@ def solve(
         error_estimate=float(summary["error_estimate"][0]),
         solver=solver, details=details,
     )
+
+
+def _raise_for_status(status: str, tolerance: float) -> None:
+    """The single-case errors for the spectral solver's statuses."""
+    if status == STATUS_NO_DECAY:
+        raise NoDecayError(
+            "undamped load above the cut-off frequency radiates waves that never decay: no "
+            "period is long enough; use the closed form (limiting absorption)")
+    if status == STATUS_PERIOD_TOO_SHORT:
+        raise ValueError("the period must exceed the train length")
+    if status == STATUS_TOLERANCE_NOT_MET:
+        raise ValueError(f"the spectral solver cannot meet the tolerance {tolerance} within "
+                         "its largest number of modes; give a larger tolerance")
 
 
 def _profiles(evaluate, xi):
@@ -202,6 +221,8 @@ def _paper_summary(case: Cases, load: LoadDistribution, disc: Discretisation,
     """Summary of one case by the paper's method; the error estimate is that of the same
     truncated series computed spectrally (identical to it, see the tests)."""
     status = case.status()[0]
+    if status == STATUS_OK and disc.period <= 2 * case.half_length[0]:
+        status = STATUS_PERIOD_TOO_SHORT
     nan_row = {name: np.nan for name in SUMMARY_FIELDS}
     if status != STATUS_OK:
         return {**nan_row, "error_estimate": np.nan, "status": status,

@@ -16,7 +16,8 @@ from .api import solve
 from .figures import _peak, dynamic_factors
 from .model import Track, Train, critical_speed
 
-__all__ = ["critical_speed_table", "dynamic_factor_table", "study_table", "fig2_peaks",
+__all__ = ["critical_speed_table", "dynamic_factor_table", "study_table", "failed_cases",
+           "fig2_peaks",
            "response_extent", "claims", "provenance", "PACKAGES"]
 
 KMH = 3.6
@@ -52,17 +53,32 @@ def dynamic_factor_table(summary: pd.DataFrame, speed_kmh: float = 300.0) -> pd.
 
 
 def study_table(summaries: dict[str, pd.DataFrame], seconds: dict[str, float]) -> pd.DataFrame:
-    """One row per study: cases, solver, status counts, solve time."""
+    """One row per study: cases, solver, a count per status, solve time."""
+    statuses = sorted({status for frame in summaries.values() for status in frame["status"]},
+                      key=lambda status: (status != "ok", status))
     rows = []
     for name, frame in summaries.items():
         counts = frame["status"].value_counts()
         rows.append({"study": name, "cases": len(frame),
                      "solver": ", ".join(sorted(frame["solver"].unique())),
-                     "ok": int(counts.get("ok", 0)),
-                     "supercritical": int(counts.get("supercritical", 0)),
-                     "resonant": int(counts.get("resonant", 0)),
+                     **{status: int(counts.get(status, 0)) for status in statuses},
                      "solve time [s]": seconds.get(name, float("nan"))})
     return pd.DataFrame(rows)
+
+
+def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20) -> pd.DataFrame:
+    """The first *limit* cases per study whose status is not 'ok', with their inputs."""
+    parts = []
+    for name, frame in summaries.items():
+        bad = frame[frame["status"] != "ok"].head(limit)
+        if len(bad):
+            parts.append(pd.DataFrame({
+                "study": name, "status": bad["status"], "speed [km/h]": bad["speed_kmh"],
+                "k [kN/m²]": bad["k"] / 1e3, "c [N·s/m²]": bad["c"], "L_s [m]": bad["Ls"],
+                "m [kg/m]": bad["m"]}))
+    columns = ["study", "status", "speed [km/h]", "k [kN/m²]", "c [N·s/m²]", "L_s [m]",
+               "m [kg/m]"]
+    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=columns)
 
 
 def fig2_peaks(summary: pd.DataFrame) -> pd.DataFrame:
@@ -233,6 +249,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                     if "critical_speed" in summaries else None),
         "peaks": fig2_peaks(summaries["fig2"]) if "fig2" in summaries else None,
         "studies": study_table(summaries, seconds),
+        "failed": failed_cases(summaries),
         "claims": claims(config, summaries),
         "figures": [{"name": name, "src": _data_uri(path),
                      "caption": FIGURE_CAPTIONS.get(name, name)}

@@ -28,7 +28,15 @@ from .solution import SUMMARY_FIELDS, summarise
 
 __all__ = ["Discretisation", "PAPER_DISCRETISATION", "wavenumbers", "symbol",
            "choose_discretisation", "summarise_spectral", "SpectralSeries",
-           "NoDecayError"]
+           "NoDecayError", "STATUS_NO_DECAY", "STATUS_PERIOD_TOO_SHORT",
+           "STATUS_TOLERANCE_NOT_MET"]
+
+#: c = 0 above cut-off: waves never decay, so no period is long enough (use the closed form).
+STATUS_NO_DECAY = "no_decay"
+#: A fixed period λ not longer than the train.
+STATUS_PERIOD_TOO_SHORT = "period_too_short"
+#: The error estimate stays above the tolerance at the largest number of modes.
+STATUS_TOLERANCE_NOT_MET = "tolerance_not_met"
 
 #: Largest number of modes the automatic choice may take.
 MAX_MODES = 2**19
@@ -193,10 +201,8 @@ def choose_discretisation(cases: Cases, load: LoadDistribution, tolerance: float
     """
     slowest = np.minimum(static.slowest_decay, dynamic.slowest_decay)
     if np.any(slowest <= 0):
-        raise NoDecayError(
-            "undamped load above the cut-off frequency radiates waves that never decay: no "
-            "period is long enough; use the closed form (limiting absorption)"
-        )
+        raise NoDecayError("choose_discretisation needs decaying responses (c > 0 or ω below "
+                           "cut-off)")
     span = 2 * cases.half_length
     period = _rounded_period(span + np.log(4 / tolerance) / slowest, span)
     fastest = np.maximum(static.largest_wavenumber, dynamic.largest_wavenumber)
@@ -235,21 +241,28 @@ def summarise_spectral(cases: Cases, load: LoadDistribution | None = None, *,
     for name in ("error_estimate", "wrap_error", "truncation_error", "force_error_estimate",
                  "period", "modes"):
         out[name] = np.full(n, np.nan)
-    ok = np.flatnonzero(status == STATUS_OK)
-    if ok.size:
-        sub = cases.subset(ok)
+    candidates = np.flatnonzero(status == STATUS_OK)
+    if candidates.size:
+        sub = cases.subset(candidates)
         for half_length in np.unique(sub.half_length):
             load.validate(half_length)
         static = characteristic_roots(sub, np.zeros(len(sub)))
         dynamic = characteristic_roots(sub, sub.omega)
+        decays = np.minimum(static.slowest_decay, dynamic.slowest_decay) > 0
+        status[candidates[~decays]] = STATUS_NO_DECAY
+        if discretisation is not None:
+            short = discretisation.period <= 2 * sub.half_length
+            status[candidates[short & decays]] = STATUS_PERIOD_TOO_SHORT
+            decays &= ~short
+        keep = np.flatnonzero(decays)
+        ok, sub = candidates[keep], sub.subset(keep)
+        static, dynamic = static.subset(keep), dynamic.subset(keep)
+    else:
+        ok = candidates
+    if ok.size:
         if discretisation is None:
             chosen = choose_discretisation(sub, load, tolerance, static, dynamic)
         else:
-            if np.any(discretisation.period <= 2 * sub.half_length):
-                raise ValueError(
-                    f"period {discretisation.period} m must exceed the train length "
-                    f"{2 * sub.half_length.max()} m"
-                )
             chosen = [discretisation] * len(sub)
         pending = np.arange(len(sub))
         while pending.size:
@@ -261,9 +274,12 @@ def summarise_spectral(cases: Cases, load: LoadDistribution | None = None, *,
             # again with twice the period (each case's choice depends on that case alone).
             if discretisation is not None:
                 break
-            missed = (results["error_estimate"] > tolerance) & np.array(
-                [chosen[i].modes < MAX_MODES for i in pending])
-            pending = pending[missed]
+            missed = results["error_estimate"] > tolerance
+            exhausted = missed & np.array([chosen[i].modes >= MAX_MODES for i in pending])
+            status[ok[pending[exhausted]]] = STATUS_TOLERANCE_NOT_MET
+            for name in SUMMARY_FIELDS:
+                out[name][ok[pending[exhausted]]] = np.nan
+            pending = pending[missed & ~exhausted]
             for i in pending:
                 chosen[i] = chosen[i].doubled()
     out["status"] = status

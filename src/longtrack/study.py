@@ -107,8 +107,10 @@ def study_settings(config: dict, name: str) -> dict:
 
 
 def check_config(config: dict) -> None:
-    """Checks the schema cannot make: axis ranges, mass variant names, the period against the
-    train, a study with no cases.  Raises :class:`ConfigError` naming the key path."""
+    """Checks the schema cannot make: axis ranges and mass variant names.  Raises
+    :class:`ConfigError` naming the key path.  (Every axis has at least one value, so every
+    study has cases; physics out of range, such as a period shorter than the train, is a
+    per-case status, not a config error.)"""
     for name in config["studies"]:
         settings = study_settings(config, name)
         known = settings["mass_variants_kg_m"]
@@ -117,16 +119,8 @@ def check_config(config: dict) -> None:
                 raise ConfigError(
                     f"studies.{name}.mass: unknown mass variant {str(variant)!r}; known: "
                     f"{', '.join(sorted(known))} (define it under mass_variants_kg_m)")
-        if _discretisation(settings) is not None and (
-                settings["paper_mode"]["period_m"] <= settings["train"]["length_m"]):
-            raise ConfigError(
-                f"studies.{name}.paper_mode.period_m: the period "
-                f"({settings['paper_mode']['period_m']} m) must exceed the train length "
-                f"({settings['train']['length_m']} m)")
         if settings["profile_xi_m"] is not None:
             axis_values(settings["profile_xi_m"], "studies", name, "profile_xi_m")
-        if study_size(settings) == 0:
-            raise ConfigError(f"studies.{name}: the study has no cases")
 
 
 def default_studies(config: dict) -> list[str]:
@@ -268,6 +262,9 @@ PROFILE_UNITS = {"case_id": "-", "xi": "m", "u_static": "m", "U_c": "m", "U_s": 
                  "N_s": "N", "N_envelope_upper": "N", "N_envelope_lower": "N"}
 
 
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
 #: Rows per Parquet row group: column statistics per group let readers skip what a filter
 #: excludes without loading the whole table.
 ROW_GROUP_ROWS = 131072
@@ -294,6 +291,7 @@ def write_parquet(table, path, units: dict, metadata: dict | None = None) -> Non
     try:
         pq.write_table(table, temporary, use_dictionary=strings, write_statistics=True,
                        row_group_size=ROW_GROUP_ROWS)
+        os.chmod(temporary, 0o666 & ~_UMASK)  # mkstemp makes 0600; outputs are shared
         os.replace(temporary, path)
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
