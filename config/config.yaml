@@ -53,6 +53,31 @@ studies:
     mass: [rails_and_sleepers, rails_only]
     solver: closed
     default: true
+  fig2_bounds:             # where does the Fig. 2 peak go over the paper's c range?
+    speed_kmh: [60]
+    k_kN_m2: [4000, 6000]
+    c_Ns_m2: {start: 9033, stop: 75000, num: 34}
+    Ls_m: {start: 0.3, stop: 1.2, num: 181}
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    default: true
+  map:                     # beyond the paper: (v, L_s) maps
+    speed_kmh: {start: 10, stop: 300, num: 59}
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033]
+    Ls_m: {start: 0.3, stop: 1.2, num: 91}
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    default: true
+  axles:                   # beyond the paper: 28 axle loads instead of a uniform load
+    speed_kmh: [60]
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 91}
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    load: emu250_axles
+    default: true
   bigrid:                  # 10^6 cases over the paper's ranges, summaries only (benchmark)
     speed_kmh: {start: 10, stop: 300, num: 50}
     k_kN_m2: {start: 4000, stop: 6000, num: 5}

@@ -73,6 +73,7 @@ $defs:
       Ls_m: {$ref: "#/$defs/positive_axis", description: "imperfection length L_s [m]"}
       mass: {type: array, minItems: 1, items: {type: string}, description: "mass variant names"}
       solver: {enum: [closed, spectral, paper], default: closed}
+      load: {enum: [uniform, emu250_axles], default: uniform, description: "load distribution over the train"}
       spectral_paper_mode: {type: boolean, default: false, description: "spectral with the paper's fixed period and modes"}
       profiles: {type: boolean, default: false, description: "also write per-case profiles"}
       profile_xi_m: {$ref: "#/$defs/range", description: "xi grid of the profiles [m]"}

@@ -33,6 +33,13 @@ SMALL_STUDIES = {
                        "mass": ["rails_and_sleepers"]},
     "grid": {"speed_kmh": {"start": 50, "stop": 300, "num": 4}, "k_kN_m2": [6000],
              "c_Ns_m2": [9033], "Ls_m": [0.5, 1.0, 1.5], "mass": ["rails_and_sleepers"]},
+    "fig2_bounds": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033, 30000, 75000],
+                    "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10}, "mass": ["rails_only"]},
+    "map": {"speed_kmh": {"start": 50, "stop": 300, "num": 3}, "k_kN_m2": [6000],
+            "c_Ns_m2": [9033], "Ls_m": [0.5, 1.0], "mass": ["rails_and_sleepers", "rails_only"]},
+    "axles": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033, 75000],
+              "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10},
+              "mass": ["rails_and_sleepers", "rails_only"], "load": "emu250_axles"},
     "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
               "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
 }
@@ -66,19 +73,6 @@ def test_dry_run_of_the_default_config_passes():
 def test_lint_passes():
     process = snakemake(ROOT, "--lint", check=False)
     assert process.returncode == 0, process.stdout + process.stderr
-
-
-@pytest.fixture(scope="module")
-def small_run(tmp_path_factory):
-    directory = tmp_path_factory.mktemp("workflow")
-    copy_workflow(directory)
-    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    config["studies"] = SMALL_STUDIES
-    config["chunk_size"] = 4
-    (directory / "config" / "config.yaml").write_text(yaml.safe_dump(config))
-    snakemake(directory, "--profile", "profiles/default")
-    snakemake(directory, "results/extra/summary.parquet")
-    return directory
 
 
 def test_summary_agrees_with_direct_library_calls(small_run):
@@ -133,7 +127,8 @@ class _Images(html.parser.HTMLParser):
             self._in_h2 = False
 
 
-SECTIONS = ["What was computed and why", "The model", "Figures", "Critical speed",
+SECTIONS = ["What was computed and why", "The model", "The paper's figures reproduced",
+            "Unstated inputs bounded", "Numerics exposed", "Critical speed", "Beyond the paper",
             "Paper versus reproduction", "Studies", "Provenance"]
 
 
@@ -142,8 +137,8 @@ def test_html_report_parses_and_names_every_figure(small_run):
     parser = _Images()
     parser.feed(text)
     assert parser.figures == [f"figure-{name}" for name in
-                              ("fig1", "fig2", "dynamic_factor", "map_displacement",
-                               "map_force")]
+                              ("fig1", "fig2", "peak_bounds", "convergence", "dynamic_factor",
+                               "map_displacement", "map_force", "loads")]
     assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
     for section in SECTIONS:
         assert any(section in heading for heading in parser.headings), section
@@ -175,8 +170,7 @@ def test_changing_one_study_reruns_only_it_and_what_reads_it(small_run, tmp_path
     rules = {line.split()[0] for line in output.splitlines()
              if line.strip() and line.split()[0] in
              {"solve_chunk", "merge_chunks", "solve_profiles", "figure", "report", "all"}}
-    assert rules == {"solve_chunk", "merge_chunks", "figure", "report", "all"}
+    assert rules == {"solve_chunk", "merge_chunks", "report", "all"}  # no figure reads grid
     counts = {line.split()[0]: int(line.split()[1]) for line in output.splitlines()
               if len(line.split()) == 2 and line.split()[1].isdigit()}
     assert counts["solve_chunk"] == 3  # the grid's 12 cases in chunks of 4
-    assert counts["figure"] == 2  # the two maps

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -13,7 +14,9 @@ import pandas as pd  # noqa: E402
 
 from .model import resonant_imperfection_length  # noqa: E402
 
-__all__ = ["figure_fig1", "figure_fig2", "figure_dynamic_factor", "figure_map", "save"]
+__all__ = ["figure_fig1", "figure_fig2", "figure_dynamic_factor", "figure_map", "save",
+           "figure_convergence", "figure_peak_bounds", "figure_loads", "peak_locations",
+           "dynamic_factors"]
 
 MM = 1e3
 KN = 1e-3
@@ -156,30 +159,124 @@ def figure_dynamic_factor(summary: pd.DataFrame):
     return figure
 
 
-def figure_map(summary: pd.DataFrame, quantity: str, *, mass_variant: str, stiffness: float,
-               damping: float):
-    """Map over (v, L_s) of *quantity* (u_total_max [mm] or N_total_max [kN]) for one track,
-    with the resonance line L_s = 2πv/ω_c(v)."""
-    subset = summary[(summary["mass_variant"] == mass_variant) & (summary["k"] == stiffness)
-                     & (summary["c"] == damping)]
-    table = subset.pivot_table(index="Ls", columns="speed_kmh", values=quantity)
+def figure_map(summary: pd.DataFrame, quantity: str):
+    """Maps over (v, L_s) of *quantity* (u_total_max [mm] or N_total_max [kN]), one panel per
+    mass variant, with the resonance line L_s = 2πv/ω₀ and the curve where v equals the
+    harmonic-load critical speed v*(ω = 2πv/L_s), i.e. L_s = 2πv/ω_c(v)."""
+    variants = sorted(summary["mass_variant"].unique())
     scale, unit = (MM, "mm") if quantity.startswith("u") else (KN, "kN")
-    figure, axes = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
-    mesh = axes.pcolormesh(table.columns, table.index, table.to_numpy() * scale, shading="nearest",
-                           cmap="viridis")
-    colourbar = figure.colorbar(mesh, ax=axes)
     name = "max |u|" if quantity.startswith("u") else "max |N|"
-    colourbar.set_label(f"{name} [{unit}]")
-    first = subset.iloc[0]
-    speeds = np.linspace(table.columns.min(), table.columns.max(), 200)
-    resonance = resonant_imperfection_length(speeds / 3.6, stiffness, first["E"] * first["A"],
-                                             first["m"])
-    axes.plot(speeds, resonance, color="white", lw=1.2, ls="--",
-              label="resonance L_s = 2πv/ω_c(v)")
-    axes.set_ylim(table.index.min(), table.index.max())
-    axes.set_xlabel("train speed v [km/h]")
-    axes.set_ylabel("imperfection length L_s [m]")
-    axes.set_title(f"{mass_variant.replace('_', ' ')} (m = {first['m']:.1f} kg/m), "
-                   f"k = {stiffness / 1e6:.0f} MN/m², c = {damping:.0f} N·s/m²")
-    axes.legend(loc="upper left", fontsize=7)
+    figure, panels = plt.subplots(1, len(variants), figsize=(7.2, 3.4), constrained_layout=True,
+                                  squeeze=False)
+    for axes, variant in zip(panels[0], variants, strict=True):
+        subset = summary[summary["mass_variant"] == variant]
+        first = subset.iloc[0]
+        table = subset.pivot_table(index="Ls", columns="speed_kmh", values=quantity)
+        mesh = axes.pcolormesh(table.columns, table.index, table.to_numpy() * scale,
+                               shading="nearest", cmap="viridis")
+        figure.colorbar(mesh, ax=axes).set_label(f"{name} [{unit}]")
+        speeds = np.linspace(table.columns.min(), table.columns.max(), 200)
+        v = speeds / 3.6
+        naive = 2 * np.pi * v / np.sqrt(first["k"] / first["m"])
+        exact = resonant_imperfection_length(v, first["k"], first["E"] * first["A"], first["m"])
+        axes.plot(speeds, naive, color="white", lw=1.4, ls="--", label="L_s = 2πv/ω₀")
+        axes.plot(speeds, exact, color="#ff7f0e", lw=1.0, ls=":", label="v = v*(ω)")
+        axes.set_ylim(table.index.min(), table.index.max())
+        axes.set_xlabel("train speed v [km/h]")
+        axes.set_ylabel("imperfection length L_s [m]")
+        axes.set_title(f"{variant.replace('_', ' ')} (m = {first['m']:.1f} kg/m), "
+                       f"k = {first['k'] / 1e6:.0f} MN/m², c = {first['c']:.0f} N·s/m²",
+                       fontsize=7)
+        axes.legend(loc="upper left", fontsize=6)
+    return figure
+
+
+def figure_convergence(errors: pd.DataFrame, fig2: pd.DataFrame, paper_method: pd.DataFrame):
+    """(a) error of max|u| against λ at the paper's Ω_max, (b) against n at λ = 780 m, with the
+    solver's own estimate dashed; (c) the resulting error of the paper-method Fig. 2 curves."""
+    figure, (by_period, by_modes, curve) = plt.subplots(1, 3, figsize=(7.2, 3.0),
+                                                        constrained_layout=True)
+    for index, (label, group) in enumerate(errors.groupby("label", sort=False)):
+        colour = f"C{index}"
+        for axes, sweep, key in ((by_period, "period", "period"), (by_modes, "modes", "modes")):
+            part = group[group["sweep"] == sweep].sort_values(key)
+            axes.loglog(part[key], part["error"], "o-", color=colour, ms=3, label=label)
+            axes.loglog(part[key], part["estimate"], "--", color=colour, lw=0.8)
+    for axes, value, name, ticks in (
+            (by_period, 780.0, "λ [m] (n ∝ λ)", [300, 780, 2000, 8000]),
+            (by_modes, 1000, "number of modes n (λ = 780 m)", [125, 1000, 8000])):
+        axes.axvline(value, color="grey", ls=":", lw=1)
+        axes.set_xlabel(name)
+        axes.set_xticks(ticks, [str(t) for t in ticks])
+        axes.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+        axes.grid(alpha=0.3, which="both")
+    by_period.set_ylabel("relative error of max|u|")
+    by_period.legend(fontsize=6, loc="lower left")
+    by_period.set_title("(a) period; dashed: estimate", fontsize=8)
+    by_modes.set_title("(b) modes", fontsize=8)
+    merged = fig2.merge(paper_method, on=["Ls", "c", "mass_variant"], suffixes=("", "_paper"))
+    for (variant, damping), group in merged.groupby(["mass_variant", "c"]):
+        group = group.sort_values("Ls")
+        curve.semilogy(group["Ls"], np.abs(group["u_total_max_paper"] / group["u_total_max"] - 1),
+                       label=f"{variant.replace('_', ' ')}, c = {damping:.0f}")
+    curve.set_xlabel("L_s [m]")
+    curve.set_title("(c) paper's Fig. 2 curves", fontsize=8)
+    curve.legend(fontsize=6)
+    curve.grid(alpha=0.3, which="both")
+    return figure
+
+
+def peak_locations(summary: pd.DataFrame) -> pd.DataFrame:
+    """Peak of max|u| over L_s for every (mass variant, k, c): L_s at the peak [m] (NaN where
+    the maximum sits at an end of the L_s range: no interior peak) and its value [m]."""
+    rows = []
+    for (variant, stiffness, damping), group in summary.groupby(["mass_variant", "k", "c"]):
+        group = group.sort_values("Ls")
+        ls = group["Ls"].to_numpy()
+        values = group["u_total_max"].to_numpy()
+        best = int(np.argmax(values))
+        interior = 0 < best < len(values) - 1
+        peak_ls, peak_value = _peak(ls, values)
+        rows.append({"mass_variant": variant, "k": stiffness, "c": damping,
+                     "peak_Ls": peak_ls if interior else np.nan, "peak_u": peak_value})
+    return pd.DataFrame(rows)
+
+
+def figure_peak_bounds(summary: pd.DataFrame, reported_peak: float = 0.75):
+    """Where the Fig. 2 peak goes over the paper's c range, both masses and k = 4000, 6000."""
+    peaks = peak_locations(summary)
+    figure, (where, height) = plt.subplots(1, 2, figsize=(7.0, 3.2), constrained_layout=True)
+    for (variant, stiffness), group in peaks.groupby(["mass_variant", "k"]):
+        label = f"{variant.replace('_', ' ')}, k = {stiffness / 1e6:.0f} MN/m²"
+        where.plot(group["c"], group["peak_Ls"], label=label)
+        height.plot(group["c"], group["peak_u"] * MM, label=label)
+    where.axhline(reported_peak, color="grey", ls=":", lw=1.2)
+    where.annotate("paper: 0.75 m", (summary["c"].min(), reported_peak), fontsize=7,
+                   color="grey", xytext=(2, 3), textcoords="offset points")
+    where.set_ylabel("L_s at the peak [m] (none: no interior peak)")
+    height.set_ylabel("peak max|u| [mm]")
+    for axes in (where, height):
+        axes.set_xlabel("foundation damping c [N·s/m²]")
+        axes.grid(alpha=0.3)
+    where.legend(fontsize=7)
+    figure.suptitle("Fig. 2 conditions (v = 60 km/h, L_s = 0.3–1.2 m) over the paper's "
+                    "ranges of c, k and m", fontsize=9)
+    return figure
+
+
+def figure_loads(uniform: pd.DataFrame, axles: pd.DataFrame):
+    """max|u| against L_s for the uniform load and for 28 axle loads (same total force)."""
+    figure, axes = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
+    keys = ["mass_variant", "c"]
+    for index, ((variant, damping), group) in enumerate(uniform.groupby(keys)):
+        other = axles[(axles["mass_variant"] == variant) & (axles["c"] == damping)]
+        label = f"{variant.replace('_', ' ')}, c = {damping:.0f} N·s/m²"
+        axes.plot(group["Ls"], group["u_total_max"] * MM, color=f"C{index}", label=label)
+        axes.plot(other["Ls"], other["u_total_max"] * MM, color=f"C{index}", ls="--")
+    axes.set_xlabel("imperfection length L_s [m]")
+    axes.set_ylabel("maximum rail displacement max|u| [mm]")
+    axes.set_title("solid: load uniform over the train (paper); dashed: 28 axle loads "
+                   "(assumed EMU-250 layout)")
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=7)
     return figure

@@ -13,10 +13,11 @@ import numpy as np
 import pandas as pd
 
 from .api import solve
-from .figures import _peak, dynamic_factors
+from .figures import _peak, dynamic_factors, peak_locations
 from .model import Track, Train, critical_speed
 
 __all__ = ["critical_speed_table", "dynamic_factor_table", "study_table", "failed_cases",
+           "peak_crossings", "peak_outcome", "FIGURE_CAPTIONS",
            "fig2_peaks",
            "response_extent", "claims", "provenance", "PACKAGES"]
 
@@ -100,6 +101,45 @@ def _track_from_row(row) -> tuple[Track, Train]:
             Train(row["train_length"], vertical_load=row["theta0"], load_factor=1.0))
 
 
+def peak_crossings(summary: pd.DataFrame, target: float = PAPER_PEAK_LS) -> pd.DataFrame:
+    """For each (mass variant, k), the damping c [N·s/m²] at which the Fig. 2 peak sits at
+    L_s = *target* (linear interpolation between neighbouring c), if any."""
+    rows = []
+    for (variant, stiffness), group in peak_locations(summary).groupby(["mass_variant", "k"]):
+        group = group.sort_values("c").dropna(subset=["peak_Ls"])
+        c, ls = group["c"].to_numpy(), group["peak_Ls"].to_numpy() - target
+        crossings = [c[i] - ls[i] * (c[i + 1] - c[i]) / (ls[i + 1] - ls[i])
+                     for i in range(len(c) - 1) if ls[i] * ls[i + 1] <= 0 and ls[i] != ls[i + 1]]
+        rows.append({"mass variant": variant, "k [kN/m²]": stiffness / 1e3,
+                     "c range with a peak [N·s/m²]":
+                         f"{c.min():.0f}–{c.max():.0f}" if len(c) else "none",
+                     "peak L_s over that range [m]":
+                         f"{ls.min() + target:.3f}–{ls.max() + target:.3f}" if len(c) else "–",
+                     "c putting the peak at 0.75 m [N·s/m²]":
+                         ", ".join(f"{x:.0f}" for x in crossings) or "none"})
+    return pd.DataFrame(rows)
+
+
+def peak_outcome(crossings: pd.DataFrame) -> str:
+    """One plain sentence: which combinations put the Fig. 2 peak at 0.75 m, if any."""
+    key = "c putting the peak at 0.75 m [N·s/m²]"
+    hits = crossings[crossings[key] != "none"]
+    misses = sorted({row["mass variant"].replace("_", " ") for _, row in crossings.iterrows()}
+                    - {row["mass variant"].replace("_", " ") for _, row in hits.iterrows()})
+    if hits.empty:
+        return "No combination of damping, stiffness and mass within the paper's ranges puts " \
+               "the peak at 0.75 m."
+    sentences = [f"With {row['mass variant'].replace('_', ' ')} and k = "
+                 f"{row['k [kN/m²]']:.0f} kN/m², the peak is at 0.75 m for c ≈ {row[key]} N·s/m²."
+                 for _, row in hits.iterrows()]
+    if misses:
+        sentences.append(f"With {' or '.join(misses)} it never is, whatever c in the paper's "
+                         "range.")
+    sentences.append("The paper's value is therefore reachable only for the combinations "
+                     "named, none of which the paper states.")
+    return " ".join(sentences)
+
+
 def response_extent(row, fraction: float = 0.01, part: str = "total") -> float:
     """Distance [m] beyond the train's ends within which the response exceeds *fraction* of its
     peak (the larger of the two sides), from the closed form out to 5 km."""
@@ -164,14 +204,26 @@ def claims(config: dict, summaries: dict[str, pd.DataFrame]) -> list[dict]:
         near = (peaks["peak L_s [m]"] - PAPER_PEAK_LS).abs() <= 0.02
         listing = "; ".join(f"{r['mass variant'].replace('_', ' ')}, c = {r['c [N·s/m²]']:.0f}: "
                             f"{r['peak L_s [m]']:.3f} m" for _, r in peaks.iterrows())
+        crossings = (peak_crossings(summaries["fig2_bounds"])
+                     if "fig2_bounds" in summaries else None)
+        possible = ([] if crossings is None else
+                    [f"{r['mass variant'].replace('_', ' ')}, k = {r['k [kN/m²]']:.0f} kN/m²: "
+                     f"c ≈ {r['c putting the peak at 0.75 m [N·s/m²]']} N·s/m²"
+                     for _, r in crossings.iterrows()
+                     if r["c putting the peak at 0.75 m [N·s/m²]"] != "none"])
+        verdict = "agree" if near.any() else "undetermined" if possible else "disagree"
+        why = ("the peak sits near the resonance L_s ≈ 2πv/ω₀ (1.09 m for 653.3 kg/m, 0.47 m "
+               "for 120 kg/m) and moves to longer L_s with damping; ")
+        why += ("within the paper's ranges only " + "; ".join(possible)
+                + " put it at 0.75 m, and the paper does not state c or m"
+                if possible else "no combination within the paper's ranges puts it at 0.75 m")
         out.append({
             "claim": "Fig. 2 peak at L_s = 0.75 m (v = 60 km/h, k = 6000 kN/m²)",
-            "inputs": "c = 9033 and 75000 N·s/m², both mass variants (the paper does not say "
-                      "which)",
+            "inputs": "c = 9033 and 75000 N·s/m², both mass variants; c over 9033–75000 and "
+                      "k = 4000, 6000 kN/m² for the bounds",
             "ours": listing,
-            "verdict": "agree" if near.any() else "disagree",
-            "why": "the peak sits near the resonance L_s ≈ 2πv/ω₀ (1.09 m for 653.3 kg/m, "
-                   "0.47 m for 120 kg/m), moved to longer L_s by damping",
+            "verdict": verdict,
+            "why": why,
         })
         significant = peaks["peak / constant part"].max()
         out.append({
@@ -219,12 +271,24 @@ FIGURE_CAPTIONS = {
     "fig2": "Fig. 2 reproduced: maximum rail displacement against imperfection length, "
             "v = 60 km/h, k = 6000 kN/m², one curve per damping and mass variant, each peak "
             "marked. Dashed: the paper's Fourier method with its λ = 780 m, n = 1000.",
+    "peak_bounds": "Where the Fig. 2 peak lies, and how high it is, over the paper's damping "
+                   "range 9033–75000 N·s/m², both mass variants and k = 4000 and 6000 kN/m². "
+                   "A line ends where max|u| no longer has a peak inside L_s = 0.3–1.2 m.",
+    "convergence": "Error of the paper's discretisation against the exact closed form at the "
+                   "Fig. 2 conditions, L_s = 0.75 m: (a) against the period λ at the paper's "
+                   "mode density, (b) against the number of modes at λ = 780 m (dotted: the "
+                   "paper's choice; dashed: longtrack's own a-posteriori error estimate), "
+                   "(c) the resulting error along the paper's Fig. 2 curves.",
     "dynamic_factor": "Dynamic factor of the constant-load response (undamped track): the "
                       "increase of max|u₀| and max|N₀| over their static values.",
     "map_displacement": "Maximum rail displacement over train speed and imperfection length, "
-                        "with the resonance line L_s = 2πv/ω_c(v).",
-    "map_force": "Maximum rail force over train speed and imperfection length, with the "
-                 "resonance line.",
+                        "with the resonance line L_s = 2πv/ω₀ and the curve v = v*(ω), "
+                        "ω = 2πv/L_s (they coincide at these speeds, v ≪ v_cr).",
+    "map_force": "Maximum rail force over train speed and imperfection length, with the same "
+                 "lines.",
+    "loads": "The load spread uniformly over the train (the paper's model) against 28 equal "
+             "axle loads with the same total (assumed EMU-250 layout: 7 cars, bogie pivots "
+             "19.0 m apart, wheelbase 2.7 m).",
 }
 
 
@@ -248,12 +312,16 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
         "dynamic": (dynamic_factor_table(summaries["critical_speed"])
                     if "critical_speed" in summaries else None),
         "peaks": fig2_peaks(summaries["fig2"]) if "fig2" in summaries else None,
+        "crossings": (peak_crossings(summaries["fig2_bounds"])
+                      if "fig2_bounds" in summaries else None),
+        "outcome": (peak_outcome(peak_crossings(summaries["fig2_bounds"]))
+                    if "fig2_bounds" in summaries else None),
         "studies": study_table(summaries, seconds),
         "failed": failed_cases(summaries),
         "claims": claims(config, summaries),
-        "figures": [{"name": name, "src": _data_uri(path),
-                     "caption": FIGURE_CAPTIONS.get(name, name)}
-                    for name, path in figures.items()],
+        "figures": {name: {"name": name, "src": _data_uri(path),
+                           "caption": FIGURE_CAPTIONS.get(name, name)}
+                    for name, path in figures.items()},
         "total_seconds": sum(seconds.values()),
         "css": Path(css).read_text(),
     }

@@ -22,6 +22,7 @@ import pyarrow.parquet as pq
 
 from .api import solve, summarise_cases
 from .cases import STATUS_OK, Cases
+from .loads import AxleLoads, LoadDistribution, UniformLoad, emu250_axle_positions
 from .model import Track, Train
 from .solution import SUMMARY_FIELDS
 from .spectral import Discretisation
@@ -99,9 +100,10 @@ def study_settings(config: dict, name: str) -> dict:
         if key in study:
             value = study[key]
             settings[key] = {**settings[key], **value} if isinstance(value, dict) else value
-    for key in ("solver", "profiles", "profile_xi_m", "default", "spectral_paper_mode"):
+    for key in ("solver", "profiles", "profile_xi_m", "default", "spectral_paper_mode", "load"):
         settings[key] = copy.deepcopy(study.get(key))
     settings["solver"] = settings["solver"] or "closed"
+    settings["load"] = settings["load"] or "uniform"
     settings["axes"] = {axis: axis_values(study[axis], "studies", name, axis) for axis in AXES}
     return settings
 
@@ -178,7 +180,8 @@ def study_cases(settings: dict, start: int = 0, stop: int | None = None) -> pd.D
         "omega": 2 * np.pi * v / ls,
     }
     solver_code = float(("closed", "spectral", "paper").index(settings["solver"])
-                        + 3 * bool(settings.get("spectral_paper_mode")))
+                        + 3 * bool(settings.get("spectral_paper_mode"))
+                        + 6 * (settings.get("load") == "emu250_axles"))
     hashed = [frame[key] for key in ("v_m_s", "k", "c", "Ls", "m", "E", "A", "train_length",
                                      "theta0", "dtheta")] + [np.full(count, solver_code)]
     frame = {"case_id": _case_ids(hashed), **frame}
@@ -193,6 +196,13 @@ def _cases(frame: pd.DataFrame) -> Cases:
                  half_length=frame["train_length"].to_numpy() / 2,
                  theta0=frame["theta0"].to_numpy(), dtheta=frame["dtheta"].to_numpy(),
                  omega=frame["omega"].to_numpy())
+
+
+def _load(settings, train_length: float | None = None) -> LoadDistribution:
+    """The study's load distribution: 'uniform' (the paper) or 'emu250_axles' (28 axles)."""
+    if settings.get("load", "uniform") == "uniform":
+        return UniformLoad()
+    return AxleLoads(tuple(emu250_axle_positions(train_length or settings["train"]["length_m"])))
 
 
 def _discretisation(settings) -> Discretisation | None:
@@ -210,7 +220,7 @@ def solve_chunk(settings: dict, index: int, name: str = "study") -> pd.DataFrame
     if frame.empty:
         raise ConfigError(f"studies.{name}: chunk {index} is beyond the study's "
                           f"{study_size(settings)} cases")
-    summary = summarise_cases(_cases(frame), settings["solver"],
+    summary = summarise_cases(_cases(frame), settings["solver"], load=_load(settings),
                               tolerance=settings["tolerance"],
                               discretisation=_discretisation(settings))
     for key in ("omega0", "v_cr", *SUMMARY_FIELDS, "error_estimate"):
@@ -244,7 +254,8 @@ def profiles_table(settings: dict) -> pd.DataFrame:
         train = Train(row.train_length, vertical_load=row.theta0, load_factor=1.0)
         solution = solve(track, train, row.v_m_s, omega=row.omega, dtheta=row.dtheta,
                          solver=settings["solver"], xi=xi, tolerance=settings["tolerance"],
-                         discretisation=_discretisation(settings))
+                         discretisation=_discretisation(settings),
+                         load=_load(settings, row.train_length))
         parts.append(pd.DataFrame({
             "case_id": np.full(solution.xi.size, row.case_id, dtype=np.uint64),
             "xi": solution.xi, "u_static": solution.u_static, "U_c": solution.U_c,

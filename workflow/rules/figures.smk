@@ -1,40 +1,44 @@
 # Each figure: SVG (vector, embedded in the HTML and the PDF) and PNG.
-FIGURE_INPUTS = {
-    "fig1": {"summary": "results/fig1/summary.parquet",
-             "profiles": "results/fig1/profiles.parquet"},
-    "fig2": {"summary": "results/fig2/summary.parquet",
-             "paper_method": "results/fig2_paper_method/summary.parquet"},
-    "dynamic_factor": {"summary": "results/critical_speed/summary.parquet"},
-    "map_displacement": {"summary": "results/grid/summary.parquet"},
-    "map_force": {"summary": "results/grid/summary.parquet"},
-}
-STUDY_OF_FIGURE = {"fig1": "fig1", "fig2": "fig2", "dynamic_factor": "critical_speed",
-                   "map_displacement": "grid", "map_force": "grid"}
-# A user's config may leave studies out: their figures are then left out too.
-FIGURES = [name for name, study in STUDY_OF_FIGURE.items() if study in STUDIES]
-MAP_TRACK = {"mass_variant": "rails_and_sleepers", "stiffness": 6.0e6, "damping": 9033.0}
-
-
 rule figure:
     input:
         unpack(lambda wildcards: {
             key: path for key, path in FIGURE_INPUTS[wildcards.figure].items()
-            if path.split("/")[1] in STUDIES
+            if _study(path) in STUDIES or _study(path) == "convergence"
         }),
+        library=LIBRARY,
     output:
         svg="results/figures/{figure}.svg",
         png="results/figures/{figure}.png",
     params:
         period=config["solver"]["paper_mode"]["period_m"],
-        map_track=MAP_TRACK,
     conda:
         "../envs/longtrack.yaml"
     log:
         "results/figures/logs/{figure}.log",
     wildcard_constraints:
-        figure="|".join(STUDY_OF_FIGURE),
+        figure="|".join(FIGURE_INPUTS),
     resources:
         mem_mb=1000,
         runtime=10,
     script:
         "../../scripts/figure.py"
+
+
+rule convergence:
+    input:
+        library=LIBRARY,
+    output:
+        errors="results/convergence/errors.parquet",
+    params:
+        config=lambda wildcards: study_config("fig2"),
+        periods_m=[300, 400, 500, 600, 780, 1000, 1500, 2000, 3000, 5000, 8000],
+        modes=[125, 250, 500, 1000, 2000, 4000, 8000],
+    conda:
+        "../envs/longtrack.yaml"
+    log:
+        "results/convergence/logs/convergence.log",
+    resources:
+        mem_mb=2000,
+        runtime=15,
+    script:
+        "../../scripts/convergence.py"

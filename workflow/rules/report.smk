@@ -4,6 +4,7 @@ rule report:
         summaries=expand("results/{study}/summary.parquet", study=DEFAULT_STUDIES),
         template="report/report.html.j2",
         css="report/style.css",
+        library=LIBRARY,
     output:
         html="results/report/report.html",
         pdf="results/report/report.pdf",

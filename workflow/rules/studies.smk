@@ -1,4 +1,6 @@
 rule solve_chunk:
+    input:
+        library=LIBRARY,
     output:
         chunk="results/{study}/chunks/{chunk}.parquet",
     params:
@@ -22,6 +24,7 @@ rule merge_chunks:
             study=wildcards.study,
             chunk=range(CHUNKS[wildcards.study]),
         ),
+        library=LIBRARY,
     output:
         summary="results/{study}/summary.parquet",
     params:
@@ -38,6 +41,8 @@ rule merge_chunks:
 
 
 rule solve_profiles:
+    input:
+        library=LIBRARY,
     output:
         profiles="results/{study}/profiles.parquet",
     params:

@@ -1,0 +1,56 @@
+"""How good is the paper's Fourier discretisation (λ = 780 m, n = 1000)?  Errors of the spectral
+method against the exact closed form as the period λ and the number of modes n change."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from .api import summarise_cases
+from .cases import Cases
+from .spectral import PAPER_DISCRETISATION, Discretisation
+
+__all__ = ["discretisation_errors"]
+
+
+def discretisation_errors(cases: Cases, labels: list[str], periods, modes) -> pd.DataFrame:
+    """Relative error of u_total_max and the spectral error estimate for each case and each
+    discretisation: periods λ [m] at the paper's Ω_max = 2π·1000/780 rad/m (n ∝ λ), and numbers
+    of modes n at the paper's λ = 780 m.
+
+    Returns a long table: label, sweep ('period' or 'modes'), period [m], modes, error,
+    estimate (both relative to the exact u_total_max).
+    """
+    exact = summarise_cases(cases)["u_total_max"]
+    density = PAPER_DISCRETISATION.modes / PAPER_DISCRETISATION.period
+    plans = [("period", Discretisation(float(p), max(1, round(density * p)))) for p in periods]
+    plans += [("modes", Discretisation(PAPER_DISCRETISATION.period, int(n))) for n in modes]
+    rows = []
+    for sweep, disc in plans:
+        result = summarise_cases(cases, "spectral", discretisation=disc)
+        for i, label in enumerate(labels):
+            rows.append({"label": label, "sweep": sweep, "period": disc.period,
+                         "modes": disc.modes,
+                         "error": abs(result["u_total_max"][i] / exact[i] - 1),
+                         "estimate": result["error_estimate"][i]})
+    return pd.DataFrame(rows)
+
+
+def fig2_cases(settings: dict, imperfection_length: float = 0.75) -> tuple[Cases, list[str]]:
+    """The Fig. 2 study's tracks (each c and mass variant, its first speed and k) at one L_s."""
+    from .study import study_cases
+    frame = study_cases(settings)
+    frame = frame[np.isclose(frame["k"], frame["k"].iloc[0])]
+    frame = frame.drop_duplicates(["c", "mass_variant"]).copy()
+    frame["Ls"] = imperfection_length
+    frame["omega"] = 2 * np.pi * frame["v_m_s"] / imperfection_length
+    cases = Cases(speed=frame["v_m_s"], youngs_modulus=frame["E"], rail_area=frame["A"],
+                  mass_per_length=frame["m"], foundation_stiffness=frame["k"],
+                  foundation_damping=frame["c"], half_length=frame["train_length"] / 2,
+                  theta0=frame["theta0"], dtheta=frame["dtheta"], omega=frame["omega"])
+    labels = [f"m = {m:g} kg/m, c = {c:.0f} N·s/m²" for m, c in zip(frame["m"], frame["c"],
+                                                                    strict=True)]
+    return cases, labels
+
+
+__all__ += ["fig2_cases"]

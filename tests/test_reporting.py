@@ -1,0 +1,68 @@
+"""What the report concludes, checked against independent hand derivations."""
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+from test_workflow import ROOT
+
+from longtrack.reporting import claims, critical_speed_table, peak_crossings, peak_outcome
+
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def test_critical_speed_claim_disagrees_with_the_papers_own_numbers():
+    table = critical_speed_table(CONFIG)
+    # √(2.1e11·0.015374/653.3)·3.6 = 8003 km/h and √(…/120)·3.6 = 18673 km/h by hand.
+    assert table["v_cr [km/h]"].round().tolist() == [8003.0, 18673.0]
+    verdict = claims(CONFIG, {})[0]
+    assert verdict["verdict"] == "disagree"
+    # The range 4000-7000 km/h would need m = EA/v²: 854-2615 kg/m.
+    assert "854–2615 kg/m" in verdict["why"]
+
+
+def _synthetic(peak_of_c):
+    """max|u| = a parabola over L_s peaking at peak_of_c(c), for two c values."""
+    rows = []
+    for c in (10000.0, 20000.0, 30000.0):
+        for ls in np.linspace(0.3, 1.2, 91):
+            rows.append({"mass_variant": "rails_only", "k": 6e6, "c": c, "Ls": ls,
+                         "u_total_max": 1.0 - (ls - peak_of_c(c)) ** 2})
+    return pd.DataFrame(rows)
+
+
+def test_peak_crossing_is_found_by_interpolation():
+    # Peak at 0.6 m for c = 10000, 0.8 m for 20000, 1.0 m for 30000: 0.75 m at c = 17500.
+    crossings = peak_crossings(_synthetic(lambda c: 0.4 + c / 50000))
+    assert crossings["c putting the peak at 0.75 m [N·s/m²]"].iloc[0] == "17500"
+    assert "c ≈ 17500" in peak_outcome(crossings)
+
+
+def test_no_crossing_is_said_plainly():
+    crossings = peak_crossings(_synthetic(lambda c: 1.0 + c / 1e6))
+    assert crossings["c putting the peak at 0.75 m [N·s/m²]"].iloc[0] == "none"
+    assert peak_outcome(crossings).startswith("No combination")
+
+
+def test_report_verdicts_from_a_small_run(small_run):
+    summaries = {name: pd.read_parquet(small_run / "results" / name / "summary.parquet")
+                 for name in ("fig1", "fig2", "critical_speed", "fig2_bounds")}
+    result = {c["claim"].split(" (")[0]: c["verdict"] for c in claims(CONFIG, summaries)}
+    assert result["critical speed 4000–7000 km/h"] == "disagree"
+    # Dynamic factor at 300 km/h: D = EA − mv² changes by mv²/EA ≈ 0.14 %, so < 1 %.
+    assert result["dynamic factor of the constant load negligible up to 300 km/h"] == "agree"
+    assert result["Fig. 2 peak at L_s = 0.75 m"] in {"disagree", "undetermined"}
+    assert set(result.values()) <= {"agree", "disagree", "undetermined"}
+    assert len(result) == 5
+
+
+@pytest.mark.parametrize("speed_kmh", [60.0])
+def test_fig2_peak_sits_near_the_hand_derived_resonance(small_run, speed_kmh):
+    """Rails only, light damping: peak near L_s = 2πv/ω₀ = 2π·16.67/√(6e6/120) = 0.468 m,
+    shifted up by damping by less than the grid step of the small run (0.1 m)."""
+    fig2 = pd.read_parquet(small_run / "results" / "fig2" / "summary.parquet")
+    light = fig2[(fig2["mass_variant"] == "rails_only") & (fig2["c"] == 9033)]
+    best = light.loc[light["u_total_max"].idxmax(), "Ls"]
+    resonance = 2 * np.pi * speed_kmh / 3.6 / np.sqrt(6e6 / 120)
+    assert resonance == pytest.approx(0.468, abs=1e-3)
+    assert abs(best - resonance) <= 0.1
