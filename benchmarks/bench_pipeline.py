@@ -25,7 +25,7 @@ import yaml
 from common import write_results
 
 import longtrack as lt
-from longtrack.study import study_cases, study_settings
+from longtrack.study import cases_from_frame, study_cases, study_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "bigrid"
@@ -73,11 +73,7 @@ def run_in_process(settings) -> float:
     start = time.perf_counter()
     for first in range(0, total, size):
         frame = study_cases(settings, first, first + size)
-        cases = lt.Cases(speed=frame["v_m_s"], youngs_modulus=frame["E"], rail_area=frame["A"],
-                         mass_per_length=frame["m"], foundation_stiffness=frame["k"],
-                         foundation_damping=frame["c"], half_length=frame["train_length"] / 2,
-                         theta0=frame["theta0"], dtheta=frame["dtheta"], omega=frame["omega"])
-        lt.summarise_cases(cases)
+        lt.summarise_cases(cases_from_frame(frame))
         print(f"\r  in process: {min(first + size, total):,}/{total:,} cases", end="",
               flush=True)
     print()

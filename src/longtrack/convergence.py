@@ -38,16 +38,13 @@ def discretisation_errors(cases: Cases, labels: list[str], periods, modes) -> pd
 
 def fig2_cases(settings: dict, imperfection_length: float = 0.75) -> tuple[Cases, list[str]]:
     """The Fig. 2 study's tracks (each c and mass variant, its first speed and k) at one L_s."""
-    from .study import study_cases
+    from .study import cases_from_frame, study_cases
     frame = study_cases(settings)
     frame = frame[np.isclose(frame["k"], frame["k"].iloc[0])]
     frame = frame.drop_duplicates(["c", "mass_variant"]).copy()
     frame["Ls"] = imperfection_length
     frame["omega"] = 2 * np.pi * frame["v_m_s"] / imperfection_length
-    cases = Cases(speed=frame["v_m_s"], youngs_modulus=frame["E"], rail_area=frame["A"],
-                  mass_per_length=frame["m"], foundation_stiffness=frame["k"],
-                  foundation_damping=frame["c"], half_length=frame["train_length"] / 2,
-                  theta0=frame["theta0"], dtheta=frame["dtheta"], omega=frame["omega"])
+    cases = cases_from_frame(frame)
     labels = [f"m = {m:g} kg/m, c = {c:.0f} N·s/m²" for m, c in zip(frame["m"], frame["c"],
                                                                     strict=True)]
     return cases, labels

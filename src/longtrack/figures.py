@@ -118,7 +118,7 @@ def figure_fig2(summary: pd.DataFrame, paper_method: pd.DataFrame | None = None,
     axes.set_title(title)
     axes.set_xlim(summary["Ls"].min(), summary["Ls"].max())
     axes.grid(alpha=0.3)
-    axes.legend(loc="upper right")
+    axes.legend(loc="upper left")
     return figure
 
 
@@ -173,7 +173,7 @@ def figure_map(summary: pd.DataFrame, quantity: str):
         first = subset.iloc[0]
         table = subset.pivot_table(index="Ls", columns="speed_kmh", values=quantity)
         mesh = axes.pcolormesh(table.columns, table.index, table.to_numpy() * scale,
-                               shading="nearest", cmap="viridis")
+                               shading="nearest", cmap="viridis", rasterized=True)
         figure.colorbar(mesh, ax=axes).set_label(f"{name} [{unit}]")
         speeds = np.linspace(table.columns.min(), table.columns.max(), 200)
         v = speeds / 3.6

@@ -13,11 +13,11 @@ import numpy as np
 import pandas as pd
 
 from .api import solve
-from .figures import _peak, dynamic_factors, peak_locations
+from .figures import dynamic_factors, peak_locations
 from .model import Track, Train, critical_speed
 
 __all__ = ["critical_speed_table", "dynamic_factor_table", "study_table", "failed_cases",
-           "peak_crossings", "peak_outcome", "FIGURE_CAPTIONS",
+           "peak_crossings", "peak_outcome", "paper_method_error", "FIGURE_CAPTIONS",
            "fig2_peaks",
            "response_extent", "claims", "provenance", "PACKAGES"]
 
@@ -83,17 +83,24 @@ def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20) -> pd.Data
 
 
 def fig2_peaks(summary: pd.DataFrame) -> pd.DataFrame:
-    """Peak of max|u| over L_s for each (mass variant, c), refined by a parabola."""
+    """Peak of max|u| over L_s for each (mass variant, c), refined by a parabola; the peak L_s
+    is NaN where max|u| is largest at an end of the L_s range (no peak inside it)."""
+    peaks = peak_locations(summary)
+    static = summary.groupby(["mass_variant", "c"])["u_static_max"].first()
     rows = []
-    for (variant, damping), group in summary.groupby(["mass_variant", "c"]):
-        group = group.sort_values("Ls")
-        peak_ls, peak_value = _peak(group["Ls"].to_numpy(), group["u_total_max"].to_numpy())
-        static = float(group["u_static_max"].iloc[0])
-        rows.append({"mass variant": variant, "c [N·s/m²]": damping, "peak L_s [m]": peak_ls,
-                     "peak max|u| [mm]": peak_value * 1e3,
-                     "constant part max|u₀| [mm]": static * 1e3,
-                     "peak / constant part": peak_value / static})
+    for row in peaks.itertuples():
+        constant = float(static[(row.mass_variant, row.c)])
+        rows.append({"mass variant": row.mass_variant, "c [N·s/m²]": row.c,
+                     "peak L_s [m]": row.peak_Ls, "peak max|u| [mm]": row.peak_u * 1e3,
+                     "constant part max|u₀| [mm]": constant * 1e3,
+                     "peak / constant part": row.peak_u / constant})
     return pd.DataFrame(rows)
+
+
+def paper_method_error(fig2: pd.DataFrame, paper_method: pd.DataFrame) -> float:
+    """Largest relative error of the paper-method (λ = 780 m, n = 1000) Fig. 2 curves."""
+    merged = fig2.merge(paper_method, on=["Ls", "c", "mass_variant"], suffixes=("", "_paper"))
+    return float(np.max(np.abs(merged["u_total_max_paper"] / merged["u_total_max"] - 1)))
 
 
 def _track_from_row(row) -> tuple[Track, Train]:
@@ -202,8 +209,10 @@ def claims(config: dict, summaries: dict[str, pd.DataFrame]) -> list[dict]:
     if "fig2" in summaries:
         peaks = fig2_peaks(summaries["fig2"])
         near = (peaks["peak L_s [m]"] - PAPER_PEAK_LS).abs() <= 0.02
-        listing = "; ".join(f"{r['mass variant'].replace('_', ' ')}, c = {r['c [N·s/m²]']:.0f}: "
-                            f"{r['peak L_s [m]']:.3f} m" for _, r in peaks.iterrows())
+        listing = "; ".join(
+            f"{r['mass variant'].replace('_', ' ')}, c = {r['c [N·s/m²]']:.0f}: "
+            + (f"{r['peak L_s [m]']:.3f} m" if np.isfinite(r["peak L_s [m]"])
+               else "no peak inside 0.3–1.2 m") for _, r in peaks.iterrows())
         crossings = (peak_crossings(summaries["fig2_bounds"])
                      if "fig2_bounds" in summaries else None)
         possible = ([] if crossings is None else
@@ -314,6 +323,8 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
         "peaks": fig2_peaks(summaries["fig2"]) if "fig2" in summaries else None,
         "crossings": (peak_crossings(summaries["fig2_bounds"])
                       if "fig2_bounds" in summaries else None),
+        "paper_error": (paper_method_error(summaries["fig2"], summaries["fig2_paper_method"])
+                        if {"fig2", "fig2_paper_method"} <= summaries.keys() else None),
         "outcome": (peak_outcome(peak_crossings(summaries["fig2_bounds"]))
                     if "fig2_bounds" in summaries else None),
         "studies": study_table(summaries, seconds),

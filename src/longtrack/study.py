@@ -30,7 +30,7 @@ from .spectral import Discretisation
 __all__ = [
     "AXES", "ConfigError", "check_config", "study_settings", "study_size", "chunk_count",
     "axis_values", "study_cases", "solve_chunk", "profiles_table", "write_parquet",
-    "COLUMN_UNITS", "default_studies",
+    "COLUMN_UNITS", "default_studies", "cases_from_frame",
 ]
 
 AXES = ("speed_kmh", "k_kN_m2", "c_Ns_m2", "Ls_m", "mass")
@@ -188,7 +188,8 @@ def study_cases(settings: dict, start: int = 0, stop: int | None = None) -> pd.D
     return pd.DataFrame(frame)
 
 
-def _cases(frame: pd.DataFrame) -> Cases:
+def cases_from_frame(frame: pd.DataFrame) -> Cases:
+    """The :class:`Cases` of a table with the parameter columns of :func:`study_cases`."""
     return Cases(speed=frame["v_m_s"].to_numpy(), youngs_modulus=frame["E"].to_numpy(),
                  rail_area=frame["A"].to_numpy(), mass_per_length=frame["m"].to_numpy(),
                  foundation_stiffness=frame["k"].to_numpy(),
@@ -220,7 +221,7 @@ def solve_chunk(settings: dict, index: int, name: str = "study") -> pd.DataFrame
     if frame.empty:
         raise ConfigError(f"studies.{name}: chunk {index} is beyond the study's "
                           f"{study_size(settings)} cases")
-    summary = summarise_cases(_cases(frame), settings["solver"], load=_load(settings),
+    summary = summarise_cases(cases_from_frame(frame), settings["solver"], load=_load(settings),
                               tolerance=settings["tolerance"],
                               discretisation=_discretisation(settings))
     for key in ("omega0", "v_cr", *SUMMARY_FIELDS, "error_estimate"):
