@@ -114,3 +114,29 @@ def test_maxima_are_of_the_continuous_functions():
     force = np.max(np.abs(solution.normal_force_static) + np.abs(solution.normal_force_dynamic))
     assert solution.N_total_max == pytest.approx(force, rel=1e-8)
     assert solution.N_total_max >= force * (1 - 1e-13)
+
+
+def test_batch_maxima_never_miss_a_peak_over_the_papers_ranges():
+    """Against a 5 mm brute-force search over the train, for random cases over the paper's
+    ranges (including fast, short imperfections whose edge waves make many local maxima)."""
+    rng = np.random.default_rng(11)
+    n = 40
+    speed = rng.uniform(10, 300, n) / 3.6
+    cases = Cases(speed=speed, youngs_modulus=2.1e11, rail_area=0.015374,
+                  mass_per_length=rng.choice([120.0, 653.3], n),
+                  foundation_stiffness=rng.uniform(4e6, 6e6, n),
+                  foundation_damping=rng.uniform(9033, 75000, n), half_length=92.5,
+                  theta0=4844.0, dtheta=4800.0,
+                  omega=2 * np.pi * speed / rng.uniform(0.05, 1.2, n))
+    summary = lt.summarise_cases(cases)
+    xi = np.linspace(-92.5, 92.5, 37001)[None, :]
+    for i in range(n):
+        case = cases.subset([i])
+        evaluate = closed_evaluator(case, characteristic_roots(case, np.zeros(1)),
+                                    characteristic_roots(case, case.omega), lt.UniformLoad())
+        (u0, u), (du0, du) = evaluate(xi, (0, 1))
+        brute = np.max(np.abs(u0) + np.abs(u))
+        force = np.max(np.abs(du0) + np.abs(du)) * case.axial_stiffness[0]
+        assert summary["u_total_max"][i] >= brute * (1 - 1e-12)
+        assert summary["N_total_max"][i] >= force * (1 - 1e-12)
+        assert summary["u_total_max"][i] <= brute * (1 + 1e-6)  # 5 mm is close already

@@ -19,8 +19,9 @@ from .solution import SUMMARY_FIELDS, summarise
 __all__ = ["paper_eq10", "summarise_closed", "closed_evaluator", "profile_grid"]
 
 _MIN_SEARCH_POINTS = 64
-#: Search-grid spacing as a fraction of the shortest length scale 1/max|r|.
-_SEARCH_SPACING = 0.2
+#: Search-grid spacing in units of the shortest length scale 1/max|r| (≈ 12 points per
+#: wavelength of the radiated waves; the best three local maxima are refined).
+_SEARCH_SPACING = 0.5
 #: Grid values per block of cases solved together (bounds memory; cache-friendly).
 _BLOCK_VALUES = 2**18
 
@@ -57,7 +58,7 @@ def closed_evaluator(cases: Cases, static: Roots, dynamic: Roots, load: LoadDist
 
 
 def _search_points(cases: Cases, static: Roots, dynamic: Roots) -> np.ndarray:
-    """Points per case of the search grid over the train: spacing ≤ 0.2/max|r|, ≥ 64 points,
+    """Points per case of the search grid over the train: spacing ≤ 0.5/max|r|, ≥ 64 points,
     rounded up to a power of two (cases sharing a size are solved together)."""
     scale = np.maximum(static.largest_wavenumber, dynamic.largest_wavenumber)
     needed = np.ceil(2 * cases.half_length * scale / _SEARCH_SPACING) + 1

@@ -19,6 +19,8 @@ __all__ = ["Maximum", "maximise", "search_grid"]
 Evaluator = Callable[[np.ndarray, tuple[int, ...]], list[tuple[np.ndarray, np.ndarray]]]
 
 _NEWTON_STEPS = 4
+#: Local maxima of the grid refined per case.
+_CANDIDATES = 3
 
 
 @dataclass(frozen=True)
@@ -77,6 +79,18 @@ def _objective(evaluate: Evaluator, xi, order, static: bool, dynamic: bool):
     return f, df, d2f
 
 
+def _candidates(f: np.ndarray, count: int) -> np.ndarray:
+    """Indices (n, count) of the *count* largest local maxima of each row of *f* (ends count;
+    rows with fewer maxima repeat their best)."""
+    padded = np.pad(f, ((0, 0), (1, 1)), constant_values=-np.inf)
+    peaks = (padded[:, 1:-1] >= padded[:, :-2]) & (padded[:, 1:-1] >= padded[:, 2:])
+    ranked = np.where(peaks, f, -np.inf)
+    count = min(count, f.shape[1])
+    top = np.argpartition(-ranked, count - 1, axis=1)[:, :count]
+    best = np.argmax(ranked, axis=1)[:, None]
+    return np.where(np.isfinite(np.take_along_axis(ranked, top, axis=1)), top, best)
+
+
 def maximise(
     evaluate: Evaluator,
     grid: np.ndarray,
@@ -88,26 +102,27 @@ def maximise(
 ) -> Maximum:
     """Maximum over ξ of |a⁽ᵠ⁾(ξ)| + |B⁽ᵠ⁾(ξ)| within each row of *grid* (n, p).
 
-    The grid must resolve the functions (spacing well below their shortest length scale); the
-    best grid point is refined by Newton steps on f' = 0, kept within its two neighbours and
-    only taken while f is concave.  The result is never below the best grid value.
-    *grid_values*, if given, are (a⁽ᵠ⁾, B⁽ᵠ⁾) on the grid already computed (e.g. by an FFT).
+    The grid must resolve the functions (a few points per shortest length scale).  The
+    :data:`_CANDIDATES` highest local maxima of the grid are each refined by Newton steps on
+    f' = 0, kept within their two neighbours and only taken while f is concave, so that a peak
+    the grid undersamples is not lost to a neighbour that merely sampled higher.  The result is
+    never below the best grid value.  *grid_values*, if given, are (a⁽ᵠ⁾, B⁽ᵠ⁾) on the grid
+    already computed (e.g. by an FFT).
     """
-    rows = np.arange(grid.shape[0])
     if grid_values is None:
         (grid_values,) = evaluate(grid, (order,))
     f = _value(*grid_values, static, dynamic)
-    best = np.argmax(f, axis=1)
-    value = f[rows, best]
-    location = grid[rows, best]
-    lower = grid[rows, np.maximum(best - 1, 0)]
-    upper = grid[rows, np.minimum(best + 1, grid.shape[1] - 1)]
+    start = _candidates(f, _CANDIDATES)
+    value = np.take_along_axis(f, start, axis=1)
+    location = np.take_along_axis(grid, start, axis=1)
+    last = grid.shape[1] - 1
+    lower = np.take_along_axis(grid, np.maximum(start - 1, 0), axis=1)
+    upper = np.take_along_axis(grid, np.minimum(start + 1, last), axis=1)
     x = location.copy()
     previous = value.copy()
     change = np.zeros_like(value)
     for _ in range(_NEWTON_STEPS):
-        fx, dfx, d2fx = _objective(evaluate, x[:, None], order, static, dynamic)
-        fx, dfx, d2fx = fx[:, 0], dfx[:, 0], d2fx[:, 0]
+        fx, dfx, d2fx = _objective(evaluate, x, order, static, dynamic)
         better = fx >= value
         change = np.where(better, np.abs(fx - previous), change)
         value = np.where(better, fx, value)
@@ -117,4 +132,7 @@ def maximise(
         with np.errstate(divide="ignore", invalid="ignore"):
             step = np.where(concave, -dfx / d2fx, 0.0)
         x = np.clip(x + step, lower, upper)
-    return Maximum(value=value, location=location, change=change)
+    pick = np.argmax(value, axis=1)[:, None]
+    return Maximum(value=np.take_along_axis(value, pick, axis=1)[:, 0],
+                   location=np.take_along_axis(location, pick, axis=1)[:, 0],
+                   change=np.take_along_axis(change, pick, axis=1)[:, 0])

@@ -27,7 +27,7 @@ from .loads import LoadDistribution, UniformLoad
 from .solution import SUMMARY_FIELDS, summarise
 
 __all__ = ["Discretisation", "PAPER_DISCRETISATION", "wavenumbers", "symbol",
-           "choose_discretisation", "summarise_spectral", "SpectralSeries",
+           "choose_discretisation", "summarise_spectral", "SpectralSeries", "tail_bound",
            "NoDecayError", "STATUS_NO_DECAY", "STATUS_PERIOD_TOO_SHORT",
            "STATUS_TOLERANCE_NOT_MET"]
 
@@ -149,10 +149,6 @@ class SpectralSeries:
             dynamic = np.einsum("npm,nm->np", phases, self.dynamic * factor)
             out.append((static, dynamic))
         return out
-
-    def tail_bound(self, load: LoadDistribution, cases: Cases, order: int = 0) -> np.ndarray:
-        """Bound on the omitted modes (:func:`tail_bound`) for this series' discretisation."""
-        return tail_bound(cases, load, self.discretisation, order)
 
 
 def tail_bound(cases: Cases, load: LoadDistribution, disc: Discretisation,
@@ -315,8 +311,8 @@ def _summarise_group(cases: Cases, load: LoadDistribution, disc: Discretisation)
     (u0, u), (du0, du) = values
     wrap = np.max(np.abs(u0 - u0_2[:, middle]) + np.abs(u - u_2[:, middle]), axis=1)
     wrap_force = np.max(np.abs(du0 - du0_2[:, middle]) + np.abs(du - du_2[:, middle]), axis=1)
-    truncation = series.tail_bound(load, cases, order=0)
-    truncation_force = series.tail_bound(load, cases, order=1)
+    truncation = tail_bound(cases, load, disc, order=0)
+    truncation_force = tail_bound(cases, load, disc, order=1)
     scale = np.where(result["u_total_max"] > 0, result["u_total_max"], 1.0)
     force_scale = np.where(result["N_total_max"] > 0, result["N_total_max"], 1.0)
     force_scale = force_scale / cases.axial_stiffness
