@@ -15,8 +15,9 @@ env: $(STAMP)
 $(STAMP): constraints.txt pyproject.toml
 	@$(PYTHON) -c 'import sys; sys.exit(0 if sys.version_info >= (3, 11) else "longtrack needs Python >= 3.11")'
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet pip==26.3
-	$(BIN)/python -m pip install --quiet -c constraints.txt -e '.[pipeline,test]'
+	$(BIN)/python -m pip install --quiet pip==26.3 setuptools==84.2.1
+	$(BIN)/python -m pip install --quiet --no-build-isolation -c constraints.txt \
+	    -e '.[pipeline,test]'
 	@touch $@
 
 report: $(STAMP)
