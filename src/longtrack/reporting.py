@@ -193,16 +193,23 @@ def claims(config: dict, summaries: dict[str, pd.DataFrame]) -> list[dict]:
     if "fig1" in summaries:
         row = summaries["fig1"].iloc[0]
         static = response_extent(row, part="static")
-        total = response_extent(row)
-        heavy = response_extent({**row.to_dict(), "c": 75000.0})
+        extents = {f"Fig. 1 case, c = {row['c']:.0f}": response_extent(row),
+                   "Fig. 1 case, c = 75000": response_extent({**row.to_dict(), "c": 75000.0})}
+        if "fig2" in summaries:  # the Fig. 2 conditions at the paper's reported peak
+            fig2 = summaries["fig2"]
+            at_peak = fig2[np.isclose(fig2["Ls"], PAPER_PEAK_LS)
+                           & (fig2["mass_variant"] == fig2["mass_variant"].iloc[0])]
+            for _, case in at_peak.iterrows():
+                extents[f"Fig. 2 case, L_s = 0.75 m, c = {case['c']:.0f}"] = \
+                    response_extent(case)
         out.append({
             "claim": "response confined to about 300 m ahead of and behind the train "
                      "(section 5, basis of λ = 780 m)",
-            "inputs": f"Fig. 1 case (v = {row['speed_kmh']:.0f} km/h, L_s = {row['Ls']} m), "
-                      "1 % of the peak",
-            "ours": f"constant part {static:.0f} m; total {total:.0f} m at c = {row['c']:.0f}, "
-                    f"{heavy:.0f} m at c = 75000 N·s/m²",
-            "verdict": "agree" if max(static, total, heavy) <= 330 else "disagree",
+            "inputs": f"Fig. 1 case (v = {row['speed_kmh']:.0f} km/h, L_s = {row['Ls']} m) and "
+                      "Fig. 2 case (v = 60 km/h), 1 % of the peak",
+            "ours": f"constant part {static:.0f} m; total: "
+                    + "; ".join(f"{name}: {value:.0f} m" for name, value in extents.items()),
+            "verdict": "agree" if max(static, *extents.values()) <= 330 else "disagree",
             "why": "the constant part decays over 1/β ≈ 23 m; above cut-off the varying load "
                    "radiates waves that light damping lets travel much further",
         })
