@@ -110,17 +110,7 @@ def solve(
     profiles = None
     cases = Cases.from_model(track, train, speed, imperfection, omega=omega, dtheta=dtheta,
                              theta0=theta0)
-    status = cases.status()[0]
-    if status == STATUS_SUPERCRITICAL:
-        raise SupercriticalSpeedError(
-            f"speed {speed} m/s is not below the critical speed v_cr = "
-            f"{cases.critical_speed[0]:.1f} m/s (eq. 7): no steady state exists"
-        )
-    if status == STATUS_RESONANT:
-        raise ResonanceError(
-            "undamped track (c = 0) loaded exactly at the moving cut-off frequency: the "
-            "response is unbounded; give c > 0"
-        )
+    _raise_for_status(cases.status()[0], cases, tolerance)
     if solver == "closed":
         summary = summarise_closed(cases, load)
         evaluate, grid = _closed_profiles(cases, load, xi)
@@ -128,7 +118,7 @@ def solve(
     elif solver == "spectral":
         summary = summarise_spectral(cases, load, tolerance=tolerance,
                                      discretisation=discretisation)
-        _raise_for_status(summary["status"][0], tolerance)
+        _raise_for_status(summary["status"][0], cases, tolerance)
         disc = Discretisation(float(summary["period"][0]), int(summary["modes"][0]))
         series = SpectralSeries.build(cases, load, disc)
         evaluate = series.evaluate
@@ -142,10 +132,11 @@ def solve(
                    ("period", "modes", "wrap_error", "truncation_error", "force_error_estimate")}
     else:
         disc = discretisation or PAPER_DISCRETISATION
-        summary = {key: np.atleast_1d(value)
-                   for key, value in _paper_summary(cases, load, disc, p1).items()}
-        _raise_for_status(summary["status"][0], tolerance)
+        if disc.period <= 2 * cases.half_length[0]:
+            _raise_for_status(STATUS_PERIOD_TOO_SHORT, cases, tolerance)
         series = PaperSeries.solve(cases, load, disc, p1)
+        summary = {key: np.atleast_1d(value)
+                   for key, value in _paper_summary(cases, load, disc, p1, series).items()}
         evaluate = _paper_evaluator(cases, load, series)
         size = disc.fft_size
         grid = (-disc.period / 2 + disc.period * np.arange(size) / size if xi is None
@@ -170,14 +161,23 @@ def solve(
     )
 
 
-def _raise_for_status(status: str, tolerance: float) -> None:
-    """The single-case errors for the spectral solver's statuses."""
+def _raise_for_status(status: str, cases: Cases, tolerance: float) -> None:
+    """Raise the error that a single case's status stands for (nothing for 'ok')."""
+    if status == STATUS_SUPERCRITICAL:
+        raise SupercriticalSpeedError(
+            f"speed {cases.speed[0]} m/s is not below the critical speed v_cr = "
+            f"{cases.critical_speed[0]:.1f} m/s (eq. 7): no steady state exists")
+    if status == STATUS_RESONANT:
+        raise ResonanceError(
+            "undamped track (c = 0) loaded exactly at the moving cut-off frequency: the "
+            "response is unbounded; give c > 0")
     if status == STATUS_NO_DECAY:
         raise NoDecayError(
             "undamped load above the cut-off frequency radiates waves that never decay: no "
             "period is long enough; use the closed form (limiting absorption)")
     if status == STATUS_PERIOD_TOO_SHORT:
-        raise ValueError("the period must exceed the train length")
+        raise ValueError("the period must exceed the train length "
+                         f"({2 * cases.half_length[0]} m)")
     if status == STATUS_TOLERANCE_NOT_MET:
         raise ValueError(f"the spectral solver cannot meet the tolerance {tolerance} within "
                          "its largest number of modes; give a larger tolerance")
@@ -217,7 +217,7 @@ def _paper_evaluator(case: Cases, load: LoadDistribution, series: PaperSeries):
 
 
 def _paper_summary(case: Cases, load: LoadDistribution, disc: Discretisation,
-                   p1: str = "corrected") -> dict:
+                   p1: str = "corrected", series: PaperSeries | None = None) -> dict:
     """Summary of one case by the paper's method; the error estimate is that of the same
     truncated series computed spectrally (identical to it, see the tests)."""
     status = case.status()[0]
@@ -227,7 +227,7 @@ def _paper_summary(case: Cases, load: LoadDistribution, disc: Discretisation,
     if status != STATUS_OK:
         return {**nan_row, "error_estimate": np.nan, "status": status,
                 "omega0": case.cutoff_frequency[0], "v_cr": case.critical_speed[0]}
-    series = PaperSeries.solve(case, load, disc, p1)
+    series = PaperSeries.solve(case, load, disc, p1) if series is None else series
     evaluate = _paper_evaluator(case, load, series)
     size = disc.fft_size
     grid = (-disc.period / 2 + disc.period * np.arange(size) / size)[None, :]
