@@ -25,8 +25,8 @@ from .model import (
     load_frequency,
 )
 
-__all__ = ["Cases", "Roots", "characteristic_roots", "STATUS_OK", "STATUS_SUPERCRITICAL",
-           "STATUS_RESONANT"]
+__all__ = ["Cases", "Roots", "Prepared", "prepare", "characteristic_roots", "STATUS_OK",
+           "STATUS_SUPERCRITICAL", "STATUS_RESONANT"]
 
 STATUS_OK = "ok"
 #: v ≥ v_cr: no steady state exists (eq. 7).
@@ -152,17 +152,51 @@ class Cases:
 
     def status(self) -> np.ndarray:
         """Per-case status: 'ok', 'supercritical' (v ≥ v_cr) or 'resonant' (undamped, ω = ω_c)."""
-        status = np.full(len(self), STATUS_OK, dtype=object)
-        supercritical = self.effective_stiffness <= 0
-        status[supercritical] = STATUS_SUPERCRITICAL
-        ok = ~supercritical
-        if ok.any():
-            sub = self.subset(ok)
-            dynamic = characteristic_roots(sub, sub.omega)
-            static = characteristic_roots(sub, np.zeros(len(sub)))
-            resonant = dynamic.degenerate | static.degenerate
-            status[np.flatnonzero(ok)[resonant]] = STATUS_RESONANT
-        return status
+        return prepare(self).status
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """Cases sorted out for a solver: the status of all, and the roots of those with status
+    'ok' (each computed once).
+
+    Attributes
+    ----------
+    status : object array (n,)
+        'ok', 'supercritical' or 'resonant'.
+    ok : int array
+        Indices of the cases with status 'ok'.
+    cases : Cases
+        Those cases.
+    static, dynamic : Roots
+        Their characteristic roots for ω = 0 (constant part) and for their ω (varying part).
+    """
+
+    status: np.ndarray
+    ok: np.ndarray
+    cases: Cases
+    static: Roots
+    dynamic: Roots
+
+
+def prepare(cases: Cases, load=None) -> Prepared:
+    """Status of every case and the roots of the solvable ones; *load*, if given, is checked
+    against every train length (its ``validate``)."""
+    status = np.full(len(cases), STATUS_OK, dtype=object)
+    subcritical = np.flatnonzero(cases.effective_stiffness > 0)
+    status[cases.effective_stiffness <= 0] = STATUS_SUPERCRITICAL
+    sub = cases.subset(subcritical)
+    static = characteristic_roots(sub, np.zeros(len(sub)))
+    dynamic = characteristic_roots(sub, sub.omega)
+    resonant = static.degenerate | dynamic.degenerate
+    status[subcritical[resonant]] = STATUS_RESONANT
+    keep = np.flatnonzero(~resonant)
+    prepared = Prepared(status=status, ok=subcritical[keep], cases=sub.subset(keep),
+                        static=static.subset(keep), dynamic=dynamic.subset(keep))
+    if load is not None:
+        for half_length in np.unique(prepared.cases.half_length):
+            load.validate(half_length)
+    return prepared
 
 
 @dataclass(frozen=True)

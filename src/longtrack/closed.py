@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .cases import STATUS_OK, Cases, Roots, characteristic_roots
+from .cases import Cases, Roots, prepare
 from .loads import LoadDistribution, UniformLoad
 from .maxima import search_grid
 from .solution import SUMMARY_FIELDS, summarise
@@ -77,23 +77,15 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
     load = UniformLoad() if load is None else load
     if not load.closed_form:
         raise ValueError(f"{type(load).__name__} has no closed form; use the spectral solver")
-    n = len(cases)
-    status = cases.status()
-    out = {name: np.full(n, np.nan) for name in SUMMARY_FIELDS}
-    out["error_estimate"] = np.full(n, np.nan)
-    ok = np.flatnonzero(status == STATUS_OK)
-    if ok.size:
-        sub = cases.subset(ok)
-        for half_length in np.unique(sub.half_length):
-            load.validate(half_length)
-        static = characteristic_roots(sub, np.zeros(len(sub)))
-        dynamic = characteristic_roots(sub, sub.omega)
-        points = _search_points(sub, static, dynamic)
-        for size in np.unique(points):
-            for group in _blocks(np.flatnonzero(points == size), int(size)):
-                _summarise_block(out, ok[group], sub.subset(group), static.subset(group),
-                                 dynamic.subset(group), load, int(size))
-    out["status"] = status
+    prepared = prepare(cases, load)
+    out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, "error_estimate")}
+    ok, sub, static, dynamic = prepared.ok, prepared.cases, prepared.static, prepared.dynamic
+    points = _search_points(sub, static, dynamic)
+    for size in np.unique(points):
+        for group in _blocks(np.flatnonzero(points == size), int(size)):
+            _summarise_block(out, ok[group], sub.subset(group), static.subset(group),
+                             dynamic.subset(group), load, int(size))
+    out["status"] = prepared.status
     out["omega0"] = cases.cutoff_frequency
     out["v_cr"] = cases.critical_speed
     return out

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .cases import STATUS_OK, Cases, Roots, characteristic_roots
+from .cases import Cases, Roots, prepare
 from .loads import LoadDistribution, UniformLoad
 from .solution import SUMMARY_FIELDS, summarise
 
@@ -231,30 +231,21 @@ def summarise_spectral(cases: Cases, load: LoadDistribution | None = None, *,
     ``force_error_estimate`` (relative, for the rail-force maxima).
     """
     load = UniformLoad() if load is None else load
-    n = len(cases)
-    status = cases.status()
-    out = {name: np.full(n, np.nan) for name in SUMMARY_FIELDS}
-    for name in ("error_estimate", "wrap_error", "truncation_error", "force_error_estimate",
-                 "period", "modes"):
-        out[name] = np.full(n, np.nan)
-    candidates = np.flatnonzero(status == STATUS_OK)
-    if candidates.size:
-        sub = cases.subset(candidates)
-        for half_length in np.unique(sub.half_length):
-            load.validate(half_length)
-        static = characteristic_roots(sub, np.zeros(len(sub)))
-        dynamic = characteristic_roots(sub, sub.omega)
-        decays = np.minimum(static.slowest_decay, dynamic.slowest_decay) > 0
-        status[candidates[~decays]] = STATUS_NO_DECAY
-        if discretisation is not None:
-            short = discretisation.period <= 2 * sub.half_length
-            status[candidates[short & decays]] = STATUS_PERIOD_TOO_SHORT
-            decays &= ~short
-        keep = np.flatnonzero(decays)
-        ok, sub = candidates[keep], sub.subset(keep)
-        static, dynamic = static.subset(keep), dynamic.subset(keep)
-    else:
-        ok = candidates
+    prepared = prepare(cases, load)
+    status = prepared.status
+    out = {name: np.full(len(cases), np.nan) for name in (
+        *SUMMARY_FIELDS, "error_estimate", "wrap_error", "truncation_error",
+        "force_error_estimate", "period", "modes")}
+    sub, static, dynamic = prepared.cases, prepared.static, prepared.dynamic
+    decays = np.minimum(static.slowest_decay, dynamic.slowest_decay) > 0
+    status[prepared.ok[~decays]] = STATUS_NO_DECAY
+    if discretisation is not None:
+        short = discretisation.period <= 2 * sub.half_length
+        status[prepared.ok[short & decays]] = STATUS_PERIOD_TOO_SHORT
+        decays &= ~short
+    keep = np.flatnonzero(decays)
+    ok, sub = prepared.ok[keep], sub.subset(keep)
+    static, dynamic = static.subset(keep), dynamic.subset(keep)
     if ok.size:
         if discretisation is None:
             chosen = choose_discretisation(sub, load, tolerance, static, dynamic)
