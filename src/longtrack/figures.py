@@ -46,26 +46,35 @@ def figure_fig1(profiles: pd.DataFrame, case: pd.Series, period: float = 780.0,
     upper = profiles["envelope_upper"].to_numpy() * MM
     lower = profiles["envelope_lower"].to_numpy() * MM
     figure, (full, zoom) = plt.subplots(2, 1, figsize=(7.0, 6.0), constrained_layout=True)
+    start = period / 2 - case["train_length"] / 2
+    where = (f"coordinate along the track s = ξ + λ/2 [m] (train {start:.1f}–"
+             f"{start + case['train_length']:.1f} m, travelling to +s)")
     for axes, window in ((full, (0.0, period)), (zoom, detail)):
         inside = (s >= window[0]) & (s <= window[1])
         axes.fill_between(s[inside], lower[inside], upper[inside], color="#c9d6ea",
                           label="envelope u₀ ± |U| (max/min over t)")
         axes.plot(s[inside], u0[inside], color="#1f4e9c", lw=1.4, label="constant part u₀")
-        axes.plot(s[inside], uc[inside], color="#b5341f", lw=0.9,
-                  label="varying part U_c (t = 0)")
         axes.plot(s[inside], u0[inside] + uc[inside], color="black", lw=0.7, ls="--",
                   label="total u₀ + U_c (t = 0)")
         axes.set_xlim(*window)
-        axes.set_xlabel("coordinate along the track s = ξ + λ/2 [m] (train 297.5–482.5 m)")
+        axes.set_xlabel(where)
         axes.set_ylabel("longitudinal rail displacement [mm]")
         axes.grid(alpha=0.3)
+    inside = s <= period
+    full.plot(s[inside], uc[inside], color="#b5341f", lw=0.9, label="varying part U_c (t = 0)")
+    # The detail panel gives the varying part its own scale (right), as it is small here.
+    inside = (s >= detail[0]) & (s <= detail[1])
+    varying = zoom.twinx()
+    varying.plot(s[inside], uc[inside], color="#b5341f", lw=0.9)
+    varying.set_ylabel("varying part U_c (t = 0) [mm]", color="#b5341f")
+    varying.tick_params(axis="y", colors="#b5341f")
     full.axvspan(detail[0], detail[1], color="#f2e6b3", alpha=0.5, lw=0)
     full.legend(loc="upper right")
     full.set_title(
         f"v = {case['speed_kmh']:.0f} km/h, k = {case['k'] / 1e6:.0f} MN/m², "
         f"m = {case['m']:.1f} kg/m; assumed (not stated in the paper): "
         f"c = {case['c']:.0f} N·s/m², L_s = {case['Ls']:.2f} m")
-    zoom.set_title(f"detail {detail[0]:.0f}–{detail[1]:.0f} m")
+    zoom.set_title(f"detail {detail[0]:.0f}–{detail[1]:.0f} m (varying part on the right scale)")
     return figure
 
 
