@@ -25,7 +25,7 @@ import yaml
 from common import write_results
 
 import longtrack as lt
-from longtrack.study import cases_from_frame, study_cases, study_settings
+from longtrack.study import cases_from_frame, solve_row, study_cases, study_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "bigrid"
@@ -86,13 +86,10 @@ def accuracy(summary: pd.DataFrame, rows: int = 200, spectral_rows: int = 12) ->
     sample = summary.sample(rows, random_state=7)
     closed_error = spectral_error = 0.0
     for i, row in enumerate(sample.itertuples()):
-        track = lt.Track(row.E, row.A, row.m, row.k, row.c)
-        train = lt.Train(row.train_length, vertical_load=row.theta0, load_factor=1.0)
-        exact = lt.solve(track, train, row.v_m_s, omega=row.omega, dtheta=row.dtheta)
+        exact = solve_row(row)
         closed_error = max(closed_error, abs(row.u_total_max / exact.u_total_max - 1))
         if i < spectral_rows:
-            other = lt.solve(track, train, row.v_m_s, omega=row.omega, dtheta=row.dtheta,
-                             solver="spectral", tolerance=1e-6)
+            other = solve_row(row, solver="spectral", tolerance=1e-6)
             spectral_error = max(spectral_error, abs(row.u_total_max / other.u_total_max - 1))
     return {"closed": closed_error, "spectral": spectral_error}
 
@@ -109,9 +106,7 @@ def main() -> None:
     paper_cases = study_cases(settings, 0, total).sample(4, random_state=3)
     start = time.perf_counter()
     for row in paper_cases.itertuples():
-        lt.solve(lt.Track(row.E, row.A, row.m, row.k, row.c),
-                 lt.Train(row.train_length, vertical_load=row.theta0, load_factor=1.0),
-                 row.v_m_s, omega=row.omega, dtheta=row.dtheta, solver="paper")
+        solve_row(row, solver="paper")
     paper_per_case = (time.perf_counter() - start) / len(paper_cases)
     errors = accuracy(summary)
     end_to_end = total / pipeline["seconds"]

@@ -18,7 +18,7 @@ import yaml
 from test_workflow import ROOT, copy_workflow
 
 import longtrack as lt
-from longtrack.study import solve_chunk, study_settings
+from longtrack.study import solve_chunk, solve_row, study_settings
 
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 SPREAD = {"speed_kmh": {"start": 0, "stop": 300, "num": 7}, "k_kN_m2": [4000, 6000],
@@ -47,9 +47,7 @@ def test_batch_equals_single_case_path():
     assert len(rows) == 336
     sample = rows.sample(25, random_state=1)
     for row in sample.itertuples():
-        track = lt.Track(row.E, row.A, row.m, row.k, row.c)
-        train = lt.Train(row.train_length, vertical_load=row.theta0, load_factor=1.0)
-        solution = lt.solve(track, train, row.v_m_s, omega=row.omega, dtheta=row.dtheta)
+        solution = solve_row(row)
         for name in ("u_static_max", "u_dyn_amp_max", "u_total_max", "N_static_max",
                      "N_total_max"):
             assert getattr(row, name) == pytest.approx(getattr(solution, name), rel=1e-12)

@@ -149,14 +149,25 @@ def dynamic_factors(summary: pd.DataFrame) -> pd.DataFrame:
     return pd.concat(rows, ignore_index=True)
 
 
+def _percent_above_one(factor):
+    return (factor - 1) * 100
+
+
+def _curves_by_track(frame: pd.DataFrame, x: str, panels) -> None:
+    """One curve per (mass variant, k) of *frame* in each panel; *panels* are
+    (axes, column, transform) with the transform from SI to the plotted unit."""
+    for (variant, stiffness), group in frame.groupby(["mass_variant", "k"]):
+        label = f"{variant.replace('_', ' ')}, k = {stiffness / 1e6:.0f} MN/m²"
+        for axes, column, transform in panels:
+            axes.plot(group[x], transform(group[column]), label=label)
+
+
 def figure_dynamic_factor(summary: pd.DataFrame):
     """Dynamic factor − 1 of the constant-load displacement and rail force up to 300 km/h."""
     factors = dynamic_factors(summary)
     figure, (left, right) = plt.subplots(1, 2, figsize=(7.0, 3.2), constrained_layout=True)
-    for (variant, stiffness), group in factors.groupby(["mass_variant", "k"]):
-        label = f"{variant.replace('_', ' ')}, k = {stiffness / 1e6:.0f} MN/m²"
-        left.plot(group["speed_kmh"], (group["displacement_factor"] - 1) * 100, label=label)
-        right.plot(group["speed_kmh"], (group["force_factor"] - 1) * 100, label=label)
+    _curves_by_track(factors, "speed_kmh", [(left, "displacement_factor", _percent_above_one),
+                                            (right, "force_factor", _percent_above_one)])
     left.set_ylabel("displacement dynamic factor − 1 [%]")
     right.set_ylabel("rail force dynamic factor − 1 [%]")
     for axes in (left, right):
@@ -200,6 +211,14 @@ def figure_map(summary: pd.DataFrame, quantity: str):
     return figure
 
 
+def paper_method_deviation(fig2: pd.DataFrame, paper_method: pd.DataFrame) -> pd.DataFrame:
+    """The Fig. 2 rows with ``deviation``, the relative difference of u_total_max computed by the
+    paper's method (λ = 780 m, n = 1000) from the exact one, per (L_s, c, mass variant)."""
+    merged = fig2.merge(paper_method, on=["Ls", "c", "mass_variant"], suffixes=("", "_paper"))
+    merged["deviation"] = np.abs(merged["u_total_max_paper"] / merged["u_total_max"] - 1)
+    return merged
+
+
 def figure_convergence(errors: pd.DataFrame, fig2: pd.DataFrame, paper_method: pd.DataFrame):
     """(a) error of max|u| against λ at the paper's Ω_max, (b) against n at λ = 780 m, with the
     solver's own estimate dashed; (c) the resulting error of the paper-method Fig. 2 curves."""
@@ -223,10 +242,10 @@ def figure_convergence(errors: pd.DataFrame, fig2: pd.DataFrame, paper_method: p
     by_period.legend(fontsize=6, loc="lower left")
     by_period.set_title("(a) period; dashed: estimate", fontsize=8)
     by_modes.set_title("(b) modes", fontsize=8)
-    merged = fig2.merge(paper_method, on=["Ls", "c", "mass_variant"], suffixes=("", "_paper"))
-    for (variant, damping), group in merged.groupby(["mass_variant", "c"]):
+    deviation = paper_method_deviation(fig2, paper_method)
+    for (variant, damping), group in deviation.groupby(["mass_variant", "c"]):
         group = group.sort_values("Ls")
-        curve.semilogy(group["Ls"], np.abs(group["u_total_max_paper"] / group["u_total_max"] - 1),
+        curve.semilogy(group["Ls"], group["deviation"],
                        label=f"{variant.replace('_', ' ')}, c = {damping:.0f}")
     curve.set_xlabel("L_s [m]")
     curve.set_title("(c) paper's Fig. 2 curves", fontsize=8)
@@ -255,10 +274,8 @@ def figure_peak_bounds(summary: pd.DataFrame, reported_peak: float = 0.75):
     """Where the Fig. 2 peak goes over the paper's c range, both masses and k = 4000, 6000."""
     peaks = peak_locations(summary)
     figure, (where, height) = plt.subplots(1, 2, figsize=(7.0, 3.2), constrained_layout=True)
-    for (variant, stiffness), group in peaks.groupby(["mass_variant", "k"]):
-        label = f"{variant.replace('_', ' ')}, k = {stiffness / 1e6:.0f} MN/m²"
-        where.plot(group["c"], group["peak_Ls"], label=label)
-        height.plot(group["c"], group["peak_u"] * MM, label=label)
+    _curves_by_track(peaks, "c", [(where, "peak_Ls", lambda ls: ls),
+                                  (height, "peak_u", lambda u: u * MM)])
     where.axhline(reported_peak, color="grey", ls=":", lw=1.2)
     where.annotate("paper: 0.75 m", (summary["c"].min(), reported_peak), fontsize=7,
                    color="grey", xytext=(2, 3), textcoords="offset points")

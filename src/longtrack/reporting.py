@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .api import solve
-from .figures import dynamic_factors, peak_locations
-from .model import Track, Train, critical_speed
+from .figures import dynamic_factors, paper_method_deviation, peak_locations
+from .model import critical_speed
+from .study import solve_row
 
 __all__ = ["critical_speed_table", "dynamic_factor_table", "study_table", "failed_cases",
            "peak_crossings", "peak_outcome", "paper_method_error", "FIGURE_CAPTIONS",
@@ -99,13 +99,7 @@ def fig2_peaks(summary: pd.DataFrame) -> pd.DataFrame:
 
 def paper_method_error(fig2: pd.DataFrame, paper_method: pd.DataFrame) -> float:
     """Largest relative error of the paper-method (λ = 780 m, n = 1000) Fig. 2 curves."""
-    merged = fig2.merge(paper_method, on=["Ls", "c", "mass_variant"], suffixes=("", "_paper"))
-    return float(np.max(np.abs(merged["u_total_max_paper"] / merged["u_total_max"] - 1)))
-
-
-def _track_from_row(row) -> tuple[Track, Train]:
-    return (Track(row["E"], row["A"], row["m"], row["k"], row["c"]),
-            Train(row["train_length"], vertical_load=row["theta0"], load_factor=1.0))
+    return float(paper_method_deviation(fig2, paper_method)["deviation"].max())
 
 
 def peak_crossings(summary: pd.DataFrame, target: float = PAPER_PEAK_LS) -> pd.DataFrame:
@@ -150,14 +144,12 @@ def peak_outcome(crossings: pd.DataFrame) -> str:
 def response_extent(row, fraction: float = 0.01, part: str = "total") -> float:
     """Distance [m] beyond the train's ends within which the response exceeds *fraction* of its
     peak (the larger of the two sides), from the closed form out to 5 km."""
-    track, train = _track_from_row(row)
     xi = np.linspace(-5000.0, 5000.0, 100001)
-    solution = solve(track, train, row["v_m_s"], omega=row["omega"], dtheta=row["dtheta"],
-                     xi=xi)
+    solution = solve_row(row, xi=xi)
     magnitude = (np.abs(solution.u_static) if part == "static"
                  else np.abs(solution.u_static) + np.abs(solution.u_dynamic))
     above = np.flatnonzero(magnitude >= fraction * magnitude.max())
-    return float(max(xi[above[-1]], -xi[above[0]]) - train.half_length)
+    return float(max(xi[above[-1]], -xi[above[0]]) - row["train_length"] / 2)
 
 
 def claims(config: dict, summaries: dict[str, pd.DataFrame]) -> list[dict]:

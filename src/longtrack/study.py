@@ -30,7 +30,7 @@ from .spectral import Discretisation
 __all__ = [
     "AXES", "ConfigError", "check_config", "study_settings", "study_size", "chunk_count",
     "axis_values", "study_cases", "solve_chunk", "profiles_table", "write_parquet",
-    "COLUMN_UNITS", "default_studies", "cases_from_frame",
+    "COLUMN_UNITS", "default_studies", "cases_from_frame", "solve_row",
 ]
 
 AXES = ("speed_kmh", "k_kN_m2", "c_Ns_m2", "Ls_m", "mass")
@@ -242,6 +242,18 @@ def solve_chunk(settings: dict, index: int, name: str = "study") -> pd.DataFrame
     return frame[list(COLUMN_UNITS)]
 
 
+def solve_row(row, **options):
+    """:func:`longtrack.solve` for one row of a study table (a dict, a pandas Series or an
+    ``itertuples`` row with the parameter columns of :func:`study_cases`); *options* go to
+    ``solve`` (solver, xi, load, …)."""
+    value = (row.__getitem__ if isinstance(row, dict | pd.Series)
+             else lambda name: getattr(row, name))
+    track = Track(value("E"), value("A"), value("m"), value("k"), value("c"))
+    train = Train(value("train_length"), vertical_load=value("theta0"), load_factor=1.0)
+    return solve(track, train, value("v_m_s"), omega=value("omega"), dtheta=value("dtheta"),
+                 **options)
+
+
 def profiles_table(settings: dict) -> pd.DataFrame:
     """Long table of the profiles of every case: case_id, xi [m], u_static, U_c, U_s,
     envelope_upper, envelope_lower [m], N_static, N_c, N_s, N_envelope_upper,
@@ -251,12 +263,10 @@ def profiles_table(settings: dict) -> pd.DataFrame:
           else axis_values(settings["profile_xi_m"], "profile_xi_m"))
     parts = []
     for row in frame.itertuples(index=False):
-        track = Track(row.E, row.A, row.m, row.k, row.c)
-        train = Train(row.train_length, vertical_load=row.theta0, load_factor=1.0)
-        solution = solve(track, train, row.v_m_s, omega=row.omega, dtheta=row.dtheta,
-                         solver=settings["solver"], xi=xi, tolerance=settings["tolerance"],
-                         discretisation=_discretisation(settings),
-                         load=_load(settings, row.train_length))
+        solution = solve_row(row, solver=settings["solver"], xi=xi,
+                             tolerance=settings["tolerance"],
+                             discretisation=_discretisation(settings),
+                             load=_load(settings, row.train_length))
         parts.append(pd.DataFrame({
             "case_id": np.full(solution.xi.size, row.case_id, dtype=np.uint64),
             "xi": solution.xi, "u_static": solution.u_static, "U_c": solution.U_c,
