@@ -25,8 +25,8 @@ from numba import njit
 from .cases import Cases
 from .resistance import Bilinear
 
-__all__ = ["TimeDomainResult", "integrate_passage", "fig2_on_bilinear", "MAX_UPDATES",
-           "LOADS_IN_TIME"]
+__all__ = ["TimeDomainResult", "integrate_passage", "passage_grid", "fig2_on_bilinear",
+           "MAX_UPDATES", "LOADS_IN_TIME"]
 
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
@@ -37,8 +37,9 @@ LOADS_IN_TIME = ("uniform",)
 @njit(cache=True)
 def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
            stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
-           half_length, speed, ramp, record_from, window_low, bins,
-           envelope, force_envelope, final):  # pragma: no cover - compiled
+           half_length, speed, ramp, record_from, period_steps, window_low,
+           u_high, u_low, force_high, force_low, final, final_slip):  # pragma: no cover
+    periods, bins = u_high.shape
     u = np.zeros(nodes)
     u_old = np.zeros(nodes)
     u_new = np.zeros(nodes)
@@ -75,40 +76,43 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
         u_new[nodes - 1] = 0.0
         u_old, u, u_new = u, u_new, u_old
         if step >= record_from:
+            period = min((step - record_from) // period_steps, periods - 1)
             shift = speed * (t + dt)
             for i in range(1, nodes - 1):
                 b = int(round((x0 + i * dx - shift - window_low) / dx))
                 if 0 <= b < bins:
-                    value = abs(u[i])
-                    if value > envelope[b]:
-                        envelope[b] = value
-                    force = abs(axial_stiffness * (u[i + 1] - u[i - 1]) / (2.0 * dx))
-                    if force > force_envelope[b]:
-                        force_envelope[b] = force
+                    value = u[i]
+                    u_high[period, b] = max(u_high[period, b], value)
+                    u_low[period, b] = min(u_low[period, b], value)
+                    force = axial_stiffness * (u[i + 1] - u[i - 1]) / (2.0 * dx)
+                    force_high[period, b] = max(force_high[period, b], force)
+                    force_low[period, b] = min(force_low[period, b], force)
     shift = speed * steps * dt
     for i in range(nodes):
         b = int(round((x0 + i * dx - shift - window_low) / dx))
         if 0 <= b < bins:
             final[b] = u[i]
+            final_slip[b] = slip[i]
 
 
 @dataclass(frozen=True)
 class TimeDomainResult:
-    """The passage of the train, recorded in the moving frame over its last period(s).
+    """The passage of the train, recorded in the moving frame over its last load periods.
 
     Attributes
     ----------
     xi : ndarray
         ξ [m] of the record window (train centre 0, + ahead).
-    envelope, force_envelope : ndarray
-        max over the record time of |u| [m] and |N| [N] at each ξ.
+    u_high, u_low : ndarray (periods, bins)
+        max and min over each recorded period (oldest first) of u [m] at each ξ.
+    force_high, force_low : ndarray (periods, bins)
+        The same of the rail force N = EA ∂u/∂x [N] (tension > 0).
     final : ndarray
         u(ξ) [m] at the end.
-    u_total_max, N_total_max : float
-        Their maxima [m, N].
     residual_creep : float
-        u [m] at the rear end of the window at the end: the slip the passage leaves (0 on a
-        linear track); NaN until the train has run its length and the window beyond its
+        The plastic slip u_p [m] at the rear end of the window at the end: where the rail has
+        come to rest, the displacement the passage leaves (0 on a linear track, whatever waves
+        still run there); NaN until the train has run its length and the window beyond its
         start (the rear end still holds track it started on).
     steps : int
         Time steps taken, of dt [s].
@@ -116,14 +120,85 @@ class TimeDomainResult:
     """
 
     xi: np.ndarray
-    envelope: np.ndarray
-    force_envelope: np.ndarray
+    u_high: np.ndarray
+    u_low: np.ndarray
+    force_high: np.ndarray
+    force_low: np.ndarray
     final: np.ndarray
-    u_total_max: float
-    N_total_max: float
     residual_creep: float
     steps: int
     dt: float
+
+    @property
+    def envelope(self) -> np.ndarray:
+        """max over the record time of |u| [m] at each ξ."""
+        return np.maximum(self.u_high, -self.u_low).max(axis=0)
+
+    @property
+    def force_envelope(self) -> np.ndarray:
+        """max over the record time of |N| [N] at each ξ."""
+        return np.maximum(self.force_high, -self.force_low).max(axis=0)
+
+    @property
+    def u_total_max(self) -> float:
+        """max over ξ and the record time of |u| [m]."""
+        return float(self.envelope.max())
+
+    @property
+    def N_total_max(self) -> float:
+        """max over ξ and the record time of |N| [N]."""
+        return float(self.force_envelope.max())
+
+    @property
+    def N_tension_max(self) -> float:
+        """The largest tension [N] (0 if the rails are never in tension)."""
+        return max(float(self.force_high.max()), 0.0)
+
+    @property
+    def N_compression_max(self) -> float:
+        """The largest compression [N] (0 if never in compression)."""
+        return max(float(-self.force_low.min()), 0.0)
+
+    @property
+    def u_dyn_amp_max(self) -> float:
+        """max over ξ of half the range of u [m] over the last period: the amplitude of the
+        oscillation (U of the linear solution; 0 for a constant load)."""
+        return float(0.5 * (self.u_high[-1] - self.u_low[-1]).max())
+
+    @property
+    def xi_at_max(self) -> float:
+        """ξ [m] where u_total_max occurs."""
+        return float(self.xi[np.argmax(self.envelope)])
+
+    @property
+    def xi_at_N_max(self) -> float:
+        """ξ [m] where N_total_max occurs."""
+        return float(self.xi[np.argmax(self.force_envelope)])
+
+    @property
+    def period_change(self) -> float:
+        """The relative change of max|u| and of max|N| (the larger) from the last period but
+        one to the last: 0 once the response near the train is periodic."""
+        if len(self.u_high) < 2:
+            return math.nan
+        changes = []
+        for high, low in ((self.u_high, self.u_low), (self.force_high, self.force_low)):
+            peaks = np.maximum(high, -low).max(axis=1)
+            changes.append(abs(peaks[-1] - peaks[-2]) / peaks[-1] if peaks[-1] > 0 else 0.0)
+        return float(max(changes))
+
+
+def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: float,
+                 stiffness: float, loaded_stiffness: float, courant: float = 0.9):
+    """dt [s], time steps and nodes of a passage over *travel* [m] (see
+    :func:`integrate_passage`): known before anything is allocated."""
+    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
+    wave_speed = math.sqrt(ea / mass)
+    dt = 2 * courant / math.sqrt(4 * wave_speed**2 / dx**2
+                                 + max(stiffness, loaded_stiffness) / mass)
+    steps = int(math.ceil(travel / float(case.speed[0]) / dt))
+    nodes = int(math.ceil((travel + 2 * float(case.half_length[0]) + behind + ahead) / dx)) + 1
+    return dt, steps, nodes
 
 
 def integrate_passage(case: Cases, *, travel: float, load: str = "uniform",
@@ -132,7 +207,7 @@ def integrate_passage(case: Cases, *, travel: float, load: str = "uniform",
                       ahead: float = 900.0, ramp: float = 0.3, courant: float = 0.9,
                       record_periods: int = 2) -> TimeDomainResult:
     """Run the train of *case* over *travel* [m] of track from rest and record the last
-    *record_periods* periods of its varying load (or 0.1 s if it has none).
+    *record_periods* periods of its varying load (or of 0.05 s each if it has none).
 
     Parameters
     ----------
@@ -175,35 +250,31 @@ def integrate_passage(case: Cases, *, travel: float, load: str = "uniform",
     else:
         stiffness, loaded_stiffness = unloaded.stiffness, loaded.stiffness
         plastic, loaded_plastic = unloaded.plastic_resistance, loaded.plastic_resistance
-    wave_speed = math.sqrt(ea / mass)
-    dt = 2 * courant / math.sqrt(4 * wave_speed**2 / dx**2
-                                 + max(stiffness, loaded_stiffness) / mass)
-    duration = travel / speed
-    steps = int(math.ceil(duration / dt))
-    x0 = -half - behind
-    nodes = int(math.ceil((travel + 2 * half + behind + ahead) / dx)) + 1
+    dt, steps, nodes = passage_grid(case, travel, dx, behind, ahead, stiffness,
+                                    loaded_stiffness, courant)
     if steps * nodes > MAX_UPDATES:
         raise ValueError(f"{steps:,} steps × {nodes:,} nodes is more than {MAX_UPDATES:,} node "
                          "updates; shorten the travel or coarsen dx")
     omega = float(case.omega[0])
-    record = record_periods * 2 * math.pi / omega if omega > 0 else 0.1
-    record_from = max(steps - int(math.ceil(record / dt)), 0)
+    period = 2 * math.pi / omega if omega > 0 else 0.05
+    period_steps = max(int(math.ceil(period / dt)), 1)
+    record_from = max(steps - record_periods * period_steps, 0)
     bins = int(round(2 * (half + window) / dx)) + 1
-    envelope = np.zeros(bins)
-    force_envelope = np.zeros(bins)
-    final = np.zeros(bins)
-    _march(x0, dx, nodes, steps, dt, ea, mass, float(case.foundation_damping[0]),
+    u_high, force_high = np.full((2, record_periods, bins), -np.inf)
+    u_low, force_low = np.full((2, record_periods, bins), np.inf)
+    final, final_slip = np.zeros((2, bins))
+    _march(-half - behind, dx, nodes, steps, dt, ea, mass, float(case.foundation_damping[0]),
            float(case.loaded_damping[0]), stiffness, loaded_stiffness, plastic, loaded_plastic,
            float(case.theta0[0]), float(case.dtheta[0]), omega, half, speed,
-           ramp, record_from, -half - window, bins, envelope, force_envelope, final)
+           ramp, record_from, period_steps, -half - window, u_high, u_low, force_high,
+           force_low, final, final_slip)
     xi = -half - window + dx * np.arange(bins)
     # The window's rear end holds track the whole train passed over from rest only once the
     # train has run beyond its start by its length and the window.
     passed = travel > 2 * half + window
-    return TimeDomainResult(xi=xi, envelope=envelope, force_envelope=force_envelope,
-                            final=final, u_total_max=float(envelope.max()),
-                            N_total_max=float(force_envelope.max()),
-                            residual_creep=float(final[0]) if passed else math.nan,
+    return TimeDomainResult(xi=xi, u_high=u_high, u_low=u_low, force_high=force_high,
+                            force_low=force_low, final=final,
+                            residual_creep=float(final_slip[0]) if passed else math.nan,
                             steps=steps, dt=dt)
 
 
