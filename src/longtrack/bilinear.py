@@ -104,7 +104,8 @@ class BilinearSteadyState:
 def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
                           damping: float, half_length: float, load: float,
                           unloaded: Bilinear, loaded: Bilinear | None = None,
-                          ahead: float = 400.0, behind: float = 600.0, step: float = 0.25,
+                          loaded_damping: float | None = None, ahead: float = 400.0,
+                          behind: float = 600.0, step: float = 0.25,
                           tolerance: float = 1e-10, max_iterations: int = 1000
                           ) -> BilinearSteadyState:
     """Steady response to a constant load *load* [N/m] over |ξ| ≤ *half_length* [m].
@@ -112,9 +113,11 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
     Parameters
     ----------
     axial_stiffness, mass, speed, damping : float
-        EA [N], m [kg/m], v [m/s] (below v_cr), c [N·s/m²] (the same everywhere).
+        EA [N], m [kg/m], v [m/s] (below v_cr), c [N·s/m²] (outside the train).
     unloaded, loaded : Bilinear
         The resistance outside and under the train (loaded defaults to unloaded).
+    loaded_damping : float, optional
+        c_L [N·s/m²] under the train (default: *damping*).
     ahead, behind : float
         How far the grid reaches ahead of and behind the train [m].
     step : float
@@ -139,9 +142,11 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
     plastic = unloaded.plastic_resistance + under * (loaded.plastic_resistance
                                                      - unloaded.plastic_resistance)
     q = load * under
+    viscous = (damping + under * ((damping if loaded_damping is None else loaded_damping)
+                                  - damping))[1:-1] * speed / (2 * h)
     # D u'' + c v u': central differences.  Rows: behind u' = 0, ahead u = 0.
-    upper = effective / h**2 + damping * speed / (2 * h)
-    lower = effective / h**2 - damping * speed / (2 * h)
+    upper = effective / h**2 + viscous
+    lower = effective / h**2 - viscous
     diagonal = -2 * effective / h**2
 
     def operator(u):
