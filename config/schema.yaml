@@ -53,11 +53,18 @@ $defs:
   loaded_track:
     type: object
     additionalProperties: false
-    description: "foundation under the train (foundation loaded_unloaded); each value defaults to the study's unloaded k, c"
+    description: "foundation under the train (foundation loaded_unloaded or bilinear); each value defaults to the study's unloaded k, c"
     properties:
       k_kN_m2: {$ref: "#/$defs/positive", description: "loaded-track stiffness k_L [kN/m²]"}
       c_Ns_m2: {$ref: "#/$defs/nonnegative", description: "loaded-track damping c_L [N·s/m²]"}
   tolerance: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 0.1}
+  time_domain_solver:
+    type: object
+    additionalProperties: false
+    description: "the nonlinear solver's passage of the train in the time domain (varying load on the bilinear track)"
+    properties:
+      travel_m: {type: number, exclusiveMinimum: 0, maximum: 5000, description: "how far the train runs over the track [m]; at least its length + 300 m (the residual creep is read there)"}
+      dx_m: {type: number, exclusiveMinimum: 0.05, maximum: 5, description: "grid spacing [m] (the estimate compares it with twice it)"}
   error_bound:
     type: number
     exclusiveMinimum: 0
@@ -97,7 +104,8 @@ $defs:
       c_Ns_m2: {$ref: "#/$defs/nonnegative_axis", description: "foundation damping c [N·s/m²]"}
       Ls_m: {$ref: "#/$defs/positive_axis", description: "imperfection length L_s [m]"}
       mass: {type: array, minItems: 1, items: {type: string}, description: "mass variant names"}
-      solver: {type: string, default: closed, description: "a registered solver: closed, spectral, paper"}
+      solver: {type: string, default: closed, description: "a registered solver, nonlinear for the bilinear foundation: closed, spectral, paper, nonlinear"}
+      time_domain: {$ref: "#/$defs/time_domain_solver"}
       load:
         default: uniform
         description: "a registered load model over the train: uniform, axles, axles_phased, distributed_phased"
@@ -187,6 +195,7 @@ properties:
       tolerance: {$ref: "#/$defs/tolerance", default: 1.0e-4}
       error_bound: {$ref: "#/$defs/error_bound", default: 0.1}
       paper_mode: {$ref: "#/$defs/paper_mode"}
+      time_domain: {$ref: "#/$defs/time_domain_solver"}
   chunk_size: {$ref: "#/$defs/chunk_size", default: 20000}
   max_cases: {type: integer, minimum: 1, default: 1000000000, description: "largest number of cases a study may have"}
   max_profile_points: {type: integer, minimum: 1, default: 10000000, description: "largest number of rows (cases x points) of a study's profiles"}
@@ -197,7 +206,7 @@ properties:
     additionalProperties: {type: string}
     description: >
       role -> study name: which study plays which part of the report (roles: fig1, fig2,
-      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded; rms, an irregularity study; longtrack.roles).  A role not
+      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded, bilinear; rms, an irregularity study; longtrack.roles).  A role not
       named here is played by the study of the same name, if there is one.
   studies:
     type: object

@@ -24,11 +24,11 @@ from longtrack.pipeline import drawable_figures, figure_inputs, script_modules
 from longtrack.registry import Registry, UnknownNameError
 from longtrack.roles import ROLES, bind_roles
 from longtrack.study import (
-    COLUMN_UNITS,
     ConfigError,
     merge_study,
     study_cases,
     study_settings,
+    study_units,
     write_chunk,
 )
 
@@ -144,7 +144,8 @@ def test_study_columns_are_the_parameter_table():
                             SCHEMA)
     frame = study_cases(study_settings(config, "fig2"), 0, 3)
     assert list(frame.columns) == ["case_id", *(p.column for p in PARAMETERS)]
-    assert list(COLUMN_UNITS)[1:len(PARAMETERS) + 1] == [p.column for p in PARAMETERS]
+    units = study_units(study_settings(config, "fig2"))
+    assert list(units)[1:len(PARAMETERS) + 1] == [p.column for p in PARAMETERS]
     # Hand-derived: k = 6000 kN/m² → 6e6 N/m²; ω = 2π·(60/3.6)/0.3; θ₀ = 0.2·24220;
     # Δθ = 0.2·2·10e-6·1.2e9 = 4800 N/m.
     first = frame.iloc[0]

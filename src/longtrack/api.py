@@ -49,7 +49,7 @@ def summarise_cases(cases: Cases, solver: str = "closed", *, load: LoadDistribut
 
 def _check_foundation(cases: Cases, method) -> None:
     """A solver given cases with a loaded stretch of their own must be able to solve it."""
-    if cases.segmented.any() and "loaded_unloaded" not in method.foundations:
+    if cases.segmented.any() and not {"loaded_unloaded", "bilinear"} & set(method.foundations):
         raise ValueError(f"the {method.name} solver takes a uniform foundation; cases with a "
                          "loaded track under the train (loaded_unloaded) need the closed "
                          "solver")

@@ -25,6 +25,7 @@ from .model import (
     imperfection_wavenumber,
     load_frequency,
 )
+from .resistance import DEFAULT_ELASTIC_LIMIT
 
 __all__ = ["Cases", "Roots", "Prepared", "prepare", "characteristic_roots", "STATUS_OK",
            "STATUS_SUPERCRITICAL", "STATUS_RESONANT", "STATUS_UNRESOLVED"]
@@ -39,7 +40,7 @@ STATUS_RESONANT = "resonant"
 STATUS_UNRESOLVED = "unresolved"
 
 _POSITIVE = ("youngs_modulus", "rail_area", "mass_per_length", "foundation_stiffness",
-             "half_length", "loaded_stiffness")
+             "half_length", "loaded_stiffness", "elastic_limit")
 _NONNEGATIVE = ("speed", "foundation_damping", "omega", "imperfection_wavenumber",
                 "loaded_damping")
 
@@ -65,6 +66,9 @@ class Cases:
     loaded_stiffness : k_L, foundation stiffness under the train [N/m²] (UIC 774-3's loaded
         track, :mod:`longtrack.segmented`); None: the same as k (the paper's uniform track).
     loaded_damping : c_L, foundation damping under the train [N·s/m²]; None: the same as c.
+    elastic_limit : u₀, elastic limit of the track's resistance [m] (UIC 774-3, default 2 mm):
+        the bilinear track slips at r_max = k·u₀ (k_L·u₀ under the train); the linear
+        foundations hold while max|u| ≤ u₀.
     """
 
     speed: np.ndarray
@@ -80,6 +84,7 @@ class Cases:
     imperfection_wavenumber: np.ndarray = 0.0
     loaded_stiffness: np.ndarray | None = None
     loaded_damping: np.ndarray | None = None
+    elastic_limit: np.ndarray = DEFAULT_ELASTIC_LIMIT
 
     def __post_init__(self) -> None:
         if self.loaded_stiffness is None:

@@ -13,8 +13,7 @@ import sys
 import numpy as np
 
 from . import __version__
-from .api import solve_case
-from .bilinear import bilinear_steady_state
+from .api import solve_case, summarise_cases
 from .foundations import FOUNDATIONS
 from .irregularity import BANDS, DEFAULT_PEAK_FACTOR, SPECTRA, band, rms_response
 from .loads import LOADS
@@ -27,11 +26,10 @@ from .model import (
     varying_load_amplitude,
 )
 from .parameters import KMH, PARAMETERS, cases_from_columns, complete_columns
-from .resistance import Bilinear, stress_utilisation
+from .resistance import stress_utilisation
 from .solvers import SOLVERS
 from .spectral import PAPER_DISCRETISATION
 from .study import paper_config
-from .timedomain import integrate_passage
 
 __all__ = ["main", "build_parser"]
 
@@ -120,12 +118,15 @@ def build_parser() -> argparse.ArgumentParser:
              + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
                "loaded one's (default: the same); bilinear: the constant load as a steady "
                "state, a varying one in the time domain over --travel")
-    add("--travel", type=_number(0.0, inclusive=False), default=600.0,
+    add("--travel", type=_number(0.0, inclusive=False), default=SolverOptions.travel,
         help="--foundation bilinear with a varying load: how far the train runs in the time "
-             "domain [m] (600)")
-    add("--solver", choices=SOLVERS.names(), default="closed",
+             f"domain [m] ({SolverOptions.travel:g})")
+    add("--dx", type=_number(0.0, inclusive=False), default=SolverOptions.grid_spacing,
+        help=f"its grid spacing [m] ({SolverOptions.grid_spacing:g})")
+    add("--solver", choices=SOLVERS.names(), default=None,
         help="method: " + "; ".join(f"{name}: {solver.description}"
-                                    for name, solver in SOLVERS.items()) + " (closed)")
+                                    for name, solver in SOLVERS.items())
+             + " (closed; nonlinear for --foundation bilinear)")
     add("--tol", type=_number(0.0, inclusive=False), default=1e-4,
         help="relative tolerance, spectral (1e-4)")
     add("--paper-mode", action="store_true",
@@ -188,6 +189,8 @@ def _case(args):
 
 def _solve(args) -> int:
     try:
+        if args.solver is None:
+            args.solver = "nonlinear" if args.foundation == "bilinear" else "closed"
         if args.tol >= 1:
             raise ValueError(f"--tol must be below 1, got {args.tol}")
         if args.paper_mode and "discretisation" not in SOLVERS[args.solver].options:
@@ -200,15 +203,21 @@ def _solve(args) -> int:
         if args.solver == "paper" and not LOADS[args.load].in_phase:
             raise ValueError(f"the paper solver takes a load in phase along the train, not "
                              f"--load {args.load}; use --solver closed or spectral")
+        takes = SOLVERS[args.solver].loads
+        if takes is not None and args.load not in takes:
+            raise ValueError(f"the {args.solver} solver takes --load {', '.join(takes)}, not "
+                             f"--load {args.load}")
         loaded = [flag for flag, value in (("--k-loaded", args.k_loaded),
                                            ("--c-loaded", args.c_loaded)) if value is not None]
         if loaded and args.foundation == "uniform":
             raise ValueError(f"{loaded[0]} goes with --foundation loaded_unloaded or bilinear")
-        if args.foundation == "bilinear":
-            return _bilinear(args)
         if args.foundation not in SOLVERS[args.solver].foundations:
+            able = [name for name, solver in SOLVERS.items()
+                    if args.foundation in solver.foundations]
             raise ValueError(f"the {args.solver} solver cannot solve --foundation "
-                             f"{args.foundation}; use --solver closed")
+                             f"{args.foundation}; use --solver {' or '.join(able)}")
+        if args.solver == "nonlinear":
+            return _nonlinear(args)
         cases = _case(args)
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
@@ -220,8 +229,7 @@ def _solve(args) -> int:
         print(f"longtrack solve: error: {error}", file=sys.stderr)
         return 2
     positions = load.axle_positions
-    elastic_limit = float(args.elastic_limit if args.elastic_limit is not None
-                          else _paper_defaults()["elastic_limit"])
+    elastic_limit = float(cases.elastic_limit[0])
     area = float(cases.rail_area[0])
     result = {**solution.to_dict(), "load": args.load,
               "axle_positions_m": None if positions is None else list(positions),
@@ -321,85 +329,67 @@ def _rms(args) -> int:
     return 0 if result.status == "ok" else 1
 
 
-def _bilinear(args) -> int:
-    """The constant load on the bilinear track (UIC 774-3): moving-frame steady state."""
+def _nonlinear(args) -> int:
+    """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
+    moving-frame steady state, a varying load's passage over --travel metres."""
     cases = _case(args)
-    if args.load != "uniform" or args.solver != "closed":
-        raise ValueError("--foundation bilinear takes --load uniform and no --solver")
-    limit = float(args.elastic_limit if args.elastic_limit is not None
-                  else _paper_defaults()["elastic_limit"])
-    stiffness, loaded_stiffness = float(cases.foundation_stiffness[0]), float(
-        cases.loaded_stiffness[0])
-    unloaded, loaded = Bilinear(stiffness * limit, limit), Bilinear(loaded_stiffness * limit,
-                                                                    limit)
-    if cases.dtheta[0] != 0:
-        return _bilinear_in_time(args, cases, unloaded, loaded, limit)
-    if cases.loaded_damping[0] != cases.foundation_damping[0]:
-        raise ValueError("--foundation bilinear takes one damping --c (no --c-loaded)")
-    state = bilinear_steady_state(
-        axial_stiffness=float(cases.axial_stiffness[0]), mass=float(cases.mass_per_length[0]),
-        speed=float(cases.speed[0]), damping=float(cases.foundation_damping[0]),
-        half_length=float(cases.half_length[0]), load=float(cases.theta0[0]),
-        unloaded=unloaded, loaded=loaded)
+    options = SolverOptions(travel=args.travel, grid_spacing=args.dx)
+    summary = summarise_cases(cases, "nonlinear", options=options)
+    value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
+    status = str(summary["status"][0])
+    limit = float(cases.elastic_limit[0])
     area = float(cases.rail_area[0])
-    force = state.rail_force
+    varying = float(cases.dtheta[0]) != 0 and float(cases.omega[0]) != 0
     result = {
-        "foundation": "bilinear", "v_m_s": float(cases.speed[0]),
-        "k_N_m2": stiffness, "k_loaded_N_m2": loaded_stiffness,
-        "c_Ns_m2": float(cases.foundation_damping[0]), "theta0_N_m": float(cases.theta0[0]),
-        "elastic_limit_m": limit, "r_max_N_m": stiffness * limit,
-        "r_max_loaded_N_m": loaded_stiffness * limit,
-        "u_static_max_m": float(np.max(np.abs(state.displacement))),
-        "beyond_elastic_limit": bool(np.max(np.abs(state.displacement)) > limit),
-        "N_static_max_N": float(np.max(np.abs(force))),
-        "rail_stress_max_Pa": float(np.max(np.abs(force))) / area,
-        "stress_utilisation": float(stress_utilisation(max(float(-np.min(force)), 0.0),
-                                                       max(float(np.max(force)), 0.0), area)),
-        "residual_creep_m": state.residual_creep, "residual": state.residual,
-        "iterations": state.iterations, "status": state.status,
+        "solver": "nonlinear", "foundation": "bilinear",
+        "method": "time domain" if varying else "moving-frame steady state",
+        "travel_m": args.travel if varying else None, "dx_m": args.dx if varying else None,
+        "v_m_s": float(cases.speed[0]), "k_N_m2": float(cases.foundation_stiffness[0]),
+        "k_loaded_N_m2": float(cases.loaded_stiffness[0]),
+        "c_Ns_m2": float(cases.foundation_damping[0]),
+        "c_loaded_Ns_m2": float(cases.loaded_damping[0]), "theta0_N_m": float(cases.theta0[0]),
+        "dtheta_N_m": float(cases.dtheta[0]), "omega_rad_s": float(cases.omega[0]),
+        "elastic_limit_m": limit, "r_max_N_m": float(cases.foundation_stiffness[0]) * limit,
+        "r_max_loaded_N_m": float(cases.loaded_stiffness[0]) * limit,
+        **{f"{name}_{unit}": value[name] for name, unit in (
+            ("u_static_max", "m"), ("u_dyn_amp_max", "m"), ("u_total_max", "m"),
+            ("xi_at_max", "m"), ("N_static_max", "N"), ("N_total_max", "N"),
+            ("xi_at_N_max", "m"), ("N_tension_max", "N"), ("N_compression_max", "N"),
+            ("residual_creep", "m"))},
+        "beyond_elastic_limit": bool(value["u_total_max"] > limit),
+        "rail_stress_max_Pa": value["N_total_max"] / area,
+        "stress_utilisation": float(stress_utilisation(value["N_compression_max"],
+                                                       value["N_tension_max"], area)),
+        **{name: value[name] for name in ("error_estimate", "force_error_estimate",
+                                          "grid_change", "period_change")},
+        "status": status,
     }
+    result = {key: None if isinstance(item, float) and math.isnan(item) else item
+              for key, item in result.items()}
     if args.json:
         print(json.dumps(result, indent=2))
-    else:
-        _print_table((
-                ("foundation", "bilinear", ""),
-                ("max |u₀| (constant load)", f"{result['u_static_max_m'] * 1e3:.4f}", "mm"),
-                ("beyond u₀", f"{result['beyond_elastic_limit']} ({limit * 1e3:g} mm)", ""),
-                ("max |N₀|", f"{result['N_static_max_N'] / 1e3:.2f}", "kN"),
-                ("stress utilisation (72/92 N/mm²)", f"{result['stress_utilisation']:.3f}", ""),
-                ("residual creep", f"{result['residual_creep_m'] * 1e3:.4f}", "mm"),
-                ("status", state.status, "")))
-    return 0 if state.status == "ok" else 1
+        return 0 if status == "ok" else 1
 
+    def shown(key, scale, form):
+        return "—" if result[key] is None else format(result[key] * scale, form)
 
-def _bilinear_in_time(args, cases, unloaded, loaded, limit) -> int:
-    """The varying load on the bilinear track: the train's passage over --travel metres in the
-    time domain (longtrack.timedomain), recorded over its last two load periods."""
-    result = integrate_passage(cases, travel=args.travel, unloaded=unloaded, loaded=loaded)
-    area = float(cases.rail_area[0])
-    out = {
-        "foundation": "bilinear", "method": "time domain", "travel_m": args.travel,
-        "v_m_s": float(cases.speed[0]), "k_N_m2": unloaded.stiffness,
-        "k_loaded_N_m2": loaded.stiffness, "elastic_limit_m": limit,
-        "r_max_N_m": unloaded.plastic_resistance, "r_max_loaded_N_m": loaded.plastic_resistance,
-        "u_total_max_m": result.u_total_max, "N_total_max_N": result.N_total_max,
-        "beyond_elastic_limit": bool(result.u_total_max > limit),
-        "rail_stress_max_Pa": result.N_total_max / area,
-        "residual_creep_m": None if math.isnan(result.residual_creep) else result.residual_creep,
-        "steps": result.steps, "dt_s": result.dt,
-    }
-    if args.json:
-        print(json.dumps(out, indent=2))
-        return 0
-    creep = ("— (travel too short)" if out["residual_creep_m"] is None
-             else f"{out['residual_creep_m'] * 1e3:.4f}")
-    _print_table((("foundation", "bilinear, time domain", ""),
-                              ("travel", f"{args.travel:g}", "m"),
-                              ("max |u| (last two periods)", f"{result.u_total_max * 1e3:.4f}",
-                               "mm"),
-                              ("max |N|", f"{result.N_total_max / 1e3:.2f}", "kN"),
-                              ("residual creep", creep, "mm")))
-    return 0
+    _print_table((
+        ("solver", f"nonlinear ({result['method']})", ""),
+        ("foundation", f"bilinear, r_max {result['r_max_N_m'] / 1e3:g} / "
+                       f"{result['r_max_loaded_N_m'] / 1e3:g} kN/m outside / under the train",
+         ""),
+        *((("travel", f"{args.travel:g}", "m"),) if varying else ()),
+        ("max |u₀| (constant load)", shown("u_static_max_m", 1e3, ".4f"), "mm"),
+        ("max |u| total", shown("u_total_max_m", 1e3, ".4f"), "mm"),
+        ("beyond u₀", f"{result['beyond_elastic_limit']} ({limit * 1e3:g} mm)", ""),
+        ("max |N| total", shown("N_total_max_N", 1e-3, ".2f"), "kN"),
+        ("stress utilisation (72/92 N/mm²)", shown("stress_utilisation", 1, ".3f"), ""),
+        ("residual creep", shown("residual_creep_m", 1e3, ".4f"), "mm"),
+        ("error estimate, displacement", shown("error_estimate", 1, ".2e"), "relative"),
+        ("error estimate, rail force", shown("force_error_estimate", 1, ".2e"), "relative"),
+        ("change over the last period", shown("period_change", 1, ".2e"), "relative"),
+        ("status", status, "")))
+    return 0 if status == "ok" else 1
 
 
 def _print_table(rows) -> None:

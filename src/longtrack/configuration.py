@@ -98,6 +98,18 @@ def check_irregularity(config: dict, name: str) -> None:
                           "(one job); shorten its axes")
 
 
+def _check_travel(settings: dict, name: str) -> None:
+    """A passage in the time domain must run the train past its start by its length and the
+    300 m behind it where the residual creep is read."""
+    travel = settings["time_domain"]["travel_m"]
+    needed = settings["train"]["length_m"] + 300.0
+    if not travel > needed:
+        raise ConfigError(
+            f"studies.{name}.time_domain.travel_m (or solver.time_domain.travel_m): {travel:g} m "
+            f"must be more than the train's length + 300 m = {needed:g} m (the residual creep "
+            "is read 300 m behind the train)")
+
+
 def check_config(config: dict) -> None:
     """Checks the schema cannot make: axis ranges, mass variant names, the registered solver,
     load and foundation names (and that the load fits the train), the report's roles.  Raises
@@ -136,10 +148,19 @@ def check_config(config: dict) -> None:
             raise ConfigError(
                 f"studies.{name}.solver: the paper solver's real Fourier series takes a load "
                 f"in phase along the train, not {phased[0]!r}; use closed or spectral")
-        if settings["loaded_track"] and settings["foundation"] != "loaded_unloaded":
+        if settings["loaded_track"] and settings["foundation"] not in ("loaded_unloaded",
+                                                                       "bilinear"):
             raise ConfigError(
-                f"studies.{name}.loaded_track: goes with foundation: loaded_unloaded, not "
-                f"{settings['foundation']!r}")
+                f"studies.{name}.loaded_track: goes with foundation: loaded_unloaded or "
+                f"bilinear, not {settings['foundation']!r}")
+        refused = [str(load) for load in settings["axes"]["load"]
+                   if solver.loads is not None and load not in solver.loads]
+        if refused:
+            raise ConfigError(
+                f"studies.{name}.load: solver {solver.name!r} takes the load "
+                f"{', '.join(solver.loads)}, not {refused[0]!r}")
+        if "travel" in solver.options:
+            _check_travel(settings, name)
         if settings["foundation"] not in solver.foundations:
             raise ConfigError(
                 f"studies.{name}.foundation: solver {solver.name!r} cannot solve the "

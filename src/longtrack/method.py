@@ -43,14 +43,26 @@ class SolverOptions:
         Largest error estimate [–] a fixed discretisation may have and its case still be
         'ok' (default 10 %; ``math.inf`` for studies of the error itself); a non-finite
         estimate is never 'ok'.
+    travel : float
+        How far the train runs over the track in the time domain [m] (nonlinear solver).
+    grid_spacing : float
+        Grid spacing dx of the time domain [m] (nonlinear solver).
     """
 
     tolerance: float = 1e-4
     discretisation: Discretisation | None = None
     p1: str = "corrected"
     error_bound: float = 0.1
+    travel: float = 600.0
+    grid_spacing: float = 0.5
 
     def __post_init__(self) -> None:
+        for name in ("travel", "grid_spacing"):
+            value = float(getattr(self, name))
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0 m, got "
+                                 f"{getattr(self, name)!r}")
+            object.__setattr__(self, name, value)
         tolerance = float(self.tolerance)
         if not (math.isfinite(tolerance) and 0 < tolerance < 1):
             raise ValueError(f"tolerance must be a number in (0, 1), got {self.tolerance!r}")
@@ -115,9 +127,13 @@ class Solver:
         Every status its summaries may carry besides 'ok'.
     foundations : tuple of str
         Foundation models (:data:`longtrack.foundations.FOUNDATIONS`) it can solve.
+    loads : tuple of str or None
+        Load models (:data:`longtrack.loads.LOADS`) it can take; None: every one.
     estimates : tuple of str
         Every error estimate (and discretisation fact) its summaries carry: each is a column of
         a study table.
+    units : dict
+        Unit of each estimate that is not a relative one ('relative' otherwise).
     """
 
     name = ""
@@ -125,7 +141,13 @@ class Solver:
     options: tuple[str, ...] = ()
     statuses: tuple[str, ...] = ()
     foundations: tuple[str, ...] = ("uniform",)
+    loads: tuple[str, ...] | None = None
     estimates: tuple[str, ...] = ("error_estimate", "force_error_estimate")
+    units: dict[str, str] = {}
+
+    def estimate_units(self) -> dict[str, str]:
+        """Estimate column → unit, in column order."""
+        return {name: self.units.get(name, "relative") for name in self.estimates}
 
     def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
         """Summary scalars of every case (one row per case); see

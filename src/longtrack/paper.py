@@ -26,6 +26,7 @@ from .loads import LoadDistribution
 from .method import P1_FORMS, SingleCase, Solver, SolverOptions, evaluate_profiles
 from .solution import SUMMARY_FIELDS, summarise
 from .spectral import (
+    DISCRETISATION_UNITS,
     ESTIMATES,
     PAPER_DISCRETISATION,
     STATUS_ERROR_ABOVE_BOUND,
@@ -160,6 +161,7 @@ class PaperSolver(Solver):
     statuses = ("supercritical", "resonant", STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
                 STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
+    units = DISCRETISATION_UNITS
 
     def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
         rows = [self._summary(cases.subset([i]), load, options)[0] for i in range(len(cases))]

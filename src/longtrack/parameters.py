@@ -154,7 +154,7 @@ PARAMETERS: tuple[Parameter, ...] = (
               cli_flag="--c-loaded"),
     Parameter("elastic_limit", "m", "u₀", "elastic limit u₀ of the track's resistance (UIC "
               "774-3): the linear model holds while max|u| ≤ u₀",
-              setting=("resistance", "elastic_limit_m"), cli_flag="--u0"),
+              field="elastic_limit", setting=("resistance", "elastic_limit_m"), cli_flag="--u0"),
 )
 
 def axis_parameters() -> tuple[Parameter, ...]:

@@ -23,6 +23,9 @@ STATUSES: dict[str, str] = {
     "error_above_bound": "the error estimate of a fixed discretisation is above the bound "
                          "(solver.error_bound) or not finite",
     "unresolved": "the case needs more resolution than the caps on work and memory allow",
+    "not_periodic": "the time-domain response near the train still changes from one load "
+                    "period to the next by more than the error bound (the track keeps slipping)",
+    "at_rest": "v = 0: the bilinear track's solver needs a moving train",
 }
 
 #: Summary scalars per case: name → (unit, meaning).  These are the Parquet columns of a study.

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from .closed import ClosedSolver
 from .method import Solver
+from .nonlinear import NonlinearSolver
 from .paper import PaperSolver
 from .registry import Registry
 from .spectral import SpectralSolver
@@ -18,4 +19,5 @@ SOLVERS: Registry[Solver] = Registry("solver", {
     "closed": ClosedSolver(),
     "spectral": SpectralSolver(),
     "paper": PaperSolver(),
+    "nonlinear": NonlinearSolver(),
 })

@@ -33,6 +33,7 @@ __all__ = ["Discretisation", "PAPER_DISCRETISATION", "wavenumbers", "symbol",
            "choose_discretisation", "summarise_spectral", "SpectralSeries", "tail_bound",
            "NoDecayError", "STATUS_NO_DECAY", "STATUS_PERIOD_TOO_SHORT",
            "STATUS_TOLERANCE_NOT_MET", "STATUS_ERROR_ABOVE_BOUND", "ESTIMATES", "SpectralSolver",
+           "DISCRETISATION_UNITS",
            "series_load"]
 
 #: c = 0 above cut-off: waves never decay, so no period is long enough (use the closed form).
@@ -49,6 +50,8 @@ STATUS_ERROR_ABOVE_BOUND = "error_above_bound"
 #: period λ [m] and number of modes n it used.
 ESTIMATES = ("error_estimate", "force_error_estimate", "wrap_error", "truncation_error",
              "force_wrap_error", "force_truncation_error", "period", "modes")
+#: Units of the discretisation facts among them (the errors are relative).
+DISCRETISATION_UNITS = {"period": "m", "modes": "-"}
 
 #: Largest number of modes the automatic choice may take (and a fixed one may have): it
 #: bounds every case's work and memory (FFT of 4·MAX_MODES points for the wrap estimate).
@@ -457,6 +460,7 @@ class SpectralSolver(Solver):
     statuses = ("supercritical", "resonant", STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
                 STATUS_TOLERANCE_NOT_MET, STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
+    units = DISCRETISATION_UNITS
 
     def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
         return summarise_spectral(cases, load, tolerance=options.tolerance,

@@ -47,14 +47,14 @@ from .parameters import (
 from .resistance import CHECK_FIELDS, DEFAULT_ELASTIC_LIMIT, code_checks
 from .solution import SUMMARY_FIELDS
 from .solvers import SOLVERS
-from .spectral import ESTIMATES, PAPER_DISCRETISATION, Discretisation
+from .spectral import PAPER_DISCRETISATION, Discretisation
 
 __all__ = [
     "ConfigError", "paper_config", "complete_config", "check_values",
     "study_settings",
     "study_size", "chunk_count", "axis_values", "study_cases", "solve_range", "solve_chunk",
     "profiles_table", "write_parquet", "merge_study", "write_chunk", "chunk_problem",
-    "summary_problem", "config_fingerprint", "chunk_range", "COLUMN_UNITS", "PROFILE_UNITS",
+    "summary_problem", "config_fingerprint", "chunk_range", "study_units", "PROFILE_UNITS",
     "default_studies", "cases_from_frame", "solve_row", "solver_options", "study_load",
     "study_columns", "at_imperfection_length", "base_settings", "RESERVED_NAMES",
     "MAX_NAME_LENGTH",
@@ -62,24 +62,28 @@ __all__ = [
 
 #: Settings a study may override (the rest of its keys are its own).
 OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
-               "error_bound", "paper_mode", "chunk_size", "resistance", "loaded_track")
+               "error_bound", "paper_mode", "time_domain", "chunk_size", "resistance",
+               "loaded_track")
 
-#: Unit of every column a study's summary table may have (written into the Parquet schema);
-#: the estimate columns are those of the study's solver (:attr:`Solver.estimates`).
-COLUMN_UNITS = {
+#: Units of the columns every study's summary table starts with, and ends with; between them
+#: the estimate columns of the study's solver (:meth:`Solver.estimate_units`).
+_LEADING_UNITS = {
     "case_id": "-", **parameter_units(), "omega0": "rad/s", "v_cr": "m/s",
     **{name: unit for name, (unit, _) in SUMMARY_FIELDS.items()},
-    **{name: "relative" for name in ESTIMATES if name not in ("period", "modes")},
-    "period": "m", "modes": "-", **{name: unit for name, (unit, _) in CHECK_FIELDS.items()},
-    "solver": "-", "status": "-",
 }
+_TRAILING_UNITS = {**{name: unit for name, (unit, _) in CHECK_FIELDS.items()},
+                   "solver": "-", "status": "-"}
+
+
+def study_units(settings: dict) -> dict[str, str]:
+    """Column → unit of the study's summary table, in column order."""
+    return {**_LEADING_UNITS, **SOLVERS[settings["solver"]].estimate_units(),
+            **_TRAILING_UNITS}
 
 
 def study_columns(settings: dict) -> list[str]:
     """The columns of the study's summary table, in order."""
-    estimates = SOLVERS[settings["solver"]].estimates
-    return [name for name in COLUMN_UNITS
-            if name not in ESTIMATES or name in estimates]
+    return list(study_units(settings))
 
 
 class ConfigError(ValueError):
@@ -98,7 +102,9 @@ def paper_config() -> dict:
                          "contact_stiffness_N_m": PAPER_IMPERFECTION.contact_stiffness,
                          "mu_v": PAPER_IMPERFECTION.load_factor},
         "solver": {"paper_mode": {"period_m": PAPER_DISCRETISATION.period,
-                                  "modes": PAPER_DISCRETISATION.modes}},
+                                  "modes": PAPER_DISCRETISATION.modes},
+                   "time_domain": {"travel_m": SolverOptions.travel,
+                                   "dx_m": SolverOptions.grid_spacing}},
         "resistance": {"elastic_limit_m": DEFAULT_ELASTIC_LIMIT},
     }
 
@@ -111,7 +117,8 @@ def complete_config(config: dict) -> dict:
         config[section] = {**defaults[section], **config.get(section, {})}
     config.setdefault("mass_variants_kg_m", defaults["mass_variants_kg_m"])
     solver = config.setdefault("solver", {})
-    solver["paper_mode"] = {**defaults["solver"]["paper_mode"], **solver.get("paper_mode", {})}
+    for part in ("paper_mode", "time_domain"):
+        solver[part] = {**defaults["solver"][part], **solver.get(part, {})}
     config["resistance"] = {**defaults["resistance"], **config.get("resistance", {})}
     return config
 
@@ -250,6 +257,7 @@ def study_settings(config: dict, name: str) -> dict:
         "tolerance": config["solver"]["tolerance"],
         "error_bound": config["solver"]["error_bound"],
         "paper_mode": dict(config["solver"]["paper_mode"]),
+        "time_domain": dict(config["solver"]["time_domain"]),
         "chunk_size": config["chunk_size"],
         "strict": config.get("strict", False),
         "loaded_track": dict(config.get("loaded_track") or {}),
@@ -297,7 +305,9 @@ def _discretisation(settings) -> Discretisation | None:
 def solver_options(settings: dict) -> SolverOptions:
     """The study's :class:`~longtrack.method.SolverOptions`."""
     return SolverOptions(tolerance=settings["tolerance"], discretisation=_discretisation(settings),
-                         error_bound=settings["error_bound"])
+                         error_bound=settings["error_bound"],
+                         travel=settings["time_domain"]["travel_m"],
+                         grid_spacing=settings["time_domain"]["dx_m"])
 
 
 def study_load(settings: dict, model: str, train_length: float | None = None
@@ -376,9 +386,8 @@ def solve_range(settings: dict, start: int, stop: int, name: str = "study") -> p
     frame = study_cases(settings, start, stop)
     summary = _summarise_by_load(settings, frame)
     columns = study_columns(settings)
-    for key in ("omega0", "v_cr", *SUMMARY_FIELDS, *ESTIMATES):
-        if key in columns:
-            frame[key] = np.asarray(summary[key], dtype=float)
+    for key in ("omega0", "v_cr", *SUMMARY_FIELDS, *SOLVERS[settings["solver"]].estimates):
+        frame[key] = np.asarray(summary[key], dtype=float)
     frame["solver"] = settings["solver"]
     frame["status"] = np.asarray(summary["status"]).astype(str)
     ok = frame["status"] == STATUS_OK
@@ -531,7 +540,7 @@ def write_chunk(settings: dict, index: int, name: str, fingerprint: str, path) -
     start = time.perf_counter()
     rows = solve_chunk(settings, index, name)
     first, stop = chunk_range(settings, index)
-    write_parquet(rows, path, COLUMN_UNITS,
+    write_parquet(rows, path, study_units(settings),
                   {"study": name, "config_sha256": fingerprint, "chunk": index, "start": first,
                    "stop": stop, "solve_seconds": time.perf_counter() - start})
     return len(rows)
@@ -588,8 +597,8 @@ def merge_study(settings: dict, name: str, fingerprint: str, paths, output, log=
                 "cases": study_size(settings), "solve_seconds": seconds}
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
-    schema = _schema_with_units(pq.read_schema(paths[0]).remove_metadata(), COLUMN_UNITS,
-                                metadata)
+    schema = _schema_with_units(pq.read_schema(paths[0]).remove_metadata(),
+                                study_units(settings), metadata)
     temporary = _temporary(output)
     try:
         with pq.ParquetWriter(temporary, schema, use_dictionary=_string_columns(schema),

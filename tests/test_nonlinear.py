@@ -1,0 +1,153 @@
+"""The solver of the bilinear track (longtrack.nonlinear) and the bilinear foundation in a study:
+the elastic limit against the closed forms, the estimates against the true error, statuses,
+and the config checks."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+import yaml
+from test_workflow import ROOT
+
+import longtrack as lt
+import longtrack.nonlinear as nonlinear
+from longtrack.api import summarise_cases
+from longtrack.bilinear import bilinear_steady_state
+from longtrack.cases import Cases
+from longtrack.closed import summarise_closed
+from longtrack.configuration import prepare_config
+from longtrack.loads import LOADS, UniformLoad
+from longtrack.method import SolverOptions
+from longtrack.resistance import Bilinear
+from longtrack.segmented import segmented_evaluator
+from longtrack.study import ConfigError, solve_range, study_settings, study_units
+
+SCHEMA = ROOT / "config" / "schema.yaml"
+TRACK = lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0)
+FAST = SolverOptions(travel=500.0, grid_spacing=1.0)
+
+
+def paper_case(speed_kmh=60.0, length=0.75, **changes) -> Cases:
+    case = Cases.from_model(TRACK, lt.PAPER_TRAIN, speed_kmh / 3.6,
+                            lt.Imperfection(length, 10e-6, 1.2e9, 0.2))
+    return dataclasses.replace(case, **changes)
+
+
+@pytest.mark.parametrize(("speed_kmh", "length"), [(60.0, 0.75), (200.0, 5.0)])
+def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(speed_kmh, length):
+    """u₀ = 1 m: the track never slips, so the passage is the linear problem.  Measured at
+    dx = 1 m: max|u| 3e-4 / 5e-5, U 5e-4 / 2e-4, max|N| 1.1 % / 1.8 % (first order at the
+    train's ends); the steady state's u₀, N₀ 4e-7, 4e-5.  Each error within the row's own
+    estimate, the displacement also within 0.5 %; no slip is left behind (exactly 0)."""
+    case = paper_case(speed_kmh, length, elastic_limit=1.0)
+    out = summarise_cases(case, "nonlinear", options=FAST)
+    closed = summarise_closed(case, UniformLoad())
+    assert out["status"][0] == "ok"
+    for name in ("u_static_max", "N_static_max"):
+        assert out[name][0] == pytest.approx(closed[name][0], rel=1e-4)
+    for name, estimate in (("u_total_max", "error_estimate"),
+                           ("u_dyn_amp_max", "error_estimate"),
+                           ("N_total_max", "force_error_estimate"),
+                           ("N_tension_max", "force_error_estimate"),
+                           ("N_compression_max", "force_error_estimate")):
+        error = abs(out[name][0] / closed[name][0] - 1)
+        assert error <= out[estimate][0], (name, error, out[estimate][0])
+    assert out["u_total_max"][0] == pytest.approx(closed["u_total_max"][0], rel=5e-3)
+    assert out["residual_creep"][0] == 0.0
+    assert 0 < out["period_change"][0] <= 2e-3
+
+
+def test_constant_load_is_the_steady_state_with_the_loaded_track_own_damping():
+    """Δθ = 0 goes to the moving-frame steady state.  Elastic, with k_L, c_L under the train
+    different from k, c, it converges to the loaded/unloaded closed form (an independent method)
+    at second order: measured 1.1e-5 of the peak at 0.25 m, 2.8e-6 at 0.125 m; taking c for c_L
+    would be 2.2e-4 off.  The solver's row: that peak, no oscillation, period_change 0."""
+    case = paper_case(60.0, dtheta=0.0, foundation_stiffness=1e7, loaded_stiffness=3e7,
+                      loaded_damping=40000.0, elastic_limit=1.0)
+    errors = []
+    for step in (0.25, 0.125):
+        state = bilinear_steady_state(
+            axial_stiffness=float(case.axial_stiffness[0]), mass=653.3, speed=60 / 3.6,
+            damping=9033.0, loaded_damping=40000.0, half_length=92.5,
+            load=float(case.theta0[0]), unloaded=Bilinear(1e7, 1.0),
+            loaded=Bilinear(3e7, 1.0), step=step)
+        (exact, _), = segmented_evaluator(case, UniformLoad())(state.xi[None, :], (0,))
+        peak = np.max(np.abs(exact))
+        errors.append(np.max(np.abs(state.displacement - exact[0].real)) / peak)
+    assert errors[0] <= 2e-5
+    assert errors[1] <= errors[0] / 3.5  # second order: a quarter
+    out = summarise_cases(case, "nonlinear", options=FAST)
+    assert out["status"][0] == "ok"
+    assert out["u_total_max"][0] == pytest.approx(peak, rel=2e-5)
+    assert out["u_dyn_amp_max"][0] == 0.0
+    assert out["period_change"][0] == 0.0
+
+
+def test_slipping_track_leaves_creep_and_tight_bound_says_not_periodic():
+    """The Fig. 2 peak case on u₀ = 2 mm (r_max = 12 kN/m): it slips, the creep is the slip
+    left 300 m behind the train; with the default 10 % bound it is 'ok', and a bound below its
+    own period_change makes it 'not_periodic' with NaN numbers but its estimates kept."""
+    case = paper_case(60.0, 1.08)
+    out = summarise_cases(case, "nonlinear", options=FAST)
+    assert out["status"][0] == "ok"
+    assert out["u_total_max"][0] > 4 * 0.002  # well beyond u₀: the track slipped
+    assert out["residual_creep"][0] > 0.002
+    tight = dataclasses.replace(FAST, error_bound=out["period_change"][0] / 2)
+    strict = summarise_cases(case, "nonlinear", options=tight)
+    assert strict["status"][0] == "not_periodic"
+    assert np.isnan(strict["u_total_max"][0]) and np.isnan(strict["residual_creep"][0])
+    assert strict["period_change"][0] == out["period_change"][0]
+
+
+def test_statuses_of_cases_the_solver_cannot_run(monkeypatch):
+    cases = Cases.from_model(TRACK, lt.PAPER_TRAIN, np.array([0.0, 3000.0, 60 / 3.6]),
+                             lt.PAPER_IMPERFECTION)
+    monkeypatch.setattr(nonlinear, "MAX_UPDATES", 1000)  # nothing fits: bounded before alloc
+    out = summarise_cases(cases, "nonlinear", options=FAST)
+    assert list(out["status"]) == ["at_rest", "supercritical", "unresolved"]
+    assert np.isnan(out["u_total_max"]).all()
+    with pytest.raises(ValueError, match="takes the uniform load"):
+        summarise_cases(cases, "nonlinear", load=LOADS["axles"].build(185.0, None),
+                        options=FAST)
+
+
+def bilinear_config(**study) -> dict:
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["studies"] = {"slip": {
+        "speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033], "Ls_m": [0.75, 1.08],
+        "mass": ["rails_and_sleepers"], "solver": "nonlinear", "foundation": "bilinear",
+        "time_domain": {"travel_m": 500.0, "dx_m": 1.0}, **study}}
+    config["report"] = {}
+    config.pop("irregularity", None)
+    return prepare_config(config, SCHEMA)
+
+
+def test_a_bilinear_study_has_its_columns_units_and_numbers_whatever_the_chunks():
+    settings = study_settings(bilinear_config(loaded_track={"k_kN_m2": 9000}), "slip")
+    units = study_units(settings)
+    assert units["residual_creep"] == "m" and units["period_change"] == "relative"
+    whole = solve_range(settings, 0, 2, "slip")
+    parts = [solve_range(settings, i, i + 1, "slip") for i in (0, 1)]
+    for column in ("u_total_max", "N_total_max", "residual_creep", "grid_change"):
+        assert whole[column].tolist() == [part[column].iloc[0] for part in parts]
+    assert (whole["status"] == "ok").all()
+    assert whole["k_loaded"].iloc[0] == 9e6
+    direct = summarise_cases(paper_case(60.0, 0.75, loaded_stiffness=9e6), "nonlinear",
+                             options=SolverOptions(travel=500.0, grid_spacing=1.0))
+    assert whole["u_total_max"].iloc[0] == direct["u_total_max"][0]
+    assert bool(whole["beyond_elastic_limit"].iloc[1])
+
+
+@pytest.mark.parametrize(("study", "message"), [
+    ({"load": "axles"}, "studies.slip.load: solver 'nonlinear' takes the load uniform, not "
+                        "'axles'"),
+    ({"time_domain": {"travel_m": 400.0}}, "studies.slip.time_domain.travel_m .*400 m must be "
+                                           "more than the train's length \\+ 300 m = 485 m"),
+    ({"solver": "closed"}, "studies.slip.foundation: solver 'closed' cannot solve the "
+                           "'bilinear' foundation"),
+    ({"foundation": "uniform"}, "studies.slip.foundation: solver 'nonlinear' cannot solve the "
+                                "'uniform' foundation"),
+])
+def test_config_mistakes_name_the_key(study, message):
+    with pytest.raises(ConfigError, match=message):
+        bilinear_config(**study)
