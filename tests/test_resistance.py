@@ -115,3 +115,23 @@ def test_study_rows_carry_the_code_checks():
     expected = np.maximum(rows["N_compression_max"] / rows["A"] / 72e6,
                           rows["N_tension_max"] / rows["A"] / 92e6)
     assert np.allclose(rows["stress_utilisation"], expected, rtol=1e-15)
+
+
+def test_frozen_or_slab_track_is_stiffer_and_holds_sw2_braking_elastically():
+    """Frozen ballast or slab track (u₀ = 0.5 mm, 40 / 60 kN/m): slopes 80,000 / 120,000 kN/m²
+    (r_max/u₀).  Under SW/2 braking (35 kN/m) over the train it stays elastic — no slip
+    anywhere, max|u| = 0.29 mm below u₀, from 35/k_L in the train's middle — where the 20 kN/m
+    ballast under and outside the train slips by more than 100 mm (the report's table)."""
+    from longtrack.bilinear import bilinear_steady_state
+
+    unloaded = CODE_RESISTANCE["frozen_or_slab_unloaded"]
+    loaded = CODE_RESISTANCE["frozen_or_slab_loaded"]
+    assert (unloaded.stiffness, loaded.stiffness) == pytest.approx((8e7, 1.2e8))
+    common = dict(axial_stiffness=2.1e11 * 0.015374, mass=653.3, speed=60 / 3.6,
+                  damping=9033.0, half_length=200.0, load=35e3, step=0.5)
+    frozen = bilinear_steady_state(**common, unloaded=unloaded, loaded=loaded)
+    assert frozen.status == "ok" and not frozen.plastic_slip.any()  # never slips
+    assert abs(frozen.residual_creep) < 1e-12
+    assert np.max(np.abs(frozen.displacement)) == pytest.approx(35e3 / 1.2e8, rel=1e-3)
+    ballast = bilinear_steady_state(**common, unloaded=CODE_RESISTANCE["ballast_unloaded"])
+    assert ballast.residual_creep > 0.1

@@ -51,6 +51,10 @@ SMALL_STUDIES = {
                         "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10},
                         "mass": ["rails_only"], "foundation": "loaded_unloaded",
                         "loaded_track": {"k_kN_m2": 30000}},
+    "bilinear": {"speed_kmh": [60], "k_kN_m2": [10000], "c_Ns_m2": [9033],
+                 "Ls_m": [0.4, 0.5], "mass": ["rails_only"], "solver": "nonlinear",
+                 "foundation": "bilinear", "loaded_track": {"k_kN_m2": 30000},
+                 "time_domain": {"travel_m": 500, "dx_m": 1.0}, "chunk_size": 1},
     "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
               "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
 }
@@ -116,6 +120,31 @@ def test_non_default_study_builds_on_request_with_status(small_run):
         lt.Track(2.1e11, 0.015374, 120.0, 5e6, 20000.0), lt.PAPER_TRAIN, 100 / 3.6,
         lt.Imperfection(0.6, 10e-6, 1.2e9, 0.2)))
     assert extra["u_total_max"].iloc[0] == pytest.approx(expected["u_total_max"][0], rel=1e-12)
+
+
+def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
+    """The bilinear study through Snakemake (two chunks): each row equals the nonlinear
+    solver's for that case, bit for bit; the creep column is in metres; the report shows the
+    comparison with the loaded/unloaded rows and the claim."""
+    from longtrack.method import SolverOptions
+    path = small_run / "results" / "bilinear" / "summary.parquet"
+    table = pd.read_parquet(path)
+    assert len(table) == 2 and set(table["solver"]) == {"nonlinear"}
+    assert pq.read_schema(path).field("residual_creep").metadata[b"unit"] == b"m"
+    row = table.iloc[1]
+    case = Cases.from_model(lt.Track(2.1e11, 0.015374, lt.MASS_VARIANTS["rails_only"], 1e7,
+                                     9033.0), lt.PAPER_TRAIN, 60 / 3.6,
+                            lt.Imperfection(0.5, 10e-6, 1.2e9, 0.2))
+    case = Cases(**{**{name: getattr(case, name) for name in case.__dataclass_fields__},
+                    "loaded_stiffness": 3e7})
+    expected = lt.summarise_cases(case, "nonlinear",
+                                  options=SolverOptions(travel=500.0, grid_spacing=1.0))
+    assert row["status"] == expected["status"][0]
+    for column in ("u_total_max", "N_total_max", "residual_creep", "period_change"):
+        assert row[column] == expected[column][0], column
+    text = (small_run / "results" / "report" / "report.html").read_text()
+    assert "imperfections is significant (section 6), on the code&#39;s bilinear track" in text
+    assert "<th>bilinear / linear</th>" in text and "<th>largest residual creep [mm]</th>" in text
 
 
 def test_rms_table_has_units_and_equals_the_library(small_run):

@@ -320,6 +320,38 @@ def loaded_unloaded_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
+def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per (mass variant, c) of the ``bilinear`` study: its peak max|u| over its L_s against
+    the linear loaded/unloaded study's at the same L_s, rows beyond u₀ in each, the largest
+    residual creep, and how close to periodic and how accurate the passages were."""
+    rows = []
+    linear = roles["loaded_unloaded"]
+    for (variant, damping), group in roles["bilinear"].groupby(["mass_variant", "c"]):
+        same = linear[(linear["mass_variant"] == variant) & (linear["c"] == damping)
+                      & (linear["status"] == "ok")]
+        same = same[np.isclose(same["Ls"].to_numpy()[:, None],
+                               group["Ls"].to_numpy()[None, :], rtol=0, atol=1e-9).any(axis=1)]
+        ok = group[group["status"] == "ok"]
+        if not len(same) or not len(ok):
+            continue
+        rows.append({
+            "mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
+            "L_s [m]": f"{group['Ls'].min():.2f}–{group['Ls'].max():.2f}",
+            "linear: peak max|u| [mm]": float(same["u_total_max"].max()) * 1e3,
+            "linear: rows beyond u₀": f"{int(same['beyond_elastic_limit'].sum())} of "
+                                      f"{len(same)}",
+            "bilinear: peak max|u| [mm]": float(ok["u_total_max"].max()) * 1e3,
+            "bilinear / linear": float(ok["u_total_max"].max() / same["u_total_max"].max()),
+            "bilinear: rows beyond u₀": f"{int(ok['beyond_elastic_limit'].sum())} of "
+                                        f"{len(ok)} ok",
+            "largest residual creep [mm]": float(ok["residual_creep"].max()) * 1e3,
+            "largest period change": float(ok["period_change"].max()),
+            "largest error estimate": float(ok[["error_estimate",
+                                                "force_error_estimate"]].to_numpy().max()),
+        })
+    return pd.DataFrame(rows)
+
+
 def code_load_cases(config: dict, speed_kmh: float = 60.0) -> pd.DataFrame:
     """The code's longitudinal load cases (EN 1991-2 §6.5.3, no dynamic factor) on plain
     track, steady closed form at *speed_kmh*: on the paper's uniform k and on the code's
@@ -365,7 +397,8 @@ def code_load_cases(config: dict, speed_kmh: float = 60.0) -> pd.DataFrame:
 def code_load_cases_bilinear(config: dict, speed_kmh: float = 60.0) -> pd.DataFrame:
     """The code's load cases on the code's bilinear ballast (UIC 774-3: u₀ = 2 mm; 20 or 12 kN/m
     unloaded outside the train, 60 kN/m loaded under it, or the unloaded value under it too,
-    as for track whose resistance the train does not raise), moving-frame steady state: the largest
+    as for track whose resistance the train does not raise) and on frozen ballast or slab track
+    (u₀ = 0.5 mm, 40 / 60 kN/m), moving-frame steady state: the largest
     displacement and rail force, the stress utilisation, and the residual creep the passage
     leaves behind."""
     from .bilinear import bilinear_steady_state
@@ -379,7 +412,8 @@ def code_load_cases_bilinear(config: dict, speed_kmh: float = 60.0) -> pd.DataFr
         length = case.loaded_length(float(train["length_m"]))
         for name, under in (("ballast_unloaded", "ballast_loaded"),
                             ("ballast_unloaded_moderate", "ballast_loaded"),
-                            ("ballast_unloaded", "ballast_unloaded")):
+                            ("ballast_unloaded", "ballast_unloaded"),
+                            ("frozen_or_slab_unloaded", "frozen_or_slab_loaded")):
             unloaded, loaded = CODE_RESISTANCE[name], CODE_RESISTANCE[under]
             state = bilinear_steady_state(
                 axial_stiffness=float(track["E_Pa"]) * area, mass=mass, speed=speed_kmh / 3.6,
@@ -388,8 +422,10 @@ def code_load_cases_bilinear(config: dict, speed_kmh: float = 60.0) -> pd.DataFr
             force = state.rail_force
             rows.append({
                 "load case": case.description,
+                "track": name.removesuffix("_unloaded").replace("_", " "),
                 "r_max outside / under the train [kN/m]":
                     f"{unloaded.plastic_resistance / 1e3:g} / {loaded.plastic_resistance / 1e3:g}",
+                "u₀ [mm]": unloaded.elastic_limit * 1e3,
                 "max|u| [mm]": float(np.max(np.abs(state.displacement))) * 1e3,
                 "slips (max|u| > u₀)": bool(np.max(np.abs(state.displacement))
                                            > unloaded.elastic_limit),

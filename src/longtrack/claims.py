@@ -262,6 +262,37 @@ def elastic_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     }
 
 
+def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
+    """The significance conclusion once more on the code's bilinear track: the peak of the
+    loaded/unloaded cases with and without slip (the ``bilinear`` study, time domain)."""
+    from .analysis import bilinear_peaks
+
+    table = bilinear_peaks(roles)
+    if not len(table):
+        return {"claim": "the effect of imperfections is significant (section 6), on the "
+                         "code's bilinear track",
+                "inputs": "no ok rows of the bilinear study at the loaded_unloaded study's L_s",
+                "ours": "—", "verdict": "undetermined", "why": "nothing to compare"}
+    worst = table.loc[table["bilinear / linear"].sub(1).abs().idxmax()]
+    bilinear = roles["bilinear"]
+    ok_rows = int(bilinear["status"].eq("ok").sum())
+    changed = abs(float(worst["bilinear / linear"]) - 1) > 0.1
+    return {
+        "claim": "the effect of imperfections is significant (section 6), on the code's "
+                 "bilinear track",
+        "inputs": f"the bilinear study, {len(bilinear)} cases ({ok_rows} ok), L_s "
+                  f"{worst['L_s [m]']} m, c = {worst['c [N·s/m²]']} N·s/m²; time domain",
+        "ours": f"peak max|u| {worst['bilinear: peak max|u| [mm]']:.3g} mm against the linear "
+                f"{worst['linear: peak max|u| [mm]']:.3g} mm (×{worst['bilinear / linear']:.3g});"
+                f" residual creep up to {worst['largest residual creep [mm]']:.3g} mm",
+        "verdict": "disagree" if changed else "agree",
+        "why": "beyond u₀ the ballast slips at every cycle of the varying load: the peak is "
+               "no longer the linear one, and the slip stays in the track behind the train"
+               if changed else "the peak stays within 10 % of the linear one: the cases stay "
+               "(nearly) elastic, so the linear conclusion survives the code's resistance",
+    }
+
+
 @dataclass(frozen=True)
 class Claim:
     """A claim check and the roles it needs (:mod:`longtrack.roles`)."""
@@ -280,6 +311,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(phased_significance_claim, ("fig2", "axles_phased")),
     Claim(random_profile_claim, ("fig2", "rms")),
     Claim(elastic_claim, ("fig2",)),
+    Claim(bilinear_claim, ("loaded_unloaded", "bilinear")),
 )
 
 

@@ -15,6 +15,7 @@ from pathlib import Path
 import pandas as pd
 
 from .analysis import (
+    bilinear_peaks,
     code_load_cases,
     code_load_cases_bilinear,
     critical_speed_table,
@@ -101,6 +102,8 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "elastic": elastic_range(summaries),
         "loaded_unloaded": (loaded_unloaded_peaks(roles)
                             if {"fig2", "loaded_unloaded"} <= roles.keys() else None),
+        "bilinear": (bilinear_peaks(roles)
+                     if {"loaded_unloaded", "bilinear"} <= roles.keys() else None),
         "code_cases": code_load_cases(config),
         "code_cases_bilinear": code_load_cases_bilinear(config),
         "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None

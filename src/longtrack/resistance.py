@@ -80,11 +80,21 @@ def return_mapping(displacement, plastic_slip, stiffness, plastic_resistance):
     return resistance, slip
 
 
-#: The code's ballasted-track resistances, by name (r_max [N/m], u₀ [m]).
+#: Elastic limit u₀ [m] of the rail's resistance in frozen ballast or on ballastless (slab)
+#: track with conventional fastenings, UIC 774-3 as quoted in the secondary literature (the
+#: code's own text was not at hand to check it; so are the two entries that use it).
+FROZEN_OR_SLAB_ELASTIC_LIMIT = 0.0005
+
+#: The code's track resistances, by name (r_max [N/m], u₀ [m]): the sleeper in ballast
+#: (u₀ = 2 mm; 12 kN/m for moderately maintained unloaded track), and the rail in frozen
+#: ballast or on a slab with conventional fastenings (u₀ = 0.5 mm).  A study takes one as
+#: k = r_max/u₀ (k_L under the train) and ``resistance.elastic_limit_m`` = u₀.
 CODE_RESISTANCE = {
     "ballast_unloaded": Bilinear(20e3),
     "ballast_unloaded_moderate": Bilinear(12e3),
     "ballast_loaded": Bilinear(60e3),
+    "frozen_or_slab_unloaded": Bilinear(40e3, FROZEN_OR_SLAB_ELASTIC_LIMIT),
+    "frozen_or_slab_loaded": Bilinear(60e3, FROZEN_OR_SLAB_ELASTIC_LIMIT),
 }
 
 #: Permissible additional rail stresses of UIC 774-3 [Pa]: compression, tension.
