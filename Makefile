@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
 
-.PHONY: report test env bench bench-pipeline clean lint
+.PHONY: report test env bench bench-pipeline bench-bilinear clean lint
 
 env: $(STAMP)
 
@@ -36,6 +36,9 @@ bench: $(STAMP)
 
 bench-pipeline: $(STAMP)
 	$(BIN)/python benchmarks/bench_pipeline.py
+
+bench-bilinear: $(STAMP)
+	$(BIN)/python benchmarks/bench_bilinear.py
 
 clean:
 	rm -rf results .snakemake

@@ -16,3 +16,27 @@ studies:
     Ls_m: {start: 0.3, stop: 1.2, num: 2500}
     mass: [rails_and_sleepers, rails_only]
     default: false
+  # 100 cases on the code's bilinear track through the nonlinear solver (time domain), and the
+  # same 100 cases on the linear loaded/unloaded track (closed form): benchmarks/bench_bilinear.py
+  bilinear_100:
+    speed_kmh: [60]
+    k_kN_m2: [10000]
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 50}
+    mass: [rails_and_sleepers]
+    solver: nonlinear
+    foundation: bilinear
+    loaded_track: {k_kN_m2: 30000}
+    time_domain: {travel_m: 500, dx_m: 0.5}
+    chunk_size: 5
+    default: false
+  loaded_unloaded_100:
+    speed_kmh: [60]
+    k_kN_m2: [10000]
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 50}
+    mass: [rails_and_sleepers]
+    foundation: loaded_unloaded
+    loaded_track: {k_kN_m2: 30000}
+    chunk_size: 5
+    default: false
