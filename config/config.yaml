@@ -109,17 +109,18 @@ studies:
     foundation: loaded_unloaded
     loaded_track: {k_kN_m2: 30000}
     default: true
-  bilinear:                # beyond the paper: the loaded_unloaded cases on the code's bilinear
-    speed_kmh: [60]        # ballast (slips at 20 kN/m outside, 60 kN/m under the train, u0 2 mm),
-    k_kN_m2: [10000]       # varying load in the time domain; L_s around that study's peak
-    c_Ns_m2: [9033, 75000]
-    Ls_m: {start: 0.40, stop: 0.56, num: 9}
+  bilinear:                # beyond the paper: the loaded_unloaded cases around its peak on the
+    speed_kmh: [60]        # code's bilinear ballast (slips at 20 kN/m outside, 60 kN/m under the
+    k_kN_m2: [10000]       # train, u0 2 mm); the varying load in the time domain, over the train
+    c_Ns_m2: [9033, 75000] # and on the axles, each at its own phase
+    Ls_m: {start: 0.42, stop: 0.54, num: 7}
     mass: [rails_and_sleepers]
+    load: [uniform, axles_phased]
     solver: nonlinear
     foundation: bilinear
     loaded_track: {k_kN_m2: 30000}
     time_domain: {travel_m: 500, dx_m: 0.5}
-    chunk_size: 3          # about 8 s per case: six jobs share the two cores
+    chunk_size: 4          # about 8 s per case: seven jobs share the two cores
     default: true
   bigrid:                  # 10^6 cases over the paper's ranges, summaries only (benchmark)
     speed_kmh: {start: 10, stop: 300, num: 50}

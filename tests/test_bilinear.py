@@ -134,5 +134,6 @@ def test_command_line_bilinear_constant_load(capsys):
     linear = json.loads(capsys.readouterr().out)
     assert timed["method"] == "time domain" and timed["residual_creep_m"] is None
     assert timed["u_total_max_m"] == pytest.approx(linear["u_total_max_m"], rel=5e-3)
-    assert main(["solve", "--foundation", "bilinear", "--load", "axles", "--dtheta", "0"]) == 2
-    assert "takes --load uniform" in capsys.readouterr().err
+    assert main(["solve", "--foundation", "bilinear", "--load", "distributed_phased"]) == 2
+    assert ("the nonlinear solver takes --load uniform, axles, axles_phased, not --load "
+            "distributed_phased") in capsys.readouterr().err

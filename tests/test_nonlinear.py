@@ -57,6 +57,31 @@ def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(spee
     assert 0 < out["period_change"][0] <= 2e-3
 
 
+@pytest.mark.parametrize("model", ["axles", "axles_phased"])
+def test_axle_loads_in_the_elastic_limit_are_the_closed_form(model):
+    """28 axle loads (the EMU-250 layout), in phase or each meeting the imperfection at its own
+    phase, on a track that never slips (u₀ = 1 m), 60 km/h, L_s = 0.75 m: every maximum of the
+    row within its own estimate of the closed form (an independent method: point-load Green's
+    functions), the displacement also within 0.5 %.  Measured at dx = 1 m: max|u| 3e-4 / 9e-5,
+    U 5e-4 / 1.5e-2 (estimate 1.1e-2 / 4.5e-2), u₀ 7e-4 (a peak at an axle between grid
+    points), max|N| 3.3 % / 3.7 % (estimate 7.2 %)."""
+    case = paper_case(60.0, 0.75, elastic_limit=1.0)
+    load = LOADS[model].build(185.0, None)
+    out = summarise_cases(case, "nonlinear", load=load, options=FAST)
+    closed = summarise_closed(case, load)
+    assert out["status"][0] == "ok"
+    for name, estimate in (("u_static_max", "error_estimate"),
+                           ("u_total_max", "error_estimate"),
+                           ("u_dyn_amp_max", "error_estimate"),
+                           ("N_static_max", "force_error_estimate"),
+                           ("N_total_max", "force_error_estimate"),
+                           ("N_tension_max", "force_error_estimate"),
+                           ("N_compression_max", "force_error_estimate")):
+        error = abs(out[name][0] / closed[name][0] - 1)
+        assert error <= out[estimate][0], (name, error, out[estimate][0])
+    assert out["u_total_max"][0] == pytest.approx(closed["u_total_max"][0], rel=5e-3)
+
+
 def test_constant_load_is_the_steady_state_with_the_loaded_track_own_damping():
     """Δθ = 0 goes to the moving-frame steady state.  Elastic, with k_L, c_L under the train
     different from k, c, it converges to the loaded/unloaded closed form (an independent method)
@@ -106,9 +131,10 @@ def test_statuses_of_cases_the_solver_cannot_run(monkeypatch):
     out = summarise_cases(cases, "nonlinear", options=FAST)
     assert list(out["status"]) == ["at_rest", "supercritical", "unresolved"]
     assert np.isnan(out["u_total_max"]).all()
-    with pytest.raises(ValueError, match="takes the uniform load"):
-        summarise_cases(cases, "nonlinear", load=LOADS["axles"].build(185.0, None),
-                        options=FAST)
+    with pytest.raises(ValueError, match="the time domain takes the loads uniform, axles, "
+                                         "axles_phased, not PhasedLoad\\(UniformLoad\\)"):
+        summarise_cases(cases, "nonlinear", options=FAST,
+                        load=LOADS["distributed_phased"].build(185.0, None))
 
 
 def bilinear_config(**study) -> dict:
@@ -139,8 +165,8 @@ def test_a_bilinear_study_has_its_columns_units_and_numbers_whatever_the_chunks(
 
 
 @pytest.mark.parametrize(("study", "message"), [
-    ({"load": "axles"}, "studies.slip.load: solver 'nonlinear' takes the load uniform, not "
-                        "'axles'"),
+    ({"load": "distributed_phased"}, "studies.slip.load: solver 'nonlinear' takes the load "
+                                     "uniform, axles, axles_phased, not 'distributed_phased'"),
     ({"time_domain": {"travel_m": 400.0}}, "studies.slip.time_domain.travel_m .*400 m must be "
                                            "more than the train's length \\+ 300 m = 485 m"),
     ({"solver": "closed"}, "studies.slip.foundation: solver 'closed' cannot solve the "

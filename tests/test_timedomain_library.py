@@ -52,8 +52,10 @@ def test_bad_input_and_bounded_work():
     case = Cases.from_model(lt.PAPER_TRACK, lt.PAPER_TRAIN, 60 / 3.6, lt.PAPER_IMPERFECTION)
     with pytest.raises(ValueError, match="travel must be a finite number > 0"):
         integrate_passage(case, travel=0.0)
-    with pytest.raises(ValueError, match="load must be one of uniform, got 'axles'"):
-        integrate_passage(case, travel=10.0, load="axles")
+    with pytest.raises(ValueError, match="takes the loads uniform, axles, axles_phased, not "
+                                         "PhasedLoad"):
+        integrate_passage(case, travel=10.0, load=lt.LOADS["distributed_phased"].build(185.0,
+                                                                                     None))
     with pytest.raises(ValueError, match="node updates"):
         integrate_passage(case, travel=1e6, dx=0.01)
     with pytest.raises(ValueError, match="speed must be > 0"):

@@ -53,6 +53,7 @@ SMALL_STUDIES = {
                         "loaded_track": {"k_kN_m2": 30000}},
     "bilinear": {"speed_kmh": [60], "k_kN_m2": [10000], "c_Ns_m2": [9033],
                  "Ls_m": [0.4, 0.5], "mass": ["rails_only"], "solver": "nonlinear",
+                 "load": ["uniform", "axles_phased"],
                  "foundation": "bilinear", "loaded_track": {"k_kN_m2": 30000},
                  "time_domain": {"travel_m": 500, "dx_m": 1.0}, "chunk_size": 1},
     "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
@@ -123,15 +124,15 @@ def test_non_default_study_builds_on_request_with_status(small_run):
 
 
 def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
-    """The bilinear study through Snakemake (two chunks): each row equals the nonlinear
+    """The bilinear study through Snakemake (four chunks): each row equals the nonlinear
     solver's for that case, bit for bit; the creep column is in metres; the report shows the
     comparison with the loaded/unloaded rows and the claim."""
     from longtrack.method import SolverOptions
     path = small_run / "results" / "bilinear" / "summary.parquet"
     table = pd.read_parquet(path)
-    assert len(table) == 2 and set(table["solver"]) == {"nonlinear"}
+    assert len(table) == 4 and set(table["solver"]) == {"nonlinear"}
     assert pq.read_schema(path).field("residual_creep").metadata[b"unit"] == b"m"
-    row = table.iloc[1]
+    row = table[(table["Ls"] == 0.5) & (table["load"] == "uniform")].iloc[0]
     case = Cases.from_model(lt.Track(2.1e11, 0.015374, lt.MASS_VARIANTS["rails_only"], 1e7,
                                      9033.0), lt.PAPER_TRAIN, 60 / 3.6,
                             lt.Imperfection(0.5, 10e-6, 1.2e9, 0.2))

@@ -320,34 +320,41 @@ def loaded_unloaded_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
-    """Per (mass variant, c) of the ``bilinear`` study: its peak max|u| over its L_s against
-    the linear loaded/unloaded study's at the same L_s, rows beyond u₀ in each, the largest
-    residual creep, and how close to periodic and how accurate the passages were."""
+def bilinear_peaks(config: dict, roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per (load, mass variant, c) of the study bound to ``bilinear``: its peak max|u| over
+    its L_s against the same cases on the linear track (the closed form, with the study's k_L
+    under the train), rows beyond u₀ in each, the largest residual creep, and how close to
+    periodic and how accurate the passages were."""
+    from .api import summarise_cases
+    from .roles import bind_roles
+    from .study import cases_from_frame, study_load, study_settings
+
+    settings = study_settings(config, bind_roles(config)["bilinear"])
     rows = []
-    linear = roles["loaded_unloaded"]
-    for (variant, damping), group in roles["bilinear"].groupby(["mass_variant", "c"]):
-        same = linear[(linear["mass_variant"] == variant) & (linear["c"] == damping)
-                      & (linear["status"] == "ok")]
-        same = same[np.isclose(same["Ls"].to_numpy()[:, None],
-                               group["Ls"].to_numpy()[None, :], rtol=0, atol=1e-9).any(axis=1)]
-        ok = group[group["status"] == "ok"]
-        if not len(same) or not len(ok):
+    for (model, variant, damping), group in roles["bilinear"].groupby(["load", "mass_variant",
+                                                                       "c"], sort=False):
+        linear = summarise_cases(cases_from_frame(group), "closed",
+                                 load=study_load(settings, model))
+        ok = group["status"].to_numpy() == "ok"
+        if not ok.any() or not (linear["status"] == "ok").all():
             continue
+        limit = group["elastic_limit"].to_numpy()
+        bilinear = group[ok]
         rows.append({
-            "mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
+            "load": model, "mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
             "L_s [m]": f"{group['Ls'].min():.2f}–{group['Ls'].max():.2f}",
-            "linear: peak max|u| [mm]": float(same["u_total_max"].max()) * 1e3,
-            "linear: rows beyond u₀": f"{int(same['beyond_elastic_limit'].sum())} of "
-                                      f"{len(same)}",
-            "bilinear: peak max|u| [mm]": float(ok["u_total_max"].max()) * 1e3,
-            "bilinear / linear": float(ok["u_total_max"].max() / same["u_total_max"].max()),
-            "bilinear: rows beyond u₀": f"{int(ok['beyond_elastic_limit'].sum())} of "
-                                        f"{len(ok)} ok",
-            "largest residual creep [mm]": float(ok["residual_creep"].max()) * 1e3,
-            "largest period change": float(ok["period_change"].max()),
-            "largest error estimate": float(ok[["error_estimate",
-                                                "force_error_estimate"]].to_numpy().max()),
+            "linear: peak max|u| [mm]": float(linear["u_total_max"].max()) * 1e3,
+            "linear: rows beyond u₀": f"{int((linear['u_total_max'] > limit).sum())} of "
+                                      f"{len(group)}",
+            "bilinear: peak max|u| [mm]": float(bilinear["u_total_max"].max()) * 1e3,
+            "bilinear / linear": float(bilinear["u_total_max"].max()
+                                       / linear["u_total_max"].max()),
+            "bilinear: rows beyond u₀": f"{int(bilinear['beyond_elastic_limit'].sum())} of "
+                                        f"{len(bilinear)} ok",
+            "largest residual creep [mm]": float(bilinear["residual_creep"].max()) * 1e3,
+            "largest period change": float(bilinear["period_change"].max()),
+            "largest error estimate": float(bilinear[["error_estimate",
+                                                      "force_error_estimate"]].to_numpy().max()),
         })
     return pd.DataFrame(rows)
 

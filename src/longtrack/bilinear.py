@@ -104,7 +104,7 @@ class BilinearSteadyState:
 def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
                           damping: float, half_length: float, load: float,
                           unloaded: Bilinear, loaded: Bilinear | None = None,
-                          loaded_damping: float | None = None, ahead: float = 400.0,
+                          loaded_damping: float | None = None, axles=None, ahead: float = 400.0,
                           behind: float = 600.0, step: float = 0.25,
                           tolerance: float = 1e-10, max_iterations: int = 1000
                           ) -> BilinearSteadyState:
@@ -118,6 +118,9 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
         The resistance outside and under the train (loaded defaults to unloaded).
     loaded_damping : float, optional
         c_L [N·s/m²] under the train (default: *damping*).
+    axles : sequence of float, optional
+        ξ_j [m] of N axles: the same total load on them, *load*·2l_t/N each, spread over the two
+        grid points either side of each axle; None: spread uniformly over the train.
     ahead, behind : float
         How far the grid reaches ahead of and behind the train [m].
     step : float
@@ -141,7 +144,18 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
     stiffness = unloaded.stiffness + under * (loaded.stiffness - unloaded.stiffness)
     plastic = unloaded.plastic_resistance + under * (loaded.plastic_resistance
                                                      - unloaded.plastic_resistance)
-    q = load * under
+    if axles is None:
+        q = load * under
+        kinks = np.flatnonzero(edge)
+    else:
+        q = np.zeros(points)
+        where = (np.asarray(axles, dtype=float) - xi[0]) / h
+        node = np.floor(where).astype(int)
+        part = where - node
+        force = load * 2 * half_length / len(where) / h
+        np.add.at(q, node, force * (1 - part))
+        np.add.at(q, node + 1, force * part)
+        kinks = np.unique(np.concatenate([node, node + 1]))
     viscous = (damping + under * ((damping if loaded_damping is None else loaded_damping)
                                   - damping))[1:-1] * speed / (2 * h)
     # D u'' + c v u': central differences.  Rows: behind u' = 0, ahead u = 0.
@@ -198,6 +212,6 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
     relative = float(np.max(np.abs(residual[1:-1]))) / max(abs(load), 1e-300)
     return BilinearSteadyState(
         xi=xi, displacement=u, resistance=resistance, plastic_slip=slip,
-        rail_force=axial_stiffness * _slope(u, h, np.flatnonzero(edge)),
+        rail_force=axial_stiffness * _slope(u, h, kinks),
         residual_creep=float(u[0]),
         iterations=taken, residual=relative, status=status)

@@ -267,11 +267,11 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     loaded/unloaded cases with and without slip (the ``bilinear`` study, time domain)."""
     from .analysis import bilinear_peaks
 
-    table = bilinear_peaks(roles)
+    table = bilinear_peaks(config, roles)
     if not len(table):
         return {"claim": "the effect of imperfections is significant (section 6), on the "
                          "code's bilinear track",
-                "inputs": "no ok rows of the bilinear study at the loaded_unloaded study's L_s",
+                "inputs": "no ok rows in the bilinear study",
                 "ours": "—", "verdict": "undetermined", "why": "nothing to compare"}
     worst = table.loc[table["bilinear / linear"].sub(1).abs().idxmax()]
     bilinear = roles["bilinear"]
@@ -280,8 +280,9 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     return {
         "claim": "the effect of imperfections is significant (section 6), on the code's "
                  "bilinear track",
-        "inputs": f"the bilinear study, {len(bilinear)} cases ({ok_rows} ok), L_s "
-                  f"{worst['L_s [m]']} m, c = {worst['c [N·s/m²]']} N·s/m²; time domain",
+        "inputs": f"the bilinear study, {len(bilinear)} cases ({ok_rows} ok), load "
+                  f"{worst['load']}, L_s {worst['L_s [m]']} m, c = {worst['c [N·s/m²]']} "
+                  "N·s/m²; time domain, against the same cases on the linear track",
         "ours": f"peak max|u| {worst['bilinear: peak max|u| [mm]']:.3g} mm against the linear "
                 f"{worst['linear: peak max|u| [mm]']:.3g} mm (×{worst['bilinear / linear']:.3g});"
                 f" residual creep up to {worst['largest residual creep [mm]']:.3g} mm",
@@ -311,7 +312,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(phased_significance_claim, ("fig2", "axles_phased")),
     Claim(random_profile_claim, ("fig2", "rms")),
     Claim(elastic_claim, ("fig2",)),
-    Claim(bilinear_claim, ("loaded_unloaded", "bilinear")),
+    Claim(bilinear_claim, ("bilinear",)),
 )
 
 

@@ -333,15 +333,18 @@ def _nonlinear(args) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
     moving-frame steady state, a varying load's passage over --travel metres."""
     cases = _case(args)
+    load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
+    load.validate(float(cases.half_length[0]))
     options = SolverOptions(travel=args.travel, grid_spacing=args.dx)
-    summary = summarise_cases(cases, "nonlinear", options=options)
+    summary = summarise_cases(cases, "nonlinear", load=load, options=options)
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])
     limit = float(cases.elastic_limit[0])
     area = float(cases.rail_area[0])
     varying = float(cases.dtheta[0]) != 0 and float(cases.omega[0]) != 0
     result = {
-        "solver": "nonlinear", "foundation": "bilinear",
+        "solver": "nonlinear", "foundation": "bilinear", "load": args.load,
+        "axle_positions_m": None if load.axle_positions is None else list(load.axle_positions),
         "method": "time domain" if varying else "moving-frame steady state",
         "travel_m": args.travel if varying else None, "dx_m": args.dx if varying else None,
         "v_m_s": float(cases.speed[0]), "k_N_m2": float(cases.foundation_stiffness[0]),

@@ -5,11 +5,14 @@ The constant load θ₀ alone has a steady state in the moving frame
 closed form gives, so the train is run over the track in the fixed frame
 (:func:`longtrack.timedomain.integrate_passage`) for ``travel`` metres and the response near it
 recorded over its last two load periods.  The resistance is r_max = k·u₀ outside the train and
-k_L·u₀ under it (the case's ``elastic_limit`` u₀).
+k_L·u₀ under it (the case's ``elastic_limit`` u₀).  The load is spread over the train or on
+its axles, in phase or each axle at its own phase (:data:`~longtrack.timedomain.LOADS_IN_TIME`).
 
 Every number is computed twice, on the grid and on one twice as coarse: twice the relative
 change of the maxima is the ``grid_change`` estimate (a first-order bound: the rail force peaks
-at the kink of the train's ends, where the passage's sampled maximum converges like dx).
+at the kink of the train's ends, where the passage's sampled maximum converges like dx); under
+axle loads the displacement's also holds how far a peak at an axle between grid points can lie
+above the sampled one.
 ``period_change`` says how much max|u| and max|N| still changed from the last load period but
 one to the last (0 for the constant load's steady state): on a slipping track the slip builds
 up over many periods.  A row is 'ok' only while both changes are within ``solver.error_bound``
@@ -22,12 +25,18 @@ import numpy as np
 
 from .bilinear import bilinear_steady_state
 from .cases import STATUS_OK, STATUS_UNRESOLVED, Cases
-from .loads import LoadDistribution, UniformLoad
+from .loads import LoadDistribution
 from .method import SingleCase, Solver, SolverOptions
 from .resistance import Bilinear
 from .solution import SUMMARY_FIELDS
 from .spectral import STATUS_ERROR_ABOVE_BOUND
-from .timedomain import MAX_UPDATES, integrate_passage, passage_grid
+from .timedomain import (
+    LOADS_IN_TIME,
+    MAX_UPDATES,
+    integrate_passage,
+    passage_grid,
+    time_domain_axles,
+)
 
 __all__ = ["NonlinearSolver", "summarise_nonlinear", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
            "NONLINEAR_ESTIMATES"]
@@ -53,15 +62,17 @@ def _resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
             Bilinear(float(case.loaded_stiffness[0]) * limit, limit))
 
 
-def _steady(case: Cases, step: float):
+def _steady(case: Cases, load: LoadDistribution, step: float):
     """The constant load's moving-frame steady state on a grid of *step* [m]."""
     unloaded, loaded = _resistances(case)
+    positions, _, _ = time_domain_axles(load, case)
     return bilinear_steady_state(
         axial_stiffness=float(case.axial_stiffness[0]), mass=float(case.mass_per_length[0]),
         speed=float(case.speed[0]), damping=float(case.foundation_damping[0]),
         loaded_damping=float(case.loaded_damping[0]),
         half_length=float(case.half_length[0]), load=float(case.theta0[0]),
-        unloaded=unloaded, loaded=loaded, step=step)
+        unloaded=unloaded, loaded=loaded, step=step,
+        axles=tuple(positions) if positions.size else None)
 
 
 def _steady_summary(state) -> dict:
@@ -86,14 +97,26 @@ def _passage_summary(result, static: dict) -> dict:
             "residual_creep": result.residual_creep}
 
 
+def _sampling(case: Cases, values: dict, step: float, dx: float) -> float:
+    """Under axle loads u peaks at a kink (an axle) that need not be a grid point, on both
+    grids alike: the nearest point is within half a spacing of it, so the sampled maximum is
+    short by at most ½·spacing·max|u′| = ½·spacing·max|N|/EA (relative to the maximum)."""
+    ea = float(case.axial_stiffness[0])
+    return max(0.5 * spacing * force / ea / displacement
+               for spacing, force, displacement in (
+                   (step, values["N_static_max"], values["u_static_max"]),
+                   (dx, values["N_total_max"], values["u_total_max"])))
+
+
 def _change(fine: float, coarse: float) -> float:
     """Twice the relative change from the coarse grid to the fine one."""
     return 2 * abs(fine - coarse) / fine if fine > 0 else 2 * abs(coarse)
 
 
-def _solve_one(case: Cases, options: SolverOptions) -> tuple[str, dict]:
+def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
+               ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
-    states = [_steady(case, step) for step in (_STEADY_STEP, 2 * _STEADY_STEP)]
+    states = [_steady(case, load, step) for step in (_STEADY_STEP, 2 * _STEADY_STEP)]
     if any(state.status != STATUS_OK for state in states):
         return STATUS_UNRESOLVED, {}
     static = [_steady_summary(state) for state in states]
@@ -107,14 +130,17 @@ def _solve_one(case: Cases, options: SolverOptions) -> tuple[str, dict]:
                                             unloaded.stiffness, loaded.stiffness)
             if steps * nodes > MAX_UPDATES:
                 return STATUS_UNRESOLVED, {}
-        passages = [integrate_passage(case, travel=options.travel, unloaded=unloaded,
+        passages = [integrate_passage(case, travel=options.travel, load=load, unloaded=unloaded,
                                       loaded=loaded, dx=spacing, behind=_BEYOND, ahead=_BEYOND)
                     for spacing in (dx, 2 * dx)]
         fine, coarse = (_passage_summary(result, part)
                         for result, part in zip(passages, static, strict=True))
         period_change = passages[0].period_change
     grid_u = max(_change(fine[name], coarse[name])
-                 for name in ("u_static_max", "u_total_max"))
+                 for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
+    if time_domain_axles(load, case)[0].size:
+        grid_u = max(grid_u, _sampling(case, fine, states[0].xi[1] - states[0].xi[0],
+                                       options.grid_spacing))
     grid_force = max(_change(fine[name], coarse[name])
                      for name in ("N_static_max", "N_total_max"))
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
@@ -137,14 +163,13 @@ def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOpt
     'ok'), :data:`NONLINEAR_ESTIMATES` (the residual creep u(−∞) [m] among them), ``status``,
     ``omega0`` and ``v_cr``.  *progress*, if given, is called with (done, total) after each case.
     """
-    if type(load) is not UniformLoad:
-        raise ValueError(f"the nonlinear solver takes the uniform load (in phase over the "
-                         f"train), not {type(load).__name__}")
+    if len(cases):
+        time_domain_axles(load, cases.subset([0]))  # a load the passage cannot take: an error
     out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, *NONLINEAR_ESTIMATES)}
     status = cases.status()
     moving = cases.speed > 0
     for index in np.flatnonzero((status == STATUS_OK) & moving):
-        status[index], values = _solve_one(cases.subset([index]), options)
+        status[index], values = _solve_one(cases.subset([index]), load, options)
         for name, value in values.items():
             out[name][index] = value
         if progress is not None:
@@ -167,7 +192,7 @@ class NonlinearSolver(Solver):
     statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_ERROR_ABOVE_BOUND,
                 STATUS_NOT_PERIODIC)
     foundations = ("bilinear",)
-    loads = ("uniform",)
+    loads = LOADS_IN_TIME
     estimates = NONLINEAR_ESTIMATES
     units = {"residual_creep": "m"}
 

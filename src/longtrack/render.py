@@ -102,8 +102,7 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "elastic": elastic_range(summaries),
         "loaded_unloaded": (loaded_unloaded_peaks(roles)
                             if {"fig2", "loaded_unloaded"} <= roles.keys() else None),
-        "bilinear": (bilinear_peaks(roles)
-                     if {"loaded_unloaded", "bilinear"} <= roles.keys() else None),
+        "bilinear": bilinear_peaks(config, roles) if "bilinear" in roles else None,
         "code_cases": code_load_cases(config),
         "code_cases_bilinear": code_load_cases_bilinear(config),
         "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None

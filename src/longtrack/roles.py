@@ -22,8 +22,8 @@ ROLES: dict[str, str] = {
     "axles_phased": "the Fig. 2 cases with axle loads, each axle at its own phase",
     "distributed_phased": "the Fig. 2 cases with the uniform load, each point at its own phase",
     "loaded_unloaded": "the Fig. 2 cases on the code's loaded/unloaded track (UIC 774-3)",
-    "bilinear": "cases of the loaded_unloaded study on the code's bilinear track (nonlinear "
-                "solver)",
+    "bilinear": "Fig. 2 cases on the code's bilinear track (nonlinear solver), against the same "
+                "cases on the linear track",
 }
 
 

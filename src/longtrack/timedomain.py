@@ -8,8 +8,11 @@ moving over it at v from rest (its load ramped in over *ramp* seconds), each nod
 own plastic slip (return mapping of :mod:`longtrack.resistance`; r = k·u where the resistance is
 linear).  Under the train the loaded track's k, r_max and c apply, elsewhere the unloaded ones,
 each cell by the fraction of it the train covers.  The load is θ₀ + Δθ·cos ωt over the train
-(the paper's, in phase); a load each point meets at its own phase varies like cos κx, which a
-grid of dx ≈ 0.5 m cannot carry at κ = 2π/L_s for L_s ≈ 1 m, and is left to the closed form.
+(the paper's, in phase), or the same total on the axles, each axle's force spread over the two
+nodes either side of it and varying like cos(ωt + φ_j): in phase, or φ_j = κξ_j where each
+axle meets the fixed imperfection at its own phase.  A load spread over the train with each
+point at its own phase varies like cos κx in the fixed frame, which a grid of dx ≈ 0.5 m cannot
+carry at κ = 2π/L_s for L_s ≈ 1 m, and is left to the closed form.
 The grid reaches far enough behind and ahead that the waves reflected at its fixed
 ends come back damped.  The kernel is compiled by Numba.
 """
@@ -23,32 +26,64 @@ import numpy as np
 from numba import njit
 
 from .cases import Cases
+from .loads import AxleLoads, LoadDistribution, PhasedLoad, UniformLoad
 from .resistance import Bilinear
 
 __all__ = ["TimeDomainResult", "integrate_passage", "passage_grid", "fig2_on_bilinear",
-           "MAX_UPDATES", "LOADS_IN_TIME"]
+           "MAX_UPDATES", "LOADS_IN_TIME", "time_domain_axles"]
 
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
-#: The load shapes the integration takes.
-LOADS_IN_TIME = ("uniform",)
+#: The load models (:data:`longtrack.loads.LOADS`) the integration takes: each axle's force is
+#: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
+#: point of the train meets at its own phase varies like cos κx, which it would.
+LOADS_IN_TIME = ("uniform", "axles", "axles_phased")
+
+
+def time_domain_axles(load: LoadDistribution, case: Cases):
+    """(ξ_j [m], phases κξ_j or 0 [rad], weight 2l_t/N [m]) of the axles of *load*, or empty
+    arrays and 0 for the uniform load; ``ValueError`` for a load the integration cannot take."""
+    half = float(case.half_length[0])
+    if type(load) is UniformLoad:
+        return np.zeros(0), np.zeros(0), 0.0
+    base = load.base if isinstance(load, PhasedLoad) else load
+    if type(base) is not AxleLoads:
+        raise ValueError(f"the time domain takes the loads {', '.join(LOADS_IN_TIME)}, not "
+                         f"{type(load).__name__}({type(base).__name__})")
+    positions = np.asarray(base.positions, dtype=float)
+    phases = (float(case.imperfection_wavenumber[0]) * positions if isinstance(load, PhasedLoad)
+              else np.zeros_like(positions))
+    return positions, phases, float(base._weight(half))
 
 
 @njit(cache=True)
 def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
            stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
-           half_length, speed, ramp, record_from, period_steps, window_low,
-           u_high, u_low, force_high, force_low, final, final_slip):  # pragma: no cover
+           half_length, speed, ramp, record_from, period_steps, window_low, axle_offsets,
+           axle_phases, axle_weight, u_high, u_low, force_high, force_low, final,
+           final_slip):  # pragma: no cover - compiled
     periods, bins = u_high.shape
     u = np.zeros(nodes)
     u_old = np.zeros(nodes)
     u_new = np.zeros(nodes)
     slip = np.zeros(nodes)
+    point_load = np.zeros(nodes)
+    axles = axle_offsets.size
     for step in range(steps):
         t = step * dt
         centre = speed * t
         weight = 0.5 * (1.0 - math.cos(math.pi * t / ramp)) if t < ramp else 1.0
         varying = dtheta * math.cos(omega * t)
+        for j in range(axles):  # each axle's force on the two nodes either side of it
+            where = (centre + axle_offsets[j] - x0) / dx
+            node = int(math.floor(where))
+            part = where - node
+            force = weight * axle_weight * (theta0 + dtheta * math.cos(omega * t
+                                                                       + axle_phases[j])) / dx
+            if 1 <= node < nodes - 1:
+                point_load[node] += force * (1.0 - part)
+            if 1 <= node + 1 < nodes - 1:
+                point_load[node + 1] += force * part
         for i in range(1, nodes - 1):
             x = x0 + i * dx
             low = max(x - 0.5 * dx, centre - half_length)
@@ -66,7 +101,11 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
                 slip[i] = u[i] + limit / k
             else:
                 resistance = trial
-            load = weight * (theta0 + varying) * covered
+            if axles:
+                load = point_load[i]
+                point_load[i] = 0.0
+            else:
+                load = weight * (theta0 + varying) * covered
             laplacian = (u[i + 1] - 2.0 * u[i] + u[i - 1]) / (dx * dx)
             left = mass / (dt * dt) + c / (2.0 * dt)
             u_new[i] = (load + axial_stiffness * laplacian - resistance
@@ -201,7 +240,7 @@ def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: fl
     return dt, steps, nodes
 
 
-def integrate_passage(case: Cases, *, travel: float, load: str = "uniform",
+def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | None = None,
                       unloaded: Bilinear | None = None, loaded: Bilinear | None = None,
                       dx: float = 0.5, window: float = 300.0, behind: float = 900.0,
                       ahead: float = 900.0, ramp: float = 0.3, courant: float = 0.9,
@@ -216,8 +255,10 @@ def integrate_passage(case: Cases, *, travel: float, load: str = "uniform",
     travel : float
         How far the train runs [m]; the steady state needs a few decay lengths, a slipping
         track the passage of much more (its slip builds up behind the train).
-    load : str
-        'uniform' (θ₀ + Δθ cos ωt over the train, in phase).
+    load : LoadDistribution, optional
+        The uniform load (θ₀ + Δθ cos ωt over the train, in phase; the default), or axle loads
+        of weight 2l_t/N each, (θ₀ + Δθ cos(ωt + φ_j)), φ_j = 0 in phase or κξ_j where each
+        axle meets the imperfection at its own phase (:data:`LOADS_IN_TIME`).
     unloaded, loaded : Bilinear, optional
         The bilinear resistance outside and under the train (loaded defaults to unloaded); its
         k replaces the case's.  None: the case's linear k, k_L.
@@ -230,8 +271,7 @@ def integrate_passage(case: Cases, *, travel: float, load: str = "uniform",
     """
     if len(case) != 1:
         raise ValueError(f"integrate_passage takes one case, got {len(case)}")
-    if load not in LOADS_IN_TIME:
-        raise ValueError(f"load must be one of {', '.join(LOADS_IN_TIME)}, got {load!r}")
+    offsets, phases, axle_weight = time_domain_axles(load or UniformLoad(), case)
     speed = float(case.speed[0])
     if not speed > 0:
         raise ValueError(f"speed must be > 0 m/s for a passage, got {speed!r}")
@@ -266,8 +306,8 @@ def integrate_passage(case: Cases, *, travel: float, load: str = "uniform",
     _march(-half - behind, dx, nodes, steps, dt, ea, mass, float(case.foundation_damping[0]),
            float(case.loaded_damping[0]), stiffness, loaded_stiffness, plastic, loaded_plastic,
            float(case.theta0[0]), float(case.dtheta[0]), omega, half, speed,
-           ramp, record_from, period_steps, -half - window, u_high, u_low, force_high,
-           force_low, final, final_slip)
+           ramp, record_from, period_steps, -half - window, offsets, phases, axle_weight,
+           u_high, u_low, force_high, force_low, final, final_slip)
     xi = -half - window + dx * np.arange(bins)
     # The window's rear end holds track the whole train passed over from rest only once the
     # train has run beyond its start by its length and the window.
