@@ -33,53 +33,41 @@ def paper_case(speed_kmh=60.0, length=0.75, **changes) -> Cases:
     return dataclasses.replace(case, **changes)
 
 
-@pytest.mark.parametrize(("speed_kmh", "length"), [(60.0, 0.75), (200.0, 5.0)])
-def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(speed_kmh, length):
-    """u₀ = 1 m: the track never slips, so the passage is the linear problem.  Measured at
-    dx = 1 m: max|u| 3e-4 / 5e-5, U 5e-4 / 2e-4, max|N| 1.1 % / 1.8 % (first order at the
-    train's ends); the steady state's u₀, N₀ 4e-7, 4e-5.  Each error within the row's own
-    estimate, the displacement also within 0.5 %; no slip is left behind (exactly 0)."""
+#: Each maximum of a row and the estimate that covers it.
+ESTIMATED = (("u_static_max", "error_estimate"), ("u_total_max", "error_estimate"),
+             ("u_dyn_amp_max", "error_estimate"), ("N_static_max", "force_error_estimate"),
+             ("N_total_max", "force_error_estimate"), ("N_tension_max", "force_error_estimate"),
+             ("N_compression_max", "force_error_estimate"))
+
+
+@pytest.mark.parametrize(("model", "speed_kmh", "length"), [
+    ("uniform", 60.0, 0.75), ("uniform", 200.0, 5.0), ("axles", 60.0, 0.75),
+    ("axles_phased", 60.0, 0.75)])
+def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(model, speed_kmh,
+                                                                           length):
+    """u₀ = 1 m: the track never slips, so the passage is the linear problem, whose closed form
+    (for axles: point-load Green's functions) is an independent method.  Every maximum of the
+    row within the row's own estimate of it, max|u| also within 0.5 %; no slip left behind
+    (exactly 0).  Measured at dx = 1 m — uniform (60, 200 km/h): max|u| 3e-4 / 5e-5, U 5e-4 /
+    1.5e-4, max|N| 0.44 % / 1.4 % (estimate 0.66 % / 2.8 %: first order at the train's ends),
+    the steady state's u₀, N₀ 4e-7, 4e-5; axles in phase / at their own phases: max|u| 3e-4 /
+    9e-5, U 5e-4 / 1.5e-2 (estimate 1.1e-2 / 4.5e-2), u₀ 7e-4 (a peak at an axle between grid
+    points), max|N| 2.2 % / 3.1 % (estimate 2.3 % / 7.6 %).  The response is periodic to
+    1e-4 after 500 m (uniform)."""
     case = paper_case(speed_kmh, length, elastic_limit=1.0)
-    out = summarise_cases(case, "nonlinear", options=FAST)
-    closed = summarise_closed(case, UniformLoad())
-    assert out["status"][0] == "ok"
-    for name in ("u_static_max", "N_static_max"):
-        assert out[name][0] == pytest.approx(closed[name][0], rel=1e-4)
-    for name, estimate in (("u_total_max", "error_estimate"),
-                           ("u_dyn_amp_max", "error_estimate"),
-                           ("N_total_max", "force_error_estimate"),
-                           ("N_tension_max", "force_error_estimate"),
-                           ("N_compression_max", "force_error_estimate")):
-        error = abs(out[name][0] / closed[name][0] - 1)
-        assert error <= out[estimate][0], (name, error, out[estimate][0])
-    assert out["u_total_max"][0] == pytest.approx(closed["u_total_max"][0], rel=5e-3)
-    assert out["residual_creep"][0] == 0.0
-    assert 0 < out["period_change"][0] <= 2e-3
-
-
-@pytest.mark.parametrize("model", ["axles", "axles_phased"])
-def test_axle_loads_in_the_elastic_limit_are_the_closed_form(model):
-    """28 axle loads (the EMU-250 layout), in phase or each meeting the imperfection at its own
-    phase, on a track that never slips (u₀ = 1 m), 60 km/h, L_s = 0.75 m: every maximum of the
-    row within its own estimate of the closed form (an independent method: point-load Green's
-    functions), the displacement also within 0.5 %.  Measured at dx = 1 m: max|u| 3e-4 / 9e-5,
-    U 5e-4 / 1.5e-2 (estimate 1.1e-2 / 4.5e-2), u₀ 7e-4 (a peak at an axle between grid
-    points), max|N| 3.3 % / 3.7 % (estimate 7.2 %)."""
-    case = paper_case(60.0, 0.75, elastic_limit=1.0)
     load = LOADS[model].build(185.0, None)
     out = summarise_cases(case, "nonlinear", load=load, options=FAST)
     closed = summarise_closed(case, load)
     assert out["status"][0] == "ok"
-    for name, estimate in (("u_static_max", "error_estimate"),
-                           ("u_total_max", "error_estimate"),
-                           ("u_dyn_amp_max", "error_estimate"),
-                           ("N_static_max", "force_error_estimate"),
-                           ("N_total_max", "force_error_estimate"),
-                           ("N_tension_max", "force_error_estimate"),
-                           ("N_compression_max", "force_error_estimate")):
+    for name, estimate in ESTIMATED:
         error = abs(out[name][0] / closed[name][0] - 1)
         assert error <= out[estimate][0], (name, error, out[estimate][0])
     assert out["u_total_max"][0] == pytest.approx(closed["u_total_max"][0], rel=5e-3)
+    assert out["residual_creep"][0] == 0.0
+    if model == "uniform":
+        for name in ("u_static_max", "N_static_max"):  # the train's ends are grid points
+            assert out[name][0] == pytest.approx(closed[name][0], rel=1e-4)
+        assert 0 < out["period_change"][0] <= 1e-4
 
 
 def test_constant_load_is_the_steady_state_with_the_loaded_track_own_damping():

@@ -16,7 +16,7 @@ from longtrack.timedomain import integrate_passage
 def test_linear_limit_is_the_closed_form():
     """The Fig. 2 case (60 km/h, L_s = 0.75 m, c = 9033 N·s/m²) after 50 m of travel: max|u| over
     the last two periods within 0.5 % of the closed form's max(|u₀| + |U|) (measured 6e-5);
-    max|N| within 1 % (central differences at the train's ends)."""
+    max|N| within 1 % (measured 2e-3; first order at the train's ends)."""
     track = lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0)
     case = Cases.from_model(track, lt.PAPER_TRAIN, 60 / 3.6, lt.Imperfection(0.75, 10e-6,
                                                                              1.2e9, 0.2))

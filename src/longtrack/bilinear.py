@@ -26,8 +26,11 @@ from scipy.linalg import solve_banded
 
 from .resistance import Bilinear
 
-__all__ = ["BilinearSteadyState", "bilinear_steady_state", "march_return_mapping"]
+__all__ = ["BilinearSteadyState", "bilinear_steady_state", "march_return_mapping", "steady_points",
+           "MAX_POINTS"]
 
+#: Most grid points of one steady state (bounds its work and memory up front).
+MAX_POINTS = 2**22
 #: Iterates the Anderson mixing remembers.
 _ANDERSON_DEPTH = 8
 
@@ -56,6 +59,12 @@ def march_return_mapping(displacement, stiffness, plastic_resistance):
     return resistance, slip, slipping
 
 
+def steady_points(half_length: float, step: float, ahead: float = 400.0,
+                  behind: float = 600.0) -> int:
+    """Grid points of :func:`bilinear_steady_state` for a train of half-length l_t [m]."""
+    return int(round((2 * half_length + ahead + behind) / step)) + 1
+
+
 def _slope(u: np.ndarray, h: float, kinks: np.ndarray) -> np.ndarray:
     """u′ by second-order differences: central, and at the nodes where u″ jumps (the train's
     ends) the one-sided value of either side with the larger magnitude (the force peaks there)."""
@@ -65,6 +74,23 @@ def _slope(u: np.ndarray, h: float, kinks: np.ndarray) -> np.ndarray:
             behind = (3 * u[i] - 4 * u[i - 1] + u[i - 2]) / (2 * h)
             ahead = (-3 * u[i] + 4 * u[i + 1] - u[i + 2]) / (2 * h)
             slope[i] = behind if abs(behind) >= abs(ahead) else ahead
+    return slope
+
+
+def _axle_slopes(slope: np.ndarray, u: np.ndarray, h: float, node: np.ndarray,
+                 part: np.ndarray) -> np.ndarray:
+    """*slope* with u′ either side of each axle load (between nodes i = *node* and i + 1, at
+    the fraction *part* of the cell) replaced by its one-sided limit at the axle: N jumps there
+    by the axle's force.  Each side's second-order one-sided difference at its node, carried to
+    the axle with the curvature of that side (second order, from nodes that do not straddle the
+    load)."""
+    slope = slope.copy()
+    for i, p in zip(node, part, strict=True):
+        if 2 <= i and i + 3 < u.size:
+            behind = (3 * u[i] - 4 * u[i - 1] + u[i - 2]) / (2 * h)
+            ahead = (-3 * u[i + 1] + 4 * u[i + 2] - u[i + 3]) / (2 * h)
+            slope[i] = behind + p * (u[i] - 2 * u[i - 1] + u[i - 2]) / h
+            slope[i + 1] = ahead - (1 - p) * (u[i + 1] - 2 * u[i + 2] + u[i + 3]) / h
     return slope
 
 
@@ -133,8 +159,8 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
     effective = axial_stiffness - mass * speed**2
     if not effective > 0:
         raise ValueError(f"speed {speed!r} m/s is not below the critical speed")
-    points = int(round((half_length + ahead + half_length + behind) / step)) + 1
-    if points > 2**22:
+    points = steady_points(half_length, step, ahead, behind)
+    if points > MAX_POINTS:
         raise ValueError(f"the grid would need {points:,} points; use a larger step")
     xi = np.linspace(-half_length - behind, half_length + ahead, points)
     h = xi[1] - xi[0]
@@ -146,7 +172,6 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
                                                      - unloaded.plastic_resistance)
     if axles is None:
         q = load * under
-        kinks = np.flatnonzero(edge)
     else:
         q = np.zeros(points)
         where = (np.asarray(axles, dtype=float) - xi[0]) / h
@@ -155,7 +180,6 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
         force = load * 2 * half_length / len(where) / h
         np.add.at(q, node, force * (1 - part))
         np.add.at(q, node + 1, force * part)
-        kinks = np.unique(np.concatenate([node, node + 1]))
     viscous = (damping + under * ((damping if loaded_damping is None else loaded_damping)
                                   - damping))[1:-1] * speed / (2 * h)
     # D u'' + c v u': central differences.  Rows: behind u' = 0, ahead u = 0.
@@ -212,6 +236,8 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
     relative = float(np.max(np.abs(residual[1:-1]))) / max(abs(load), 1e-300)
     return BilinearSteadyState(
         xi=xi, displacement=u, resistance=resistance, plastic_slip=slip,
-        rail_force=axial_stiffness * _slope(u, h, kinks),
+        rail_force=axial_stiffness * _axle_slopes(_slope(u, h, np.flatnonzero(edge)), u, h,
+                                                  node, part) if axles is not None
+        else axial_stiffness * _slope(u, h, np.flatnonzero(edge)),
         residual_creep=float(u[0]),
         iterations=taken, residual=relative, status=status)

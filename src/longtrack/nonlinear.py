@@ -13,17 +13,20 @@ change of the maxima is the ``grid_change`` estimate (a first-order bound: the r
 at the kink of the train's ends, where the passage's sampled maximum converges like dx); under
 axle loads the displacement's also holds how far a peak at an axle between grid points can lie
 above the sampled one.
-``period_change`` says how much max|u| and max|N| still changed from the last load period but
-one to the last (0 for the constant load's steady state): on a slipping track the slip builds
+``period_change`` says how much max|u| still changed from the last load period but one to the
+last (0 for the constant load's steady state): on a slipping track the slip builds
 up over many periods.  A row is 'ok' only while both changes are within ``solver.error_bound``
 ('error_above_bound', or 'not_periodic' where the period change is the larger one).
 """
 
 from __future__ import annotations
 
+import logging
+import time
+
 import numpy as np
 
-from .bilinear import bilinear_steady_state
+from .bilinear import MAX_POINTS, bilinear_steady_state, steady_points
 from .cases import STATUS_OK, STATUS_UNRESOLVED, Cases
 from .loads import LoadDistribution
 from .method import SingleCase, Solver, SolverOptions
@@ -49,6 +52,7 @@ STATUS_AT_REST = "at_rest"
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
                        "residual_creep")
+_LOG = logging.getLogger(__name__)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
 #: Track beyond the train's start and end of a passage [m] (reflections come back damped).
@@ -116,11 +120,15 @@ def _change(fine: float, coarse: float) -> float:
 def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
                ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
+    if steady_points(float(case.half_length[0]), _STEADY_STEP) > MAX_POINTS:
+        return STATUS_UNRESOLVED, {}
     states = [_steady(case, load, step) for step in (_STEADY_STEP, 2 * _STEADY_STEP)]
     if any(state.status != STATUS_OK for state in states):
         return STATUS_UNRESOLVED, {}
     static = [_steady_summary(state) for state in states]
-    if float(case.dtheta[0]) == 0 or float(case.omega[0]) == 0:
+    step = states[0].xi[1] - states[0].xi[0]
+    varying = float(case.dtheta[0]) != 0 and float(case.omega[0]) != 0
+    if not varying:
         fine, coarse, period_change = static[0], static[1], 0.0
     else:
         unloaded, loaded = _resistances(case)
@@ -139,10 +147,11 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     grid_u = max(_change(fine[name], coarse[name])
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:
-        grid_u = max(grid_u, _sampling(case, fine, states[0].xi[1] - states[0].xi[0],
-                                       options.grid_spacing))
+        grid_u = max(grid_u, _sampling(case, fine, step,
+                                       options.grid_spacing if varying else step))
     grid_force = max(_change(fine[name], coarse[name])
-                     for name in ("N_static_max", "N_total_max"))
+                     for name in ("N_static_max", "N_total_max", "N_tension_max",
+                                  "N_compression_max"))
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
               "error_estimate": max(grid_u, period_change),
               "force_error_estimate": max(grid_force, period_change)}
@@ -155,13 +164,13 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     return STATUS_OK, values
 
 
-def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOptions,
-                        progress=None) -> dict:
+def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
     """Summary scalars of every case on the bilinear track (see the module docstring).
 
     Returns the :data:`~longtrack.solution.SUMMARY_FIELDS` (NaN where the status is not
     'ok'), :data:`NONLINEAR_ESTIMATES` (the residual creep u(−∞) [m] among them), ``status``,
-    ``omega0`` and ``v_cr``.  *progress*, if given, is called with (done, total) after each case.
+    ``omega0`` and ``v_cr``.  Each case is logged (``logging``, INFO: a job's log file) with its
+    status and time, since one takes seconds.
     """
     if len(cases):
         time_domain_axles(load, cases.subset([0]))  # a load the passage cannot take: an error
@@ -169,11 +178,12 @@ def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOpt
     status = cases.status()
     moving = cases.speed > 0
     for index in np.flatnonzero((status == STATUS_OK) & moving):
+        start = time.perf_counter()
         status[index], values = _solve_one(cases.subset([index]), load, options)
         for name, value in values.items():
             out[name][index] = value
-        if progress is not None:
-            progress(int(index) + 1, len(cases))
+        _LOG.info("nonlinear: case %d of %d, %s, %.1f s", index + 1, len(cases), status[index],
+                  time.perf_counter() - start)
     status[(status == STATUS_OK) & ~moving] = STATUS_AT_REST
     out["status"] = status
     out["omega0"] = cases.cutoff_frequency

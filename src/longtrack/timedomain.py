@@ -123,7 +123,11 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
                     value = u[i]
                     u_high[period, b] = max(u_high[period, b], value)
                     u_low[period, b] = min(u_low[period, b], value)
-                    force = axial_stiffness * (u[i + 1] - u[i - 1]) / (2.0 * dx)
+                # N on the cell i … i + 1, at its midpoint: never straddles an axle's jump in
+                # N by more than that one cell, whose value lies between the two sides'.
+                b = int(round((x0 + (i + 0.5) * dx - shift - window_low) / dx))
+                if 0 <= b < bins:
+                    force = axial_stiffness * (u[i + 1] - u[i]) / dx
                     force_high[period, b] = max(force_high[period, b], force)
                     force_low[period, b] = min(force_low[period, b], force)
     shift = speed * steps * dt
@@ -216,15 +220,14 @@ class TimeDomainResult:
 
     @property
     def period_change(self) -> float:
-        """The relative change of max|u| and of max|N| (the larger) from the last period but
-        one to the last: 0 once the response near the train is periodic."""
+        """The relative change of max|u| from the last period but one to the last: 0 once the
+        response near the train is periodic.  (max|N|, sampled on cells that move past the
+        kinks of the train's ends and axles, jitters from period to period by about its grid
+        error, which the grid estimate covers; u is smooth where it peaks.)"""
         if len(self.u_high) < 2:
             return math.nan
-        changes = []
-        for high, low in ((self.u_high, self.u_low), (self.force_high, self.force_low)):
-            peaks = np.maximum(high, -low).max(axis=1)
-            changes.append(abs(peaks[-1] - peaks[-2]) / peaks[-1] if peaks[-1] > 0 else 0.0)
-        return float(max(changes))
+        peaks = np.maximum(self.u_high, -self.u_low).max(axis=1)
+        return float(abs(peaks[-1] - peaks[-2]) / peaks[-1]) if peaks[-1] > 0 else 0.0
 
 
 def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: float,
