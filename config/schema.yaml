@@ -213,7 +213,7 @@ properties:
     minProperties: 1
     propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
     additionalProperties: {$ref: "#/$defs/study"}
-  time_domain:
+  fig2_bilinear:
     type: object
     default: {}
     additionalProperties: false

@@ -9,6 +9,15 @@ import pytest  # noqa: E402
 import yaml  # noqa: E402
 
 
+def pytest_collection_modifyitems(items):
+    """Under pytest-xdist (``make test``: two workers), every test of the small workflow run,
+    and every test that runs Snakemake in the repository itself, goes to one worker: the
+    session fixture is built once, and no two Snakemake processes share a working directory."""
+    for item in items:
+        if "small_run" in item.fixturenames or item.path.name == "test_workflow.py":
+            item.add_marker(pytest.mark.xdist_group("workflow"))
+
+
 @pytest.fixture(scope="session")
 def small_run(tmp_path_factory):
     """The workflow with small versions of every default study, run once for all tests."""
@@ -18,7 +27,7 @@ def small_run(tmp_path_factory):
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = SMALL_STUDIES
     config["irregularity"] = SMALL_IRREGULARITY
-    config["time_domain"] = {"travel_m": [30.0], "dx_m": 1.0}
+    config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
     config["chunk_size"] = 40  # few jobs: each job's start-up is most of a small study's time
     (directory / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     snakemake(directory, "--profile", "profiles/default")

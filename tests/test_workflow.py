@@ -253,7 +253,7 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = {"paper_figure_two": SMALL_STUDIES["fig2"]}
     config["report"] = {"fig2": "paper_figure_two"}
-    config["time_domain"] = {"travel_m": [30.0], "dx_m": 1.0}
+    config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
     (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     snakemake(tmp_path)
     text = (tmp_path / "results" / "report" / "report.html").read_text()

@@ -125,7 +125,7 @@ def complete_config(config: dict) -> dict:
 
 #: Names a study may not have: folders of results/ that the pipeline writes itself.
 RESERVED_NAMES = ("report", "figures", "convergence", "cancellation", "irregularity", "logs",
-                  "chunks")
+                  "chunks", "time_domain")
 #: Longest study name (it becomes a folder and part of file names).
 MAX_NAME_LENGTH = 64
 #: YAML 1.1 (PyYAML) reads 2.1e11 as text: it wants a '.' and a signed exponent.

@@ -70,7 +70,7 @@ rule cancellation:
 
 
 # The Fig. 2 peak cases (lightest damping, each mass variant) on the bilinear track, in the
-# time domain, after each travel of config time_domain.travel_m.
+# time domain, after each travel of config fig2_bilinear.travel_m.
 rule fig2_bilinear:
     input:
         summary=lambda wildcards: f"results/{ROLES['fig2']}/summary.parquet",
@@ -79,8 +79,8 @@ rule fig2_bilinear:
         table="results/time_domain/fig2_bilinear.parquet",
     params:
         config=lambda wildcards: study_params(config, ROLES["fig2"]),
-        travel_m=config["time_domain"]["travel_m"],
-        dx_m=config["time_domain"]["dx_m"],
+        travel_m=config["fig2_bilinear"]["travel_m"],
+        dx_m=config["fig2_bilinear"]["dx_m"],
     conda:
         "../envs/longtrack.yaml"
     log:
