@@ -23,8 +23,10 @@ $(STAMP): constraints.txt pyproject.toml
 report: $(STAMP)
 	$(BIN)/snakemake --profile profiles/default --cores $(CORES)
 
+# Two workers on the two cores; the tests of the small workflow run share one (its fixture
+# runs once) and the rest spread over both.
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
