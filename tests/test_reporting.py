@@ -71,3 +71,31 @@ def test_fig2_peak_sits_near_the_hand_derived_resonance(small_run, speed_kmh):
     resonance = 2 * np.pi * speed_kmh / 3.6 / np.sqrt(6e6 / 120)
     assert resonance == pytest.approx(0.468, abs=1e-3)
     assert abs(best - resonance) <= 0.1
+
+
+def test_bilinear_claim_compares_each_load_with_the_linear_track():
+    """Rows of the default bilinear study whose max|u| is set by hand: 2.5× the closed form's
+    for the load over the train, the closed form's own for the axles at their own phases.  The
+    table's ratios are those factors, the verdict disagrees (a change above 10 %), and it
+    names the load under which the peaks survive."""
+    from longtrack.analysis import bilinear_peaks
+    from longtrack.api import summarise_cases
+    from longtrack.claims import bilinear_claim
+    from longtrack.study import cases_from_frame, study_cases, study_load, study_settings
+
+    settings = study_settings(CONFIG, "bilinear")
+    frame = study_cases(settings, 0, 4)  # L_s 0.42 and 0.44 m, uniform and axles_phased
+    factor = np.where(frame["load"] == "uniform", 2.5, 1.0)
+    linear = np.concatenate([
+        summarise_cases(cases_from_frame(frame.iloc[[i]]), "closed",
+                        load=study_load(settings, frame["load"].iloc[i]))["u_total_max"]
+        for i in range(len(frame))])
+    frame = frame.assign(u_total_max=factor * linear, status="ok", residual_creep=0.0,
+                         beyond_elastic_limit=False, period_change=0.0, error_estimate=0.0,
+                         force_error_estimate=0.0)
+    table = bilinear_peaks(CONFIG, {"bilinear": frame})
+    assert table.set_index("load")["bilinear / linear"].to_dict() == pytest.approx(
+        {"uniform": 2.5, "axles_phased": 1.0}, rel=1e-12)
+    verdict = bilinear_claim(CONFIG, {"bilinear": frame})
+    assert verdict["verdict"] == "disagree" and "(×2.5)" in verdict["ours"]
+    assert "under the axles_phased load the peaks stay within 10 %" in verdict["why"]

@@ -273,10 +273,17 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                          "code's bilinear track",
                 "inputs": "no ok rows in the bilinear study",
                 "ours": "—", "verdict": "undetermined", "why": "nothing to compare"}
-    worst = table.loc[table["bilinear / linear"].sub(1).abs().idxmax()]
+    departure = table["bilinear / linear"].sub(1).abs()
+    worst = table.loc[departure.idxmax()]
     bilinear = roles["bilinear"]
     ok_rows = int(bilinear["status"].eq("ok").sum())
     changed = abs(float(worst["bilinear / linear"]) - 1) > 0.1
+    kept = [str(load) for load, group in table.groupby("load", sort=False)
+            if departure[group.index].max() <= 0.1]
+    per_load = "; ".join(
+        f"{load}: ×{row['bilinear / linear']:.3g} ({row['bilinear: peak max|u| [mm]']:.3g} mm)"
+        for load, row in ((load, table.loc[group.index[departure[group.index].argmax()]])
+                          for load, group in table.groupby("load", sort=False)))
     return {
         "claim": "the effect of imperfections is significant (section 6), on the code's "
                  "bilinear track",
@@ -285,10 +292,13 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                   "N·s/m²; time domain, against the same cases on the linear track",
         "ours": f"peak max|u| {worst['bilinear: peak max|u| [mm]']:.3g} mm against the linear "
                 f"{worst['linear: peak max|u| [mm]']:.3g} mm (×{worst['bilinear / linear']:.3g});"
-                f" residual creep up to {worst['largest residual creep [mm]']:.3g} mm",
+                f" residual creep up to {worst['largest residual creep [mm]']:.3g} mm; by load, "
+                f"the largest change: {per_load}",
         "verdict": "disagree" if changed else "agree",
         "why": "beyond u₀ the ballast slips at every cycle of the varying load: the peak is "
                "no longer the linear one, and the slip stays in the track behind the train"
+               + (f"; under the {' and '.join(kept)} load the peaks stay within 10 % of the "
+                  "linear ones (the track stays elastic)" if kept else "")
                if changed else "the peak stays within 10 % of the linear one: the cases stay "
                "(nearly) elastic, so the linear conclusion survives the code's resistance",
     }
