@@ -25,6 +25,7 @@ from .model import (
     critical_speed,
     varying_load_amplitude,
 )
+from .nonlinear import varies
 from .parameters import KMH, PARAMETERS, cases_from_columns, complete_columns
 from .resistance import stress_utilisation
 from .solvers import SOLVERS
@@ -216,11 +217,11 @@ def _solve(args) -> int:
                     if args.foundation in solver.foundations]
             raise ValueError(f"the {args.solver} solver cannot solve --foundation "
                              f"{args.foundation}; use --solver {' or '.join(able)}")
-        if args.solver == "nonlinear":
-            return _nonlinear(args)
         cases = _case(args)
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
+        if args.solver == "nonlinear":
+            return _nonlinear(args, cases, load)
         solution = solve_case(
             cases, solver=args.solver, load=load,
             options=SolverOptions(tolerance=args.tol, discretisation=PAPER_DISCRETISATION
@@ -329,19 +330,16 @@ def _rms(args) -> int:
     return 0 if result.status == "ok" else 1
 
 
-def _nonlinear(args) -> int:
+def _nonlinear(args, cases, load) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
     moving-frame steady state, a varying load's passage over --travel metres."""
-    cases = _case(args)
-    load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
-    load.validate(float(cases.half_length[0]))
     options = SolverOptions(travel=args.travel, grid_spacing=args.dx)
     summary = summarise_cases(cases, "nonlinear", load=load, options=options)
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])
     limit = float(cases.elastic_limit[0])
     area = float(cases.rail_area[0])
-    varying = float(cases.dtheta[0]) != 0 and float(cases.omega[0]) != 0
+    varying = bool(varies(cases)[0])
     result = {
         "solver": "nonlinear", "foundation": "bilinear", "load": args.load,
         "axle_positions_m": None if load.axle_positions is None else list(load.axle_positions),

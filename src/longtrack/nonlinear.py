@@ -42,7 +42,7 @@ from .timedomain import (
 )
 
 __all__ = ["NonlinearSolver", "summarise_nonlinear", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
-           "NONLINEAR_ESTIMATES"]
+           "NONLINEAR_ESTIMATES", "varies"]
 
 #: Status of a passage whose response still changes from period to period by more than the
 #: error bound.
@@ -57,6 +57,12 @@ _LOG = logging.getLogger(__name__)
 _STEADY_STEP = 0.25
 #: Track beyond the train's start and end of a passage [m] (reflections come back damped).
 _BEYOND = 900.0
+
+
+def varies(cases: Cases) -> np.ndarray:
+    """Which cases have a varying load (Δθ ≠ 0 and ω ≠ 0): those run in the time domain; the
+    rest are the constant load's steady state."""
+    return (cases.dtheta != 0) & (cases.omega != 0)
 
 
 def _resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
@@ -127,7 +133,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
         return STATUS_UNRESOLVED, {}
     static = [_steady_summary(state) for state in states]
     step = states[0].xi[1] - states[0].xi[0]
-    varying = float(case.dtheta[0]) != 0 and float(case.omega[0]) != 0
+    varying = bool(varies(case)[0])
     if not varying:
         fine, coarse, period_change = static[0], static[1], 0.0
     else:
