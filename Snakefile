@@ -5,7 +5,7 @@ from pathlib import Path
 
 from snakemake.utils import min_version, validate
 
-from longtrack.study import check_values
+from longtrack.studies.config import check_values
 
 min_version("9.0")
 

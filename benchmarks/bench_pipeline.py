@@ -28,16 +28,10 @@ import yaml
 from common import write_results
 
 import longtrack as lt
-from longtrack.configuration import prepare_config
-from longtrack.method import SolverOptions
-from longtrack.study import (
-    cases_from_frame,
-    chunk_count,
-    solve_row,
-    study_cases,
-    study_settings,
-    study_size,
-)
+from longtrack.solvers.base import SolverOptions
+from longtrack.studies.checks import prepare_config
+from longtrack.studies.grid import cases_from_frame, solve_row, study_cases
+from longtrack.studies.settings import chunk_count, study_settings, study_size
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = "bigrid"

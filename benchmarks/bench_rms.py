@@ -22,9 +22,10 @@ import numpy as np  # noqa: E402
 from common import best_of, paper_range_cases, write_results  # noqa: E402
 
 from longtrack import LOADS, PAPER_TRACK, PAPER_TRAIN, summarise_cases  # noqa: E402
-from longtrack.cases import Cases  # noqa: E402
-from longtrack.irregularity import SPECTRA, band, rms_response  # noqa: E402
-from longtrack.model import varying_load_amplitude  # noqa: E402
+from longtrack.core.cases import Cases  # noqa: E402
+from longtrack.core.model import varying_load_amplitude  # noqa: E402
+from longtrack.irregularity.rms import rms_response  # noqa: E402
+from longtrack.irregularity.spectra import SPECTRA, band
 
 GOAL_SECONDS = 1.0
 PER_PROFILE = float(varying_load_amplitude(0.2, 1.0, 1.2e9))

@@ -1,4 +1,4 @@
-"""Cost of the library's time-domain solver (longtrack.timedomain) on one core, against the
+"""Cost of the library's time-domain solver (longtrack.solvers.timedomain) on one core, against the
 closed form of the same case, in one run.
 
     python benchmarks/bench_timedomain.py
@@ -19,11 +19,11 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core
 from common import write_results  # noqa: E402
 
 import longtrack as lt  # noqa: E402
-from longtrack.cases import Cases  # noqa: E402
-from longtrack.closed import summarise_closed  # noqa: E402
-from longtrack.loads import UniformLoad  # noqa: E402
-from longtrack.resistance import Bilinear  # noqa: E402
-from longtrack.timedomain import integrate_passage  # noqa: E402
+from longtrack.core.cases import Cases  # noqa: E402
+from longtrack.core.resistance import Bilinear  # noqa: E402
+from longtrack.loads.models import UniformLoad  # noqa: E402
+from longtrack.solvers.closed import summarise_closed  # noqa: E402
+from longtrack.solvers.timedomain import integrate_passage  # noqa: E402
 
 GOAL_FIG2_CASE_S = 30.0
 GOAL_100_CASES_S = 900.0

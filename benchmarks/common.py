@@ -11,8 +11,8 @@ from pathlib import Path
 import numpy as np
 
 from longtrack import MASS_VARIANTS, PAPER_IMPERFECTION, PAPER_TRACK, PAPER_TRAIN
-from longtrack.cases import Cases
-from longtrack.model import load_frequency
+from longtrack.core.cases import Cases
+from longtrack.core.model import load_frequency
 
 RESULTS = Path(__file__).parent / "results"
 

@@ -1,7 +1,7 @@
 # longtrack configuration: the paper's section 5 example (Czyczuła & Chudyba 2018).
 # SI units unless a key names its unit (speed_kmh, k_kN_m2, ...).  Validated against schema.yaml.
 # The paper's model values are the defaults and are not repeated here (they live in
-# longtrack.model): 60E1 rails E_Pa 2.1e+11, A_m2 0.015374; mass variants rails_and_sleepers
+# longtrack.core.model): 60E1 rails E_Pa 2.1e+11, A_m2 0.015374; mass variants rails_and_sleepers
 # 653.3 and rails_only 120 kg/m; EMU-250 train length_m 185, q0_N_m 24220, mu 0.2
 # (theta0 = mu q0, eq. 1); imperfection amplitude_m 1e-5, contact_stiffness_N_m 1.2e+9,
 # mu_v 0.2 (dtheta = mu_v 2 s0 k_c, eqs. 2-3); solver paper_mode period_m 780, modes 1000.

@@ -5,8 +5,8 @@ description: >
   (speed_kmh, k_kN_m2, c_Ns_m2, Ls_m, mass); it may override track, train, imperfection,
   mass_variants_kg_m, tolerance, paper_mode and chunk_size.  Values of the paper's model that a
   config leaves out (track, train, imperfection, mass variants, paper_mode) are the paper's
-  section 5 values, filled in by longtrack (longtrack.study.paper_config, from
-  longtrack.model).  Solver, load and foundation names are those registered in the library
+  section 5 values, filled in by longtrack (longtrack.studies.config.paper_config, from
+  longtrack.core.model).  Solver, load and foundation names are those registered in the library
   (longtrack.SOLVERS, LOADS, FOUNDATIONS), checked after this schema.
 type: object
 additionalProperties: false
@@ -206,7 +206,7 @@ properties:
     additionalProperties: {type: string}
     description: >
       role -> study name: which study plays which part of the report (roles: fig1, fig2,
-      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded, bilinear; rms, an irregularity study; longtrack.roles).  A role not
+      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded, bilinear; rms, an irregularity study; longtrack.studies.roles).  A role not
       named here is played by the study of the same name, if there is one.
   studies:
     type: object

@@ -1,10 +1,11 @@
-"""The cancellation map for the study bound to fig2 (thin: longtrack.cancellation)."""
+"""The cancellation map for the study bound to fig2 (thin: longtrack.studies.cancellation)."""
 
 import json
 import logging
 
-from longtrack.cancellation import study_cancellation
-from longtrack.study import study_settings, write_parquet
+from longtrack.studies.cancellation import study_cancellation
+from longtrack.studies.settings import study_settings
+from longtrack.studies.tables import write_parquet
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

@@ -1,10 +1,11 @@
-"""Errors of the paper's discretisation against λ and n (thin: longtrack.convergence)."""
+"""Errors of the paper's discretisation against λ and n (thin: longtrack.studies.convergence)."""
 
 import json
 import logging
 
-from longtrack.convergence import discretisation_errors, fig2_cases
-from longtrack.study import study_settings, write_parquet
+from longtrack.studies.convergence import discretisation_errors, fig2_cases
+from longtrack.studies.settings import study_settings
+from longtrack.studies.tables import write_parquet
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

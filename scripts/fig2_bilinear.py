@@ -1,13 +1,13 @@
 """The Fig. 2 peak cases on the bilinear track, in the time domain (thin:
-longtrack.timedomain.fig2_on_bilinear)."""
+longtrack.studies.fig2_bilinear.fig2_on_bilinear)."""
 
 import json
 import logging
 
 import pandas as pd
 
-from longtrack.study import config_fingerprint, write_parquet
-from longtrack.timedomain import fig2_on_bilinear
+from longtrack.studies.fig2_bilinear import fig2_on_bilinear
+from longtrack.studies.tables import config_fingerprint, write_parquet
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

@@ -1,11 +1,11 @@
-"""Draw one figure of the report and write its caption (thin: longtrack.figures.FIGURES)."""
+"""Draw one figure of the report and write its caption (thin: longtrack.report.figures.FIGURES)."""
 
 import logging
 from pathlib import Path
 
 import pandas as pd
 
-from longtrack.figures import draw
+from longtrack.report.figures import draw
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

@@ -4,9 +4,9 @@ import json
 import logging
 import time
 
-from longtrack.irregularity import RMS_UNITS, irregularity_settings, rms_table
-from longtrack.parameters import parameter_units
-from longtrack.study import config_fingerprint, write_parquet
+from longtrack.core.parameters import parameter_units
+from longtrack.studies.irregularity import RMS_UNITS, irregularity_settings, rms_table
+from longtrack.studies.tables import config_fingerprint, write_parquet
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

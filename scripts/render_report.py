@@ -1,4 +1,4 @@
-"""Render the HTML and PDF report (thin: the content is longtrack.analysis and .claims)."""
+"""Render the HTML and PDF report (thin: the content is longtrack.report.analysis and .claims)."""
 
 import datetime
 import json
@@ -8,9 +8,9 @@ from pathlib import Path
 import pandas as pd
 import pyarrow.parquet as pq
 
-from longtrack.pipeline import study_params
-from longtrack.render import render_report
-from longtrack.study import config_fingerprint, summary_problem
+from longtrack.report.render import render_report
+from longtrack.studies.tables import config_fingerprint, summary_problem
+from longtrack.workflow import study_params
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

@@ -3,7 +3,8 @@
 import json
 import logging
 
-from longtrack.study import config_fingerprint, study_settings, write_chunk
+from longtrack.studies.settings import study_settings
+from longtrack.studies.tables import config_fingerprint, write_chunk
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

@@ -3,7 +3,9 @@
 import json
 import logging
 
-from longtrack.study import PROFILE_UNITS, profiles_table, study_settings, write_parquet
+from longtrack.studies.grid import PROFILE_UNITS, profiles_table
+from longtrack.studies.settings import study_settings
+from longtrack.studies.tables import write_parquet
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from scipy.linalg import solve_banded
 
-from longtrack.bilinear import bilinear_steady_state
-from longtrack.cases import Cases
-from longtrack.loads import UniformLoad
-from longtrack.model import PAPER_TRACK, PAPER_TRAIN
-from longtrack.resistance import CODE_RESISTANCE, Bilinear, return_mapping
-from longtrack.segmented import segmented_evaluator
+from longtrack.core.cases import Cases
+from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN
+from longtrack.core.resistance import CODE_RESISTANCE, Bilinear, return_mapping
+from longtrack.loads.models import UniformLoad
+from longtrack.solvers.bilinear import bilinear_steady_state
+from longtrack.solvers.segmented import segmented_evaluator
 
 EA, MASS, HALF = PAPER_TRACK.axial_stiffness, PAPER_TRACK.mass_per_length, PAPER_TRAIN.half_length
 
@@ -97,7 +97,7 @@ def test_bad_input_is_refused():
 def test_rail_force_peaks_at_the_train_ends_as_the_closed_form():
     """While elastic, the largest rail force equals the closed form's max|N| (which sits at a
     train end, where u″ jumps) within 1e-3."""
-    from longtrack.closed import summarise_closed
+    from longtrack.solvers.closed import summarise_closed
     speed = 60 / 3.6
     state = bilinear_steady_state(axial_stiffness=EA, mass=MASS, speed=speed, damping=9033.0,
                                   half_length=HALF, load=20e3,

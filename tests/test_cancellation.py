@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 
 import longtrack as lt
-from longtrack.cancellation import cancellation_map
-from longtrack.cases import Cases
-from longtrack.loads import PhasedLoad, axle_layout
+from longtrack.core.cases import Cases
+from longtrack.loads.models import PhasedLoad, axle_layout
+from longtrack.studies.cancellation import cancellation_map
 
 
 def _case(length):

@@ -63,7 +63,7 @@ def test_critical_speed_command(capsys):
 
 
 def test_load_and_axle_positions_reach_the_json(capsys):
-    from longtrack.loads import PhasedLoad
+    from longtrack.loads.models import PhasedLoad
     argv = ["solve", "--load", "axles_phased", "--axle-positions=-50,0,50", "--Ls", "1.1",
             "--json"]
     assert main(argv) == 0
@@ -90,7 +90,8 @@ def test_load_options_that_do_not_fit_are_errors(argv, words, capsys):
 def test_rms_json_matches_the_library(capsys):
     """`longtrack rms` for one spectrum case: the library's numbers under SI keys, the stated
     peak the factor times the RMS, Δθ per metre of profile from μ_v and k_c."""
-    from longtrack.irregularity import SPECTRA, band, rms_response
+    from longtrack.irregularity.rms import rms_response
+    from longtrack.irregularity.spectra import SPECTRA, band
     assert main(["rms", "--speed-kmh", "160", "--spectrum", "fra_5", "--band", "short",
                  "--short-wave-band", "0.5,2", "--c", "30000", "--mu-v", "0.1",
                  "--peak-factor", "2.5", "--json"]) == 0

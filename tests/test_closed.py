@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 import longtrack as lt
-from longtrack.cases import Cases, characteristic_roots
-from longtrack.closed import closed_evaluator, paper_eq10
-from longtrack.model import beta
+from longtrack.core.cases import Cases, characteristic_roots
+from longtrack.core.model import beta
+from longtrack.solvers.closed import closed_evaluator, paper_eq10
 
 TRACK = lt.PAPER_TRACK
 TRAIN = lt.PAPER_TRAIN

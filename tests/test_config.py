@@ -1,8 +1,8 @@
 """Bad configs fail before any job runs, with a message naming the key path and what is allowed.
 
 Each class of mistake goes through the same two steps as the Snakefile: the JSON schema
-(longtrack.study.check_values, snakemake.utils.validate with its defaults, and
-longtrack.configuration.check_config)."""
+(longtrack.studies.config.check_values, snakemake.utils.validate with its defaults, and
+longtrack.studies.checks.check_config)."""
 
 import copy
 import re
@@ -13,8 +13,9 @@ from pathlib import Path
 import pytest
 import yaml
 
-from longtrack.configuration import prepare_config
-from longtrack.study import ConfigError, axis_values, study_settings, study_size
+from longtrack.studies.checks import prepare_config
+from longtrack.studies.config import ConfigError, axis_values
+from longtrack.studies.settings import study_settings, study_size
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = str(ROOT / "config" / "schema.yaml")

@@ -7,8 +7,8 @@ import pytest
 from scipy.optimize import minimize_scalar
 
 import longtrack as lt
-from longtrack.cases import Cases
-from longtrack.model import harmonic_critical_speed
+from longtrack.core.cases import Cases
+from longtrack.core.model import harmonic_critical_speed
 
 
 @pytest.mark.parametrize("ratio", [0.3, 0.6, 0.85])

@@ -26,8 +26,9 @@ import numpy as np
 import pytest
 import yaml
 
-from longtrack.configuration import prepare_config
-from longtrack.study import profiles_table, solve_range, study_settings
+from longtrack.studies.checks import prepare_config
+from longtrack.studies.grid import profiles_table, solve_range
+from longtrack.studies.settings import study_settings
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = json.loads((Path(__file__).parent / "golden" / "default_studies.json").read_text())

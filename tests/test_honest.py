@@ -14,21 +14,16 @@ import pytest
 import yaml
 
 import longtrack as lt
-from longtrack.cases import Cases
+import longtrack.core.model as model
+import longtrack.solvers.spectral as spectral
 from longtrack.cli import main
-from longtrack.configuration import prepare_config
-from longtrack.spectral import ESTIMATES
-from longtrack.study import (
-    ConfigError,
-    chunk_problem,
-    merge_study,
-    profiles_table,
-    solve_range,
-    study_columns,
-    study_settings,
-    write_chunk,
-    write_parquet,
-)
+from longtrack.core.cases import Cases
+from longtrack.solvers.spectral import ESTIMATES
+from longtrack.studies.checks import prepare_config
+from longtrack.studies.config import ConfigError
+from longtrack.studies.grid import profiles_table, solve_range, study_columns
+from longtrack.studies.settings import study_settings
+from longtrack.studies.tables import chunk_problem, merge_study, write_chunk, write_parquet
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "config" / "schema.yaml"
@@ -66,7 +61,7 @@ def test_spectral_rail_force_meets_the_tolerance(load):
     the estimates say so (before, the rail force was 0.2-5 % off and still 'ok')."""
     speed = 60 / 3.6
     cases = Cases.from_model(lt.PAPER_TRACK, lt.PAPER_TRAIN, speed,
-                             omega=lt.model.load_frequency(speed, np.array([0.3, 0.75, 1.2])),
+                             omega=model.load_frequency(speed, np.array([0.3, 0.75, 1.2])),
                              dtheta=4800.0)
     exact = lt.summarise_cases(cases, load=load)
     spectral = lt.summarise_cases(cases, "spectral", load=load)
@@ -211,8 +206,8 @@ def test_merge_recomputes_a_copied_truncated_or_stale_chunk(tmp_path):
 
 
 def test_merge_streams_row_groups_and_keeps_the_units(tmp_path, monkeypatch):
-    import longtrack.study as study
-    monkeypatch.setattr(study, "ROW_GROUP_ROWS", 4)
+    import longtrack.studies.tables as tables
+    monkeypatch.setattr(tables, "ROW_GROUP_ROWS", 4)
     settings = study_settings(_config(s={**ONE, "chunk_size": 3}), "s")
     paths = [tmp_path / f"{i}.parquet" for i in range(2)]
     for index, path in enumerate(paths):
@@ -222,7 +217,7 @@ def test_merge_streams_row_groups_and_keeps_the_units(tmp_path, monkeypatch):
     assert [meta.row_group(i).num_rows for i in range(meta.num_row_groups)] == [4, 2]
     schema = pq.read_schema(tmp_path / "summary.parquet")
     assert schema.field("N_total_max").metadata[b"unit"] == b"N"
-    assert json.loads(schema.metadata[b"longtrack.cases"]) == 6
+    assert json.loads(schema.metadata[b"longtrack.core.cases"]) == 6
 
 
 def test_a_killed_writes_leftovers_are_removed_by_the_next_write(tmp_path):
@@ -301,4 +296,4 @@ def test_contradictory_command_line_flags_are_an_error(capsys):
 def test_the_schemas_mode_limit_is_the_solvers():
     limits = yaml.safe_load(SCHEMA.read_text())
     assert limits["$defs"]["paper_mode"]["properties"]["modes"]["maximum"] \
-        == lt.spectral.MAX_MODES
+        == spectral.MAX_MODES

@@ -7,22 +7,24 @@ import numpy as np
 import pytest
 from scipy import integrate
 
-from longtrack.cases import Cases
-from longtrack.closed import summarise_closed
-from longtrack.irregularity import (
+from longtrack.core.cases import Cases
+from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN, varying_load_amplitude
+from longtrack.irregularity.rms import (
+    rms_response,
+    superposed_response,
+    synthesise_profile,
+    transfer,
+)
+from longtrack.irregularity.spectra import (
     BANDS,
     SPECTRA,
     Band,
     band,
     per_cycle_per_metre,
-    rms_response,
-    superposed_response,
-    synthesise_profile,
-    transfer,
     two_sided,
 )
-from longtrack.loads import LOADS, AxleLoads, PhasedLoad, emu250_axle_positions
-from longtrack.model import PAPER_TRACK, PAPER_TRAIN, varying_load_amplitude
+from longtrack.loads.models import LOADS, AxleLoads, PhasedLoad, emu250_axle_positions
+from longtrack.solvers.closed import summarise_closed
 
 #: Δθ per metre of profile amplitude, the paper's law (eq. 3): μ_v·2·k_c.
 PER_PROFILE = float(varying_load_amplitude(0.2, 1.0, 1.2e9))

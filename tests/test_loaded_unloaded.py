@@ -8,11 +8,11 @@ from scipy.linalg import solve_banded
 from timedomain import integrate_fixed_frame
 
 from longtrack.api import solve_case
-from longtrack.cases import Cases, characteristic_roots
-from longtrack.closed import closed_evaluator, summarise_closed
-from longtrack.loads import LOADS, UniformLoad
-from longtrack.model import PAPER_TRACK, PAPER_TRAIN, load_frequency
-from longtrack.segmented import segmented_evaluator
+from longtrack.core.cases import Cases, characteristic_roots
+from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN, load_frequency
+from longtrack.loads.models import LOADS, UniformLoad
+from longtrack.solvers.closed import closed_evaluator, summarise_closed
+from longtrack.solvers.segmented import segmented_evaluator
 
 UNLOADED_K, LOADED_K = 10e6, 30e6  # the code's elastic slopes: 20 and 60 kN/m over 2 mm
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import longtrack as lt
-from longtrack.cases import Cases, characteristic_roots
-from longtrack.model import (
+from longtrack.core.cases import Cases, characteristic_roots
+from longtrack.core.model import (
     critical_speed,
     harmonic_critical_speed,
     moving_cutoff_frequency,

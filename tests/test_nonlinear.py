@@ -1,4 +1,5 @@
-"""The solver of the bilinear track (longtrack.nonlinear) and the bilinear foundation in a study:
+"""The solver of the bilinear track (longtrack.solvers.nonlinear) and the bilinear foundation in
+a study:
 the elastic limit against the closed forms, the estimates against the true error, statuses,
 and the config checks."""
 
@@ -10,17 +11,19 @@ import yaml
 from test_workflow import ROOT
 
 import longtrack as lt
-import longtrack.nonlinear as nonlinear
+import longtrack.solvers.nonlinear as nonlinear
 from longtrack.api import summarise_cases
-from longtrack.bilinear import bilinear_steady_state
-from longtrack.cases import Cases
-from longtrack.closed import summarise_closed
-from longtrack.configuration import prepare_config
-from longtrack.loads import LOADS, UniformLoad
-from longtrack.method import SolverOptions
-from longtrack.resistance import Bilinear
-from longtrack.segmented import segmented_evaluator
-from longtrack.study import ConfigError, solve_range, study_settings, study_units
+from longtrack.core.cases import Cases
+from longtrack.core.resistance import Bilinear
+from longtrack.loads.models import LOADS, UniformLoad
+from longtrack.solvers.base import SolverOptions
+from longtrack.solvers.bilinear import bilinear_steady_state
+from longtrack.solvers.closed import summarise_closed
+from longtrack.solvers.segmented import segmented_evaluator
+from longtrack.studies.checks import prepare_config
+from longtrack.studies.config import ConfigError
+from longtrack.studies.grid import solve_range, study_units
+from longtrack.studies.settings import study_settings
 
 SCHEMA = ROOT / "config" / "schema.yaml"
 TRACK = lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0)

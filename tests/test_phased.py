@@ -9,9 +9,9 @@ import pytest
 from timedomain import integrate_wheels
 
 import longtrack as lt
-from longtrack.cases import Cases
-from longtrack.loads import PhasedLoad
-from longtrack.spectral import SpectralSeries
+from longtrack.core.cases import Cases
+from longtrack.loads.models import PhasedLoad
+from longtrack.solvers.spectral import SpectralSeries
 
 TRACK = lt.PAPER_TRACK
 OMEGA_C = TRACK.cutoff_frequency  # ≈ ω_c(v) for v ≪ v_cr: 95.8 rad/s
@@ -149,8 +149,9 @@ def test_load_is_a_study_axis():
 
     import yaml
 
-    from longtrack.configuration import prepare_config
-    from longtrack.study import solve_range, study_settings
+    from longtrack.studies.checks import prepare_config
+    from longtrack.studies.grid import solve_range
+    from longtrack.studies.settings import study_settings
 
     root = Path(__file__).resolve().parents[1]
     config = yaml.safe_load((root / "config" / "config.yaml").read_text())

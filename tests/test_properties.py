@@ -5,8 +5,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import longtrack as lt
-from longtrack.cases import Cases, characteristic_roots
-from longtrack.closed import closed_evaluator
+from longtrack.core.cases import Cases, characteristic_roots
+from longtrack.solvers.closed import closed_evaluator
 
 parameters = st.fixed_dictionaries({
     "speed": st.floats(0.0, 150.0),

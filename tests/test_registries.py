@@ -15,22 +15,18 @@ import yaml
 
 import longtrack as lt
 from longtrack.cli import build_parser
-from longtrack.closed import summarise_closed
-from longtrack.configuration import prepare_config
-from longtrack.figures import FIGURES, FigureInput, FigureSpec, draw
-from longtrack.method import SingleCase, Solver
-from longtrack.parameters import PARAMETERS
-from longtrack.pipeline import drawable_figures, figure_inputs, script_modules
-from longtrack.registry import Registry, UnknownNameError
-from longtrack.roles import ROLES, bind_roles
-from longtrack.study import (
-    ConfigError,
-    merge_study,
-    study_cases,
-    study_settings,
-    study_units,
-    write_chunk,
-)
+from longtrack.core.parameters import PARAMETERS
+from longtrack.core.registry import Registry, UnknownNameError
+from longtrack.report.figures import FIGURES, FigureInput, FigureSpec, draw
+from longtrack.solvers.base import SingleCase, Solver
+from longtrack.solvers.closed import summarise_closed
+from longtrack.studies.checks import prepare_config
+from longtrack.studies.config import ConfigError
+from longtrack.studies.grid import study_cases, study_units
+from longtrack.studies.roles import ROLES, bind_roles
+from longtrack.studies.settings import study_settings
+from longtrack.studies.tables import merge_study, write_chunk
+from longtrack.workflow import drawable_figures, figure_inputs, script_modules
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "config" / "schema.yaml"
@@ -201,10 +197,12 @@ def test_each_rule_depends_on_every_module_its_script_loads(script):
 def test_a_caption_edit_reruns_figures_and_report_not_the_solver():
     package = Path(lt.__file__).parent
     solver_side = set(script_modules(ROOT / "scripts" / "solve_chunk.py"))
-    for module in ("figures.py", "render.py", "claims.py", "analysis.py", "pipeline.py"):
-        assert str(package / module) not in solver_side, module
-    assert str(package / "figures.py") in script_modules(ROOT / "scripts" / "figure.py")
-    assert str(package / "claims.py") in script_modules(ROOT / "scripts" / "render_report.py")
+    report_side = {str(path) for path in (package / "report").glob("*.py")}
+    assert report_side and not report_side & solver_side
+    assert str(package / "workflow.py") not in solver_side
+    assert str(package / "report" / "figures.py") in script_modules(ROOT / "scripts" / "figure.py")
+    assert str(package / "report" / "claims.py") in script_modules(
+        ROOT / "scripts" / "render_report.py")
 
 
 def test_summaries_are_bound_to_roles_by_default_and_by_config():
@@ -216,6 +214,6 @@ def test_summaries_are_bound_to_roles_by_default_and_by_config():
 
 
 def test_every_status_a_solver_can_give_is_explained():
-    from longtrack.solution import STATUSES
+    from longtrack.core.statuses import STATUSES
     for solver in lt.SOLVERS.values():
         assert set(solver.statuses) <= set(STATUSES), solver.name

@@ -6,9 +6,9 @@ import pytest
 import yaml
 from test_workflow import ROOT
 
-from longtrack.analysis import critical_speed_table, peak_crossings, peak_outcome
-from longtrack.claims import claims
-from longtrack.configuration import prepare_config
+from longtrack.report.analysis import critical_speed_table, peak_crossings, peak_outcome
+from longtrack.report.claims import claims
+from longtrack.studies.checks import prepare_config
 
 CONFIG = prepare_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
                         ROOT / "config" / "schema.yaml")
@@ -78,10 +78,11 @@ def test_bilinear_claim_compares_each_load_with_the_linear_track():
     for the load over the train, the closed form's own for the axles at their own phases.  The
     table's ratios are those factors, the verdict disagrees (a change above 10 %), and it
     names the load under which the peaks survive."""
-    from longtrack.analysis import bilinear_peaks
     from longtrack.api import summarise_cases
-    from longtrack.claims import bilinear_claim
-    from longtrack.study import cases_from_frame, study_cases, study_load, study_settings
+    from longtrack.report.analysis import bilinear_peaks
+    from longtrack.report.claims import bilinear_claim
+    from longtrack.studies.grid import cases_from_frame, study_cases
+    from longtrack.studies.settings import study_load, study_settings
 
     settings = study_settings(CONFIG, "bilinear")
     frame = study_cases(settings, 0, 4)  # L_s 0.42 and 0.44 m, uniform and axles_phased

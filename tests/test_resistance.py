@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from longtrack.resistance import (
+from longtrack.core.resistance import (
     CODE_LOAD_CASES,
     CODE_RESISTANCE,
     Bilinear,
@@ -101,8 +101,9 @@ def test_study_rows_carry_the_code_checks():
 
     import yaml
 
-    from longtrack.configuration import prepare_config
-    from longtrack.study import solve_range, study_settings
+    from longtrack.studies.checks import prepare_config
+    from longtrack.studies.grid import solve_range
+    from longtrack.studies.settings import study_settings
     root = Path(__file__).resolve().parents[1]
     config = yaml.safe_load((root / "config" / "config.yaml").read_text())
     config["resistance"] = {"elastic_limit_m": 0.003}
@@ -122,7 +123,7 @@ def test_frozen_or_slab_track_is_stiffer_and_holds_sw2_braking_elastically():
     (r_max/u₀).  Under SW/2 braking (35 kN/m) over the train it stays elastic — no slip
     anywhere, max|u| = 0.29 mm below u₀, from 35/k_L in the train's middle — where the 20 kN/m
     ballast under and outside the train slips by more than 100 mm (the report's table)."""
-    from longtrack.bilinear import bilinear_steady_state
+    from longtrack.solvers.bilinear import bilinear_steady_state
 
     unloaded = CODE_RESISTANCE["frozen_or_slab_unloaded"]
     loaded = CODE_RESISTANCE["frozen_or_slab_loaded"]

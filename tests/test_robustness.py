@@ -17,10 +17,12 @@ import yaml
 from test_workflow import ROOT, copy_workflow
 
 import longtrack as lt
-import longtrack.configuration as configuration
-import longtrack.spectral as spectral
-import longtrack.study as study
-from longtrack.cases import Cases
+import longtrack.solvers.spectral as spectral
+import longtrack.studies.checks as configuration
+import longtrack.studies.grid as grid
+from longtrack.core.cases import Cases
+from longtrack.studies.config import ConfigError
+from longtrack.studies.settings import study_settings
 
 UNDAMPED = dataclasses.replace(lt.PAPER_TRACK, foundation_damping=0.0)
 
@@ -52,25 +54,25 @@ def _settings(**study_overrides):
 
 
 def test_strict_turns_missing_steady_states_into_a_failure():
-    lenient = study.solve_chunk(study.study_settings(_settings(), "s"), 0, "s")
+    lenient = grid.solve_chunk(study_settings(_settings(), "s"), 0, "s")
     assert list(lenient["status"]) == ["ok", "supercritical"]
     config = _settings()
     config["strict"] = True
-    with pytest.raises(study.ConfigError, match="strict: true.*supercritical.*20000"):
-        study.solve_chunk(study.study_settings(config, "s"), 0, "s")
+    with pytest.raises(ConfigError, match="strict: true.*supercritical.*20000"):
+        grid.solve_chunk(study_settings(config, "s"), 0, "s")
 
 
 def test_no_nan_in_an_ok_row(monkeypatch):
-    real = study.summarise_cases
+    real = grid.summarise_cases
 
     def corrupted(*args, **kwargs):
         out = real(*args, **kwargs)
         out["u_total_max"][0] = np.nan
         return out
 
-    monkeypatch.setattr(study, "summarise_cases", corrupted)
+    monkeypatch.setattr(grid, "summarise_cases", corrupted)
     with pytest.raises(FloatingPointError, match="non-finite"):
-        study.solve_chunk(study.study_settings(_settings(), "s"), 0, "s")
+        grid.solve_chunk(study_settings(_settings(), "s"), 0, "s")
 
 
 SLOW = {"speed_kmh": [60, 120], "k_kN_m2": [5000, 6000], "c_Ns_m2": [20000, 75000],

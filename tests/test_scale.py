@@ -18,8 +18,9 @@ import yaml
 from test_workflow import ROOT, copy_workflow
 
 import longtrack as lt
-from longtrack.configuration import prepare_config
-from longtrack.study import solve_chunk, solve_row, study_settings
+from longtrack.studies.checks import prepare_config
+from longtrack.studies.grid import solve_chunk, solve_row
+from longtrack.studies.settings import study_settings
 
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 SPREAD = {"speed_kmh": {"start": 0, "stop": 300, "num": 7}, "k_kN_m2": [4000, 6000],
@@ -64,7 +65,7 @@ def test_results_do_not_depend_on_chunk_size_bit_for_bit(solver):
 
 
 def test_summary_reads_as_one_dataset_with_statistics(tmp_path):
-    from longtrack.study import ROW_GROUP_ROWS, merge_study, write_chunk
+    from longtrack.studies.tables import ROW_GROUP_ROWS, merge_study, write_chunk
     settings = _settings(100)
     paths = []
     for index in range(4):

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 import longtrack as lt
-from longtrack.closed import paper_eq10
-from longtrack.model import beta
+from longtrack.core.model import beta
+from longtrack.solvers.closed import paper_eq10
 
 TRACK = lt.PAPER_TRACK
 TRAIN = lt.PAPER_TRAIN

@@ -1,16 +1,17 @@
-"""The library's fixed-frame time-domain solver (longtrack.timedomain): its linear limit against
+"""The library's fixed-frame time-domain solver (longtrack.solvers.timedomain): its linear limit
+against
 the closed form, and on the bilinear track against the moving-frame steady state."""
 
 import numpy as np
 import pytest
 
 import longtrack as lt
-from longtrack.bilinear import bilinear_steady_state
-from longtrack.cases import Cases
-from longtrack.closed import summarise_closed
-from longtrack.loads import UniformLoad
-from longtrack.resistance import CODE_RESISTANCE
-from longtrack.timedomain import integrate_passage
+from longtrack.core.cases import Cases
+from longtrack.core.resistance import CODE_RESISTANCE
+from longtrack.loads.models import UniformLoad
+from longtrack.solvers.bilinear import bilinear_steady_state
+from longtrack.solvers.closed import summarise_closed
+from longtrack.solvers.timedomain import integrate_passage
 
 
 def test_linear_limit_is_the_closed_form():

@@ -14,7 +14,7 @@ import yaml
 from pypdf import PdfReader
 
 import longtrack as lt
-from longtrack.cases import Cases
+from longtrack.core.cases import Cases
 
 ROOT = Path(__file__).resolve().parents[1]
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -127,7 +127,7 @@ def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
     """The bilinear study through Snakemake (four chunks): each row equals the nonlinear
     solver's for that case, bit for bit; the creep column is in metres; the report shows the
     comparison with the loaded/unloaded rows and the claim."""
-    from longtrack.method import SolverOptions
+    from longtrack.solvers.base import SolverOptions
     path = small_run / "results" / "bilinear" / "summary.parquet"
     table = pd.read_parquet(path)
     assert len(table) == 4 and set(table["solver"]) == {"nonlinear"}
@@ -151,7 +151,8 @@ def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
 def test_rms_table_has_units_and_equals_the_library(small_run):
     """The irregularity study's table: one row per speed × band × spectrum, SI columns with
     their units, each row the library's rms_response for that case."""
-    from longtrack.irregularity import SPECTRA, band, rms_response
+    from longtrack.irregularity.rms import rms_response
+    from longtrack.irregularity.spectra import SPECTRA, band
     path = small_run / "results" / "irregularity" / "rms.parquet"
     table = pd.read_parquet(path)
     assert len(table) == 8 and set(table["status"]) == {"ok"}

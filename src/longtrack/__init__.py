@@ -1,12 +1,17 @@
 """longtrack: steady longitudinal response of railway track to braking/traction loads and to the
 loads that vertical imperfections make vary (Czyczuła & Chudyba, 2018).  SI units throughout."""
 
-from .api import ResonanceError, SupercriticalSpeedError, solve, solve_case, summarise_cases
-from .cases import Cases, characteristic_roots
-from .foundations import FOUNDATIONS
-from .loads import LOADS, AxleLoads, SampledLoad, UniformLoad, emu250_axle_positions
-from .method import Solver, SolverOptions
-from .model import (
+from longtrack.api import (
+    SOLVERS,
+    ResonanceError,
+    SupercriticalSpeedError,
+    solve,
+    solve_case,
+    summarise_cases,
+)
+from longtrack.core.cases import Cases, characteristic_roots
+from longtrack.core.foundations import FOUNDATIONS
+from longtrack.core.model import (
     MASS_VARIANTS,
     PAPER_IMPERFECTION,
     PAPER_TRACK,
@@ -15,10 +20,11 @@ from .model import (
     Track,
     Train,
 )
-from .parameters import PARAMETERS
-from .solution import SUMMARY_FIELDS, Solution
-from .solvers import SOLVERS
-from .spectral import PAPER_DISCRETISATION, Discretisation, NoDecayError
+from longtrack.core.parameters import PARAMETERS
+from longtrack.core.solution import SUMMARY_FIELDS, Solution
+from longtrack.loads.models import LOADS, AxleLoads, SampledLoad, UniformLoad, emu250_axle_positions
+from longtrack.solvers.base import PAPER_DISCRETISATION, Discretisation, Solver, SolverOptions
+from longtrack.solvers.spectral import NoDecayError
 
 __version__ = "0.1.0"
 

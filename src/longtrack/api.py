@@ -1,27 +1,31 @@
 """One entry point per use: :func:`solve` for one case with profiles, :func:`summarise_cases` for
 many cases, summary scalars only.  Both dispatch to a solver of
-:data:`longtrack.solvers.SOLVERS`."""
+:data:`longtrack.api.SOLVERS`."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from .cases import STATUS_RESONANT, STATUS_SUPERCRITICAL, Cases
-from .loads import LoadDistribution, UniformLoad
-from .method import SolverOptions
-from .model import Imperfection, Track, Train
-from .solution import SUMMARY_FIELDS, Solution
-from .solvers import SOLVERS
-from .spectral import (
+from longtrack.core.cases import Cases
+from longtrack.core.model import Imperfection, Track, Train
+from longtrack.core.registry import Registry
+from longtrack.core.solution import SUMMARY_FIELDS, Solution
+from longtrack.core.statuses import (
     STATUS_ERROR_ABOVE_BOUND,
     STATUS_NO_DECAY,
     STATUS_PERIOD_TOO_SHORT,
+    STATUS_RESONANT,
+    STATUS_SUPERCRITICAL,
     STATUS_TOLERANCE_NOT_MET,
-    Discretisation,
-    NoDecayError,
 )
+from longtrack.loads.models import LoadDistribution, UniformLoad
+from longtrack.solvers.base import Discretisation, Solver, SolverOptions
+from longtrack.solvers.closed import ClosedSolver
+from longtrack.solvers.nonlinear import NonlinearSolver
+from longtrack.solvers.paper import PaperSolver
+from longtrack.solvers.spectral import NoDecayError, SpectralSolver
 
-__all__ = ["SupercriticalSpeedError", "ResonanceError", "solve", "solve_case",
+__all__ = ["SOLVERS", "SupercriticalSpeedError", "ResonanceError", "solve", "solve_case",
            "summarise_cases"]
 
 
@@ -36,10 +40,11 @@ class ResonanceError(ValueError):
 def summarise_cases(cases: Cases, solver: str = "closed", *, load: LoadDistribution | None = None,
                     tolerance: float = 1e-4, discretisation: Discretisation | None = None,
                     options: SolverOptions | None = None) -> dict:
-    """Summary scalars for many cases (see :data:`~longtrack.solution.SUMMARY_FIELDS`).
+    """Summary scalars for many cases (see :data:`~longtrack.core.solution.SUMMARY_FIELDS`).
 
-    *solver* names an entry of :data:`~longtrack.solvers.SOLVERS`; *options* (or *tolerance*
-    and *discretisation*) are its :class:`~longtrack.method.SolverOptions`.  Cases that have no
+    *solver* names an entry of :data:`~longtrack.api.SOLVERS`; *options* (or *tolerance*
+    and *discretisation*) are its :class:`~longtrack.solvers.base.SolverOptions`.  Cases that
+    have no
     steady state get a ``status`` other than 'ok' and NaN numbers.
     """
     options = options or SolverOptions(tolerance=tolerance, discretisation=discretisation)
@@ -76,12 +81,12 @@ def solve(
     Parameters
     ----------
     track, train, imperfection
-        The model (:mod:`longtrack.model`); ω = 2πv/L_s and Δθ from the imperfection unless
+        The model (:mod:`longtrack.core.model`); ω = 2πv/L_s and Δθ from the imperfection unless
         *omega* [rad/s] or *dtheta* [N/m] are given; θ₀ [N/m] from the train unless *theta0*.
     speed : float
         v [m/s], below v_cr; a scalar (many cases go through :func:`summarise_cases`).
     solver : str
-        A name of :data:`~longtrack.solvers.SOLVERS`: 'closed' (exact), 'spectral'
+        A name of :data:`~longtrack.api.SOLVERS`: 'closed' (exact), 'spectral'
         (automatic λ and n for *tolerance*, or a fixed *discretisation*) or 'paper' (the
         paper's 4×4 systems, default λ = 780 m, n = 1000; *p1* 'corrected' or 'printed').
     load : LoadDistribution
@@ -111,7 +116,7 @@ def solve(
 
 def solve_case(cases: Cases, *, solver: str = "closed", load: LoadDistribution | None = None,
                xi=None, options: SolverOptions | None = None) -> Solution:
-    """:func:`solve` for one case given as a :class:`~longtrack.cases.Cases` of length 1."""
+    """:func:`solve` for one case given as a :class:`~longtrack.core.cases.Cases` of length 1."""
     if len(cases) != 1:
         raise ValueError(f"solve_case takes one case, got {len(cases)}; use summarise_cases")
     method = SOLVERS[solver]
@@ -159,3 +164,14 @@ def _raise_for_status(status: str, cases: Cases, options: SolverOptions) -> None
         raise ValueError(f"the error estimate of the fixed discretisation exceeds the bound "
                          f"{options.error_bound} (or is not finite): give a longer period or "
                          "more modes, or let the spectral solver choose them")
+
+
+#: The solvers, by name: one table (like SciPy's ``solve_ivp`` methods).  Adding a solver is one
+#: module with a :class:`~longtrack.solvers.base.Solver` subclass and one row here; the command
+#: line, the config check and the case ids read their choices from this table.
+SOLVERS: Registry[Solver] = Registry("solver", {
+    "closed": ClosedSolver(),
+    "spectral": SpectralSolver(),
+    "paper": PaperSolver(),
+    "nonlinear": NonlinearSolver(),
+})

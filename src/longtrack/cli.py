@@ -12,25 +12,24 @@ import sys
 
 import numpy as np
 
-from . import __version__
-from .api import solve_case, summarise_cases
-from .foundations import FOUNDATIONS
-from .irregularity import BANDS, DEFAULT_PEAK_FACTOR, SPECTRA, band, rms_response
-from .loads import LOADS
-from .method import SolverOptions
-from .model import (
+from longtrack import __version__
+from longtrack.api import SOLVERS, solve_case, summarise_cases
+from longtrack.core.foundations import FOUNDATIONS
+from longtrack.core.model import (
     MASS_VARIANTS,
     PAPER_IMPERFECTION,
     PAPER_TRACK,
     critical_speed,
     varying_load_amplitude,
 )
-from .nonlinear import varies
-from .parameters import KMH, PARAMETERS, cases_from_columns, complete_columns
-from .resistance import stress_utilisation
-from .solvers import SOLVERS
-from .spectral import PAPER_DISCRETISATION
-from .study import paper_config
+from longtrack.core.parameters import KMH, PARAMETERS, cases_from_columns, complete_columns
+from longtrack.core.resistance import stress_utilisation
+from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
+from longtrack.irregularity.spectra import BANDS, SPECTRA, band
+from longtrack.loads.models import LOADS
+from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
+from longtrack.solvers.nonlinear import varies
+from longtrack.studies.config import paper_config
 
 __all__ = ["main", "build_parser"]
 

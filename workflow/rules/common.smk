@@ -1,25 +1,14 @@
 import json
 from pathlib import Path
 
-from longtrack.figures import FIGURES
-from longtrack.pipeline import (
-    IRREGULARITY_TABLE,
-    drawable_figures,
-    figure_inputs,
-    irregularity_params,
-    script_modules,
-    study_params,
-)
-from longtrack.roles import bind_irregularity_roles, bind_roles
-from longtrack.configuration import check_config
-from longtrack.study import (
-    chunk_count,
-    complete_config,
-    default_studies,
-    study_settings,
-)
+from longtrack.report.figures import FIGURES
+from longtrack.workflow import IRREGULARITY_TABLE, drawable_figures, figure_inputs, irregularity_params, script_modules, study_params
+from longtrack.studies.roles import bind_irregularity_roles, bind_roles
+from longtrack.studies.checks import check_config
+from longtrack.studies.settings import chunk_count, default_studies, study_settings
+from longtrack.studies.config import complete_config
 
-# The paper's model values the config leaves out come from the library (longtrack.model), then
+# The paper's model values the config leaves out come from the library (longtrack.core.model), then
 # the checks the schema cannot make; both before any job.
 complete_config(config)
 check_config(config)

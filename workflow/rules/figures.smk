@@ -1,4 +1,4 @@
-# Each figure of longtrack.figures.FIGURES whose roles are bound: SVG (vector, embedded in the
+# Each figure of longtrack.report.figures.FIGURES whose roles are bound: SVG (vector, embedded in the
 # HTML and the PDF), PNG, and its caption computed from the same data.
 rule figure:
     input:

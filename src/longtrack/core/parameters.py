@@ -1,0 +1,241 @@
+"""The case parameters, each once: config key and unit, factor to SI, ``Cases`` field, Parquet
+column and unit, command-line flag, meaning.
+
+The study axes of the config schema, the construction of a study's cases, its Parquet columns,
+the case id, the command line and the report's tables are all derived from :data:`PARAMETERS`;
+adding a case parameter is one row here (plus its ``Cases`` field, if the solvers use it).
+Derived quantities (θ₀, Δθ, ω) are computed by :mod:`longtrack.core.model`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+
+from longtrack.core.cases import Cases
+from longtrack.core.model import (
+    constant_load,
+    imperfection_wavenumber,
+    load_frequency,
+    varying_load_amplitude,
+)
+
+__all__ = ["Parameter", "PARAMETERS", "KMH", "axis_parameters", "complete_columns",
+           "cases_from_columns", "case_ids", "parameter_units"]
+
+#: m/s per km/h.
+KMH = 1 / 3.6
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One case parameter.
+
+    Attributes
+    ----------
+    column : str
+        Parquet column of a study table (SI unless the name says otherwise).
+    unit : str
+        Unit of the column.
+    label : str
+        Short name in the report's tables.
+    description : str
+        Meaning, with the paper's symbol.
+    field : str, optional
+        The :class:`~longtrack.core.cases.Cases` field it fills (``field_factor`` × column).
+    field_factor : float
+        Factor from the column to the field (train length → half-length: 0.5).
+    axis : str, optional
+        Study axis key in the config (its unit in the name); the column is axis × ``to_si``.
+    config_unit : str, optional
+        Unit of the axis value as the config and the report show it (default: ``unit``).
+    to_si : float
+        Factor from the config unit to the column's unit.
+    setting : (str, str), optional
+        (section, key) of a config value every case of a study shares.
+    derive : callable, optional
+        derive(columns, settings) → values, from the columns before it and the settings.
+    cli_flag : str, optional
+        Option of ``longtrack solve``, in the column's unit.
+    shown : bool
+        Listed with the cases that have no result in the report.
+    identifies : bool
+        A text column that enters the case id (numeric columns always do).
+    """
+
+    column: str
+    unit: str
+    label: str
+    description: str
+    field: str | None = None
+    field_factor: float = 1.0
+    axis: str | None = None
+    config_unit: str | None = None
+    to_si: float = 1.0
+    setting: tuple[str, str] | None = None
+    derive: Callable[[Mapping, Mapping], np.ndarray] | None = None
+    cli_flag: str | None = None
+    shown: bool = False
+    identifies: bool = False
+
+    @property
+    def display_unit(self) -> str:
+        return self.config_unit or self.unit
+
+
+def _mass(columns, settings):
+    variants = settings["mass_variants_kg_m"]
+    return np.array([variants[name] for name in columns["mass_variant"]], dtype=float)
+
+
+def _theta0(columns, settings):
+    return constant_load(settings["train"]["mu"], settings["train"]["q0_N_m"])
+
+
+def _dtheta(columns, settings):
+    imperfection = settings["imperfection"]
+    return varying_load_amplitude(imperfection["mu_v"], imperfection["amplitude_m"],
+                                  imperfection["contact_stiffness_N_m"])
+
+
+def _loaded(key: str, column: str, to_si: float):
+    """derive() of a loaded-track value: the study's ``loaded_track.<key>`` in SI, else the
+    unloaded value of *column* (a uniform track)."""
+    def derive(columns, settings):
+        value = (settings.get("loaded_track") or {}).get(key)
+        return columns[column] if value is None else float(value) * to_si
+    return derive
+
+
+PARAMETERS: tuple[Parameter, ...] = (
+    Parameter("speed_kmh", "km/h", "speed", "train speed v", axis="speed_kmh",
+              cli_flag="--speed-kmh", shown=True),
+    Parameter("v_m_s", "m/s", "v", "train speed v", field="speed",
+              derive=lambda columns, settings: columns["speed_kmh"] * KMH),
+    Parameter("k", "N/m^2", "k", "longitudinal foundation stiffness k",
+              field="foundation_stiffness", axis="k_kN_m2", config_unit="kN/m²", to_si=1e3,
+              cli_flag="--k", shown=True),
+    Parameter("c", "N*s/m^2", "c", "longitudinal foundation damping c",
+              field="foundation_damping", axis="c_Ns_m2", config_unit="N·s/m²", cli_flag="--c",
+              shown=True),
+    Parameter("Ls", "m", "L_s", "imperfection length L_s", axis="Ls_m", cli_flag="--Ls",
+              shown=True),
+    Parameter("mass_variant", "-", "mass variant", "name of a mass variant of the config",
+              axis="mass"),
+    Parameter("load", "-", "load", "load model over the train (longtrack.LOADS)",
+              axis="load", identifies=True),
+    Parameter("m", "kg/m", "m", "mass per unit length m (rails, optionally sleepers)",
+              field="mass_per_length", derive=_mass, cli_flag="--mass", shown=True),
+    Parameter("E", "Pa", "E", "Young's modulus of rail steel E", field="youngs_modulus",
+              setting=("track", "E_Pa"), cli_flag="--E"),
+    Parameter("A", "m^2", "A", "cross-section area of the two rails A", field="rail_area",
+              setting=("track", "A_m2"), cli_flag="--A"),
+    Parameter("train_length", "m", "2·l_t", "train length 2·l_t", field="half_length",
+              field_factor=0.5, setting=("train", "length_m"), cli_flag="--train-length"),
+    Parameter("theta0", "N/m", "θ₀", "constant longitudinal load θ₀ = μ·q₀ (eq. 1)",
+              field="theta0", derive=_theta0, cli_flag="--theta0"),
+    Parameter("dtheta", "N/m", "Δθ", "amplitude of the varying load Δθ = μ_v·2·s₀·k_c "
+              "(eqs. 2, 3)", field="dtheta", derive=_dtheta, cli_flag="--dtheta"),
+    Parameter("omega", "rad/s", "ω", "circular frequency of the varying load ω = 2πv/L_s "
+              "(eq. 2)", field="omega",
+              derive=lambda columns, settings: load_frequency(columns["v_m_s"], columns["Ls"])),
+    Parameter("kappa", "rad/m", "κ", "wavenumber of the imperfection κ = 2π/L_s (phased loads)",
+              field="imperfection_wavenumber",
+              derive=lambda columns, settings: imperfection_wavenumber(columns["Ls"])),
+    Parameter("k_loaded", "N/m^2", "k_L", "foundation stiffness under the train k_L (UIC "
+              "774-3 loaded track; k unless set)", field="loaded_stiffness",
+              derive=_loaded("k_kN_m2", "k", 1e3), cli_flag="--k-loaded"),
+    Parameter("c_loaded", "N*s/m^2", "c_L", "foundation damping under the train c_L (c unless "
+              "set)", field="loaded_damping", derive=_loaded("c_Ns_m2", "c", 1.0),
+              cli_flag="--c-loaded"),
+    Parameter("elastic_limit", "m", "u₀", "elastic limit u₀ of the track's resistance (UIC "
+              "774-3): the linear model holds while max|u| ≤ u₀",
+              field="elastic_limit", setting=("resistance", "elastic_limit_m"), cli_flag="--u0"),
+)
+
+def axis_parameters() -> tuple[Parameter, ...]:
+    """The parameters that are study axes, in axis order (the last varies fastest)."""
+    return tuple(parameter for parameter in PARAMETERS if parameter.axis)
+
+
+def parameter_units() -> dict[str, str]:
+    """Column → unit of every parameter column, in table order."""
+    return {parameter.column: parameter.unit for parameter in PARAMETERS}
+
+
+def complete_columns(given: Mapping[str, np.ndarray], settings: Mapping
+                     ) -> dict[str, np.ndarray]:
+    """Every parameter column that *given* and *settings* determine, in table order.
+
+    *given* holds columns already known (axis values in column units, or values the command
+    line sets); the rest come from the *settings* (``setting``, config-shaped) or are derived
+    (``derive``).  An axis not given is left out (the command line gives m, not a variant).
+    """
+    count = max((np.size(value) for value in given.values()), default=1)
+    columns: dict[str, np.ndarray] = {}
+    for parameter in PARAMETERS:
+        if parameter.column in given:
+            value = given[parameter.column]
+        elif parameter.setting is not None:
+            section, key = parameter.setting
+            value = float(settings[section][key])
+        elif parameter.derive is not None:
+            value = parameter.derive(columns, settings)
+        else:
+            continue
+        value = np.asarray(value)
+        columns[parameter.column] = np.full(count, value) if value.ndim == 0 else value
+    return columns
+
+
+def cases_from_columns(columns: Mapping) -> Cases:
+    """The :class:`~longtrack.core.cases.Cases` of a table (dict of arrays, a DataFrame, or a row)
+    with the parameter columns."""
+    return Cases(**{parameter.field: np.asarray(columns[parameter.column], dtype=float)
+                    * parameter.field_factor
+                    for parameter in PARAMETERS if parameter.field})
+
+
+def _splitmix(state: np.ndarray, bits: np.ndarray) -> np.ndarray:
+    with np.errstate(over="ignore"):
+        state = state ^ bits
+        state = state + np.uint64(0x9E3779B97F4A7C15)
+        state = (state ^ (state >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        state = (state ^ (state >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        return state ^ (state >> np.uint64(31))
+
+
+def case_ids(columns: Mapping, method: Mapping) -> np.ndarray:
+    """A stable 64-bit id of each case: its parameters and the method that solves it.
+
+    *method* (solver name, the options it reads, load and foundation models) enters as
+    canonical JSON hashed by BLAKE2b, so that no two option sets share a seed; each numeric
+    parameter column then mixes its float64 bit pattern in (splitmix64, vectorised).  The id
+    does not depend on the row's position, the chunking or the machine.
+    """
+    numeric = [parameter.column for parameter in PARAMETERS
+               if parameter.column in columns
+               and np.asarray(columns[parameter.column]).dtype.kind == "f"]
+    text = [parameter.column for parameter in PARAMETERS
+            if parameter.identifies and parameter.column in columns]
+    canonical = json.dumps({"method": method, "parameters": numeric + text}, sort_keys=True,
+                           separators=(",", ":"))
+    count = len(np.asarray(columns[numeric[0]]))
+    state = np.full(count, _digest(canonical), dtype=np.uint64)
+    for column in numeric:
+        bits = np.ascontiguousarray(columns[column], dtype="<f8").view("<u8")
+        state = _splitmix(state, bits)
+    for column in text:
+        names, where = np.unique(np.asarray(columns[column]).astype(str), return_inverse=True)
+        digests = np.array([_digest(name) for name in names], dtype=np.uint64)
+        state = _splitmix(state, digests[where])
+    return state
+
+
+def _digest(text: str) -> int:
+    """64 bits of BLAKE2b of *text*."""
+    return int.from_bytes(hashlib.blake2b(text.encode(), digest_size=8).digest(), "little")

@@ -1,0 +1,167 @@
+"""Random vertical track irregularity: spectra, wavelength bands, and the RMS response of the
+track to it through the phased transfer function.
+
+Conventions
+-----------
+Every spectrum here is stored **one-sided** over the wavenumber Ω ≥ 0 in **rad/m**, in
+m²/(rad/m), so that the variance of the profile z(x) [m] over a band is
+
+    σ_z² = ∫_{Ω₁}^{Ω₂} S(Ω) dΩ,            Ω = 2π/λ, λ the wavelength [m].
+
+The same spectrum per cycle/m is S_f(f) = 2π·S(2πf) (:func:`per_cycle_per_metre`), and its
+two-sided form over −∞ < Ω < ∞ is S(|Ω|)/2 (:func:`two_sided`); both integrate to the same
+variance (tested).  What the sources use:
+
+* German low/high-disturbance spectra (ORE B176 / ERRI, as written by Claus & Schiehlen, 1998,
+  and the vehicle-dynamics literature after them): S(Ω) = A_v·Ω_c²/((Ω² + Ω_r²)(Ω² + Ω_c²)),
+  Ω in rad/m, S in m²/(rad/m), A_v in m²·rad/m; one-sided.
+* FRA track classes 1–6 (US Federal Railroad Administration, as given by Hamid & Yang, 1981, and
+  Garg & Dukkipati, 1984): S(Ω) = k·A_v·Ω_c²/(Ω²(Ω² + Ω_c²)), Ω in rad/m, A_v in cm²·rad/m
+  (stored here ×10⁻⁴ in m²·rad/m), k = 0.25; one-sided.  Public code often inserts the
+  wavenumber in cycles/m into this rad/m formula, or drops the cm² → m² factor: both change the
+  variance by orders of magnitude.
+
+These conventions are taken from the secondary literature above; the original ORE and FRA
+documents were not available to check them.  Each is one field of the spectrum's entry in
+:data:`SPECTRA`, and a two-sided reading halves every variance here (RMS ÷ √2).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from longtrack.core.registry import Registry
+
+__all__ = ["Spectrum", "GermanSpectrum", "FraSpectrum", "SPECTRA", "per_cycle_per_metre",
+           "two_sided", "Band", "BANDS", "band"]
+
+
+@dataclass(frozen=True)
+class Spectrum:
+    """A one-sided vertical-profile PSD over Ω [rad/m], in m²/(rad/m).
+
+    Attributes
+    ----------
+    description : str
+        What it is and where it comes from, with its convention.
+    """
+
+    description: str
+
+    def density(self, wavenumber) -> np.ndarray:
+        """S(Ω) [m²/(rad/m)] at Ω [rad/m] (one-sided)."""
+        raise NotImplementedError
+
+    def variance(self, lower: float, upper: float) -> float:
+        """∫_lower^upper S(Ω) dΩ [m²] in closed form, Ω₁ = *lower*, Ω₂ = *upper* [rad/m]."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class GermanSpectrum(Spectrum):
+    """S(Ω) = A_v·Ω_c²/((Ω² + Ω_r²)(Ω² + Ω_c²)): A_v [m²·rad/m], Ω_c, Ω_r [rad/m]."""
+
+    amplitude: float = 0.0
+    cutoff: float = 0.8246
+    low: float = 0.0206
+
+    def density(self, wavenumber):
+        omega2 = np.square(wavenumber)
+        return self.amplitude * self.cutoff**2 / ((omega2 + self.low**2)
+                                                  * (omega2 + self.cutoff**2))
+
+    def variance(self, lower, upper):
+        # Partial fractions: Ω_c²/((Ω²+Ω_r²)(Ω²+Ω_c²))
+        #                    = Ω_c²/(Ω_c²−Ω_r²)·[1/(Ω²+Ω_r²) − 1/(Ω²+Ω_c²)].
+        def primitive(omega):
+            return (math.atan(omega / self.low) / self.low
+                    - math.atan(omega / self.cutoff) / self.cutoff)
+
+        scale = self.amplitude * self.cutoff**2 / (self.cutoff**2 - self.low**2)
+        return scale * (primitive(upper) - primitive(lower))
+
+
+@dataclass(frozen=True)
+class FraSpectrum(Spectrum):
+    """S(Ω) = k·A_v·Ω_c²/(Ω²(Ω² + Ω_c²)): A_v [m²·rad/m], Ω_c [rad/m], k [–]."""
+
+    amplitude: float = 0.0
+    cutoff: float = 0.8245
+    scale: float = 0.25
+
+    def density(self, wavenumber):
+        omega2 = np.square(wavenumber)
+        return self.scale * self.amplitude * self.cutoff**2 / (omega2 * (omega2 + self.cutoff**2))
+
+    def variance(self, lower, upper):
+        # k·A_v·[1/Ω² − 1/(Ω²+Ω_c²)]: primitive −1/Ω − atan(Ω/Ω_c)/Ω_c.
+        def primitive(omega):
+            return -1.0 / omega - math.atan(omega / self.cutoff) / self.cutoff
+
+        return self.scale * self.amplitude * (primitive(upper) - primitive(lower))
+
+
+_GERMAN = ("German {} vertical profile (ORE B176; Claus & Schiehlen 1998): one-sided, "
+           "Ω in rad/m, A_v = {} m²·rad/m")
+
+
+_FRA = ("FRA class {} vertical profile (Hamid & Yang 1981): one-sided, Ω in rad/m, "
+        "A_v = {} cm²·rad/m, k = 0.25")
+
+
+_FRA_AMPLITUDES_CM2 = (1.2107, 1.0181, 0.6816, 0.5376, 0.2095, 0.0339)
+
+
+#: The vertical-profile spectra, by name.
+SPECTRA: Registry[Spectrum] = Registry("spectrum", {
+    "german_low": GermanSpectrum(_GERMAN.format("low-disturbance", "4.032e-7"), 4.032e-7),
+    "german_high": GermanSpectrum(_GERMAN.format("high-disturbance", "1.080e-6"), 1.080e-6),
+    **{f"fra_{index}": FraSpectrum(_FRA.format(index, value), value * 1e-4)
+       for index, value in enumerate(_FRA_AMPLITUDES_CM2, start=1)},
+})
+
+
+def per_cycle_per_metre(spectrum: Spectrum, frequency) -> np.ndarray:
+    """S_f(f) = 2π·S(2πf) [m²/(cycle/m)] at spatial frequency f [cycle/m] (one-sided)."""
+    return 2 * np.pi * spectrum.density(2 * np.pi * np.asarray(frequency, dtype=float))
+
+
+def two_sided(spectrum: Spectrum, wavenumber) -> np.ndarray:
+    """The two-sided S₂(Ω) = S(|Ω|)/2 [m²/(rad/m)] over −∞ < Ω < ∞."""
+    return 0.5 * spectrum.density(np.abs(np.asarray(wavenumber, dtype=float)))
+
+
+@dataclass(frozen=True)
+class Band:
+    """A wavelength band λ₁ ≤ λ ≤ λ₂ [m] (EN 13848: D1 3–25 m, D2 25–70 m)."""
+
+    shortest: float
+    longest: float
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.shortest) and math.isfinite(self.longest)
+                and 0 < self.shortest < self.longest):
+            raise ValueError(f"a wavelength band needs 0 < shortest < longest [m], got "
+                             f"{self.shortest!r}–{self.longest!r}")
+
+    @property
+    def wavenumbers(self) -> tuple[float, float]:
+        """(Ω₁, Ω₂) = (2π/λ₂, 2π/λ₁) [rad/m]."""
+        return 2 * math.pi / self.longest, 2 * math.pi / self.shortest
+
+
+#: The fixed bands of EN 13848-1 for the longitudinal level; ``short`` (set by the user) is
+#: added by :func:`band`.
+BANDS: Registry[Band] = Registry("band", {"D1": Band(3.0, 25.0), "D2": Band(25.0, 70.0)})
+
+
+def band(name: str, short_wave_band: Sequence[float]) -> Band:
+    """The band *name*: D1, D2, or ``short`` = *short_wave_band* (λ₁, λ₂) [m]."""
+    if name == "short":
+        return Band(*map(float, short_wave_band))
+    return BANDS[name]
+

@@ -1,0 +1,155 @@
+"""The report rendered: Jinja2 template to HTML, WeasyPrint to PDF, with the provenance (config
+hash, git commit, package versions).  The content comes from :mod:`longtrack.report.analysis` and
+:mod:`longtrack.report.claims`, by role (:mod:`longtrack.studies.roles`)."""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import importlib.metadata
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import pandas as pd
+
+from longtrack.core.statuses import STATUSES
+from longtrack.report.analysis import (
+    bilinear_peaks,
+    code_load_cases,
+    code_load_cases_bilinear,
+    critical_speed_table,
+    dynamic_factor_table,
+    elastic_range,
+    failed_cases,
+    fig2_bilinear_table,
+    fig2_peaks,
+    loaded_unloaded_peaks,
+    paper_method_error,
+    peak_crossings,
+    peak_outcome,
+    phased_peaks,
+    rms_summary,
+    rms_tables,
+    study_table,
+)
+from longtrack.report.claims import claims
+
+__all__ = ["render_report", "report_context", "provenance", "PACKAGES"]
+
+PACKAGES = ("longtrack", "numpy", "scipy", "pandas", "pyarrow", "snakemake", "jinja2",
+            "matplotlib", "weasyprint", "pyyaml", "jsonschema")
+
+
+def _git(*args) -> str:
+    try:
+        return subprocess.run(["git", *args], capture_output=True, text=True, check=True,
+                              cwd=Path(__file__).parent).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return ""
+
+
+def provenance(config: dict) -> dict:
+    """Config hash, git commit (and whether the tree had changes), package versions."""
+    canonical = json.dumps(config, sort_keys=True).encode()
+    versions = {}
+    for package in PACKAGES:
+        try:
+            versions[package] = importlib.metadata.version(package)
+        except importlib.metadata.PackageNotFoundError:
+            versions[package] = "not installed"
+    commit = _git("rev-parse", "HEAD") or "unknown (not a git checkout)"
+    dirty = bool(_git("status", "--porcelain", "--untracked-files=no"))
+    return {"config_sha256": hashlib.sha256(canonical).hexdigest(), "git_commit": commit,
+            "git_dirty": dirty, "packages": versions}
+
+
+def _data_uri(path: Path) -> str:
+    return "data:image/svg+xml;base64," + base64.b64encode(Path(path).read_bytes()).decode()
+
+
+def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
+                   roles: dict[str, pd.DataFrame], seconds: dict[str, float],
+                   irregularity: dict[str, pd.DataFrame] | None = None,
+                   time_domain: pd.DataFrame | None = None) -> dict:
+    """Everything the template shows but the figures: tables by role, claims, study table.
+
+    *summaries* are the summary tables of the listed studies (by study name), *roles* the
+    tables of the studies bound to the report's roles (by role), *irregularity* the RMS tables
+    of the irregularity studies bound to their roles
+    (:data:`longtrack.studies.roles.IRREGULARITY_ROLES`),
+    *time_domain* the Fig. 2 peak cases on the bilinear track
+    (:func:`longtrack.studies.fig2_bilinear.fig2_on_bilinear`).
+    """
+    irregularity = irregularity or {}
+    return {
+        "critical": critical_speed_table(config),
+        "dynamic": (dynamic_factor_table(roles["critical_speed"])
+                    if "critical_speed" in roles else None),
+        "peaks": fig2_peaks(roles["fig2"]) if "fig2" in roles else None,
+        "crossings": peak_crossings(roles["fig2_bounds"]) if "fig2_bounds" in roles else None,
+        "paper_error": (paper_method_error(roles["fig2"], roles["fig2_paper_method"])
+                        if {"fig2", "fig2_paper_method"} <= roles.keys() else None),
+        "outcome": (peak_outcome(peak_crossings(roles["fig2_bounds"]))
+                    if "fig2_bounds" in roles else None),
+        "studies": study_table(summaries, seconds),
+        "failed": failed_cases(summaries),
+        "claims": claims(config, {**roles, **irregularity}),
+        "total_seconds": sum(seconds.values()),
+        "statuses": STATUSES,
+        "phased": (phased_peaks(roles) if {"fig2", "axles_phased"} <= roles.keys() else None),
+        "rms": rms_tables(irregularity["rms"]) if "rms" in irregularity else None,
+        "elastic": elastic_range(summaries),
+        "loaded_unloaded": (loaded_unloaded_peaks(roles)
+                            if {"fig2", "loaded_unloaded"} <= roles.keys() else None),
+        "bilinear": bilinear_peaks(config, roles) if "bilinear" in roles else None,
+        "code_cases": code_load_cases(config),
+        "code_cases_bilinear": code_load_cases_bilinear(config),
+        "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None
+                          else None),
+        "rms_summary": rms_summary(irregularity["rms"]) if "rms" in irregularity else None,
+    }
+
+
+def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
+                  roles: dict[str, pd.DataFrame], seconds: dict[str, float],
+                  figures: dict[str, tuple[Path, str]], template: Path, css: Path,
+                  html_path: Path, pdf_path: Path, built: str,
+                  irregularity: dict[str, pd.DataFrame] | None = None,
+                  time_domain: pd.DataFrame | None = None) -> None:
+    """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint; both
+    written to temporary names and renamed, so a failed run leaves no half-written report.
+
+    *figures* maps a figure name to its SVG file and caption."""
+    import jinja2
+    import weasyprint
+    import yaml
+
+    context = {
+        **report_context(config=config, summaries=summaries, roles=roles, seconds=seconds,
+                         irregularity=irregularity, time_domain=time_domain),
+        "config_yaml": yaml.safe_dump(config, sort_keys=False, allow_unicode=True,
+                                      default_flow_style=None, width=95),
+        "provenance": provenance(config),
+        "built": built,
+        "figures": {name: {"name": name, "src": _data_uri(path), "caption": caption}
+                    for name, (path, caption) in figures.items()},
+        "css": Path(css).read_text(),
+    }
+    environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(template).parent),
+                                     autoescape=True, undefined=jinja2.StrictUndefined)
+    html = environment.get_template(Path(template).name).render(**context)
+    for path in (html_path, pdf_path):
+        Path(path).parent.mkdir(parents=True, exist_ok=True)
+    temporary_html = Path(html_path).with_name(f".{Path(html_path).name}.tmp")
+    temporary_pdf = Path(pdf_path).with_name(f".{Path(pdf_path).name}.tmp")
+    try:
+        temporary_html.write_text(html, encoding="utf-8")
+        weasyprint.HTML(string=html, base_url=str(Path(template).parent)).write_pdf(
+            temporary_pdf)
+        os.replace(temporary_html, html_path)
+        os.replace(temporary_pdf, pdf_path)
+    finally:
+        temporary_html.unlink(missing_ok=True)
+        temporary_pdf.unlink(missing_ok=True)

@@ -1,0 +1,223 @@
+"""The solver of the bilinear track (UIC 774-3), one case at a time.
+
+The constant load θ₀ alone has a steady state in the moving frame
+(:func:`longtrack.solvers.bilinear.bilinear_steady_state`); the load θ₀ + Δθ cos ωt has none that a
+closed form gives, so the train is run over the track in the fixed frame
+(:func:`longtrack.solvers.timedomain.integrate_passage`) for ``travel`` metres and the response
+near it
+recorded over its last two load periods.  The resistance is r_max = k·u₀ outside the train and
+k_L·u₀ under it (the case's ``elastic_limit`` u₀).  The load is spread over the train or on
+its axles, in phase or each axle at its own phase
+(:data:`~longtrack.solvers.timedomain.LOADS_IN_TIME`).
+
+Every number is computed twice, on the grid and on one twice as coarse: twice the relative
+change of the maxima is the ``grid_change`` estimate (a first-order bound: the rail force peaks
+at the kink of the train's ends, where the passage's sampled maximum converges like dx); under
+axle loads the displacement's also holds how far a peak at an axle between grid points can lie
+above the sampled one.
+``period_change`` says how much max|u| still changed from the last load period but one to the
+last (0 for the constant load's steady state): on a slipping track the slip builds
+up over many periods.  A row is 'ok' only while both changes are within ``solver.error_bound``
+('error_above_bound', or 'not_periodic' where the period change is the larger one).
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from longtrack.core.cases import Cases
+from longtrack.core.resistance import Bilinear
+from longtrack.core.solution import SUMMARY_FIELDS
+from longtrack.core.statuses import (
+    STATUS_AT_REST,
+    STATUS_ERROR_ABOVE_BOUND,
+    STATUS_NOT_PERIODIC,
+    STATUS_OK,
+    STATUS_UNRESOLVED,
+)
+from longtrack.loads.models import LoadDistribution
+from longtrack.solvers.base import SingleCase, Solver, SolverOptions
+from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady_points
+from longtrack.solvers.timedomain import (
+    LOADS_IN_TIME,
+    MAX_UPDATES,
+    integrate_passage,
+    passage_grid,
+    time_domain_axles,
+)
+
+__all__ = ["NonlinearSolver", "summarise_nonlinear", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
+           "NONLINEAR_ESTIMATES", "varies"]
+
+#: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
+NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
+                       "residual_creep")
+_LOG = logging.getLogger(__name__)
+#: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
+_STEADY_STEP = 0.25
+#: Track beyond the train's start and end of a passage [m] (reflections come back damped).
+_BEYOND = 900.0
+
+
+def varies(cases: Cases) -> np.ndarray:
+    """Which cases have a varying load (Δθ ≠ 0 and ω ≠ 0): those run in the time domain; the
+    rest are the constant load's steady state."""
+    return (cases.dtheta != 0) & (cases.omega != 0)
+
+
+def _resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
+    """The bilinear resistance outside and under the train: r_max = k·u₀ and k_L·u₀."""
+    limit = float(case.elastic_limit[0])
+    return (Bilinear(float(case.foundation_stiffness[0]) * limit, limit),
+            Bilinear(float(case.loaded_stiffness[0]) * limit, limit))
+
+
+def _steady(case: Cases, load: LoadDistribution, step: float):
+    """The constant load's moving-frame steady state on a grid of *step* [m]."""
+    unloaded, loaded = _resistances(case)
+    positions, _, _ = time_domain_axles(load, case)
+    return bilinear_steady_state(
+        axial_stiffness=float(case.axial_stiffness[0]), mass=float(case.mass_per_length[0]),
+        speed=float(case.speed[0]), damping=float(case.foundation_damping[0]),
+        loaded_damping=float(case.loaded_damping[0]),
+        half_length=float(case.half_length[0]), load=float(case.theta0[0]),
+        unloaded=unloaded, loaded=loaded, step=step,
+        axles=tuple(positions) if positions.size else None)
+
+
+def _steady_summary(state) -> dict:
+    """The summary fields of a steady state (the load is constant: nothing oscillates)."""
+    u, force = np.abs(state.displacement), state.rail_force
+    at_u, at_force = int(np.argmax(u)), int(np.argmax(np.abs(force)))
+    return {"u_static_max": u[at_u], "u_dyn_amp_max": 0.0, "u_total_max": u[at_u],
+            "xi_at_max": state.xi[at_u], "N_static_max": abs(force[at_force]),
+            "N_total_max": abs(force[at_force]), "xi_at_N_max": state.xi[at_force],
+            "N_tension_max": max(float(force.max()), 0.0),
+            "N_compression_max": max(float(-force.min()), 0.0),
+            "residual_creep": state.residual_creep}
+
+
+def _passage_summary(result, static: dict) -> dict:
+    """The summary fields of a passage; the constant-load ones from the steady state."""
+    return {"u_static_max": static["u_static_max"], "u_dyn_amp_max": result.u_dyn_amp_max,
+            "u_total_max": result.u_total_max, "xi_at_max": result.xi_at_max,
+            "N_static_max": static["N_static_max"], "N_total_max": result.N_total_max,
+            "xi_at_N_max": result.xi_at_N_max, "N_tension_max": result.N_tension_max,
+            "N_compression_max": result.N_compression_max,
+            "residual_creep": result.residual_creep}
+
+
+def _sampling(case: Cases, values: dict, step: float, dx: float) -> float:
+    """Under axle loads u peaks at a kink (an axle) that need not be a grid point, on both
+    grids alike: the nearest point is within half a spacing of it, so the sampled maximum is
+    short by at most ½·spacing·max|u′| = ½·spacing·max|N|/EA (relative to the maximum)."""
+    ea = float(case.axial_stiffness[0])
+    return max(0.5 * spacing * force / ea / displacement
+               for spacing, force, displacement in (
+                   (step, values["N_static_max"], values["u_static_max"]),
+                   (dx, values["N_total_max"], values["u_total_max"])))
+
+
+def _change(fine: float, coarse: float) -> float:
+    """Twice the relative change from the coarse grid to the fine one."""
+    return 2 * abs(fine - coarse) / fine if fine > 0 else 2 * abs(coarse)
+
+
+def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
+               ) -> tuple[str, dict]:
+    """(status, values) of one case whose own status is 'ok'."""
+    if steady_points(float(case.half_length[0]), _STEADY_STEP) > MAX_POINTS:
+        return STATUS_UNRESOLVED, {}
+    states = [_steady(case, load, step) for step in (_STEADY_STEP, 2 * _STEADY_STEP)]
+    if any(state.status != STATUS_OK for state in states):
+        return STATUS_UNRESOLVED, {}
+    static = [_steady_summary(state) for state in states]
+    step = states[0].xi[1] - states[0].xi[0]
+    varying = bool(varies(case)[0])
+    if not varying:
+        fine, coarse, period_change = static[0], static[1], 0.0
+    else:
+        unloaded, loaded = _resistances(case)
+        dx = options.grid_spacing
+        for spacing in (dx, 2 * dx):
+            dt, steps, nodes = passage_grid(case, options.travel, spacing, _BEYOND, _BEYOND,
+                                            unloaded.stiffness, loaded.stiffness)
+            if steps * nodes > MAX_UPDATES:
+                return STATUS_UNRESOLVED, {}
+        passages = [integrate_passage(case, travel=options.travel, load=load, unloaded=unloaded,
+                                      loaded=loaded, dx=spacing, behind=_BEYOND, ahead=_BEYOND)
+                    for spacing in (dx, 2 * dx)]
+        fine, coarse = (_passage_summary(result, part)
+                        for result, part in zip(passages, static, strict=True))
+        period_change = passages[0].period_change
+    grid_u = max(_change(fine[name], coarse[name])
+                 for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
+    if time_domain_axles(load, case)[0].size:
+        grid_u = max(grid_u, _sampling(case, fine, step,
+                                       options.grid_spacing if varying else step))
+    grid_force = max(_change(fine[name], coarse[name])
+                     for name in ("N_static_max", "N_total_max", "N_tension_max",
+                                  "N_compression_max"))
+    values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
+              "error_estimate": max(grid_u, period_change),
+              "force_error_estimate": max(grid_force, period_change)}
+    if not (values["error_estimate"] <= options.error_bound
+            and values["force_error_estimate"] <= options.error_bound):
+        status = (STATUS_NOT_PERIODIC if period_change > options.error_bound
+                  else STATUS_ERROR_ABOVE_BOUND)
+        return status, {name: values[name] for name in NONLINEAR_ESTIMATES
+                        if name != "residual_creep"}
+    return STATUS_OK, values
+
+
+def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
+    """Summary scalars of every case on the bilinear track (see the module docstring).
+
+    Returns the :data:`~longtrack.core.solution.SUMMARY_FIELDS` (NaN where the status is not
+    'ok'), :data:`NONLINEAR_ESTIMATES` (the residual creep u(−∞) [m] among them), ``status``,
+    ``omega0`` and ``v_cr``.  Each case is logged (``logging``, INFO: a job's log file) with its
+    status and time, since one takes seconds.
+    """
+    if len(cases):
+        time_domain_axles(load, cases.subset([0]))  # a load the passage cannot take: an error
+    out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, *NONLINEAR_ESTIMATES)}
+    status = cases.status()
+    moving = cases.speed > 0
+    for index in np.flatnonzero((status == STATUS_OK) & moving):
+        start = time.perf_counter()
+        status[index], values = _solve_one(cases.subset([index]), load, options)
+        for name, value in values.items():
+            out[name][index] = value
+        _LOG.info("nonlinear: case %d of %d, %s, %.1f s", index + 1, len(cases), status[index],
+                  time.perf_counter() - start)
+    status[(status == STATUS_OK) & ~moving] = STATUS_AT_REST
+    out["status"] = status
+    out["omega0"] = cases.cutoff_frequency
+    out["v_cr"] = cases.critical_speed
+    return out
+
+
+class NonlinearSolver(Solver):
+    """The bilinear track: the constant load's moving-frame steady state, and the varying
+    load's passage in the time domain."""
+
+    name = "nonlinear"
+    description = ("the bilinear track: moving-frame steady state (constant load), "
+                   "fixed-frame time domain over a travel (varying load)")
+    options = ("travel", "grid_spacing", "error_bound")
+    statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_ERROR_ABOVE_BOUND,
+                STATUS_NOT_PERIODIC)
+    foundations = ("bilinear",)
+    loads = LOADS_IN_TIME
+    estimates = NONLINEAR_ESTIMATES
+    units = {"residual_creep": "m"}
+
+    def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
+        return summarise_nonlinear(cases, load, options)
+
+    def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions
+               ) -> SingleCase:
+        raise ValueError("the nonlinear solver gives summaries only (no profiles)")

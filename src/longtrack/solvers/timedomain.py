@@ -1,0 +1,324 @@
+"""Fixed-frame time-domain integration of eq. (11) with the code's nonlinear resistance: the
+reference for the cases no closed form covers (the varying load on the bilinear track).
+
+    m u_tt + c u_t − EA u_xx + r(u, u_p) = q(x, t)
+
+explicit central differences in time and space (second order) on a fixed grid, the train
+moving over it at v from rest (its load ramped in over *ramp* seconds), each node carrying its
+own plastic slip (return mapping of :mod:`longtrack.core.resistance`; r = k·u where the
+resistance is
+linear).  Under the train the loaded track's k, r_max and c apply, elsewhere the unloaded ones,
+each cell by the fraction of it the train covers.  The load is θ₀ + Δθ·cos ωt over the train
+(the paper's, in phase), or the same total on the axles, each axle's force spread over the two
+nodes either side of it and varying like cos(ωt + φ_j): in phase, or φ_j = κξ_j where each
+axle meets the fixed imperfection at its own phase.  A load spread over the train with each
+point at its own phase varies like cos κx in the fixed frame, which a grid of dx ≈ 0.5 m cannot
+carry at κ = 2π/L_s for L_s ≈ 1 m, and is left to the closed form.
+The grid reaches far enough behind and ahead that the waves reflected at its fixed
+ends come back damped.  The kernel is compiled by Numba.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from longtrack.core.cases import Cases
+from longtrack.core.resistance import Bilinear
+from longtrack.loads.models import AxleLoads, LoadDistribution, PhasedLoad, UniformLoad
+
+__all__ = ["TimeDomainResult", "integrate_passage", "passage_grid", "MAX_UPDATES",
+           "LOADS_IN_TIME", "time_domain_axles"]
+
+#: Most node updates (time steps × nodes) of one integration: bounds its work up front.
+MAX_UPDATES = 2**35
+#: The load models (:data:`longtrack.loads.LOADS`) the integration takes: each axle's force is
+#: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
+#: point of the train meets at its own phase varies like cos κx, which it would.
+LOADS_IN_TIME = ("uniform", "axles", "axles_phased")
+
+
+def time_domain_axles(load: LoadDistribution, case: Cases):
+    """(ξ_j [m], phases κξ_j or 0 [rad], weight 2l_t/N [m]) of the axles of *load*, or empty
+    arrays and 0 for the uniform load; ``ValueError`` for a load the integration cannot take."""
+    half = float(case.half_length[0])
+    if type(load) is UniformLoad:
+        return np.zeros(0), np.zeros(0), 0.0
+    base = load.base if isinstance(load, PhasedLoad) else load
+    if type(base) is not AxleLoads:
+        raise ValueError(f"the time domain takes the loads {', '.join(LOADS_IN_TIME)}, not "
+                         f"{type(load).__name__}({type(base).__name__})")
+    positions = np.asarray(base.positions, dtype=float)
+    phases = (float(case.imperfection_wavenumber[0]) * positions if isinstance(load, PhasedLoad)
+              else np.zeros_like(positions))
+    return positions, phases, float(base._weight(half))
+
+
+@njit(cache=True)
+def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
+           stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
+           half_length, speed, ramp, record_from, period_steps, window_low, axle_offsets,
+           axle_phases, axle_weight, u_high, u_low, force_high, force_low, final,
+           final_slip):  # pragma: no cover - compiled
+    periods, bins = u_high.shape
+    u = np.zeros(nodes)
+    u_old = np.zeros(nodes)
+    u_new = np.zeros(nodes)
+    slip = np.zeros(nodes)
+    point_load = np.zeros(nodes)
+    axles = axle_offsets.size
+    for step in range(steps):
+        t = step * dt
+        centre = speed * t
+        weight = 0.5 * (1.0 - math.cos(math.pi * t / ramp)) if t < ramp else 1.0
+        varying = dtheta * math.cos(omega * t)
+        for j in range(axles):  # each axle's force on the two nodes either side of it
+            where = (centre + axle_offsets[j] - x0) / dx
+            node = int(math.floor(where))
+            part = where - node
+            force = weight * axle_weight * (theta0 + dtheta * math.cos(omega * t
+                                                                       + axle_phases[j])) / dx
+            if 1 <= node < nodes - 1:
+                point_load[node] += force * (1.0 - part)
+            if 1 <= node + 1 < nodes - 1:
+                point_load[node + 1] += force * part
+        for i in range(1, nodes - 1):
+            x = x0 + i * dx
+            low = max(x - 0.5 * dx, centre - half_length)
+            high = min(x + 0.5 * dx, centre + half_length)
+            covered = max(high - low, 0.0) / dx
+            k = stiffness + (loaded_stiffness - stiffness) * covered
+            limit = plastic + (loaded_plastic - plastic) * covered
+            c = damping + (loaded_damping - damping) * covered
+            trial = k * (u[i] - slip[i])
+            if trial > limit:
+                resistance = limit
+                slip[i] = u[i] - limit / k
+            elif trial < -limit:
+                resistance = -limit
+                slip[i] = u[i] + limit / k
+            else:
+                resistance = trial
+            if axles:
+                load = point_load[i]
+                point_load[i] = 0.0
+            else:
+                load = weight * (theta0 + varying) * covered
+            laplacian = (u[i + 1] - 2.0 * u[i] + u[i - 1]) / (dx * dx)
+            left = mass / (dt * dt) + c / (2.0 * dt)
+            u_new[i] = (load + axial_stiffness * laplacian - resistance
+                        + mass * (2.0 * u[i] - u_old[i]) / (dt * dt)
+                        + c * u_old[i] / (2.0 * dt)) / left
+        u_new[0] = 0.0
+        u_new[nodes - 1] = 0.0
+        u_old, u, u_new = u, u_new, u_old
+        if step >= record_from:
+            period = min((step - record_from) // period_steps, periods - 1)
+            shift = speed * (t + dt)
+            for i in range(1, nodes - 1):
+                b = int(round((x0 + i * dx - shift - window_low) / dx))
+                if 0 <= b < bins:
+                    value = u[i]
+                    u_high[period, b] = max(u_high[period, b], value)
+                    u_low[period, b] = min(u_low[period, b], value)
+                # N on the cell i … i + 1, at its midpoint: never straddles an axle's jump in
+                # N by more than that one cell, whose value lies between the two sides'.
+                b = int(round((x0 + (i + 0.5) * dx - shift - window_low) / dx))
+                if 0 <= b < bins:
+                    force = axial_stiffness * (u[i + 1] - u[i]) / dx
+                    force_high[period, b] = max(force_high[period, b], force)
+                    force_low[period, b] = min(force_low[period, b], force)
+    shift = speed * steps * dt
+    for i in range(nodes):
+        b = int(round((x0 + i * dx - shift - window_low) / dx))
+        if 0 <= b < bins:
+            final[b] = u[i]
+            final_slip[b] = slip[i]
+
+
+@dataclass(frozen=True)
+class TimeDomainResult:
+    """The passage of the train, recorded in the moving frame over its last load periods.
+
+    Attributes
+    ----------
+    xi : ndarray
+        ξ [m] of the record window (train centre 0, + ahead).
+    u_high, u_low : ndarray (periods, bins)
+        max and min over each recorded period (oldest first) of u [m] at each ξ.
+    force_high, force_low : ndarray (periods, bins)
+        The same of the rail force N = EA ∂u/∂x [N] (tension > 0).
+    final : ndarray
+        u(ξ) [m] at the end.
+    residual_creep : float
+        The plastic slip u_p [m] at the rear end of the window at the end: where the rail has
+        come to rest, the displacement the passage leaves (0 on a linear track, whatever waves
+        still run there); NaN until the train has run its length and the window beyond its
+        start (the rear end still holds track it started on).
+    steps : int
+        Time steps taken, of dt [s].
+    dt : float
+    """
+
+    xi: np.ndarray
+    u_high: np.ndarray
+    u_low: np.ndarray
+    force_high: np.ndarray
+    force_low: np.ndarray
+    final: np.ndarray
+    residual_creep: float
+    steps: int
+    dt: float
+
+    @property
+    def envelope(self) -> np.ndarray:
+        """max over the record time of |u| [m] at each ξ."""
+        return np.maximum(self.u_high, -self.u_low).max(axis=0)
+
+    @property
+    def force_envelope(self) -> np.ndarray:
+        """max over the record time of |N| [N] at each ξ."""
+        return np.maximum(self.force_high, -self.force_low).max(axis=0)
+
+    @property
+    def u_total_max(self) -> float:
+        """max over ξ and the record time of |u| [m]."""
+        return float(self.envelope.max())
+
+    @property
+    def N_total_max(self) -> float:
+        """max over ξ and the record time of |N| [N]."""
+        return float(self.force_envelope.max())
+
+    @property
+    def N_tension_max(self) -> float:
+        """The largest tension [N] (0 if the rails are never in tension)."""
+        return max(float(self.force_high.max()), 0.0)
+
+    @property
+    def N_compression_max(self) -> float:
+        """The largest compression [N] (0 if never in compression)."""
+        return max(float(-self.force_low.min()), 0.0)
+
+    @property
+    def u_dyn_amp_max(self) -> float:
+        """max over ξ of half the range of u [m] over the last period: the amplitude of the
+        oscillation (U of the linear solution; 0 for a constant load)."""
+        return float(0.5 * (self.u_high[-1] - self.u_low[-1]).max())
+
+    @property
+    def xi_at_max(self) -> float:
+        """ξ [m] where u_total_max occurs."""
+        return float(self.xi[np.argmax(self.envelope)])
+
+    @property
+    def xi_at_N_max(self) -> float:
+        """ξ [m] where N_total_max occurs."""
+        return float(self.xi[np.argmax(self.force_envelope)])
+
+    @property
+    def period_change(self) -> float:
+        """The relative change of max|u| from the last period but one to the last: 0 once the
+        response near the train is periodic.  (max|N|, sampled on cells that move past the
+        kinks of the train's ends and axles, jitters from period to period by about its grid
+        error, which the grid estimate covers; u is smooth where it peaks.)"""
+        if len(self.u_high) < 2:
+            return math.nan
+        peaks = np.maximum(self.u_high, -self.u_low).max(axis=1)
+        return float(abs(peaks[-1] - peaks[-2]) / peaks[-1]) if peaks[-1] > 0 else 0.0
+
+
+def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: float,
+                 stiffness: float, loaded_stiffness: float, courant: float = 0.9):
+    """dt [s], time steps and nodes of a passage over *travel* [m] (see
+    :func:`integrate_passage`): known before anything is allocated."""
+    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
+    wave_speed = math.sqrt(ea / mass)
+    dt = 2 * courant / math.sqrt(4 * wave_speed**2 / dx**2
+                                 + max(stiffness, loaded_stiffness) / mass)
+    steps = int(math.ceil(travel / float(case.speed[0]) / dt))
+    nodes = int(math.ceil((travel + 2 * float(case.half_length[0]) + behind + ahead) / dx)) + 1
+    return dt, steps, nodes
+
+
+def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | None = None,
+                      unloaded: Bilinear | None = None, loaded: Bilinear | None = None,
+                      dx: float = 0.5, window: float = 300.0, behind: float = 900.0,
+                      ahead: float = 900.0, ramp: float = 0.3, courant: float = 0.9,
+                      record_periods: int = 2) -> TimeDomainResult:
+    """Run the train of *case* over *travel* [m] of track from rest and record the last
+    *record_periods* periods of its varying load (or of 0.05 s each if it has none).
+
+    Parameters
+    ----------
+    case : Cases
+        One case: EA, m, k, c (and k_L, c_L under the train), l_t, θ₀, Δθ, ω, κ, v > 0.
+    travel : float
+        How far the train runs [m]; the steady state needs a few decay lengths, a slipping
+        track the passage of much more (its slip builds up behind the train).
+    load : LoadDistribution, optional
+        The uniform load (θ₀ + Δθ cos ωt over the train, in phase; the default), or axle loads
+        of weight 2l_t/N each, (θ₀ + Δθ cos(ωt + φ_j)), φ_j = 0 in phase or κξ_j where each
+        axle meets the imperfection at its own phase (:data:`LOADS_IN_TIME`).
+    unloaded, loaded : Bilinear, optional
+        The bilinear resistance outside and under the train (loaded defaults to unloaded); its
+        k replaces the case's.  None: the case's linear k, k_L.
+    dx : float
+        Grid spacing [m]; dt follows from the stability limit × *courant*.
+    window : float
+        How far ahead of and behind the train the record reaches [m].
+    behind, ahead : float
+        Track beyond the train's start and end positions [m].
+    """
+    if len(case) != 1:
+        raise ValueError(f"integrate_passage takes one case, got {len(case)}")
+    offsets, phases, axle_weight = time_domain_axles(load or UniformLoad(), case)
+    speed = float(case.speed[0])
+    if not speed > 0:
+        raise ValueError(f"speed must be > 0 m/s for a passage, got {speed!r}")
+    for name, value in (("travel", travel), ("dx", dx), ("window", window), ("ramp", ramp)):
+        if not (math.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    if unloaded is None and loaded is not None:
+        raise ValueError("a loaded bilinear resistance needs the unloaded one too")
+    loaded = loaded or unloaded
+    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
+    half = float(case.half_length[0])
+    if unloaded is None:
+        stiffness, loaded_stiffness = float(case.foundation_stiffness[0]), float(
+            case.loaded_stiffness[0])
+        plastic = loaded_plastic = math.inf
+    else:
+        stiffness, loaded_stiffness = unloaded.stiffness, loaded.stiffness
+        plastic, loaded_plastic = unloaded.plastic_resistance, loaded.plastic_resistance
+    dt, steps, nodes = passage_grid(case, travel, dx, behind, ahead, stiffness,
+                                    loaded_stiffness, courant)
+    if steps * nodes > MAX_UPDATES:
+        raise ValueError(f"{steps:,} steps × {nodes:,} nodes is more than {MAX_UPDATES:,} node "
+                         "updates; shorten the travel or coarsen dx")
+    omega = float(case.omega[0])
+    period = 2 * math.pi / omega if omega > 0 else 0.05
+    period_steps = max(int(math.ceil(period / dt)), 1)
+    record_from = max(steps - record_periods * period_steps, 0)
+    bins = int(round(2 * (half + window) / dx)) + 1
+    u_high, force_high = np.full((2, record_periods, bins), -np.inf)
+    u_low, force_low = np.full((2, record_periods, bins), np.inf)
+    final, final_slip = np.zeros((2, bins))
+    _march(-half - behind, dx, nodes, steps, dt, ea, mass, float(case.foundation_damping[0]),
+           float(case.loaded_damping[0]), stiffness, loaded_stiffness, plastic, loaded_plastic,
+           float(case.theta0[0]), float(case.dtheta[0]), omega, half, speed,
+           ramp, record_from, period_steps, -half - window, offsets, phases, axle_weight,
+           u_high, u_low, force_high, force_low, final, final_slip)
+    xi = -half - window + dx * np.arange(bins)
+    # The window's rear end holds track the whole train passed over from rest only once the
+    # train has run beyond its start by its length and the window.
+    passed = travel > 2 * half + window
+    return TimeDomainResult(xi=xi, u_high=u_high, u_low=u_low, force_high=force_high,
+                            force_low=force_low, final=final,
+                            residual_creep=float(final_slip[0]) if passed else math.nan,
+                            steps=steps, dt=dt)
+
+

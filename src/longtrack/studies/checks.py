@@ -1,0 +1,231 @@
+"""Checks of a whole config before any job runs: the schema (with its defaults), then what the
+schema cannot say (ranges, registered names, sizes, roles), each mistake one message naming its
+key path.  The Snakefile and :func:`prepare_config` run the same steps.
+
+Kept apart from :mod:`longtrack.studies` so that the solver's jobs do not depend on the modules
+only the checks read (the irregularity study's, for one).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from longtrack.api import SOLVERS
+from longtrack.core.foundations import FOUNDATIONS
+from longtrack.core.parameters import axis_parameters, complete_columns
+from longtrack.core.registry import UnknownNameError
+from longtrack.irregularity.spectra import SPECTRA, Band
+from longtrack.loads.models import LOADS
+from longtrack.studies.config import (
+    MAX_NAME_LENGTH,
+    RESERVED_NAMES,
+    ConfigError,
+    axis_values,
+    check_values,
+    complete_config,
+)
+from longtrack.studies.irregularity import irregularity_settings
+from longtrack.studies.roles import bind_irregularity_roles, bind_roles
+from longtrack.studies.settings import study_load, study_settings, study_size
+
+__all__ = ["prepare_config", "check_config", "check_irregularity", "MAX_RMS_CASES"]
+
+
+def prepare_config(config: dict, schema: str | Path) -> dict:
+    """A config as the workflow sees it, in place: its values checked (:func:`check_values`),
+    validated against *schema* with its defaults filled in (``snakemake.utils.validate``, as
+    the Snakefile does), the paper's values completed, and checked (:func:`check_config`).
+    Returns *config*."""
+    from snakemake.utils import validate
+
+    check_values(config, schema)
+    validate(config, str(schema))
+    complete_config(config)
+    check_config(config)
+    return config
+
+
+#: Most RMS cases (speed × track × load × band) of one irregularity study: it runs as one job.
+MAX_RMS_CASES = 10000
+
+
+def check_irregularity(config: dict, name: str) -> None:
+    """Checks of the ``irregularity:`` study *name* the schema cannot make (names, band,
+    size, loads that meet the profile at their own phase); raises :class:`ConfigError`."""
+    where = f"irregularity.{name}"
+    if name in RESERVED_NAMES or len(name) > MAX_NAME_LENGTH:
+        raise ConfigError(f"{where}: a study may not be named {name[:MAX_NAME_LENGTH]!r}")
+    settings = irregularity_settings(config, name)
+    axes = settings["axes"]
+    for variant in axes["mass"]:
+        if variant not in settings["mass_variants_kg_m"]:
+            raise ConfigError(f"{where}.mass: unknown mass variant {variant!r}; known: "
+                              f"{', '.join(sorted(settings['mass_variants_kg_m']))}")
+    for model in axes["load"]:
+        try:
+            in_phase = LOADS[model].in_phase
+        except UnknownNameError as error:
+            raise ConfigError(f"{where}.load: {error}") from None
+        if in_phase:
+            raise ConfigError(f"{where}.load: {model!r} is in phase along the train; a "
+                              "random profile is fixed to the track: use axles_phased or "
+                              "distributed_phased")
+        try:
+            study_load(settings, model)
+        except ValueError as error:
+            raise ConfigError(f"{where}.load: {error}") from None
+    for spectrum in settings["spectra"]:
+        try:
+            SPECTRA[spectrum]
+        except UnknownNameError as error:
+            raise ConfigError(f"{where}.spectrum: {error}") from None
+    try:
+        Band(*settings["short_wave_band_m"])
+    except ValueError as error:
+        raise ConfigError(f"{where}.short_wave_band_m: {error}") from None
+    if min(axes["speed_kmh"]) <= 0:
+        raise ConfigError(f"{where}.speed_kmh: every speed must be > 0 km/h")
+    for axis, values in axes.items():
+        if len(set(values)) != len(values):
+            raise ConfigError(f"{where}.{axis}: lists a value more than once")
+    size = math.prod(len(values) for values in axes.values())
+    if size > MAX_RMS_CASES:
+        raise ConfigError(f"{where}: {size:,} RMS cases is more than {MAX_RMS_CASES:,} "
+                          "(one job); shorten its axes")
+
+
+def _check_travel(settings: dict, name: str) -> None:
+    """A passage in the time domain must run the train past its start by its length and the
+    300 m behind it where the residual creep is read."""
+    travel = settings["time_domain"]["travel_m"]
+    needed = settings["train"]["length_m"] + 300.0
+    if not travel > needed:
+        raise ConfigError(
+            f"studies.{name}.time_domain.travel_m (or solver.time_domain.travel_m): {travel:g} m "
+            f"must be more than the train's length + 300 m = {needed:g} m (the residual creep "
+            "is read 300 m behind the train)")
+
+
+def check_config(config: dict) -> None:
+    """Checks the schema cannot make: axis ranges, mass variant names, the registered solver,
+    load and foundation names (and that the load fits the train), the report's roles.  Raises
+    :class:`ConfigError` naming the key path.  (Every axis has at least one value, so every
+    study has cases; physics out of range, such as a period shorter than the train, is a
+    per-case status, not a config error.)"""
+    for name in config["studies"]:
+        if name in RESERVED_NAMES or len(name) > MAX_NAME_LENGTH:
+            raise ConfigError(
+                f"studies.{name[:MAX_NAME_LENGTH]}: a study may not be named "
+                + (f"{name!r}: results/{name}/ is the pipeline's own (reserved: "
+                   f"{', '.join(RESERVED_NAMES)})" if name in RESERVED_NAMES
+                   else f"with more than {MAX_NAME_LENGTH} characters"))
+        settings = study_settings(config, name)
+        known = settings["mass_variants_kg_m"]
+        for variant in settings["axes"]["mass"]:
+            if variant not in known:
+                raise ConfigError(
+                    f"studies.{name}.mass: unknown mass variant {str(variant)!r}; known: "
+                    f"{', '.join(sorted(known))} (define it under mass_variants_kg_m)")
+        _check_size(config, settings, name)
+        _check_finite(settings, name)
+        if settings["profile_xi_m"] is not None:
+            axis_values(settings["profile_xi_m"], "studies", name, "profile_xi_m")
+        for key, registry, names in (("solver", SOLVERS, [settings["solver"]]),
+                                     ("load", LOADS, settings["axes"]["load"]),
+                                     ("foundation", FOUNDATIONS, [settings["foundation"]])):
+            for entry in map(str, names):
+                try:
+                    registry[entry]
+                except UnknownNameError as error:
+                    raise ConfigError(f"studies.{name}.{key}: {error}") from None
+        solver = SOLVERS[settings["solver"]]
+        phased = [str(load) for load in settings["axes"]["load"] if not LOADS[load].in_phase]
+        if settings["solver"] == "paper" and phased:
+            raise ConfigError(
+                f"studies.{name}.solver: the paper solver's real Fourier series takes a load "
+                f"in phase along the train, not {phased[0]!r}; use closed or spectral")
+        if settings["loaded_track"] and settings["foundation"] not in ("loaded_unloaded",
+                                                                       "bilinear"):
+            raise ConfigError(
+                f"studies.{name}.loaded_track: goes with foundation: loaded_unloaded or "
+                f"bilinear, not {settings['foundation']!r}")
+        refused = [str(load) for load in settings["axes"]["load"]
+                   if solver.loads is not None and load not in solver.loads]
+        if refused:
+            raise ConfigError(
+                f"studies.{name}.load: solver {solver.name!r} takes the load "
+                f"{', '.join(solver.loads)}, not {refused[0]!r}")
+        if "travel" in solver.options:
+            _check_travel(settings, name)
+        if settings["foundation"] not in solver.foundations:
+            raise ConfigError(
+                f"studies.{name}.foundation: solver {solver.name!r} cannot solve the "
+                f"{settings['foundation']!r} foundation; it solves "
+                f"{', '.join(solver.foundations)}")
+        for model in map(str, settings["axes"]["load"]):
+            try:
+                load = study_load(settings, model)
+            except ValueError as error:
+                raise ConfigError(f"studies.{name}.load: {error}") from None
+            if settings["axle_positions_m"] is not None and load.axle_positions is None:
+                raise ConfigError(f"studies.{name}.axle_positions_m: goes with an axle load "
+                                  f"(axles, axles_phased), not load {model!r}")
+    for name in config.get("irregularity") or {}:
+        if name in config["studies"]:
+            raise ConfigError(f"irregularity.{name}: a study of studies: has this name; "
+                              "give the irregularity study its own")
+        check_irregularity(config, name)
+    try:
+        bind_roles(config)
+        bind_irregularity_roles(config)
+    except ValueError as error:
+        raise ConfigError(str(error)) from None
+
+
+def _check_size(config: dict, settings: dict, name: str) -> None:
+    """Axis values distinct (case ids unique), the study within ``max_cases``, its profiles
+    within ``max_profile_points``; sizes in exact integers."""
+    for axis, values in settings["axes"].items():
+        distinct = len(set(values.tolist()))
+        if distinct != len(values):
+            raise ConfigError(f"studies.{name}.{axis}: lists a value more than once "
+                              f"({len(values) - distinct} repeated)")
+    size = study_size(settings)
+    if size > config["max_cases"]:
+        raise ConfigError(f"studies.{name}: {size:,} cases is more than max_cases = "
+                          f"{config['max_cases']:,}; shorten its axes or raise max_cases")
+    if settings["profiles"] and settings["profile_xi_m"] is not None:
+        points = len(axis_values(settings["profile_xi_m"], "studies", name, "profile_xi_m"))
+        if size * points > config["max_profile_points"]:
+            raise ConfigError(
+                f"studies.{name}.profile_xi_m: {size:,} cases × {points:,} points is more "
+                f"than max_profile_points = {config['max_profile_points']:,}")
+
+
+def _check_finite(settings: dict, name: str) -> None:
+    """Every parameter and the derived quantities (EA, θ₀, Δθ, ω, m v²) finite at the ends of
+    the axes, so that no job meets an overflow."""
+    ends = {axis: values[[0, -1]] if values.dtype.kind not in "US" else values[:1]
+            for axis, values in settings["axes"].items()}
+    given = {}
+    for parameter in axis_parameters():
+        values = np.asarray(ends[parameter.axis])
+        given[parameter.column] = (values.astype(str) if values.dtype.kind in "US"
+                                   else values.astype(float) * parameter.to_si)
+    grid = np.meshgrid(*(np.arange(len(v)) for v in given.values()), indexing="ij")
+    corners = {column: values[index.ravel()]
+               for (column, values), index in zip(given.items(), grid, strict=True)}
+    with np.errstate(over="ignore", invalid="ignore"):
+        columns = complete_columns(corners, settings)
+        derived = {"E·A": columns["E"] * columns["A"],
+                   "m·v²": columns["m"] * columns["v_m_s"] ** 2}
+    for key, values in {**columns, **derived}.items():
+        values = np.asarray(values)
+        if values.dtype.kind == "f" and not np.all(np.isfinite(values)):
+            raise ConfigError(f"studies.{name}: {key} overflows (is not finite) with these "
+                              "values; check the magnitudes of its axes and settings")
+
+

@@ -1,0 +1,258 @@
+"""Parametric studies: a validated config expanded into cases, solved in chunks, written to Parquet.
+
+A study is the Cartesian product of its axes (the axis parameters of
+:data:`longtrack.core.parameters.PARAMETERS`: ``speed_kmh`` [km/h], ``k_kN_m2`` [kN/m²],
+``c_Ns_m2`` [N·s/m²], ``Ls_m`` [m] and ``mass``, names of ``mass_variants_kg_m``), in that
+order, the last varying fastest.  Config keys carry their unit; the tables are SI.  Every case
+is solved on its own, so the numbers do not depend on how the cases are chunked.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from longtrack.api import SOLVERS, solve_case, summarise_cases
+from longtrack.core.cases import Cases
+from longtrack.core.model import (
+    imperfection_wavenumber,
+    load_frequency,
+)
+from longtrack.core.parameters import (
+    PARAMETERS,
+    axis_parameters,
+    case_ids,
+    cases_from_columns,
+    complete_columns,
+    parameter_units,
+)
+from longtrack.core.resistance import CHECK_FIELDS, code_checks
+from longtrack.core.solution import SUMMARY_FIELDS
+from longtrack.core.statuses import STATUS_OK
+from longtrack.studies.config import ConfigError, axis_values
+from longtrack.studies.settings import case_method, solver_options, study_load, study_size
+
+__all__ = ["ConfigError", "study_size", "axis_values", "study_cases", "solve_range",
+           "solve_chunk", "profiles_table", "study_units", "PROFILE_UNITS", "cases_from_frame",
+           "solve_row", "solver_options", "study_load", "study_columns", "at_imperfection_length"]
+
+
+#: Units of the columns every study's summary table starts with, and ends with; between them
+#: the estimate columns of the study's solver (:meth:`Solver.estimate_units`).
+_LEADING_UNITS = {
+    "case_id": "-", **parameter_units(), "omega0": "rad/s", "v_cr": "m/s",
+    **{name: unit for name, (unit, _) in SUMMARY_FIELDS.items()},
+}
+_TRAILING_UNITS = {**{name: unit for name, (unit, _) in CHECK_FIELDS.items()},
+                   "solver": "-", "status": "-"}
+
+
+def study_units(settings: dict) -> dict[str, str]:
+    """Column → unit of the study's summary table, in column order."""
+    return {**_LEADING_UNITS, **SOLVERS[settings["solver"]].estimate_units(),
+            **_TRAILING_UNITS}
+
+
+def study_columns(settings: dict) -> list[str]:
+    """The columns of the study's summary table, in order."""
+    return list(study_units(settings))
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+def study_cases(settings: dict, start: int = 0, stop: int | None = None) -> pd.DataFrame:
+    """Parameter columns (:data:`~longtrack.core.parameters.PARAMETERS`) of cases start … stop − 1,
+    with their ``case_id``."""
+    axes = settings["axes"]
+    shape = tuple(len(values) for values in axes.values())
+    total = study_size(settings)
+    stop = total if stop is None else min(stop, total)
+    index = np.unravel_index(np.arange(start, stop), shape)
+    given = {}
+    for parameter, i in zip(axis_parameters(), index, strict=True):
+        values = axes[parameter.axis][i]
+        given[parameter.column] = (values.astype(str) if values.dtype.kind in "US"
+                                   else values.astype(float) * parameter.to_si)
+    columns = complete_columns(given, settings)
+    return pd.DataFrame({"case_id": case_ids(columns, case_method(settings)), **columns})
+
+
+def at_imperfection_length(frame: pd.DataFrame, length: float) -> pd.DataFrame:
+    """A copy of the cases of *frame* with the imperfection length L_s [m] set to *length*, and
+    what follows from it (ω = 2πv/L_s, κ = 2π/L_s) derived again."""
+    frame = frame.copy()
+    frame["Ls"] = length
+    frame["omega"] = load_frequency(frame["v_m_s"], length)
+    frame["kappa"] = imperfection_wavenumber(length)
+    return frame
+
+
+def cases_from_frame(frame: pd.DataFrame) -> Cases:
+    """The :class:`Cases` of a table with the parameter columns of :func:`study_cases`."""
+    return cases_from_columns({column: frame[column].to_numpy() for column in frame.columns
+                               if column in {p.column for p in PARAMETERS}})
+
+
+def _summarise_by_load(settings: dict, frame: pd.DataFrame) -> dict:
+    """The summaries of the cases of *frame*, each load model of the study's load axis solved
+    as one batch, put back in the frame's order."""
+    loads = frame["load"].to_numpy()
+    out = None
+    for model in pd.unique(loads):
+        rows = np.flatnonzero(loads == model)
+        part = summarise_cases(cases_from_frame(frame.iloc[rows]), settings["solver"],
+                               load=study_load(settings, model),
+                               options=solver_options(settings))
+        if out is None:
+            out = {key: np.empty(len(frame), dtype=np.asarray(value).dtype)
+                   for key, value in part.items()}
+        for key, value in part.items():
+            out[key][rows] = value
+    return out
+
+
+def solve_range(settings: dict, start: int, stop: int, name: str = "study") -> pd.DataFrame:
+    """Summary rows of the study's cases start … stop − 1, one row per case."""
+    frame = study_cases(settings, start, stop)
+    summary = _summarise_by_load(settings, frame)
+    columns = study_columns(settings)
+    for key in ("omega0", "v_cr", *SUMMARY_FIELDS, *SOLVERS[settings["solver"]].estimates):
+        frame[key] = np.asarray(summary[key], dtype=float)
+    frame["solver"] = settings["solver"]
+    frame["status"] = np.asarray(summary["status"]).astype(str)
+    ok = frame["status"] == STATUS_OK
+    for key, values in code_checks(frame, ok.to_numpy()).items():
+        frame[key] = values
+    numbers = frame.loc[ok, list(SUMMARY_FIELDS)].to_numpy()
+    if not np.all(np.isfinite(numbers)):
+        raise FloatingPointError(f"studies.{name}: a case with status 'ok' has a non-finite "
+                                 "result; this is a bug, please report the config")
+    if settings.get("strict") and not ok.all():
+        bad = frame.loc[~ok].iloc[0]
+        where = ", ".join(f"{p.axis}={bad[p.column]}" if isinstance(bad[p.column], str)
+                          else f"{p.axis}={bad[p.column] / p.to_si:g}"
+                          for p in axis_parameters())
+        raise ConfigError(
+            f"studies.{name}: {int((~ok).sum())} case(s) have no steady state (strict: true), "
+            f"first: status {bad['status']!r} at {where}")
+    return frame[columns]
+
+
+def solve_chunk(settings: dict, index: int, name: str = "study") -> pd.DataFrame:
+    """Summary rows of chunk *index* (cases index·chunk_size … ), one row per case."""
+    size = settings["chunk_size"]
+    if not 0 <= index * size < study_size(settings):
+        raise ConfigError(f"studies.{name}: chunk {index} is beyond the study's "
+                          f"{study_size(settings)} cases")
+    return solve_range(settings, index * size, (index + 1) * size, name)
+
+
+def solve_row(row, **options):
+    """:func:`longtrack.api.solve_case` for one row of a study table (a dict, a pandas Series
+    or an ``itertuples`` row with the parameter columns of :func:`study_cases`); *options* go
+    to ``solve_case`` (solver, xi, load, options)."""
+    value = (row.__getitem__ if isinstance(row, dict | pd.Series)
+             else lambda name: getattr(row, name))
+    cases = cases_from_columns({p.column: np.atleast_1d(value(p.column))
+                                for p in PARAMETERS if p.field})
+    return solve_case(cases, **options)
+
+
+def profiles_table(settings: dict) -> pd.DataFrame:
+    """Long table of the profiles of every case: case_id, status, xi [m], u_static, U_c, U_s,
+    envelope_upper, envelope_lower [m], N_static, N_c, N_s, N_envelope_upper,
+    N_envelope_lower [N].  A case without an answer is one row with its status and NaN."""
+    frame = study_cases(settings)
+    xi = (None if settings["profile_xi_m"] is None
+          else axis_values(settings["profile_xi_m"], "profile_xi_m"))
+    summary = _summarise_by_load(settings, frame)
+    parts = []
+    for row, status in zip(frame.itertuples(index=False), summary["status"], strict=True):
+        if status != STATUS_OK:
+            parts.append(pd.DataFrame({"case_id": np.array([row.case_id], dtype=np.uint64),
+                                       "status": [str(status)],
+                                       **{name: [np.nan] for name in PROFILE_UNITS
+                                          if name not in ("case_id", "status")}}))
+            continue
+        solution = solve_row(row, solver=settings["solver"], xi=xi,
+                             options=solver_options(settings),
+                             load=study_load(settings, row.load, row.train_length))
+        parts.append(pd.DataFrame({
+            "case_id": np.full(solution.xi.size, row.case_id, dtype=np.uint64),
+            "status": STATUS_OK,
+            "xi": solution.xi, "u_static": solution.u_static, "U_c": solution.U_c,
+            "U_s": solution.U_s, "envelope_upper": solution.envelope_upper,
+            "envelope_lower": solution.envelope_lower, "N_static": solution.normal_force_static,
+            "N_c": solution.normal_force_dynamic.real, "N_s": -solution.normal_force_dynamic.imag,
+            "N_envelope_upper": solution.force_envelope_upper,
+            "N_envelope_lower": solution.force_envelope_lower,
+        }))
+    return pd.concat(parts, ignore_index=True)
+
+
+PROFILE_UNITS = {"case_id": "-", "status": "-", "xi": "m", "u_static": "m", "U_c": "m",
+                 "U_s": "m", "envelope_upper": "m", "envelope_lower": "m", "N_static": "N",
+                 "N_c": "N", "N_s": "N", "N_envelope_upper": "N", "N_envelope_lower": "N"}
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+
+

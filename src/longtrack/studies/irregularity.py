@@ -1,0 +1,107 @@
+"""The ``irregularity:`` studies: settings from the config and the RMS table, one row per
+speed × track × load × band × spectrum."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pandas as pd
+
+from longtrack.core.model import varying_load_amplitude
+from longtrack.core.parameters import cases_from_columns, complete_columns
+from longtrack.irregularity.rms import rms_response
+from longtrack.irregularity.spectra import SPECTRA, band
+from longtrack.loads.models import LOADS
+from longtrack.studies.config import ConfigError, axis_values
+from longtrack.studies.settings import base_settings
+
+__all__ = ["RMS_UNITS", "irregularity_settings", "rms_table"]
+
+#: Units of the columns of an RMS table that are not case parameters.
+RMS_UNITS = {
+    "band": "-", "band_shortest_wavelength": "m", "band_longest_wavelength": "m",
+    "spectrum": "-", "load_per_profile": "N/m^2", "profile_rms": "m", "u_rms_max": "m",
+    "xi_u_rms_max": "m", "N_rms_max": "N", "xi_N_rms_max": "m", "peak_factor": "-",
+    "u_peak": "m", "N_peak": "N", "quadrature_error_estimate": "-",
+    "search_error_estimate": "-", "nodes": "-", "status": "-",
+}
+
+
+#: Case-parameter columns that an RMS case does not have (ω and κ run over the band; the
+#: track is uniform).
+_NOT_RMS_COLUMNS = ("Ls", "omega", "kappa", "dtheta", "k_loaded", "c_loaded")
+
+
+def irregularity_settings(config: dict, name: str) -> dict:
+    """The settings of the ``irregularity:`` study *name* of a validated config (schema defaults
+    filled in), for :func:`rms_table`, its axes expanded."""
+
+    studies = config.get("irregularity") or {}
+    if name not in studies:
+        raise ConfigError(f"irregularity.{name}: no such study; known: "
+                          f"{', '.join(sorted(studies)) or 'none'}")
+    study = studies[name]
+    loads = study["load"]
+    axes = {"load": [loads] if isinstance(loads, str) else list(loads),
+            "band": list(study["band"]), "mass": list(study["mass"])}
+    for axis in ("speed_kmh", "k_kN_m2", "c_Ns_m2"):
+        axes[axis] = axis_values(study[axis], "irregularity", name, axis).tolist()
+    positions = study.get("axle_positions_m")
+    return {**base_settings(config, study), "axes": axes,
+            "spectra": list(study.get("spectrum") or SPECTRA),
+            "short_wave_band_m": list(study["short_wave_band_m"]),
+            "peak_factor": float(study["peak_factor"]), "tolerance": float(study["tolerance"]),
+            "axle_positions_m": None if positions is None else tuple(positions)}
+
+
+def rms_table(settings: dict) -> pd.DataFrame:
+    """The RMS table of an ``irregularity:`` study: one row per speed × track × load × band ×
+    spectrum, SI columns (:data:`RMS_UNITS` and the case parameters).
+
+    *settings* as :func:`irregularity_settings` makes them: ``axes`` (speed_kmh,
+    k_kN_m2, c_Ns_m2, mass, load, band), ``spectra``, ``short_wave_band_m``, ``peak_factor``,
+    ``tolerance`` and the config's track, train, imperfection and mass variants.
+    """
+
+    imperfection = settings["imperfection"]
+    per_profile = float(varying_load_amplitude(imperfection["mu_v"], 1.0,
+                                               imperfection["contact_stiffness_N_m"]))
+    spectra = [SPECTRA[name] for name in settings["spectra"]]
+    axes = settings["axes"]
+    rows = []
+    for load_name in axes["load"]:
+        load = LOADS[load_name].build(float(settings["train"]["length_m"]),
+                                      settings.get("axle_positions_m"))
+        for mass, k, c, speed_kmh, band_name in itertools.product(
+                axes["mass"], axes["k_kN_m2"], axes["c_Ns_m2"], axes["speed_kmh"],
+                axes["band"]):
+            columns = complete_columns({
+                "speed_kmh": np.array([speed_kmh]), "k": np.array([k * 1e3]),
+                "c": np.array([c]), "mass_variant": np.array([mass]),
+                "load": np.array([load_name]), "Ls": np.array([1.0])}, settings)
+            case = cases_from_columns(columns)
+            wavelengths = band(band_name, settings["short_wave_band_m"])
+            result = rms_response(case, load, spectra, wavelengths, per_profile,
+                                  tolerance=settings["tolerance"])
+            common = {name: values[0] for name, values in columns.items()
+                      if name not in _NOT_RMS_COLUMNS}
+            for index, name in enumerate(settings["spectra"]):
+                rows.append({
+                    **common, "band": band_name,
+                    "band_shortest_wavelength": wavelengths.shortest,
+                    "band_longest_wavelength": wavelengths.longest,
+                    "spectrum": name, "load_per_profile": per_profile,
+                    "profile_rms": result.profile_rms[index],
+                    "u_rms_max": result.u_rms_max[index],
+                    "xi_u_rms_max": result.xi_u_rms_max[index],
+                    "N_rms_max": result.N_rms_max[index],
+                    "xi_N_rms_max": result.xi_N_rms_max[index],
+                    "peak_factor": settings["peak_factor"],
+                    "u_peak": settings["peak_factor"] * result.u_rms_max[index],
+                    "N_peak": settings["peak_factor"] * result.N_rms_max[index],
+                    "quadrature_error_estimate": result.quadrature_error_estimate[index],
+                    "search_error_estimate": result.search_error_estimate[index],
+                    "nodes": result.nodes, "status": result.status})
+    return pd.DataFrame(rows)
+

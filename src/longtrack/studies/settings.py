@@ -1,0 +1,120 @@
+"""A study's settings: the config's shared sections with the study's overrides, its axes, its
+solver options and load, its size in cases and chunks."""
+
+from __future__ import annotations
+
+import copy
+import math
+
+from longtrack.api import SOLVERS
+from longtrack.core.parameters import (
+    axis_parameters,
+)
+from longtrack.loads.models import LOADS, LoadDistribution
+from longtrack.solvers.base import Discretisation, SolverOptions
+from longtrack.studies.config import ConfigError, axis_values
+
+__all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "base_settings", "study_settings", "default_studies",
+           "study_size", "chunk_count", "solver_options", "study_load", "case_method"]
+
+#: Settings a study may override (the rest of its keys are its own).
+OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
+               "error_bound", "paper_mode", "time_domain", "chunk_size", "resistance",
+               "loaded_track")
+
+
+#: Config sections every kind of study reads, each overridable key by key per study.
+SHARED_SECTIONS = ("track", "train", "imperfection", "mass_variants_kg_m", "resistance")
+
+
+def base_settings(config: dict, study: dict) -> dict:
+    """The config's :data:`SHARED_SECTIONS` with *study*'s overrides on top, key by key."""
+    settings = {key: dict(config[key]) for key in SHARED_SECTIONS}
+    for key in settings:
+        settings[key].update(study.get(key, {}))
+    return settings
+
+
+def study_settings(config: dict, name: str) -> dict:
+    """The settings of study *name*: top-level values with the study's overrides on top."""
+    if name not in config.get("studies", {}):
+        raise ConfigError(f"studies.{name}: no such study; known: "
+                          f"{', '.join(sorted(config.get('studies', {})))}")
+    study = config["studies"][name]
+    settings = {
+        **base_settings(config, study),
+        "tolerance": config["solver"]["tolerance"],
+        "error_bound": config["solver"]["error_bound"],
+        "paper_mode": dict(config["solver"]["paper_mode"]),
+        "time_domain": dict(config["solver"]["time_domain"]),
+        "chunk_size": config["chunk_size"],
+        "strict": config.get("strict", False),
+        "loaded_track": dict(config.get("loaded_track") or {}),
+    }
+    for key in OVERRIDABLE:
+        if key in study and key not in SHARED_SECTIONS:
+            value = study[key]
+            settings[key] = {**settings[key], **value} if isinstance(value, dict) else value
+    for key in ("solver", "profiles", "profile_xi_m", "default", "spectral_paper_mode", "load",
+                "foundation", "axle_positions_m"):
+        settings[key] = copy.deepcopy(study.get(key))
+    settings["solver"] = settings["solver"] or "closed"
+    loads = settings.pop("load") or "uniform"
+    settings["foundation"] = settings["foundation"] or "uniform"
+    axes = {**study, "load": [loads] if isinstance(loads, str) else loads}
+    settings["axes"] = {parameter.axis: axis_values(axes[parameter.axis], "studies", name,
+                                                    parameter.axis)
+                        for parameter in axis_parameters()}
+    return settings
+
+
+def default_studies(config: dict) -> list[str]:
+    """Names of the studies that ``rule all`` builds."""
+    return [name for name, study in config["studies"].items() if study.get("default", True)]
+
+
+def study_size(settings: dict) -> int:
+    """Number of cases of a study (product of the axis lengths)."""
+    return math.prod(len(values) for values in settings["axes"].values())
+
+
+def chunk_count(settings: dict) -> int:
+    """Number of chunks of ``chunk_size`` cases."""
+    return max(1, -(-study_size(settings) // settings["chunk_size"]))
+
+
+def _discretisation(settings) -> Discretisation | None:
+    """The fixed λ, n for the paper solver and for spectral in paper mode; else None (auto)."""
+    if settings["solver"] == "paper" or (settings["solver"] == "spectral"
+                                         and settings.get("spectral_paper_mode")):
+        return Discretisation(settings["paper_mode"]["period_m"], settings["paper_mode"]["modes"])
+    return None
+
+
+def solver_options(settings: dict) -> SolverOptions:
+    """The study's :class:`~longtrack.solvers.base.SolverOptions`."""
+    return SolverOptions(tolerance=settings["tolerance"], discretisation=_discretisation(settings),
+                         error_bound=settings["error_bound"],
+                         travel=settings["time_domain"]["travel_m"],
+                         grid_spacing=settings["time_domain"]["dx_m"])
+
+
+def study_load(settings: dict, model: str, train_length: float | None = None
+               ) -> LoadDistribution:
+    """The load distribution of the study's load *model* (a name of
+    :data:`longtrack.loads.LOADS` on its ``load`` axis), with its ``axle_positions_m`` if
+    given."""
+    positions = settings.get("axle_positions_m")
+    load = LOADS[model].build(train_length or settings["train"]["length_m"],
+                              None if positions is None else tuple(positions))
+    load.validate((train_length or settings["train"]["length_m"]) / 2)
+    return load
+
+
+def case_method(settings: dict) -> dict:
+    """What, besides the parameters, decides a case's numbers (for its id)."""
+    solver = SOLVERS[settings["solver"]]
+    return {"solver": solver.name, "options": solver_options(settings).describe(solver.options),
+            "axle_positions_m": settings.get("axle_positions_m"),
+            "foundation": settings["foundation"]}
+

@@ -1,0 +1,193 @@
+"""Parquet tables of studies: atomic writes with units, chunk identities, the streamed merge
+that solves stale chunks again, and the check that a summary belongs to its config."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
+
+from longtrack.studies.config import ConfigError
+from longtrack.studies.grid import solve_chunk, study_cases, study_units
+from longtrack.studies.settings import chunk_count, study_size
+
+__all__ = ["ROW_GROUP_ROWS", "write_parquet", "config_fingerprint", "chunk_range", "write_chunk",
+           "chunk_problem", "merge_study", "summary_problem"]
+
+_UMASK = os.umask(0)
+os.umask(_UMASK)
+
+
+#: Rows per Parquet row group: column statistics per group let readers skip what a filter
+#: excludes without loading the whole table.
+ROW_GROUP_ROWS = 131072
+
+
+def _schema_with_units(schema: pa.Schema, units: dict, metadata: dict | None) -> pa.Schema:
+    """*schema* with each field's unit and the units and *metadata* in the schema metadata."""
+    fields = [field.with_metadata({"unit": units.get(field.name, "-")}) for field in schema]
+    schema_metadata = {b"longtrack.units": json.dumps(units).encode()}
+    for key, value in (metadata or {}).items():
+        schema_metadata[f"longtrack.{key}".encode()] = json.dumps(value).encode()
+    return pa.schema(fields, metadata=schema_metadata)
+
+
+def _string_columns(schema: pa.Schema) -> list[str]:
+    return [field.name for field in schema
+            if pa.types.is_string(field.type) or pa.types.is_large_string(field.type)]
+
+
+def _temporary(path: Path) -> str:
+    """A fresh temporary name beside *path*; leftovers of an earlier, killed write of the same
+    file are removed first (only one job writes a given output)."""
+    for leftover in path.parent.glob(f".{path.name}.*.tmp"):
+        leftover.unlink(missing_ok=True)
+    descriptor, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.",
+                                             suffix=".tmp")
+    os.close(descriptor)
+    return temporary
+
+
+def _publish(temporary: str, path: Path) -> None:
+    os.chmod(temporary, 0o666 & ~_UMASK)  # mkstemp makes 0600; outputs are shared
+    os.replace(temporary, path)
+
+
+def write_parquet(table, path, units: dict, metadata: dict | None = None) -> None:
+    """Write *table* (pandas DataFrame or Arrow table) to *path* atomically (temporary file,
+    then rename), with each column's unit in the Parquet field metadata and the units, and
+    *metadata*, in the schema metadata; column statistics for every row group."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if isinstance(table, pd.DataFrame):
+        table = pa.Table.from_pandas(table, preserve_index=False)
+    table = table.cast(_schema_with_units(table.schema, units, metadata))
+    temporary = _temporary(path)
+    try:
+        pq.write_table(table, temporary, use_dictionary=_string_columns(table.schema),
+                       write_statistics=True, row_group_size=ROW_GROUP_ROWS)
+        _publish(temporary, path)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+
+
+def config_fingerprint(study_json: str) -> str:
+    """SHA-256 of a study's canonical config JSON (the jobs' params): the identity of the
+    config a chunk or a summary was computed from."""
+    return hashlib.sha256(study_json.encode()).hexdigest()
+
+
+def chunk_range(settings: dict, index: int) -> tuple[int, int]:
+    """Cases start … stop − 1 of chunk *index*."""
+    size = settings["chunk_size"]
+    return index * size, min((index + 1) * size, study_size(settings))
+
+
+def write_chunk(settings: dict, index: int, name: str, fingerprint: str, path) -> int:
+    """Solve chunk *index* of study *name* and write it with its identity (study, config
+    fingerprint, index, case range) in the Parquet metadata; returns the number of rows."""
+    start = time.perf_counter()
+    rows = solve_chunk(settings, index, name)
+    first, stop = chunk_range(settings, index)
+    write_parquet(rows, path, study_units(settings),
+                  {"study": name, "config_sha256": fingerprint, "chunk": index, "start": first,
+                   "stop": stop, "solve_seconds": time.perf_counter() - start})
+    return len(rows)
+
+
+def _metadata(path) -> dict:
+    raw = pq.read_schema(path).metadata or {}
+    return {key.decode()[len("longtrack."):]: json.loads(value) for key, value in raw.items()
+            if key.startswith(b"longtrack.")}
+
+
+def chunk_problem(settings: dict, index: int, name: str, fingerprint: str, path) -> str | None:
+    """Why the chunk file at *path* cannot be merged as chunk *index* of study *name* under
+    the config *fingerprint*, or None if it can: unreadable or truncated, another study's,
+    another config's, another chunk's, or rows that are not the chunk's cases."""
+    try:
+        metadata = _metadata(path)
+        ids = pq.read_table(path, columns=["case_id"])["case_id"].to_numpy()
+    except (OSError, pa.ArrowException, KeyError, ValueError) as error:
+        return f"unreadable ({type(error).__name__}: {error})"
+    first, stop = chunk_range(settings, index)
+    expected = {"study": name, "config_sha256": fingerprint, "chunk": index, "start": first,
+                "stop": stop}
+    wrong = [f"{key} {metadata.get(key)!r} (expected {value!r})"
+             for key, value in expected.items() if metadata.get(key) != value]
+    if wrong:
+        return "made for " + ", ".join(wrong)
+    if not np.array_equal(ids, study_cases(settings, first, stop)["case_id"].to_numpy()):
+        return f"its {len(ids)} rows are not the chunk's {stop - first} cases"
+    return None
+
+
+def merge_study(settings: dict, name: str, fingerprint: str, paths, output, log=None) -> dict:
+    """Merge the chunk files *paths* (in chunk order) of study *name* into *output*, streamed
+    row group by row group (memory does not grow with the study).
+
+    Every chunk is verified first (:func:`chunk_problem`); one that is stale, foreign or
+    truncated is solved again in place, and *log* (a callable) is told which and why.  Returns
+    the summary's metadata (study, config fingerprint, chunks, cases, solve time [s]).
+    """
+    paths = [Path(path) for path in paths]
+    if len(paths) != chunk_count(settings):
+        raise ConfigError(f"studies.{name}: {len(paths)} chunk files for "
+                          f"{chunk_count(settings)} chunks")
+    seconds = 0.0
+    for index, path in enumerate(paths):
+        problem = chunk_problem(settings, index, name, fingerprint, path)
+        if problem is not None:
+            if log is not None:
+                log(f"study {name}: chunk {index} ({path}) is {problem}: solving it again")
+            write_chunk(settings, index, name, fingerprint, path)
+        seconds += float(_metadata(path).get("solve_seconds", 0.0))
+    metadata = {"study": name, "config_sha256": fingerprint, "chunks": len(paths),
+                "cases": study_size(settings), "solve_seconds": seconds}
+    output = Path(output)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    schema = _schema_with_units(pq.read_schema(paths[0]).remove_metadata(),
+                                study_units(settings), metadata)
+    temporary = _temporary(output)
+    try:
+        with pq.ParquetWriter(temporary, schema, use_dictionary=_string_columns(schema),
+                              write_statistics=True) as writer:
+            pending, count = [], 0
+            for path in paths:
+                for batch in pq.ParquetFile(path).iter_batches(batch_size=ROW_GROUP_ROWS):
+                    pending.append(batch)
+                    count += batch.num_rows
+                    if count >= ROW_GROUP_ROWS:
+                        table = pa.Table.from_batches(pending).cast(schema)
+                        writer.write_table(table.slice(0, ROW_GROUP_ROWS))
+                        rest = table.slice(ROW_GROUP_ROWS)
+                        pending, count = rest.to_batches(), rest.num_rows
+            if count:
+                writer.write_table(pa.Table.from_batches(pending).cast(schema))
+        _publish(temporary, output)
+    except BaseException:
+        Path(temporary).unlink(missing_ok=True)
+        raise
+    return metadata
+
+
+def summary_problem(path, fingerprint: str) -> str | None:
+    """Why the summary at *path* is not the one of the config *fingerprint*, or None."""
+    try:
+        made_for = _metadata(path).get("config_sha256")
+    except (OSError, pa.ArrowException) as error:
+        return f"unreadable ({type(error).__name__}: {error})"
+    if made_for != fingerprint:
+        return (f"computed from another config (fingerprint {str(made_for)[:12]}…, this config "
+                f"{fingerprint[:12]}…)")
+    return None
+

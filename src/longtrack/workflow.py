@@ -1,0 +1,134 @@
+"""The wiring of the Snakemake workflow, kept here so that it is tested without Snakemake: where
+each table lives, which studies and figures a config asks for, what reruns a job.
+
+* A job's ``params`` is the canonical JSON of everything in the config that can change its
+  numbers (:func:`study_params`): the whole config but the other studies and the report's role
+  binding, so a new top-level key reaches the jobs without a list to keep.
+* A rule's inputs include the library modules its script imports, found from the import graph
+  (:func:`script_modules`): editing a caption reruns the figures and the report, not the
+  solver's chunks.
+"""
+
+from __future__ import annotations
+
+import ast
+import json
+from collections.abc import Mapping
+from pathlib import Path
+
+from longtrack.report.figures import FIGURES
+
+__all__ = ["table_path", "study_params", "figure_inputs", "drawable_figures",
+           "script_modules", "irregularity_params", "CONVERGENCE_TABLE", "CANCELLATION_TABLE",
+           "IRREGULARITY_TABLE"]
+
+#: The convergence errors of the study bound to the figure input's role.
+CONVERGENCE_TABLE = "results/convergence/errors.parquet"
+_PACKAGE = Path(__file__).resolve().parent
+
+
+#: The cancellation map of the study bound to the figure input's role.
+CANCELLATION_TABLE = "results/cancellation/map.parquet"
+#: The RMS table of an ``irregularity:`` study.
+IRREGULARITY_TABLE = "results/irregularity/{name}.parquet"
+
+
+def table_path(kind: str, study: str) -> str:
+    """Where a study's table of *kind* ('summary', 'profiles', 'convergence', 'cancellation')
+    is written."""
+    if kind == "convergence":
+        return CONVERGENCE_TABLE
+    if kind == "cancellation":
+        return CANCELLATION_TABLE
+    if kind not in ("summary", "profiles"):
+        raise ValueError(f"unknown table kind {kind!r}; known: summary, profiles, convergence, "
+                         "cancellation")
+    return f"results/{study}/{kind}.parquet"
+
+
+def study_params(config: Mapping, name: str) -> str:
+    """Canonical JSON of what decides study *name*'s numbers: the config without the other
+    studies, the report's binding and the study's ``default`` flag."""
+    study = {key: value for key, value in config["studies"][name].items() if key != "default"}
+    rest = {key: value for key, value in config.items() if key not in ("studies", "report")}
+    return json.dumps({**rest, "studies": {name: study}}, sort_keys=True)
+
+
+def irregularity_params(config: Mapping, name: str) -> str:
+    """Canonical JSON of what decides the ``irregularity:`` study *name*'s numbers: the config
+    without ``studies``, the report's binding, the other irregularity studies and its
+    ``default`` flag."""
+    study = {key: value for key, value in config["irregularity"][name].items()
+             if key != "default"}
+    rest = {key: value for key, value in config.items()
+            if key not in ("studies", "report", "irregularity")}
+    return json.dumps({**rest, "irregularity": {name: study}}, sort_keys=True)
+
+
+def figure_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str] | None:
+    """Input key → path of every table figure *name* reads, given role → study; None if a
+    role it needs is not bound (the figure is then not drawn)."""
+    paths = {}
+    for key, item in FIGURES[name].inputs.items():
+        if item.role in roles:
+            paths[key] = table_path(item.table, roles[item.role])
+        elif not item.optional:
+            return None
+    return paths
+
+
+def drawable_figures(roles: Mapping[str, str]) -> list[str]:
+    """The figures whose required roles are all bound, in registry order."""
+    return [name for name in FIGURES if figure_inputs(name, roles) is not None]
+
+
+def _imports(path: Path) -> set[str]:
+    """The longtrack modules a file imports anywhere in it (also inside functions)."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            found |= {alias.name for alias in node.names if alias.name.split(".")[0]
+                      == "longtrack"}
+        elif (isinstance(node, ast.ImportFrom) and node.module
+              and node.module.split(".")[0] == "longtrack"):
+            found.add(node.module)
+            # `from longtrack.core import cases` names a module
+            found |= {f"{node.module}.{alias.name}" for alias in node.names
+                      if _module_file(f"{node.module}.{alias.name}") is not None}
+    return found
+
+
+def _module_file(name: str) -> Path | None:
+    """The file of module *name* (a package's ``__init__``), or None if it is not one."""
+    folder = _PACKAGE.joinpath(*name.split(".")[1:])
+    for path in (folder.with_suffix(".py"), folder / "__init__.py"):
+        if path.is_file():
+            return path
+    return None
+
+
+def _packages(name: str) -> list[Path]:
+    """The ``__init__`` files Python runs to import module *name*: longtrack's and each
+    package's on the way."""
+    parts = name.split(".")
+    return [_module_file(".".join(parts[:end])) for end in range(1, len(parts))]
+
+
+def script_modules(script: str | Path) -> list[str]:
+    """Files of every longtrack module *script* imports, directly or through other modules
+    (the ``__init__`` of every package on the way included), sorted."""
+    seen: set[Path] = set()
+    pending = list(_imports(Path(script)))
+    while pending:
+        name = pending.pop()
+        path = _module_file(name)
+        if path is None or path in seen:
+            continue
+        seen.add(path)
+        pending.extend(_imports(path))
+        for package in _packages(name):
+            if package not in seen:
+                seen.add(package)
+                pending.extend(_imports(package))
+    return sorted(str(path) for path in seen)
