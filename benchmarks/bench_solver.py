@@ -22,7 +22,7 @@ from common import best_of, paper_range_cases, write_results  # noqa: E402
 
 from longtrack import AxleLoads, Discretisation, SolverOptions, summarise_cases  # noqa: E402
 from longtrack.core.statuses import STATUS_OK  # noqa: E402
-from longtrack.loads.models import PhasedLoad  # noqa: E402
+from longtrack.loads.phased import PhasedLoad  # noqa: E402
 
 
 def main() -> None:

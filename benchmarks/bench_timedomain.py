@@ -21,7 +21,7 @@ from common import write_results  # noqa: E402
 import longtrack as lt  # noqa: E402
 from longtrack.core.cases import Cases  # noqa: E402
 from longtrack.core.resistance import Bilinear  # noqa: E402
-from longtrack.loads.models import UniformLoad  # noqa: E402
+from longtrack.loads.shapes import UniformLoad  # noqa: E402
 from longtrack.solvers.closed import summarise_closed  # noqa: E402
 from longtrack.solvers.timedomain import integrate_passage  # noqa: E402
 

@@ -38,13 +38,20 @@ for path in inputs.time_domain:
     if problem is not None:
         raise SystemExit(f"{path} is {problem}; remove it so that it is computed again")
     time_domain = pd.read_parquet(path)
+experiments = {}
+for name, path, experiment_json in zip(params.experiments, inputs.experiments,
+                                       params.experiments_config, strict=True):
+    problem = summary_problem(path, config_fingerprint(experiment_json))
+    if problem is not None:
+        raise SystemExit(f"{path} is {problem}; remove it so that it is computed again")
+    experiments[name] = pd.read_parquet(path)
 figures = {name: (Path(svg), Path(caption).read_text(encoding="utf-8").strip())
            for name, svg, caption in zip(params.figures, inputs.figures, inputs.captions,
                                          strict=True)}
 render_report(
     config=config, summaries={study: tables[study] for study in params.listed},
     roles={role: tables[study] for role, study in params.roles.items()},
-    irregularity=irregularity, time_domain=time_domain,
+    irregularity=irregularity, time_domain=time_domain, experiments=experiments,
     seconds={study: seconds[study] for study in params.listed}, figures=figures,
     template=Path(inputs.template), css=Path(inputs.css),
     html_path=Path(snakemake.output.html), pdf_path=Path(snakemake.output.pdf),  # noqa: F821

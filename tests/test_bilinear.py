@@ -9,7 +9,7 @@ from scipy.linalg import solve_banded
 from longtrack.core.cases import Cases
 from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN
 from longtrack.core.resistance import CODE_RESISTANCE, Bilinear, return_mapping
-from longtrack.loads.models import UniformLoad
+from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.segmented import segmented_evaluator
 
@@ -135,5 +135,5 @@ def test_command_line_bilinear_constant_load(capsys):
     assert timed["method"] == "time domain" and timed["residual_creep_m"] is None
     assert timed["u_total_max_m"] == pytest.approx(linear["u_total_max_m"], rel=5e-3)
     assert main(["solve", "--foundation", "bilinear", "--load", "distributed_phased"]) == 2
-    assert ("the nonlinear solver takes --load uniform, axles, axles_phased, not --load "
-            "distributed_phased") in capsys.readouterr().err
+    assert ("--load distributed_phased: solver 'nonlinear' takes the load uniform, axles, "
+            "axles_phased, not 'distributed_phased'") in capsys.readouterr().err

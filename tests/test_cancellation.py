@@ -5,7 +5,8 @@ import pytest
 
 import longtrack as lt
 from longtrack.core.cases import Cases
-from longtrack.loads.models import PhasedLoad, axle_layout
+from longtrack.loads.axles import axle_layout
+from longtrack.loads.phased import PhasedLoad
 from longtrack.studies.cancellation import cancellation_map
 
 

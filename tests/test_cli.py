@@ -3,6 +3,7 @@
 import json
 import subprocess
 import sys
+from dataclasses import replace
 
 import pytest
 
@@ -63,7 +64,7 @@ def test_critical_speed_command(capsys):
 
 
 def test_load_and_axle_positions_reach_the_json(capsys):
-    from longtrack.loads.models import PhasedLoad
+    from longtrack.loads.phased import PhasedLoad
     argv = ["solve", "--load", "axles_phased", "--axle-positions=-50,0,50", "--Ls", "1.1",
             "--json"]
     assert main(argv) == 0
@@ -122,3 +123,22 @@ def test_rms_errors_name_the_option(argv, message, capsys):
         code = exit.code
     assert code == 2
     assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv", [["--Ls", "1e-9"], ["--c", "1e12"]])
+def test_an_unresolved_case_is_an_error_naming_its_status(argv, capsys):
+    """A case the closed form cannot resolve within its caps comes back as its status, through
+    the library (CaseStatusError with .status) and the command line (exit 2, one line)."""
+    assert main(["solve", *argv]) == 2
+    error = capsys.readouterr().err
+    assert "unresolved" in error and "Traceback" not in error and len(error.splitlines()) == 1
+    flag, value = argv
+    track, imperfection = lt.PAPER_TRACK, lt.PAPER_IMPERFECTION
+    if flag == "--Ls":
+        imperfection = replace(imperfection, length=float(value))
+    else:
+        track = replace(track, foundation_damping=float(value))
+    cases = lt.Cases.from_model(track, lt.PAPER_TRAIN, 60 / 3.6, imperfection)
+    with pytest.raises(lt.CaseStatusError) as caught:
+        lt.solve_case(cases)
+    assert caught.value.status == "unresolved"

@@ -10,6 +10,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
@@ -122,6 +123,9 @@ SEMANTIC_MISTAKES = [
     ("loaded_unloaded by the paper solver", ("studies", "loaded_unloaded", "solver"), "paper",
      "studies.loaded_unloaded.foundation: solver 'paper' cannot solve the 'loaded_unloaded' "
      "foundation"),
+    ("phased load by the paper solver", ("studies", "axles_phased", "solver"), "paper",
+     "studies.axles_phased.load: solver 'paper' takes a load in phase along the train, not "
+     "'axles_phased'; use closed or spectral"),
     ("rms role bound to a missing study", ("report",), {"rms": "nosuch"},
      "report.rms: no irregularity study named 'nosuch'"),
 ]
@@ -163,3 +167,32 @@ def test_snakemake_stops_before_any_job_with_the_message(tmp_path):
     output = process.stdout + process.stderr
     assert "k_kN_m2" in output and "minimum" in output.lower()
     assert "Building DAG" not in output
+
+
+def test_a_jobs_params_hold_everything_its_settings_read():
+    """The study jobs get only the sections their settings read (so an edit elsewhere reruns
+    none of them): settings built from a job's params equal those built from the whole config,
+    for every study and irregularity study of the default config, and a section the settings
+    read that the params left out would fail (KeyError), not default silently."""
+    import json
+
+    from longtrack.studies.irregularity import irregularity_settings
+    from longtrack.workflow import irregularity_params, study_params
+
+    config = checked(BASE)
+    config["strict"] = True  # a value only .get() reads: it must travel in the params too
+    for name in config["studies"]:
+        given = study_settings(json.loads(study_params(config, name)), name)
+        whole = study_settings(config, name)
+        assert given.pop("default") is None  # rule all's flag, no number depends on it
+        whole.pop("default")
+        given_axes, whole_axes = given.pop("axes"), whole.pop("axes")
+        assert given == whole, name
+        assert given_axes.keys() == whole_axes.keys()
+        assert all(np.array_equal(given_axes[key], whole_axes[key]) for key in whole_axes)
+    for name in config["irregularity"]:
+        assert irregularity_settings(json.loads(irregularity_params(config, name)), name) \
+            == irregularity_settings(config, name), name
+    params = json.loads(study_params(config, "fig2"))
+    assert "fig2_bilinear" not in params and "irregularity" not in params
+    assert "report" not in params

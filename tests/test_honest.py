@@ -15,7 +15,7 @@ import yaml
 
 import longtrack as lt
 import longtrack.core.model as model
-import longtrack.solvers.spectral as spectral
+import longtrack.solvers.series as series
 from longtrack.cli import main
 from longtrack.core.cases import Cases
 from longtrack.solvers.spectral import ESTIMATES
@@ -217,7 +217,7 @@ def test_merge_streams_row_groups_and_keeps_the_units(tmp_path, monkeypatch):
     assert [meta.row_group(i).num_rows for i in range(meta.num_row_groups)] == [4, 2]
     schema = pq.read_schema(tmp_path / "summary.parquet")
     assert schema.field("N_total_max").metadata[b"unit"] == b"N"
-    assert json.loads(schema.metadata[b"longtrack.core.cases"]) == 6
+    assert json.loads(schema.metadata[b"longtrack.cases"]) == 6
 
 
 def test_a_killed_writes_leftovers_are_removed_by_the_next_write(tmp_path):
@@ -296,4 +296,4 @@ def test_contradictory_command_line_flags_are_an_error(capsys):
 def test_the_schemas_mode_limit_is_the_solvers():
     limits = yaml.safe_load(SCHEMA.read_text())
     assert limits["$defs"]["paper_mode"]["properties"]["modes"]["maximum"] \
-        == spectral.MAX_MODES
+        == series.MAX_MODES

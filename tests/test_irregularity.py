@@ -23,7 +23,9 @@ from longtrack.irregularity.spectra import (
     per_cycle_per_metre,
     two_sided,
 )
-from longtrack.loads.models import LOADS, AxleLoads, PhasedLoad, emu250_axle_positions
+from longtrack.loads.axles import AxleLoads, emu250_axle_positions
+from longtrack.loads.models import LOADS
+from longtrack.loads.phased import PhasedLoad
 from longtrack.solvers.closed import summarise_closed
 
 #: Δθ per metre of profile amplitude, the paper's law (eq. 3): μ_v·2·k_c.

@@ -10,7 +10,8 @@ from timedomain import integrate_fixed_frame
 from longtrack.api import solve_case
 from longtrack.core.cases import Cases, characteristic_roots
 from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN, load_frequency
-from longtrack.loads.models import LOADS, UniformLoad
+from longtrack.loads.models import LOADS
+from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.closed import closed_evaluator, summarise_closed
 from longtrack.solvers.segmented import segmented_evaluator
 
@@ -156,4 +157,5 @@ def test_command_line_and_config_take_the_loaded_track(capsys):
     assert main(["solve", "--k-loaded", "3e7"]) == 2
     assert "--k-loaded goes with --foundation loaded_unloaded" in capsys.readouterr().err
     assert main(["solve", "--foundation", "loaded_unloaded", "--solver", "spectral"]) == 2
-    assert "cannot solve --foundation loaded_unloaded" in capsys.readouterr().err
+    assert ("--foundation loaded_unloaded: solver 'spectral' cannot solve the 'loaded_unloaded' "
+            "foundation; it solves uniform; use --solver closed") in capsys.readouterr().err

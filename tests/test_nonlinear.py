@@ -15,7 +15,8 @@ import longtrack.solvers.nonlinear as nonlinear
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
-from longtrack.loads.models import LOADS, UniformLoad
+from longtrack.loads.models import LOADS
+from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.base import SolverOptions
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed

@@ -10,8 +10,8 @@ from timedomain import integrate_wheels
 
 import longtrack as lt
 from longtrack.core.cases import Cases
-from longtrack.loads.models import PhasedLoad
-from longtrack.solvers.spectral import SpectralSeries
+from longtrack.loads.phased import PhasedLoad
+from longtrack.solvers.series import SpectralSeries
 
 TRACK = lt.PAPER_TRACK
 OMEGA_C = TRACK.cutoff_frequency  # ≈ ω_c(v) for v ≪ v_cr: 95.8 rad/s

@@ -39,12 +39,12 @@ class StaticOnly(Solver):
     description = "toy: constant load only"
     statuses = ("supercritical", "resonant")
 
-    def summarise(self, cases, load, options):
+    def solve_batch(self, cases, load, options):
         quiet = lt.Cases(**{**cases.__dict__, "dtheta": np.zeros(len(cases))})
         return summarise_closed(quiet, load)
 
     def single(self, cases, load, xi, options):
-        return SingleCase(self.summarise(cases, load, options))
+        return SingleCase(self.solve_batch(cases, load, options))
 
 
 def _toy_figure(tables, params):
@@ -217,3 +217,59 @@ def test_every_status_a_solver_can_give_is_explained():
     from longtrack.core.statuses import STATUSES
     for solver in lt.SOLVERS.values():
         assert set(solver.statuses) <= set(STATUSES), solver.name
+
+
+def test_a_toy_load_runs_through_a_study_by_registration_alone(tmp_path):
+    """One row of LOADS (loads/models.py) and a study may name it: the config check takes it
+    and the study's rows equal the library's for the same distribution, bit for bit."""
+    from longtrack.loads.axles import AxleLoads
+    from longtrack.loads.models import LOADS, LoadModel
+
+    two_axles = AxleLoads((-50.0, 50.0))
+    LOADS.register("two_axles", LoadModel("toy: two axles 100 m apart",
+                                          lambda train_length, positions=None: two_axles))
+    try:
+        config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+        config["studies"] = {"mine": {"speed_kmh": [60, 160], "k_kN_m2": [6000],
+                                      "c_Ns_m2": [9033], "Ls_m": [0.75], "mass": ["rails_only"],
+                                      "load": "two_axles"}}
+        config["report"] = {"fig2": "mine"}
+        prepare_config(config, SCHEMA)
+        settings = study_settings(config, "mine")
+        write_chunk(settings, 0, "mine", "fingerprint", tmp_path / "0.parquet")
+        rows = pd.read_parquet(tmp_path / "0.parquet")
+    finally:
+        LOADS.unregister("two_axles")
+    cases = lt.Cases.from_model(lt.Track(2.1e11, 0.015374, 120.0, 6e6, 9033.0), lt.PAPER_TRAIN,
+                                np.array([60, 160]) / 3.6, lt.Imperfection(0.75, 10e-6, 1.2e9,
+                                                                           0.2))
+    direct = lt.summarise_cases(cases, load=two_axles)
+    assert list(rows["load"]) == ["two_axles"] * 2
+    assert np.array_equal(rows["u_total_max"].to_numpy(), direct["u_total_max"])
+    assert not np.array_equal(direct["u_total_max"],
+                              lt.summarise_cases(cases)["u_total_max"])  # not the uniform load
+
+
+def test_a_toy_experiment_is_made_and_wired_by_registration_alone():
+    """One row of EXPERIMENTS (studies/experiments.py): the workflow makes it once its roles are
+    bound, reads the study it names, and its params hold what its table depends on."""
+    import json
+
+    from longtrack.studies.experiments import EXPERIMENTS, Experiment, made_experiments
+    from longtrack.workflow import experiment_inputs, experiment_params
+
+    EXPERIMENTS.register("toy", Experiment(
+        lambda config, tables: tables["fig2"][["case_id"]], {"case_id": "-"}, roles=("fig2",),
+        sections=("train",)))
+    try:
+        config = prepare_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
+                                SCHEMA)
+        assert "toy" not in made_experiments({})
+        roles = {"fig2": "fig2_bounds"}
+        assert "toy" in made_experiments(roles)
+        assert experiment_inputs("toy", roles) == {"fig2": "results/fig2_bounds/summary.parquet"}
+        params = json.loads(experiment_params(config, "toy", roles))
+        assert params["roles"] == roles and list(params["studies"]) == ["fig2_bounds"]
+        assert params["train"] == config["train"] and "irregularity" not in params
+    finally:
+        EXPERIMENTS.unregister("toy")

@@ -50,6 +50,8 @@ def test_no_crossing_is_said_plainly():
 def test_report_verdicts_from_a_small_run(small_run):
     summaries = {name: pd.read_parquet(small_run / "results" / name / "summary.parquet")
                  for name in ("fig1", "fig2", "critical_speed", "fig2_bounds")}
+    summaries["response_extent"] = pd.read_parquet(
+        small_run / "results" / "experiments" / "response_extent.parquet")
     result = {c["claim"].split(" (")[0]: c["verdict"] for c in claims(CONFIG, summaries)}
     assert result["critical speed 4000–7000 km/h"] == "disagree"
     # Dynamic factor at 300 km/h: D = EA − mv² changes by mv²/EA ≈ 0.14 %, so < 1 %.
@@ -79,8 +81,9 @@ def test_bilinear_claim_compares_each_load_with_the_linear_track():
     table's ratios are those factors, the verdict disagrees (a change above 10 %), and it
     names the load under which the peaks survive."""
     from longtrack.api import summarise_cases
-    from longtrack.report.analysis import bilinear_peaks
     from longtrack.report.claims import bilinear_claim
+    from longtrack.report.resistance import bilinear_peaks
+    from longtrack.studies.experiments import EXPERIMENTS
     from longtrack.studies.grid import cases_from_frame, study_cases
     from longtrack.studies.settings import study_load, study_settings
 
@@ -94,9 +97,25 @@ def test_bilinear_claim_compares_each_load_with_the_linear_track():
     frame = frame.assign(u_total_max=factor * linear, status="ok", residual_creep=0.0,
                          beyond_elastic_limit=False, period_change=0.0, error_estimate=0.0,
                          force_error_estimate=0.0)
-    table = bilinear_peaks(CONFIG, {"bilinear": frame})
+    twin = EXPERIMENTS["linear_twin"].build({**CONFIG, "roles": {"bilinear": "bilinear"}},
+                                            {"bilinear": frame})
+    tables = {"bilinear": frame, "linear_twin": twin}
+    table = bilinear_peaks(tables)
     assert table.set_index("load")["bilinear / linear"].to_dict() == pytest.approx(
         {"uniform": 2.5, "axles_phased": 1.0}, rel=1e-12)
-    verdict = bilinear_claim(CONFIG, {"bilinear": frame})
+    verdict = bilinear_claim(CONFIG, tables)
     assert verdict["verdict"] == "disagree" and "(×2.5)" in verdict["ours"]
     assert "under the axles_phased load the peaks stay within 10 %" in verdict["why"]
+
+
+@pytest.mark.parametrize("experiment", ["code_load_cases", "code_load_cases_bilinear"])
+def test_the_code_load_cases_take_a_config_with_its_own_mass_variants(experiment):
+    """The code's load cases use the config's heaviest mass variant, whatever its name: the
+    paper's variants renamed give the same table, bit for bit (a fixed name would fail)."""
+    from longtrack.studies.experiments import EXPERIMENTS, reference_mass
+
+    renamed = {**CONFIG, "mass_variants_kg_m": {"heavy": 653.3, "light": 120.0}}
+    assert reference_mass(renamed) == ("heavy", 653.3)
+    assert reference_mass(CONFIG) == ("rails_and_sleepers", 653.3)
+    build = EXPERIMENTS[experiment].build
+    pd.testing.assert_frame_equal(build(renamed, {}), build(CONFIG, {}))

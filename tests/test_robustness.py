@@ -17,7 +17,7 @@ import yaml
 from test_workflow import ROOT, copy_workflow
 
 import longtrack as lt
-import longtrack.solvers.spectral as spectral
+import longtrack.solvers.series as series
 import longtrack.studies.checks as configuration
 import longtrack.studies.grid as grid
 from longtrack.core.cases import Cases
@@ -36,7 +36,7 @@ def test_spectral_statuses_for_cases_it_cannot_solve(monkeypatch):
     short = lt.summarise_cases(cases.subset([0]), "spectral",
                                discretisation=lt.Discretisation(150.0, 100))
     assert list(short["status"]) == ["period_too_short"]
-    monkeypatch.setattr(spectral, "MAX_MODES", 1024)
+    monkeypatch.setattr(series, "MAX_MODES", 1024)
     # A load with a smooth part the series must carry (the uniform load is all jumps, taken
     # in closed form): 1024 modes cannot meet 1e-9.
     wavy = lt.SampledLoad.from_callable(lambda xi: 1 + 0.5 * np.cos(xi / 9), 92.5, 401)

@@ -8,7 +8,7 @@ import pytest
 import longtrack as lt
 from longtrack.core.cases import Cases
 from longtrack.core.resistance import CODE_RESISTANCE
-from longtrack.loads.models import UniformLoad
+from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.timedomain import integrate_passage

@@ -249,6 +249,33 @@ def test_changing_one_study_reruns_only_it_and_what_reads_it(small_run, tmp_path
     assert counts["solve_chunk"] == 3  # the grid's 12 cases in chunks of 4
 
 
+def _rules_to_run(directory: Path) -> set[str]:
+    process = snakemake(directory, "--profile", "profiles/default", "-n", "--quiet", "rules")
+    output = process.stdout + process.stderr
+    return {line.split()[0] for line in output.splitlines()
+            if len(line.split()) == 2 and line.split()[1].isdigit()} - {"total"}
+
+
+@pytest.mark.parametrize("edit", ["fig2_bilinear", "irregularity", "template"])
+def test_an_edit_outside_the_studies_reruns_no_study_chunk(small_run, tmp_path, edit):
+    directory = tmp_path / "copy"
+    shutil.copytree(small_run, directory, symlinks=True)
+    config_path = directory / "config" / "config.yaml"
+    config = yaml.safe_load(config_path.read_text())
+    if edit == "fig2_bilinear":
+        config["fig2_bilinear"] = {"travel_m": [40.0], "dx_m": 1.0}
+        expected = {"fig2_bilinear", "report", "all"}
+    elif edit == "irregularity":
+        config["irregularity"]["rms"]["speed_kmh"] = [60, 200]
+        expected = {"irregularity", "report", "all"}
+    else:
+        template = directory / "report" / "report.html.j2"
+        template.write_text(template.read_text() + "\n")
+        expected = {"report", "all"}
+    config_path.write_text(yaml.safe_dump(config))
+    assert _rules_to_run(directory) == expected
+
+
 def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_path):
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())

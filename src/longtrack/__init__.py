@@ -3,6 +3,7 @@ loads that vertical imperfections make vary (Czyczuła & Chudyba, 2018).  SI uni
 
 from longtrack.api import (
     SOLVERS,
+    CaseStatusError,
     ResonanceError,
     SupercriticalSpeedError,
     solve,
@@ -22,15 +23,18 @@ from longtrack.core.model import (
 )
 from longtrack.core.parameters import PARAMETERS
 from longtrack.core.solution import SUMMARY_FIELDS, Solution
-from longtrack.loads.models import LOADS, AxleLoads, SampledLoad, UniformLoad, emu250_axle_positions
+from longtrack.loads.axles import AxleLoads, emu250_axle_positions
+from longtrack.loads.models import LOADS
+from longtrack.loads.shapes import SampledLoad, UniformLoad
 from longtrack.solvers.base import PAPER_DISCRETISATION, Discretisation, Solver, SolverOptions
-from longtrack.solvers.spectral import NoDecayError
+from longtrack.solvers.series import NoDecayError
 
 __version__ = "0.1.0"
 
 __all__ = [
     "SOLVERS", "LOADS", "FOUNDATIONS", "PARAMETERS", "Solver", "SolverOptions",
-    "ResonanceError", "SupercriticalSpeedError", "solve", "solve_case", "summarise_cases",
+    "CaseStatusError", "ResonanceError", "SupercriticalSpeedError", "solve", "solve_case",
+    "summarise_cases",
     "Cases", "characteristic_roots", "AxleLoads", "SampledLoad", "UniformLoad",
     "emu250_axle_positions", "MASS_VARIANTS", "PAPER_IMPERFECTION", "PAPER_TRACK", "PAPER_TRAIN",
     "Imperfection", "Track", "Train", "SUMMARY_FIELDS", "Solution", "PAPER_DISCRETISATION",

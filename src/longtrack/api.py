@@ -7,33 +7,52 @@ from __future__ import annotations
 import numpy as np
 
 from longtrack.core.cases import Cases
+from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.model import Imperfection, Track, Train
 from longtrack.core.registry import Registry
 from longtrack.core.solution import SUMMARY_FIELDS, Solution
 from longtrack.core.statuses import (
     STATUS_ERROR_ABOVE_BOUND,
     STATUS_NO_DECAY,
+    STATUS_OK,
     STATUS_PERIOD_TOO_SHORT,
     STATUS_RESONANT,
     STATUS_SUPERCRITICAL,
     STATUS_TOLERANCE_NOT_MET,
+    STATUSES,
 )
-from longtrack.loads.models import LoadDistribution, UniformLoad
+from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.base import Discretisation, Solver, SolverOptions
 from longtrack.solvers.closed import ClosedSolver
 from longtrack.solvers.nonlinear import NonlinearSolver
 from longtrack.solvers.paper import PaperSolver
-from longtrack.solvers.spectral import NoDecayError, SpectralSolver
+from longtrack.solvers.series import NoDecayError
+from longtrack.solvers.spectral import SpectralSolver
 
-__all__ = ["SOLVERS", "SupercriticalSpeedError", "ResonanceError", "solve", "solve_case",
-           "summarise_cases"]
+__all__ = ["SOLVERS", "CaseStatusError", "SupercriticalSpeedError", "ResonanceError", "solve",
+           "solve_case", "summarise_cases"]
 
 
-class SupercriticalSpeedError(ValueError):
+class CaseStatusError(ValueError):
+    """A single case has no answer: its status (a key of
+    :data:`~longtrack.core.statuses.STATUSES`) is not 'ok'.
+
+    Attributes
+    ----------
+    status : str
+        The case's status.
+    """
+
+    def __init__(self, status: str, message: str):
+        super().__init__(message)
+        self.status = status
+
+
+class SupercriticalSpeedError(CaseStatusError):
     """v ≥ v_cr = √(EA/m): no steady state exists (eq. 7)."""
 
 
-class ResonanceError(ValueError):
+class ResonanceError(CaseStatusError):
     """Undamped track with ω exactly at the moving cut-off: the response is unbounded."""
 
 
@@ -54,10 +73,14 @@ def summarise_cases(cases: Cases, solver: str = "closed", *, load: LoadDistribut
 
 def _check_foundation(cases: Cases, method) -> None:
     """A solver given cases with a loaded stretch of their own must be able to solve it."""
-    if cases.segmented.any() and not {"loaded_unloaded", "bilinear"} & set(method.foundations):
+    def takes_a_loaded_stretch(solver: Solver) -> bool:
+        return any(FOUNDATIONS[name].loaded_stretch for name in solver.foundations)
+
+    if cases.segmented.any() and not takes_a_loaded_stretch(method):
+        able = [name for name, solver in SOLVERS.items() if takes_a_loaded_stretch(solver)]
         raise ValueError(f"the {method.name} solver takes a uniform foundation; cases with a "
-                         "loaded track under the train (loaded_unloaded) need the closed "
-                         "solver")
+                         f"loaded track under the train ({', '.join(with_loaded_stretch())}) "
+                         f"need the {' or '.join(able)} solver")
 
 
 def solve(
@@ -141,29 +164,35 @@ def solve_case(cases: Cases, *, solver: str = "closed", load: LoadDistribution |
 
 
 def _raise_for_status(status: str, cases: Cases, options: SolverOptions) -> None:
-    """Raise the error that a single case's status stands for (nothing for 'ok')."""
+    """Raise the error that a single case's status stands for (nothing for 'ok'): a
+    :class:`CaseStatusError` (or its subclass for the status) saying what to change."""
+    if status == STATUS_OK:
+        return
     if status == STATUS_SUPERCRITICAL:
-        raise SupercriticalSpeedError(
+        raise SupercriticalSpeedError(status,
             f"speed {cases.speed[0]} m/s is not below the critical speed v_cr = "
             f"{cases.critical_speed[0]:.1f} m/s (eq. 7): no steady state exists")
     if status == STATUS_RESONANT:
-        raise ResonanceError(
+        raise ResonanceError(status,
             "undamped track (c = 0) loaded exactly at the moving cut-off frequency: the "
             "response is unbounded; give c > 0")
     if status == STATUS_NO_DECAY:
         raise NoDecayError(
             "undamped load above the cut-off frequency radiates waves that never decay: no "
             "period is long enough; use the closed form (limiting absorption)")
-    if status == STATUS_PERIOD_TOO_SHORT:
-        raise ValueError("the period must exceed the train length "
-                         f"({2 * cases.half_length[0]} m)")
-    if status == STATUS_TOLERANCE_NOT_MET:
-        raise ValueError(f"the spectral solver cannot meet the tolerance {options.tolerance} "
-                         "within its largest number of modes; give a larger tolerance")
-    if status == STATUS_ERROR_ABOVE_BOUND:
-        raise ValueError(f"the error estimate of the fixed discretisation exceeds the bound "
-                         f"{options.error_bound} (or is not finite): give a longer period or "
-                         "more modes, or let the spectral solver choose them")
+    advice = {
+        STATUS_PERIOD_TOO_SHORT: f"the period must exceed the train length "
+                                 f"({2 * cases.half_length[0]} m)",
+        STATUS_TOLERANCE_NOT_MET: f"the spectral solver cannot meet the tolerance "
+                                  f"{options.tolerance} within its largest number of modes; "
+                                  "give a larger tolerance",
+        STATUS_ERROR_ABOVE_BOUND: f"the error estimate of the fixed discretisation exceeds the "
+                                  f"bound {options.error_bound} (or is not finite): give a "
+                                  "longer period or more modes, or let the spectral solver "
+                                  "choose them",
+    }
+    raise CaseStatusError(status, advice.get(status, f"status {status!r}: "
+                                                     f"{STATUSES.get(status, 'unknown status')}"))
 
 
 #: The solvers, by name: one table (like SciPy's ``solve_ivp`` methods).  Adding a solver is one

@@ -14,7 +14,7 @@ import numpy as np
 
 from longtrack import __version__
 from longtrack.api import SOLVERS, solve_case, summarise_cases
-from longtrack.core.foundations import FOUNDATIONS
+from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.model import (
     MASS_VARIANTS,
     PAPER_IMPERFECTION,
@@ -22,8 +22,9 @@ from longtrack.core.model import (
     critical_speed,
     varying_load_amplitude,
 )
-from longtrack.core.parameters import KMH, PARAMETERS, cases_from_columns, complete_columns
+from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import stress_utilisation
+from longtrack.core.units import KMH_PER_M_S
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
 from longtrack.loads.models import LOADS
@@ -200,22 +201,17 @@ def _solve(args) -> int:
         if args.axle_positions is not None and not args.load.startswith("axles"):
             raise ValueError(f"--axle-positions goes with an axle load (--load axles or "
                              f"axles_phased), not --load {args.load}")
-        if args.solver == "paper" and not LOADS[args.load].in_phase:
-            raise ValueError(f"the paper solver takes a load in phase along the train, not "
-                             f"--load {args.load}; use --solver closed or spectral")
-        takes = SOLVERS[args.solver].loads
-        if takes is not None and args.load not in takes:
-            raise ValueError(f"the {args.solver} solver takes --load {', '.join(takes)}, not "
-                             f"--load {args.load}")
         loaded = [flag for flag, value in (("--k-loaded", args.k_loaded),
                                            ("--c-loaded", args.c_loaded)) if value is not None]
-        if loaded and args.foundation == "uniform":
-            raise ValueError(f"{loaded[0]} goes with --foundation loaded_unloaded or bilinear")
-        if args.foundation not in SOLVERS[args.solver].foundations:
+        if loaded and not FOUNDATIONS[args.foundation].loaded_stretch:
+            raise ValueError(f"{loaded[0]} goes with --foundation "
+                             f"{' or '.join(with_loaded_stretch())}")
+        refusal = SOLVERS[args.solver].refusal(args.load, args.foundation)
+        if refusal is not None:
             able = [name for name, solver in SOLVERS.items()
-                    if args.foundation in solver.foundations]
-            raise ValueError(f"the {args.solver} solver cannot solve --foundation "
-                             f"{args.foundation}; use --solver {' or '.join(able)}")
+                    if solver.refusal(args.load, args.foundation) is None]
+            raise ValueError(f"--{refusal[0]} {getattr(args, refusal[0])}: {refusal[1]}"
+                             + (f"; use --solver {' or '.join(able)}" if able else ""))
         cases = _case(args)
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
@@ -244,12 +240,12 @@ def _solve(args) -> int:
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
-    speed_kmh = result["v_m_s"] / KMH
+    speed_kmh = result["v_m_s"] * KMH_PER_M_S
     rows = [
         ("solver", result["solver"], ""),
         ("load", result["load"], ""),
         ("speed v", f"{speed_kmh:.1f}", "km/h"),
-        ("critical speed v_cr", f"{result['v_cr_m_s'] / KMH:.0f}", "km/h"),
+        ("critical speed v_cr", f"{result['v_cr_m_s'] * KMH_PER_M_S:.0f}", "km/h"),
         ("load frequency ω", f"{result['omega_rad_s']:.2f}", "rad/s"),
         ("cut-off ω₀ = √(k/m)", f"{result['omega0_rad_s']:.2f}", "rad/s"),
         ("ω/ω₀", f"{result['omega_over_omega0']:.3f}", ""),
@@ -314,7 +310,7 @@ def _rms(args) -> int:
     rows = [
         ("spectrum", args.spectrum, ""), ("band", f"{args.band} {wavelengths.shortest:g}–"
                                                   f"{wavelengths.longest:g}", "m"),
-        ("load", args.load, ""), ("speed v", f"{out['v_m_s'] / KMH:.1f}", "km/h"),
+        ("load", args.load, ""), ("speed v", f"{out['v_m_s'] * KMH_PER_M_S:.1f}", "km/h"),
         ("profile RMS σ_z", f"{out['profile_rms_m'] * 1e3:.4g}", "mm"),
         ("max RMS u", f"{out['u_rms_max_m'] * 1e3:.4g}", "mm"),
         ("  at ξ", f"{out['xi_u_rms_max_m']:.2f}", "m"),
@@ -406,7 +402,7 @@ def _critical_speed() -> int:
     print(f"{'mass variant':<20}  {'m [kg/m]':>9}  {'v_cr [m/s]':>10}  {'v_cr [km/h]':>11}")
     for name, mass in MASS_VARIANTS.items():
         v = float(critical_speed(ea, mass))
-        print(f"{name:<20}  {mass:>9.1f}  {v:>10.1f}  {v / KMH:>11.0f}")
+        print(f"{name:<20}  {mass:>9.1f}  {v:>10.1f}  {v * KMH_PER_M_S:>11.0f}")
     return 0
 
 

@@ -2,8 +2,8 @@
 each table lives, which studies and figures a config asks for, what reruns a job.
 
 * A job's ``params`` is the canonical JSON of everything in the config that can change its
-  numbers (:func:`study_params`): the whole config but the other studies and the report's role
-  binding, so a new top-level key reaches the jobs without a list to keep.
+  numbers (:func:`study_params`): the config sections its settings read and the study itself,
+  so an edit elsewhere (the report, another study kind) reruns none of its jobs.
 * A rule's inputs include the library modules its script imports, found from the import graph
   (:func:`script_modules`): editing a caption reruns the figures and the report, not the
   solver's chunks.
@@ -17,10 +17,13 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from longtrack.report.figures import FIGURES
+from longtrack.studies.experiments import EXPERIMENTS
+from longtrack.studies.settings import SHARED_SECTIONS, STUDY_SECTIONS
 
 __all__ = ["table_path", "study_params", "figure_inputs", "drawable_figures",
            "script_modules", "irregularity_params", "CONVERGENCE_TABLE", "CANCELLATION_TABLE",
-           "IRREGULARITY_TABLE"]
+           "IRREGULARITY_TABLE", "EXPERIMENT_TABLE", "experiment_inputs",
+           "experiment_params"]
 
 #: The convergence errors of the study bound to the figure input's role.
 CONVERGENCE_TABLE = "results/convergence/errors.parquet"
@@ -29,6 +32,8 @@ _PACKAGE = Path(__file__).resolve().parent
 
 #: The cancellation map of the study bound to the figure input's role.
 CANCELLATION_TABLE = "results/cancellation/map.parquet"
+#: The table of an experiment of :data:`~longtrack.studies.experiments.EXPERIMENTS`.
+EXPERIMENT_TABLE = "results/experiments/{name}.parquet"
 #: The RMS table of an ``irregularity:`` study.
 IRREGULARITY_TABLE = "results/irregularity/{name}.parquet"
 
@@ -46,23 +51,43 @@ def table_path(kind: str, study: str) -> str:
     return f"results/{study}/{kind}.parquet"
 
 
+def _params(config: Mapping, sections, kind: str, name: str) -> str:
+    """Canonical JSON of the config *sections* and study *name* of config key *kind*, without
+    its ``default`` flag."""
+    study = {key: value for key, value in config[kind][name].items() if key != "default"}
+    rest = {section: config[section] for section in sections if section in config}
+    return json.dumps({**rest, kind: {name: study}}, sort_keys=True)
+
+
 def study_params(config: Mapping, name: str) -> str:
-    """Canonical JSON of what decides study *name*'s numbers: the config without the other
-    studies, the report's binding and the study's ``default`` flag."""
-    study = {key: value for key, value in config["studies"][name].items() if key != "default"}
-    rest = {key: value for key, value in config.items() if key not in ("studies", "report")}
-    return json.dumps({**rest, "studies": {name: study}}, sort_keys=True)
+    """Canonical JSON of what decides study *name*'s numbers: the sections the settings read
+    (:data:`~longtrack.studies.settings.STUDY_SECTIONS`) and the study itself."""
+    return _params(config, STUDY_SECTIONS, "studies", name)
 
 
 def irregularity_params(config: Mapping, name: str) -> str:
-    """Canonical JSON of what decides the ``irregularity:`` study *name*'s numbers: the config
-    without ``studies``, the report's binding, the other irregularity studies and its
-    ``default`` flag."""
-    study = {key: value for key, value in config["irregularity"][name].items()
-             if key != "default"}
-    rest = {key: value for key, value in config.items()
-            if key not in ("studies", "report", "irregularity")}
-    return json.dumps({**rest, "irregularity": {name: study}}, sort_keys=True)
+    """Canonical JSON of what decides the ``irregularity:`` study *name*'s numbers: the shared
+    sections (:data:`~longtrack.studies.settings.SHARED_SECTIONS`) and the study itself."""
+    return _params(config, SHARED_SECTIONS, "irregularity", name)
+
+
+def experiment_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str]:
+    """Role → summary path of every study experiment *name* reads (its required roles and the
+    optional ones that are bound)."""
+    experiment = EXPERIMENTS[name]
+    return {role: table_path("summary", roles[role])
+            for role in (*experiment.roles, *experiment.optional_roles) if role in roles}
+
+
+def experiment_params(config: Mapping, name: str, roles: Mapping[str, str]) -> str:
+    """Canonical JSON of what decides experiment *name*'s table: the config sections it reads,
+    and for each study it reads, that study with the sections of its settings
+    (:data:`~longtrack.studies.settings.STUDY_SECTIONS`) and the role it plays."""
+    read = experiment_inputs(name, roles)
+    sections = (*EXPERIMENTS[name].sections, *(STUDY_SECTIONS if read else ()))
+    return json.dumps({**{section: config[section] for section in sections if section in config},
+                       "studies": {roles[role]: config["studies"][roles[role]] for role in read},
+                       "roles": {role: roles[role] for role in read}}, sort_keys=True)
 
 
 def figure_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str] | None:

@@ -2,11 +2,22 @@ import json
 from pathlib import Path
 
 from longtrack.report.figures import FIGURES
-from longtrack.workflow import IRREGULARITY_TABLE, drawable_figures, figure_inputs, irregularity_params, script_modules, study_params
-from longtrack.studies.roles import bind_irregularity_roles, bind_roles
 from longtrack.studies.checks import check_config
-from longtrack.studies.settings import chunk_count, default_studies, study_settings
 from longtrack.studies.config import complete_config
+from longtrack.studies.experiments import made_experiments
+from longtrack.studies.roles import bind_irregularity_roles, bind_roles
+from longtrack.studies.settings import chunk_count, default_studies, study_settings
+from longtrack.workflow import (
+    EXPERIMENT_TABLE,
+    IRREGULARITY_TABLE,
+    drawable_figures,
+    experiment_inputs,
+    experiment_params,
+    figure_inputs,
+    irregularity_params,
+    script_modules,
+    study_params,
+)
 
 # The paper's model values the config leaves out come from the library (longtrack.core.model), then
 # the checks the schema cannot make; both before any job.
@@ -21,6 +32,8 @@ PROFILE_STUDIES = [name for name in DEFAULT_STUDIES if SETTINGS[name]["profiles"
 # Role -> study: the report's parts ask for studies by role (config key `report`).
 ROLES = bind_roles(config)
 FIGURES_DRAWN = drawable_figures(ROLES)
+# The report's experiments whose roles are bound (longtrack.studies.experiments).
+EXPERIMENTS_MADE = made_experiments(ROLES)
 # Studies the report reads: the default ones and every one bound to a role.
 REPORTED = list(dict.fromkeys([*DEFAULT_STUDIES, *ROLES.values()]))
 # Irregularity (RMS) studies: those rule all builds, and role -> study for the report.

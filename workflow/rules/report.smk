@@ -5,6 +5,7 @@ rule report:
         summaries=expand("results/{study}/summary.parquet", study=REPORTED),
         irregularity=[IRREGULARITY_TABLE.format(name=name) for name in RMS_ROLES.values()],
         time_domain=["results/time_domain/fig2_bilinear.parquet"] if "fig2" in ROLES else [],
+        experiments=[EXPERIMENT_TABLE.format(name=name) for name in EXPERIMENTS_MADE],
         template="report/report.html.j2",
         css="report/style.css",
         library=library("render_report.py"),
@@ -19,6 +20,8 @@ rule report:
         rms_roles=RMS_ROLES,
         rms_config=[irregularity_params(config, name) for name in RMS_ROLES.values()],
         figures=FIGURES_DRAWN,
+        experiments=EXPERIMENTS_MADE,
+        experiments_config=[experiment_params(config, name, ROLES) for name in EXPERIMENTS_MADE],
     conda:
         "../envs/longtrack.yaml"
     log:

@@ -23,12 +23,12 @@ from longtrack.core.model import (
     load_frequency,
     varying_load_amplitude,
 )
+from longtrack.core.units import M_S_PER_KMH
 
-__all__ = ["Parameter", "PARAMETERS", "KMH", "axis_parameters", "complete_columns",
+__all__ = ["Parameter", "PARAMETERS", "axis_parameters", "complete_columns",
            "cases_from_columns", "case_ids", "parameter_units"]
 
 #: m/s per km/h.
-KMH = 1 / 3.6
 
 
 @dataclass(frozen=True)
@@ -115,7 +115,7 @@ PARAMETERS: tuple[Parameter, ...] = (
     Parameter("speed_kmh", "km/h", "speed", "train speed v", axis="speed_kmh",
               cli_flag="--speed-kmh", shown=True),
     Parameter("v_m_s", "m/s", "v", "train speed v", field="speed",
-              derive=lambda columns, settings: columns["speed_kmh"] * KMH),
+              derive=lambda columns, settings: columns["speed_kmh"] * M_S_PER_KMH),
     Parameter("k", "N/m^2", "k", "longitudinal foundation stiffness k",
               field="foundation_stiffness", axis="k_kN_m2", config_unit="kN/m²", to_si=1e3,
               cli_flag="--k", shown=True),

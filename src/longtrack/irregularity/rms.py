@@ -34,7 +34,7 @@ from longtrack.core.statuses import (
     STATUS_UNRESOLVED,
 )
 from longtrack.irregularity.spectra import Band, Spectrum
-from longtrack.loads.models import LoadDistribution
+from longtrack.loads.shapes import LoadDistribution
 
 __all__ = ["Spectrum", "Band", "rms_response", "RmsResult", "synthesise_profile",
            "superposed_response", "transfer", "RMS_STATUSES", "DEFAULT_PEAK_FACTOR", "MAX_NODES",

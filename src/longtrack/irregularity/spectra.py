@@ -1,5 +1,4 @@
-"""Random vertical track irregularity: spectra, wavelength bands, and the RMS response of the
-track to it through the phased transfer function.
+"""Random vertical track irregularity: spectra and wavelength bands.
 
 Conventions
 -----------

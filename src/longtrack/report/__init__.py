@@ -1,1 +1,2 @@
-"""report"""
+"""The report: numbers from tables (never a solve), figures, claims, rendering.  Imports
+core, loads and the studies' settings and roles."""

@@ -12,16 +12,20 @@ import numpy as np
 import pandas as pd
 
 from longtrack.core.model import beta, cutoff_frequency
-from longtrack.report.analysis import (
-    KMH,
+from longtrack.core.paper_statements import (
     PAPER_CRITICAL_RANGE_KMH,
+    PAPER_DAMPING_RANGE,
+    PAPER_NEGLIGIBLE_UP_TO_KMH,
     PAPER_PEAK_LS,
+    PAPER_RESPONSE_EXTENT_M,
+)
+from longtrack.core.units import KMH_PER_M_S
+from longtrack.report.analysis import (
     critical_speed_table,
     dynamic_factor_table,
     fig2_peaks,
     peak_crossings,
     phased_peaks,
-    response_extent,
 )
 from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import study_settings
@@ -29,13 +33,16 @@ from longtrack.studies.settings import study_settings
 __all__ = ["Claim", "CLAIMS", "claims", "phased_significance_claim", "PAPER_NEGLIGIBLE_UP_TO_KMH",
            "PAPER_RESPONSE_EXTENT_M", "PAPER_DAMPING_RANGE"]
 
-#: What the paper says: the dynamic factor is negligible up to 300 km/h (section 3) [km/h].
-PAPER_NEGLIGIBLE_UP_TO_KMH = 300.0
-#: What the paper says: the response is confined to about 300 m either side (section 5) [m].
-PAPER_RESPONSE_EXTENT_M = 300.0
-#: What the paper says: damping c = 9033–75000 N·s/m² (section 5).
-PAPER_DAMPING_RANGE = (9033.0, 75000.0)
 
+
+#: Verdict thresholds, each a relative change: below NEGLIGIBLE a change is negligible ("the
+#: dynamic factor is negligible"); within ABOUT a stated value holds ("about 300 m"); beyond
+#: SIGNIFICANT an effect is significant (the varying part adds more than 10 % to the constant
+#: response); within UNCHANGED a conclusion survives a model beyond the paper.
+NEGLIGIBLE = 0.01
+ABOUT = 0.1
+SIGNIFICANT = 0.1
+UNCHANGED = 0.1
 
 def _listing(values, scale: float = 1.0, form: str = "{:.0f}") -> str:
     """'a', 'a and b' or 'a, b and c' of the distinct values × scale."""
@@ -56,7 +63,7 @@ def critical_speed_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     speeds = ", ".join(f"{r['v_cr [km/h]']:.0f} km/h (m = {r['m [kg/m]']:g} kg/m)"
                        for _, r in table.iterrows())
     ea = config["track"]["E_Pa"] * config["track"]["A_m2"]
-    masses = [ea / (v / KMH) ** 2 for v in PAPER_CRITICAL_RANGE_KMH[::-1]]
+    masses = [ea / (v / KMH_PER_M_S) ** 2 for v in PAPER_CRITICAL_RANGE_KMH[::-1]]
     inside = (table["within the paper's 4000–7000 km/h"] == "yes").any()
     count = len(table)
     return {
@@ -88,27 +95,22 @@ def dynamic_factor_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                   f"{study['speed_kmh'].max():.0f} km/h",
         "ours": f"displacement +{worst_u * 100:.3f} %, rail force +{worst_n * 100:.3f} % "
                 f"at {limit:.0f} km/h",
-        "verdict": "agree" if max(worst_u, worst_n) < 0.01 else "disagree",
+        "verdict": "agree" if max(worst_u, worst_n) < NEGLIGIBLE else "disagree",
         "why": f"D = EA − m v² changes by m v²/EA ≈ {softening * 100:.2f} % at {limit:.0f} km/h",
     }
 
 
 def response_extent_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
-    """The response is confined to about 300 m ahead of and behind the train (section 5)."""
+    """The response is confined to about 300 m ahead of and behind the train (section 5): from
+    the experiment ``response_extent``."""
     row = roles["fig1"].iloc[0]
-    static = response_extent(row, part="static")
-    heavy = PAPER_DAMPING_RANGE[1]
-    extents = {f"Fig. 1 case, c = {row['c']:.0f}": response_extent(row),
-               f"Fig. 1 case, c = {heavy:.0f}": response_extent({**row.to_dict(), "c": heavy})}
+    table = roles["response_extent"]
+    static = float(table.loc[table["part"] == "static", "extent"].iloc[0])
+    total = table[table["part"] == "total"]
+    extents = dict(zip(total["case"], total["extent"].astype(float), strict=True))
     inputs = (f"Fig. 1 case (v = {row['speed_kmh']:.0f} km/h, L_s = {row['Ls']} m)")
-    if "fig2" in roles:  # the Fig. 2 conditions at the paper's reported peak
-        fig2 = roles["fig2"]
-        at_peak = fig2[np.isclose(fig2["Ls"], PAPER_PEAK_LS)
-                       & (fig2["mass_variant"] == fig2["mass_variant"].iloc[0])]
-        for _, case in at_peak.iterrows():
-            extents[f"Fig. 2 case, L_s = {PAPER_PEAK_LS} m, c = {case['c']:.0f}"] = \
-                response_extent(case)
-        inputs += f" and Fig. 2 case (v = {_listing(fig2['speed_kmh'])} km/h)"
+    if "fig2" in roles:
+        inputs += f" and Fig. 2 case (v = {_listing(roles['fig2']['speed_kmh'])} km/h)"
     decay_length = 1 / float(beta(row["k"], row["E"] * row["A"], row["m"], row["v_m_s"]))
     limit = PAPER_RESPONSE_EXTENT_M
     return {
@@ -117,7 +119,8 @@ def response_extent_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         "inputs": inputs + ", 1 % of the peak",
         "ours": f"constant part {static:.0f} m; total: "
                 + "; ".join(f"{name}: {value:.0f} m" for name, value in extents.items()),
-        "verdict": "agree" if max(static, *extents.values()) <= 1.1 * limit else "disagree",
+        "verdict": ("agree" if max(static, *extents.values()) <= (1 + ABOUT) * limit
+                    else "disagree"),
         "why": f"the constant part decays over 1/β ≈ {decay_length:.0f} m; above cut-off the "
                "varying load radiates waves that light damping lets travel much further",
     }
@@ -175,7 +178,7 @@ def significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         "claim": "effect of imperfections on the longitudinal response is significant",
         "inputs": f"Fig. 2 cases, s₀ = {amplitude * 1e6:g} µm",
         "ours": f"peak max|u| up to {significant:.2f}× the constant-load max|u₀|",
-        "verdict": "agree" if significant > 1.1 else "disagree",
+        "verdict": "agree" if significant > 1 + SIGNIFICANT else "disagree",
         "why": "near resonance the varying part is as large as the constant part or larger",
     }
 
@@ -198,7 +201,7 @@ def phased_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> d
         "ours": f"peak max|U| {float(phased.min()):.3g}–{float(phased.max()):.3g} mm "
                 f"(in phase, uniform: {float(in_phase.min()):.3g}–{float(in_phase.max()):.3g} "
                 f"mm); peak max|u| up to {worst:.2f}× the constant part",
-        "verdict": "agree" if worst > 1.1 else "disagree",
+        "verdict": "agree" if worst > 1 + SIGNIFICANT else "disagree",
         "why": "a fixed imperfection is met by the axles one after another: their varying "
                "loads add with phases κ ξ_j and partly cancel (a load spread over the train "
                "cancels almost wholly, leaving Δθ/(k + EA κ²) and the train's ends), so the "
@@ -209,7 +212,7 @@ def phased_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> d
 def random_profile_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The conclusion once more, for random vertical profiles (German, FRA spectra) through the
     paper's own load law, each axle at its own phase."""
-    from longtrack.report.analysis import rms_summary
+    from longtrack.report.random_profiles import rms_summary
 
     table = roles["rms"]
     summary = rms_summary(table)
@@ -230,7 +233,7 @@ def random_profile_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                 f"{summary['peak_factor']:g}σ displacement in the "
                 f"{'short-wave band' if short else 'first band'} {low * 1e3:.3g}–{high * 1e3:.3g}"
                 f" mm against the constant part's {constant * 1e3:.3g} mm",
-        "verdict": "agree" if low > 0.1 * constant else "disagree",
+        "verdict": "agree" if low > SIGNIFICANT * constant else "disagree",
         "why": "with the paper's contact-stiffness law a profile of ordinary quality gives "
                "varying loads many times the braking load: the conclusion holds, but the law "
                "(a rigid wheel pressed on a 1.2·10⁹ N/m contact spring) is outside its range "
@@ -265,9 +268,9 @@ def elastic_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
 def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The significance conclusion once more on the code's bilinear track: the peak of the
     loaded/unloaded cases with and without slip (the ``bilinear`` study, time domain)."""
-    from longtrack.report.analysis import bilinear_peaks
+    from longtrack.report.resistance import bilinear_peaks
 
-    table = bilinear_peaks(config, roles)
+    table = bilinear_peaks(roles)
     if not len(table):
         return {"claim": "the effect of imperfections is significant (section 6), on the "
                          "code's bilinear track",
@@ -277,9 +280,9 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     worst = table.loc[departure.idxmax()]
     bilinear = roles["bilinear"]
     ok_rows = int(bilinear["status"].eq("ok").sum())
-    changed = abs(float(worst["bilinear / linear"]) - 1) > 0.1
+    changed = abs(float(worst["bilinear / linear"]) - 1) > UNCHANGED
     kept = [str(load) for load, group in table.groupby("load", sort=False)
-            if departure[group.index].max() <= 0.1]
+            if departure[group.index].max() <= UNCHANGED]
     per_load = "; ".join(
         f"{load}: ×{row['bilinear / linear']:.3g} ({row['bilinear: peak max|u| [mm]']:.3g} mm)"
         for load, row in ((load, table.loc[group.index[departure[group.index].argmax()]])
@@ -316,13 +319,13 @@ class Claim:
 CLAIMS: tuple[Claim, ...] = (
     Claim(critical_speed_claim, ()),
     Claim(dynamic_factor_claim, ("critical_speed",)),
-    Claim(response_extent_claim, ("fig1",)),
+    Claim(response_extent_claim, ("fig1", "response_extent")),
     Claim(fig2_peak_claim, ("fig2",)),
     Claim(significance_claim, ("fig2",)),
     Claim(phased_significance_claim, ("fig2", "axles_phased")),
     Claim(random_profile_claim, ("fig2", "rms")),
     Claim(elastic_claim, ("fig2",)),
-    Claim(bilinear_claim, ("bilinear",)),
+    Claim(bilinear_claim, ("bilinear", "linear_twin")),
 )
 
 

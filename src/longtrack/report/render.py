@@ -16,25 +16,26 @@ import pandas as pd
 
 from longtrack.core.statuses import STATUSES
 from longtrack.report.analysis import (
-    bilinear_peaks,
-    code_load_cases,
-    code_load_cases_bilinear,
     critical_speed_table,
     dynamic_factor_table,
-    elastic_range,
     failed_cases,
-    fig2_bilinear_table,
     fig2_peaks,
-    loaded_unloaded_peaks,
     paper_method_error,
     peak_crossings,
     peak_outcome,
     phased_peaks,
-    rms_summary,
-    rms_tables,
     study_table,
 )
 from longtrack.report.claims import claims
+from longtrack.report.random_profiles import rms_summary, rms_tables
+from longtrack.report.resistance import (
+    bilinear_peaks,
+    code_load_cases,
+    code_load_cases_bilinear,
+    elastic_range,
+    fig2_bilinear_table,
+    loaded_unloaded_peaks,
+)
 
 __all__ = ["render_report", "report_context", "provenance", "PACKAGES"]
 
@@ -72,7 +73,8 @@ def _data_uri(path: Path) -> str:
 def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                    roles: dict[str, pd.DataFrame], seconds: dict[str, float],
                    irregularity: dict[str, pd.DataFrame] | None = None,
-                   time_domain: pd.DataFrame | None = None) -> dict:
+                   time_domain: pd.DataFrame | None = None,
+                   experiments: dict[str, pd.DataFrame] | None = None) -> dict:
     """Everything the template shows but the figures: tables by role, claims, study table.
 
     *summaries* are the summary tables of the listed studies (by study name), *roles* the
@@ -80,9 +82,12 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
     of the irregularity studies bound to their roles
     (:data:`longtrack.studies.roles.IRREGULARITY_ROLES`),
     *time_domain* the Fig. 2 peak cases on the bilinear track
-    (:func:`longtrack.studies.fig2_bilinear.fig2_on_bilinear`).
+    (:func:`longtrack.studies.fig2_bilinear.fig2_on_bilinear`), *experiments* the tables of
+    the experiments (:data:`longtrack.studies.experiments.EXPERIMENTS`) by name.
     """
     irregularity = irregularity or {}
+    experiments = experiments or {}
+    readers = {**roles, **experiments}
     return {
         "critical": critical_speed_table(config),
         "dynamic": (dynamic_factor_table(roles["critical_speed"])
@@ -95,7 +100,7 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                     if "fig2_bounds" in roles else None),
         "studies": study_table(summaries, seconds),
         "failed": failed_cases(summaries),
-        "claims": claims(config, {**roles, **irregularity}),
+        "claims": claims(config, {**readers, **irregularity}),
         "total_seconds": sum(seconds.values()),
         "statuses": STATUSES,
         "phased": (phased_peaks(roles) if {"fig2", "axles_phased"} <= roles.keys() else None),
@@ -103,9 +108,12 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "elastic": elastic_range(summaries),
         "loaded_unloaded": (loaded_unloaded_peaks(roles)
                             if {"fig2", "loaded_unloaded"} <= roles.keys() else None),
-        "bilinear": bilinear_peaks(config, roles) if "bilinear" in roles else None,
-        "code_cases": code_load_cases(config),
-        "code_cases_bilinear": code_load_cases_bilinear(config),
+        "bilinear": (bilinear_peaks(readers) if {"bilinear", "linear_twin"} <= readers.keys()
+                     else None),
+        "code_cases": (code_load_cases(experiments["code_load_cases"])
+                       if "code_load_cases" in experiments else None),
+        "code_cases_bilinear": (code_load_cases_bilinear(experiments["code_load_cases_bilinear"])
+                                if "code_load_cases_bilinear" in experiments else None),
         "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None
                           else None),
         "rms_summary": rms_summary(irregularity["rms"]) if "rms" in irregularity else None,
@@ -117,7 +125,8 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                   figures: dict[str, tuple[Path, str]], template: Path, css: Path,
                   html_path: Path, pdf_path: Path, built: str,
                   irregularity: dict[str, pd.DataFrame] | None = None,
-                  time_domain: pd.DataFrame | None = None) -> None:
+                  time_domain: pd.DataFrame | None = None,
+                  experiments: dict[str, pd.DataFrame] | None = None) -> None:
     """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint; both
     written to temporary names and renamed, so a failed run leaves no half-written report.
 
@@ -128,7 +137,8 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
 
     context = {
         **report_context(config=config, summaries=summaries, roles=roles, seconds=seconds,
-                         irregularity=irregularity, time_domain=time_domain),
+                         irregularity=irregularity, time_domain=time_domain,
+                         experiments=experiments),
         "config_yaml": yaml.safe_dump(config, sort_keys=False, allow_unicode=True,
                                       default_flow_style=None, width=95),
         "provenance": provenance(config),

@@ -14,9 +14,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from longtrack.core.paper_statements import PAPER_MODES, PAPER_PERIOD_M
+from longtrack.core.solution import SUMMARY_FIELDS
+from longtrack.core.statuses import STATUS_OK
+from longtrack.loads.models import LOADS
+
 if TYPE_CHECKING:
     from longtrack.core.cases import Cases
-    from longtrack.loads.models import LoadDistribution
+    from longtrack.loads.shapes import LoadDistribution
 
 __all__ = ["SolverOptions", "SingleCase", "Solver", "evaluate_profiles", "P1_FORMS"]
 
@@ -55,7 +60,7 @@ class Discretisation:
 
 
 #: The paper's own choice (section 5): λ = 2·300 m + 180 m = 780 m, n = 1000 modes.
-PAPER_DISCRETISATION = Discretisation(period=780.0, modes=1000)
+PAPER_DISCRETISATION = Discretisation(period=PAPER_PERIOD_M, modes=PAPER_MODES)
 
 
 @dataclass(frozen=True)
@@ -156,11 +161,14 @@ class Solver:
         The :class:`SolverOptions` fields that change this solver's numbers (they enter the
         case id of a study).
     statuses : tuple of str
-        Every status its summaries may carry besides 'ok'.
+        Every status its summaries may carry besides 'ok' (any other is a bug, refused by
+        :meth:`summarise`).
     foundations : tuple of str
         Foundation models (:data:`longtrack.core.foundations.FOUNDATIONS`) it can solve.
     loads : tuple of str or None
-        Load models (:data:`longtrack.loads.LOADS`) it can take; None: every one.
+        Load models (:data:`longtrack.loads.models.LOADS`) it can take; None: every one.
+    in_phase_only : bool
+        True if it takes only loads in phase along the train (the paper's real series).
     estimates : tuple of str
         Every error estimate (and discretisation fact) its summaries carry: each is a column of
         a study table.
@@ -174,16 +182,53 @@ class Solver:
     statuses: tuple[str, ...] = ()
     foundations: tuple[str, ...] = ("uniform",)
     loads: tuple[str, ...] | None = None
+    in_phase_only = False
     estimates: tuple[str, ...] = ("error_estimate", "force_error_estimate")
     units: dict[str, str] = {}
+
+    def refusal(self, load: str, foundation: str) -> tuple[str, str] | None:
+        """Why this solver cannot take the load model *load* on the foundation model
+        *foundation* (names of :data:`~longtrack.loads.models.LOADS` and
+        :data:`~longtrack.core.foundations.FOUNDATIONS`): (the key at fault, 'load' or
+        'foundation', and a sentence saying what it takes), or None if it can.  The one check
+        of the config, the command line and the entry points."""
+        if foundation not in self.foundations:
+            return "foundation", (f"solver {self.name!r} cannot solve the {foundation!r} "
+                                  f"foundation; it solves {', '.join(self.foundations)}")
+        if self.loads is not None and load not in self.loads:
+            return "load", (f"solver {self.name!r} takes the load {', '.join(self.loads)}, "
+                            f"not {load!r}")
+        if self.in_phase_only and not LOADS[load].in_phase:
+            return "load", (f"solver {self.name!r} takes a load in phase along the train, not "
+                            f"{load!r}; use closed or spectral")
+        return None
 
     def estimate_units(self) -> dict[str, str]:
         """Estimate column → unit, in column order."""
         return {name: self.units.get(name, "relative") for name in self.estimates}
 
     def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
-        """Summary scalars of every case (one row per case); see
-        :func:`longtrack.solvers.closed.summarise_closed` for the fields."""
+        """Summary scalars of every case (one row per case): the solver's own
+        (:meth:`solve_batch`), then what every solver's summary has alike: NaN numbers where the
+        status is not 'ok', and each case's ω₀ = √(k/m) [rad/s] and v_cr = √(EA/m) [m/s]."""
+        out = self.solve_batch(cases, load, options)
+        undeclared = set(map(str, out["status"])) - {STATUS_OK, *self.statuses}
+        if undeclared:
+            raise RuntimeError(f"solver {self.name!r} gave the status(es) "
+                               f"{', '.join(sorted(undeclared))} it does not declare in "
+                               "`statuses`; this is a bug, please report it")
+        not_ok = np.asarray(out["status"]) != STATUS_OK
+        for name in SUMMARY_FIELDS:
+            out[name] = np.where(not_ok, np.nan, np.asarray(out[name], dtype=float))
+        out["omega0"] = cases.cutoff_frequency
+        out["v_cr"] = cases.critical_speed
+        return out
+
+    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
+                    ) -> dict:
+        """The solver's summary of every case: the
+        :data:`~longtrack.core.solution.SUMMARY_FIELDS`, its :attr:`estimates` and ``status``
+        (see :func:`longtrack.solvers.closed.summarise_closed`)."""
         raise NotImplementedError
 
     def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions

@@ -17,7 +17,7 @@ from longtrack.core.cases import Cases, Roots, characteristic_roots, prepare
 from longtrack.core.maxima import search_grid
 from longtrack.core.solution import SUMMARY_FIELDS, summarise
 from longtrack.core.statuses import STATUS_UNRESOLVED
-from longtrack.loads.models import LoadDistribution, UniformLoad
+from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.base import SingleCase, Solver, SolverOptions, evaluate_profiles
 from longtrack.solvers.segmented import loaded_cases, segmented_evaluator
 
@@ -105,7 +105,7 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
     status
     is not 'ok'), ``status`` (object array), ``error_estimate`` and ``force_error_estimate``
     (relative change of the displacement and the rail-force maxima in the last refinement step:
-    the closed form itself is exact), ``omega0`` and ``v_cr``.
+    the closed form itself is exact).
     Each case's numbers depend on that case alone, never on the others in the batch.
     """
     load = UniformLoad() if load is None else load
@@ -134,8 +134,6 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
                 _summarise_block(out, ok[group], sub.subset(group), static.subset(group),
                                  dynamic.subset(group), load, int(size))
     out["status"] = prepared.status
-    out["omega0"] = cases.cutoff_frequency
-    out["v_cr"] = cases.critical_speed
     return out
 
 
@@ -180,7 +178,8 @@ class ClosedSolver(Solver):
     statuses = ("supercritical", "resonant", STATUS_UNRESOLVED)
     foundations = ("uniform", "loaded_unloaded")
 
-    def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
+    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
+                    ) -> dict:
         return summarise_closed(cases, load)
 
     def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions

@@ -38,7 +38,7 @@ from longtrack.core.statuses import (
     STATUS_OK,
     STATUS_UNRESOLVED,
 )
-from longtrack.loads.models import LoadDistribution
+from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import SingleCase, Solver, SolverOptions
 from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady_points
 from longtrack.solvers.timedomain import (
@@ -177,8 +177,8 @@ def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOpt
     """Summary scalars of every case on the bilinear track (see the module docstring).
 
     Returns the :data:`~longtrack.core.solution.SUMMARY_FIELDS` (NaN where the status is not
-    'ok'), :data:`NONLINEAR_ESTIMATES` (the residual creep u(−∞) [m] among them), ``status``,
-    ``omega0`` and ``v_cr``.  Each case is logged (``logging``, INFO: a job's log file) with its
+    'ok'), :data:`NONLINEAR_ESTIMATES` (the residual creep u(−∞) [m] among them) and
+    ``status``.  Each case is logged (``logging``, INFO: a job's log file) with its
     status and time, since one takes seconds.
     """
     if len(cases):
@@ -195,8 +195,6 @@ def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOpt
                   time.perf_counter() - start)
     status[(status == STATUS_OK) & ~moving] = STATUS_AT_REST
     out["status"] = status
-    out["omega0"] = cases.cutoff_frequency
-    out["v_cr"] = cases.critical_speed
     return out
 
 
@@ -215,7 +213,8 @@ class NonlinearSolver(Solver):
     estimates = NONLINEAR_ESTIMATES
     units = {"residual_creep": "m"}
 
-    def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
+    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
+                    ) -> dict:
         return summarise_nonlinear(cases, load, options)
 
     def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions

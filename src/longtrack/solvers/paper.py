@@ -29,7 +29,7 @@ from longtrack.core.statuses import (
     STATUS_PERIOD_TOO_SHORT,
     STATUS_UNRESOLVED,
 )
-from longtrack.loads.models import LoadDistribution
+from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import (
     P1_FORMS,
     PAPER_DISCRETISATION,
@@ -164,12 +164,14 @@ class PaperSolver(Solver):
     name = "paper"
     description = "eqs. (17)-(19) literally, one 4x4 system per mode (the reference; slow)"
     options = ("discretisation", "p1", "error_bound")
+    in_phase_only = True
     statuses = ("supercritical", "resonant", STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
                 STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     units = DISCRETISATION_UNITS
 
-    def summarise(self, cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
+    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
+                    ) -> dict:
         rows = [self._summary(cases.subset([i]), load, options)[0] for i in range(len(cases))]
         return {key: np.array([row[key] for row in rows]) for key in rows[0]}
 
@@ -200,9 +202,7 @@ class PaperSolver(Solver):
         status = str(spectral["status"][0])
         if status == STATUS_OK and disc.modes > PAPER_MAX_MODES:
             status = STATUS_UNRESOLVED
-        common = {"status": status, "omega0": float(case.cutoff_frequency[0]),
-                  "v_cr": float(case.critical_speed[0]),
-                  **{name: float(spectral[name][0]) for name in ESTIMATES}}
+        common = {"status": status, **{name: float(spectral[name][0]) for name in ESTIMATES}}
         if status != STATUS_OK:
             return {**{name: np.nan for name in SUMMARY_FIELDS}, **common}, None
         series = PaperSeries.solve(case, load, disc, options.p1)

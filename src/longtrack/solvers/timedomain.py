@@ -28,7 +28,9 @@ from numba import njit
 
 from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
-from longtrack.loads.models import AxleLoads, LoadDistribution, PhasedLoad, UniformLoad
+from longtrack.loads.axles import AxleLoads
+from longtrack.loads.phased import PhasedLoad
+from longtrack.loads.shapes import LoadDistribution, UniformLoad
 
 __all__ = ["TimeDomainResult", "integrate_passage", "passage_grid", "MAX_UPDATES",
            "LOADS_IN_TIME", "time_domain_axles"]

@@ -6,7 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from longtrack.loads.models import AxleLoads, PhasedLoad, axle_layout
+from longtrack.loads.axles import AxleLoads, axle_layout
+from longtrack.loads.phased import PhasedLoad
 from longtrack.solvers.closed import summarise_closed
 
 __all__ = ["cancellation_map", "study_cancellation"]
@@ -53,7 +54,7 @@ def study_cancellation(settings: dict, imperfection_length: float, wheelbase_rat
                        pivot_ratios) -> pd.DataFrame:
     """:func:`cancellation_map` for a study's first track and speed at its lightest damping,
     at one imperfection length L_s [m], for the assumed EMU-250 number of cars."""
-    from longtrack.loads.models import EMU250_LAYOUT
+    from longtrack.loads.axles import EMU250_LAYOUT
     from longtrack.studies.grid import at_imperfection_length, cases_from_frame, study_cases
 
     frame = study_cases(settings)

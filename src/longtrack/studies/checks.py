@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from longtrack.api import SOLVERS
-from longtrack.core.foundations import FOUNDATIONS
+from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.parameters import axis_parameters, complete_columns
 from longtrack.core.registry import UnknownNameError
 from longtrack.irregularity.spectra import SPECTRA, Band
@@ -142,29 +142,16 @@ def check_config(config: dict) -> None:
                 except UnknownNameError as error:
                     raise ConfigError(f"studies.{name}.{key}: {error}") from None
         solver = SOLVERS[settings["solver"]]
-        phased = [str(load) for load in settings["axes"]["load"] if not LOADS[load].in_phase]
-        if settings["solver"] == "paper" and phased:
+        if settings["loaded_track"] and not FOUNDATIONS[settings["foundation"]].loaded_stretch:
             raise ConfigError(
-                f"studies.{name}.solver: the paper solver's real Fourier series takes a load "
-                f"in phase along the train, not {phased[0]!r}; use closed or spectral")
-        if settings["loaded_track"] and settings["foundation"] not in ("loaded_unloaded",
-                                                                       "bilinear"):
-            raise ConfigError(
-                f"studies.{name}.loaded_track: goes with foundation: loaded_unloaded or "
-                f"bilinear, not {settings['foundation']!r}")
-        refused = [str(load) for load in settings["axes"]["load"]
-                   if solver.loads is not None and load not in solver.loads]
-        if refused:
-            raise ConfigError(
-                f"studies.{name}.load: solver {solver.name!r} takes the load "
-                f"{', '.join(solver.loads)}, not {refused[0]!r}")
+                f"studies.{name}.loaded_track: goes with foundation: "
+                f"{' or '.join(with_loaded_stretch())}, not {settings['foundation']!r}")
+        for load in map(str, settings["axes"]["load"]):
+            refusal = solver.refusal(load, settings["foundation"])
+            if refusal is not None:
+                raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}")
         if "travel" in solver.options:
             _check_travel(settings, name)
-        if settings["foundation"] not in solver.foundations:
-            raise ConfigError(
-                f"studies.{name}.foundation: solver {solver.name!r} cannot solve the "
-                f"{settings['foundation']!r} foundation; it solves "
-                f"{', '.join(solver.foundations)}")
         for model in map(str, settings["axes"]["load"]):
             try:
                 load = study_load(settings, model)

@@ -61,6 +61,7 @@ def complete_config(config: dict) -> dict:
 
 #: Names a study may not have: folders of results/ that the pipeline writes itself.
 RESERVED_NAMES = ("report", "figures", "convergence", "cancellation", "irregularity", "logs",
+                  "experiments",
                   "chunks", "time_domain")
 
 

@@ -10,6 +10,7 @@ import pandas as pd
 
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
+from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.solvers.base import PAPER_DISCRETISATION, Discretisation, SolverOptions
 from longtrack.studies.grid import at_imperfection_length, cases_from_frame, study_cases
 
@@ -41,7 +42,8 @@ def discretisation_errors(cases: Cases, labels: list[str], periods, modes) -> pd
     return pd.DataFrame(rows)
 
 
-def fig2_cases(settings: dict, imperfection_length: float = 0.75) -> tuple[Cases, list[str]]:
+def fig2_cases(settings: dict, imperfection_length: float = PAPER_PEAK_LS
+               ) -> tuple[Cases, list[str]]:
     """The Fig. 2 study's tracks (each c and mass variant, its first speed and k) at one L_s."""
     frame = study_cases(settings)
     frame = frame[np.isclose(frame["k"], frame["k"].iloc[0])]

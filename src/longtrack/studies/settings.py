@@ -10,12 +10,14 @@ from longtrack.api import SOLVERS
 from longtrack.core.parameters import (
     axis_parameters,
 )
-from longtrack.loads.models import LOADS, LoadDistribution
+from longtrack.loads.models import LOADS
+from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import Discretisation, SolverOptions
 from longtrack.studies.config import ConfigError, axis_values
 
-__all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "base_settings", "study_settings", "default_studies",
-           "study_size", "chunk_count", "solver_options", "study_load", "case_method"]
+__all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "STUDY_SECTIONS", "base_settings", "study_settings",
+           "default_studies", "study_size", "chunk_count", "solver_options", "study_load",
+           "case_method"]
 
 #: Settings a study may override (the rest of its keys are its own).
 OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
@@ -25,6 +27,10 @@ OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "toleranc
 
 #: Config sections every kind of study reads, each overridable key by key per study.
 SHARED_SECTIONS = ("track", "train", "imperfection", "mass_variants_kg_m", "resistance")
+#: Every top-level config section :func:`study_settings` reads (besides ``studies``): a
+#: parameter study's jobs are given these and no others, so editing another section (the
+#: report's, ``fig2_bilinear:``, ``irregularity:``) reruns none of its chunks.
+STUDY_SECTIONS = (*SHARED_SECTIONS, "solver", "chunk_size", "strict", "loaded_track")
 
 
 def base_settings(config: dict, study: dict) -> dict:

@@ -1,0 +1,130 @@
+"""The report's numbers on the track's resistance as the code defines it (UIC 774-3): rows beyond
+the elastic limit, the loaded/unloaded track against the paper, the bilinear track against the
+linear one, and the code's load cases."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+__all__ = ["elastic_range", "loaded_unloaded_peaks", "bilinear_peaks", "code_load_cases",
+           "code_load_cases_bilinear", "fig2_bilinear_table"]
+
+
+def elastic_range(summaries: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per study: its ok rows, how many lie beyond the elastic limit u₀ (max|u| > u₀, where the
+    linear model stops being true), the largest max|u| [mm] and stress utilisation."""
+    rows = []
+    for name, frame in summaries.items():
+        ok = frame[frame["status"] == "ok"]
+        if not len(ok) or "beyond_elastic_limit" not in ok:
+            continue
+        rows.append({"study": name, "ok rows": len(ok),
+                     "beyond u₀": int(ok["beyond_elastic_limit"].sum()),
+                     "share beyond u₀": float(ok["beyond_elastic_limit"].mean()),
+                     "u₀ [mm]": float(ok["elastic_limit"].iloc[0]) * 1e3,
+                     "largest max|u| [mm]": float(ok["u_total_max"].max()) * 1e3,
+                     "largest stress utilisation": float(ok["stress_utilisation"].max())})
+    return pd.DataFrame(rows)
+
+
+def loaded_unloaded_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per (mass variant, c): the Fig. 2 peaks (over L_s) on the paper's uniform track and on the
+    code's loaded/unloaded track, and their ratio."""
+    rows = []
+    code = roles["loaded_unloaded"]
+    for (variant, damping), paper in roles["fig2"].groupby(["mass_variant", "c"]):
+        same = code[(code["mass_variant"] == variant) & (code["c"] == damping)]
+        if not len(same):
+            continue
+        rows.append({
+            "mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
+            "paper: k [kN/m²]": float(paper["k"].iloc[0]) / 1e3,
+            "paper: peak max|u| [mm]": float(paper["u_total_max"].max()) * 1e3,
+            "code: k / k_L [kN/m²]": f"{same['k'].iloc[0] / 1e3:.0f} / "
+                                     f"{same['k_loaded'].iloc[0] / 1e3:.0f}",
+            "code: peak max|u| [mm]": float(same["u_total_max"].max()) * 1e3,
+            "code: constant part max|u₀| [mm]": float(same["u_static_max"].max()) * 1e3,
+            "code / paper": float(same["u_total_max"].max() / paper["u_total_max"].max()),
+            "code: peak L_s [m]": float(same.loc[same["u_total_max"].idxmax(), "Ls"]),
+        })
+    return pd.DataFrame(rows)
+
+
+def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per (load, mass variant, c) of the study bound to ``bilinear``: its peak max|u| over
+    its L_s against the same cases on the linear track (the experiment ``linear_twin``: the
+    closed form, with the study's k_L under the train), rows beyond u₀ in each, the largest
+    residual creep, and how close to periodic and how accurate the passages were."""
+    twin = roles["linear_twin"].set_index("case_id")
+    rows = []
+    for (model, variant, damping), group in roles["bilinear"].groupby(["load", "mass_variant",
+                                                                       "c"], sort=False):
+        linear = twin.loc[group["case_id"]]
+        ok = group["status"].to_numpy() == "ok"
+        if not ok.any() or not (linear["status"] == "ok").all():
+            continue
+        limit = group["elastic_limit"].to_numpy()
+        bilinear = group[ok]
+        linear_peak = linear["u_total_max"].to_numpy()
+        rows.append({
+            "load": model, "mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
+            "L_s [m]": f"{group['Ls'].min():.2f}–{group['Ls'].max():.2f}",
+            "linear: peak max|u| [mm]": float(linear_peak.max()) * 1e3,
+            "linear: rows beyond u₀": f"{int((linear_peak > limit).sum())} of {len(group)}",
+            "bilinear: peak max|u| [mm]": float(bilinear["u_total_max"].max()) * 1e3,
+            "bilinear / linear": float(bilinear["u_total_max"].max() / linear_peak.max()),
+            "bilinear: rows beyond u₀": f"{int(bilinear['beyond_elastic_limit'].sum())} of "
+                                        f"{len(bilinear)} ok",
+            "largest residual creep [mm]": float(bilinear["residual_creep"].max()) * 1e3,
+            "largest period change": float(bilinear["period_change"].max()),
+            "largest error estimate": float(bilinear[["error_estimate",
+                                                      "force_error_estimate"]].to_numpy().max()),
+        })
+    return pd.DataFrame(rows)
+
+
+def code_load_cases(table: pd.DataFrame) -> pd.DataFrame:
+    """The code's load cases on plain track (the experiment ``code_load_cases``), in display
+    units: displacement [mm], rail force [kN], stress utilisation, beyond u₀."""
+    return pd.DataFrame({
+        "load case": table["load_case"], "loaded length [m]": table["loaded_length"],
+        "track": table["track"], "max|u| [mm]": table["u_total_max"] * 1e3,
+        "max|N| [kN]": table["N_total_max"] / 1e3,
+        "stress utilisation": table["stress_utilisation"],
+        "beyond u₀": table["beyond_elastic_limit"].astype(bool),
+    })
+
+
+def code_load_cases_bilinear(table: pd.DataFrame) -> pd.DataFrame:
+    """The code's load cases on the bilinear tracks (the experiment
+    ``code_load_cases_bilinear``), in display units."""
+    return pd.DataFrame({
+        "load case": table["load_case"], "track": table["track"],
+        "r_max outside / under the train [kN/m]": [
+            f"{outside / 1e3:g} / {under / 1e3:g}"
+            for outside, under in zip(table["r_max"], table["r_max_loaded"], strict=True)],
+        "u₀ [mm]": table["elastic_limit"] * 1e3,
+        "max|u| [mm]": table["u_total_max"] * 1e3,
+        "slips (max|u| > u₀)": table["u_total_max"] > table["elastic_limit"],
+        "max|N| [kN]": table["N_total_max"] / 1e3,
+        "stress utilisation": table["stress_utilisation"],
+        "residual creep [mm]": table["residual_creep"] * 1e3,
+        "status": table["status"],
+    })
+
+
+def fig2_bilinear_table(table: pd.DataFrame) -> pd.DataFrame:
+    """The Fig. 2 peak cases on the bilinear track for the report, in mm and kN (the creep '—'
+    until the train has passed the whole record window)."""
+    return pd.DataFrame({
+        "mass variant": table["mass_variant"], "c [N·s/m²]": table["c"].map("{:.0f}".format),
+        "L_s [m]": table["Ls"], "r_max [kN/m]": table["r_max"] / 1e3,
+        "travel [m]": table["travel"],
+        "linear: max|u| [mm]": table["u_total_max_linear"] * 1e3,
+        "bilinear: max|u| [mm]": table["u_total_max"] * 1e3,
+        "bilinear: max|N| [kN]": table["N_total_max"] / 1e3,
+        "residual creep [mm]": table["residual_creep"].map(
+            lambda value: "—" if np.isnan(value) else f"{value * 1e3:.4g}"),
+    })
+

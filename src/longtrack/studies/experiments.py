@@ -1,0 +1,217 @@
+"""The report's experiments: the computations beyond the parameter studies that the report's
+tables and claims need, each a table that a rule makes (``results/experiments/<name>.parquet``),
+so that the report itself only reads.
+
+:data:`EXPERIMENTS` is the one table of them: what each computes, from which studies (by role)
+and which config sections, with the units of its columns (SI).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+from longtrack.api import summarise_cases
+from longtrack.core.cases import Cases
+from longtrack.core.paper_statements import (
+    PAPER_DAMPING,
+    PAPER_DAMPING_RANGE,
+    PAPER_PEAK_LS,
+    PAPER_SPEED_KMH,
+    PAPER_STIFFNESS,
+)
+from longtrack.core.registry import Registry
+from longtrack.core.resistance import CODE_LOAD_CASES, CODE_RESISTANCE, stress_utilisation
+from longtrack.core.units import KMH_PER_M_S
+from longtrack.loads.shapes import UniformLoad
+from longtrack.solvers.bilinear import bilinear_steady_state
+from longtrack.solvers.closed import summarise_closed
+from longtrack.studies.grid import cases_from_frame, solve_row
+from longtrack.studies.settings import study_load, study_settings
+
+__all__ = ["Experiment", "EXPERIMENTS", "made_experiments", "reference_mass",
+           "response_extent"]
+
+
+def reference_mass(config: Mapping) -> tuple[str, float]:
+    """The mass variant the code's load cases use: the heaviest of the config's
+    ``mass_variants_kg_m`` (rails and sleepers in the paper), as (name, m [kg/m])."""
+    name = max(config["mass_variants_kg_m"], key=lambda key: config["mass_variants_kg_m"][key])
+    return name, float(config["mass_variants_kg_m"][name])
+
+
+def code_load_cases(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """The code's longitudinal load cases (EN 1991-2 §6.5.3, no dynamic factor) on plain track,
+    steady closed form at the paper's speed: on the paper's uniform k and on the code's
+    loaded/unloaded track (UIC 774-3 slopes: 20 and 60 kN/m over u₀), for the config's
+    :func:`reference_mass`.  SI columns: the largest displacement [m] and rail force [N], the
+    stress utilisation [–], and whether max|u| exceeds u₀."""
+    track, train = config["track"], config["train"]
+    limit = float(config["resistance"]["elastic_limit_m"])
+    area = float(track["A_m2"])
+    unloaded = CODE_RESISTANCE["ballast_unloaded"]
+    loaded = CODE_RESISTANCE["ballast_loaded"]
+    foundations = {
+        f"paper: uniform k = {PAPER_STIFFNESS / 1e3:.0f} kN/m²": (PAPER_STIFFNESS,
+                                                                  PAPER_STIFFNESS),
+        f"code: k = {unloaded.stiffness / 1e3:.0f}, k_L = {loaded.stiffness / 1e3:.0f} kN/m²":
+            (unloaded.stiffness, loaded.stiffness),
+    }
+    rows = []
+    for case in CODE_LOAD_CASES.values():
+        length = case.loaded_length(float(train["length_m"]))
+        for label, (stiffness, loaded_stiffness) in foundations.items():
+            cases = Cases(speed=PAPER_SPEED_KMH / KMH_PER_M_S, youngs_modulus=track["E_Pa"],
+                          rail_area=area, mass_per_length=reference_mass(config)[1],
+                          foundation_stiffness=stiffness, foundation_damping=PAPER_DAMPING,
+                          half_length=length / 2, theta0=case.load, dtheta=0.0, omega=0.0,
+                          loaded_stiffness=loaded_stiffness)
+            summary = summarise_closed(cases, UniformLoad())
+            rows.append({
+                "load_case": case.description, "loaded_length": length, "track": label,
+                "u_total_max": float(summary["u_total_max"][0]),
+                "N_total_max": float(summary["N_total_max"][0]),
+                "stress_utilisation": float(stress_utilisation(
+                    summary["N_compression_max"][0], summary["N_tension_max"][0], area)),
+                "beyond_elastic_limit": bool(summary["u_total_max"][0] > limit),
+            })
+    return pd.DataFrame(rows)
+
+
+#: The bilinear tracks of the code's load cases: (resistance outside the train, under it).
+BILINEAR_TRACKS = (("ballast_unloaded", "ballast_loaded"),
+                   ("ballast_unloaded_moderate", "ballast_loaded"),
+                   ("ballast_unloaded", "ballast_unloaded"),
+                   ("frozen_or_slab_unloaded", "frozen_or_slab_loaded"))
+
+
+def code_load_cases_bilinear(config: Mapping, tables: Mapping[str, pd.DataFrame]
+                             ) -> pd.DataFrame:
+    """The code's load cases on the code's bilinear ballast (UIC 774-3: u₀ = 2 mm; 20 or 12 kN/m
+    unloaded outside the train, 60 kN/m loaded under it, or the unloaded value under it too, as
+    for track whose resistance the train does not raise) and on frozen ballast or slab track
+    (u₀ = 0.5 mm, 40 / 60 kN/m), moving-frame steady state at the paper's speed and damping:
+    the largest displacement [m] and rail force [N], the stress utilisation, and the residual
+    creep [m] the passage leaves behind."""
+    track, train = config["track"], config["train"]
+    area = float(track["A_m2"])
+    rows = []
+    for case in CODE_LOAD_CASES.values():
+        length = case.loaded_length(float(train["length_m"]))
+        for name, under in BILINEAR_TRACKS:
+            unloaded, loaded = CODE_RESISTANCE[name], CODE_RESISTANCE[under]
+            state = bilinear_steady_state(
+                axial_stiffness=float(track["E_Pa"]) * area, mass=reference_mass(config)[1],
+                speed=PAPER_SPEED_KMH / KMH_PER_M_S, damping=PAPER_DAMPING, half_length=length / 2,
+                load=case.load, unloaded=unloaded, loaded=loaded, step=0.5)
+            force = state.rail_force
+            rows.append({
+                "load_case": case.description,
+                "track": name.removesuffix("_unloaded").replace("_", " "),
+                "r_max": unloaded.plastic_resistance,
+                "r_max_loaded": loaded.plastic_resistance,
+                "elastic_limit": unloaded.elastic_limit,
+                "u_total_max": float(np.max(np.abs(state.displacement))),
+                "N_total_max": float(np.max(np.abs(force))),
+                "stress_utilisation": float(stress_utilisation(
+                    max(float(-np.min(force)), 0.0), max(float(np.max(force)), 0.0), area)),
+                "residual_creep": state.residual_creep,
+                "status": state.status,
+            })
+    return pd.DataFrame(rows)
+
+
+def response_extent(row, fraction: float = 0.01, part: str = "total") -> float:
+    """Distance [m] beyond the train's ends within which the response exceeds *fraction* of its
+    peak (the larger of the two sides), from the closed form out to 5 km."""
+    xi = np.linspace(-5000.0, 5000.0, 100001)
+    solution = solve_row(row, xi=xi)
+    magnitude = (np.abs(solution.u_static) if part == "static"
+                 else np.abs(solution.u_static) + np.abs(solution.u_dynamic))
+    above = np.flatnonzero(magnitude >= fraction * magnitude.max())
+    return float(max(xi[above[-1]], -xi[above[0]]) - row["train_length"] / 2)
+
+
+def response_extents(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """How far from the train the response reaches (1 % of its peak): the Fig. 1 case's
+    constant part, its total at its own c and at the paper's heaviest c, and, where a Fig. 2
+    study is bound, its cases at the paper's reported peak L_s (first mass variant)."""
+    row = tables["fig1"].iloc[0]
+    heavy = PAPER_DAMPING_RANGE[1]
+    rows = [("static", "constant part", response_extent(row, part="static")),
+            ("total", f"Fig. 1 case, c = {row['c']:.0f}", response_extent(row)),
+            ("total", f"Fig. 1 case, c = {heavy:.0f}",
+             response_extent({**row.to_dict(), "c": heavy}))]
+    if "fig2" in tables:
+        fig2 = tables["fig2"]
+        at_peak = fig2[np.isclose(fig2["Ls"], PAPER_PEAK_LS)
+                       & (fig2["mass_variant"] == fig2["mass_variant"].iloc[0])]
+        rows += [("total", f"Fig. 2 case, L_s = {PAPER_PEAK_LS} m, c = {case['c']:.0f}",
+                  response_extent(case)) for _, case in at_peak.iterrows()]
+    return pd.DataFrame(rows, columns=["part", "case", "extent"])
+
+
+def linear_twin(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """The cases of the study bound to ``bilinear`` on the linear track (the closed form, with
+    the study's k_L under the train): case_id, u_total_max [m], status."""
+    name = config["roles"]["bilinear"]
+    settings = study_settings(config, name)
+    frame = tables["bilinear"]
+    out = []
+    for model, group in frame.groupby("load", sort=False):
+        linear = summarise_cases(cases_from_frame(group), "closed",
+                                 load=study_load(settings, model))
+        out.append(pd.DataFrame({"case_id": group["case_id"].to_numpy(),
+                                 "u_total_max": np.asarray(linear["u_total_max"], dtype=float),
+                                 "status": np.asarray(linear["status"]).astype(str)}))
+    return pd.concat(out, ignore_index=True)
+
+
+@dataclass(frozen=True)
+class Experiment:
+    """An experiment of the report.
+
+    Attributes
+    ----------
+    build : callable
+        build(config, tables) → DataFrame; *config* holds the sections it reads, the studies of
+        its roles and ``roles`` (role → study); *tables* the summaries of those roles.
+    units : mapping
+        Column → unit (SI) of its table.
+    roles : tuple of str
+        The roles whose summaries it needs (it is made only when they are bound).
+    optional_roles : tuple of str
+        Roles it reads when bound.
+    sections : tuple of str
+        The config sections it reads.
+    """
+
+    build: Callable[[Mapping, Mapping[str, pd.DataFrame]], pd.DataFrame]
+    units: Mapping[str, str]
+    roles: tuple[str, ...] = ()
+    optional_roles: tuple[str, ...] = ()
+    sections: tuple[str, ...] = ("track", "train", "mass_variants_kg_m", "resistance")
+
+
+EXPERIMENTS: Registry[Experiment] = Registry("experiment", {
+    "code_load_cases": Experiment(code_load_cases, {
+        "load_case": "-", "loaded_length": "m", "track": "-", "u_total_max": "m",
+        "N_total_max": "N", "stress_utilisation": "-", "beyond_elastic_limit": "-"}),
+    "code_load_cases_bilinear": Experiment(code_load_cases_bilinear, {
+        "load_case": "-", "track": "-", "r_max": "N/m", "r_max_loaded": "N/m",
+        "elastic_limit": "m", "u_total_max": "m", "N_total_max": "N",
+        "stress_utilisation": "-", "residual_creep": "m", "status": "-"}),
+    "response_extent": Experiment(response_extents, {"part": "-", "case": "-", "extent": "m"},
+                                  roles=("fig1",), optional_roles=("fig2",), sections=()),
+    "linear_twin": Experiment(linear_twin, {"case_id": "-", "u_total_max": "m", "status": "-"},
+                              roles=("bilinear",)),
+})
+
+
+def made_experiments(roles: Mapping[str, str]) -> list[str]:
+    """The experiments whose required roles are all bound, in registry order."""
+    return [name for name, experiment in EXPERIMENTS.items()
+            if all(role in roles for role in experiment.roles)]

@@ -1,0 +1,23 @@
+# The report's experiments (longtrack.studies.experiments.EXPERIMENTS): what the report needs
+# beyond the parameter studies, each a table, so that the report job only reads.
+rule experiment:
+    input:
+        unpack(lambda wildcards: experiment_inputs(wildcards.experiment, ROLES)),
+        library=library("experiment.py"),
+    output:
+        table="results/experiments/{experiment}.parquet",
+    params:
+        experiment=lambda wildcards: wildcards.experiment,
+        roles=lambda wildcards: list(experiment_inputs(wildcards.experiment, ROLES)),
+        config=lambda wildcards: experiment_params(config, wildcards.experiment, ROLES),
+    conda:
+        "../envs/longtrack.yaml"
+    log:
+        "results/experiments/logs/{experiment}.log",
+    wildcard_constraints:
+        experiment="|".join(EXPERIMENTS_MADE),
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../../scripts/experiment.py"
