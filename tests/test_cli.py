@@ -5,6 +5,7 @@ import subprocess
 import sys
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 import longtrack as lt
@@ -53,7 +54,7 @@ def test_bad_options_exit_nonzero_naming_the_option(argv, option):
 
 
 def test_supercritical_speed_is_a_clear_error(capsys):
-    assert main(["solve", "--speed-kmh", "9000"]) == 2
+    assert main(["solve", "--speed-kmh", "9000"]) == 10
     assert "critical speed" in capsys.readouterr().err
 
 
@@ -128,8 +129,8 @@ def test_rms_errors_name_the_option(argv, message, capsys):
 @pytest.mark.parametrize("argv", [["--Ls", "1e-9"], ["--c", "1e12"]])
 def test_an_unresolved_case_is_an_error_naming_its_status(argv, capsys):
     """A case the closed form cannot resolve within its caps comes back as its status, through
-    the library (CaseStatusError with .status) and the command line (exit 2, one line)."""
-    assert main(["solve", *argv]) == 2
+    the library (CaseStatusError with .status) and the command line (exit 16, one line)."""
+    assert main(["solve", *argv]) == 16
     error = capsys.readouterr().err
     assert "unresolved" in error and "Traceback" not in error and len(error.splitlines()) == 1
     flag, value = argv
@@ -142,3 +143,77 @@ def test_an_unresolved_case_is_an_error_naming_its_status(argv, capsys):
     with pytest.raises(lt.CaseStatusError) as caught:
         lt.solve_case(cases)
     assert caught.value.status == "unresolved"
+
+
+def _strict_json(text: str) -> dict:
+    """Parse JSON as a strict parser would: NaN and Infinity are errors."""
+    def refuse(constant):
+        raise ValueError(f"not JSON: {constant}")
+    return json.loads(text, parse_constant=refuse)
+
+
+#: Inputs that give each status for real, through the solvers.
+REAL_STATUSES = [
+    (["--speed-kmh", "9000"], "supercritical"),
+    (["--solver", "spectral", "--c", "0", "--speed-kmh", "4500"], "no_decay"),
+    (["--solver", "spectral", "--paper-mode", "--train-length", "800"], "period_too_short"),
+    (["--solver", "spectral", "--tol", "1e-12"], "tolerance_not_met"),
+    (["--solver", "spectral", "--paper-mode", "--c", "100"], "error_above_bound"),
+    (["--Ls", "1e-9"], "unresolved"),
+    (["--foundation", "bilinear", "--speed-kmh", "0"], "at_rest"),
+]
+
+
+@pytest.mark.parametrize("argv, status", REAL_STATUSES, ids=[s for _, s in REAL_STATUSES])
+def test_each_status_reaches_the_command_line_as_its_status(argv, status, capsys):
+    """A case without an answer: exit code of its status, one line naming the status and what
+    to change; with --json one strict JSON object with the status and null numbers."""
+    from longtrack.core.statuses import STATUS_ADVICE, STATUS_EXIT_CODES
+    assert main(["solve", *argv]) == STATUS_EXIT_CODES[status]
+    captured = capsys.readouterr()
+    error = captured.err.strip()
+    assert len(error.splitlines()) == 1 and f"(status '{status}')" in error
+    assert "give" in error or "use" in error  # what to change
+    assert STATUS_ADVICE[status]
+    assert main(["solve", *argv, "--json"]) == STATUS_EXIT_CODES[status]
+    out = _strict_json(capsys.readouterr().out)
+    assert out["status"] == status and out["u_total_max_m"] is None
+    assert out["N_total_max_N"] is None
+
+
+def test_every_status_has_an_exit_code_of_its_own():
+    from longtrack.core.statuses import STATUS_EXIT_CODES, STATUSES
+    assert set(STATUS_EXIT_CODES) == set(STATUSES)
+    codes = list(STATUS_EXIT_CODES.values())
+    assert STATUS_EXIT_CODES["ok"] == 0 and len(set(codes)) == len(codes)
+    assert not {1, 2} & set(codes)  # 2: input refused; 1: an unexpected failure
+
+
+@pytest.mark.parametrize("status", ["resonant", "not_periodic", "error_above_tolerance",
+                                    "supercritical"])
+def test_statuses_no_input_here_reaches_still_reach_the_command_line(status, monkeypatch,
+                                                                      capsys):
+    """The statuses the real inputs above do not give (an exact resonance, a passage that keeps
+    changing, an RMS search that does not settle) go through the same path: the command's
+    solver call is made to return them."""
+    import longtrack.cli as cli
+    from longtrack.core.statuses import STATUS_EXIT_CODES, CaseStatusError
+
+    def no_answer(*args, **kwargs):
+        raise CaseStatusError(status)
+
+    def nonlinear(cases, solver, load, options):
+        return {**{name: np.full(1, np.nan) for name in lt.SUMMARY_FIELDS},
+                **{name: np.full(1, np.nan) for name in lt.SOLVERS["nonlinear"].estimates},
+                "status": np.array([status], dtype=object), "omega0": cases.cutoff_frequency,
+                "v_cr": cases.critical_speed}
+
+    monkeypatch.setattr(cli, "solve_case", no_answer)
+    monkeypatch.setattr(cli, "summarise_cases", nonlinear)
+    for argv in (["solve"], ["solve", "--foundation", "bilinear"]):
+        assert main([*argv, "--json"]) == STATUS_EXIT_CODES[status]
+        out = _strict_json(capsys.readouterr().out)
+        assert out["status"] == status and out["u_total_max_m"] is None
+        assert out.get("beyond_elastic_limit") is None
+        assert main(argv) == STATUS_EXIT_CODES[status]
+        assert f"(status '{status}')" in capsys.readouterr().err

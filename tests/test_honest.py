@@ -50,7 +50,7 @@ def test_paper_solver_refuses_undamped_radiation_like_the_spectral_solver(capsys
         summary = lt.summarise_cases(cases, solver,
                                      discretisation=lt.PAPER_DISCRETISATION)
         assert list(summary["status"]) == ["no_decay"] and np.isnan(summary["u_total_max"][0])
-    assert main(["solve", "--solver", "paper", "--c", "0"]) == 2
+    assert main(["solve", "--solver", "paper", "--c", "0"]) == 12  # the status no_decay
     assert "never decay" in capsys.readouterr().err
 
 

@@ -3,7 +3,6 @@ loads that vertical imperfections make vary (Czyczuła & Chudyba, 2018).  SI uni
 
 from longtrack.api import (
     SOLVERS,
-    CaseStatusError,
     ResonanceError,
     SupercriticalSpeedError,
     solve,
@@ -23,6 +22,7 @@ from longtrack.core.model import (
 )
 from longtrack.core.parameters import PARAMETERS
 from longtrack.core.solution import SUMMARY_FIELDS, Solution
+from longtrack.core.statuses import STATUSES, CaseStatusError
 from longtrack.loads.axles import AxleLoads, emu250_axle_positions
 from longtrack.loads.models import LOADS
 from longtrack.loads.shapes import SampledLoad, UniformLoad
@@ -37,6 +37,7 @@ __all__ = [
     "summarise_cases",
     "Cases", "characteristic_roots", "AxleLoads", "SampledLoad", "UniformLoad",
     "emu250_axle_positions", "MASS_VARIANTS", "PAPER_IMPERFECTION", "PAPER_TRACK", "PAPER_TRAIN",
-    "Imperfection", "Track", "Train", "SUMMARY_FIELDS", "Solution", "PAPER_DISCRETISATION",
+    "Imperfection", "Track", "Train", "SUMMARY_FIELDS", "Solution", "STATUSES",
+    "PAPER_DISCRETISATION",
     "Discretisation", "NoDecayError", "__version__",
 ]

@@ -12,6 +12,7 @@ from longtrack.core.model import Imperfection, Track, Train
 from longtrack.core.registry import Registry
 from longtrack.core.solution import SUMMARY_FIELDS, Solution
 from longtrack.core.statuses import (
+    STATUS_ADVICE,
     STATUS_ERROR_ABOVE_BOUND,
     STATUS_NO_DECAY,
     STATUS_OK,
@@ -19,7 +20,7 @@ from longtrack.core.statuses import (
     STATUS_RESONANT,
     STATUS_SUPERCRITICAL,
     STATUS_TOLERANCE_NOT_MET,
-    STATUSES,
+    CaseStatusError,
 )
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.base import Discretisation, Solver, SolverOptions
@@ -29,23 +30,8 @@ from longtrack.solvers.paper import PaperSolver
 from longtrack.solvers.series import NoDecayError
 from longtrack.solvers.spectral import SpectralSolver
 
-__all__ = ["SOLVERS", "CaseStatusError", "SupercriticalSpeedError", "ResonanceError", "solve",
+__all__ = ["SOLVERS", "SupercriticalSpeedError", "ResonanceError", "solve",
            "solve_case", "summarise_cases"]
-
-
-class CaseStatusError(ValueError):
-    """A single case has no answer: its status (a key of
-    :data:`~longtrack.core.statuses.STATUSES`) is not 'ok'.
-
-    Attributes
-    ----------
-    status : str
-        The case's status.
-    """
-
-    def __init__(self, status: str, message: str):
-        super().__init__(message)
-        self.status = status
 
 
 class SupercriticalSpeedError(CaseStatusError):
@@ -165,34 +151,31 @@ def solve_case(cases: Cases, *, solver: str = "closed", load: LoadDistribution |
 
 def _raise_for_status(status: str, cases: Cases, options: SolverOptions) -> None:
     """Raise the error that a single case's status stands for (nothing for 'ok'): a
-    :class:`CaseStatusError` (or its subclass for the status) saying what to change."""
+    :class:`CaseStatusError` (or its subclass for the status) saying what happened and what to
+    change (:data:`~longtrack.core.statuses.STATUS_ADVICE`)."""
     if status == STATUS_OK:
         return
-    if status == STATUS_SUPERCRITICAL:
-        raise SupercriticalSpeedError(status,
-            f"speed {cases.speed[0]} m/s is not below the critical speed v_cr = "
-            f"{cases.critical_speed[0]:.1f} m/s (eq. 7): no steady state exists")
-    if status == STATUS_RESONANT:
-        raise ResonanceError(status,
-            "undamped track (c = 0) loaded exactly at the moving cut-off frequency: the "
-            "response is unbounded; give c > 0")
-    if status == STATUS_NO_DECAY:
-        raise NoDecayError(
-            "undamped load above the cut-off frequency radiates waves that never decay: no "
-            "period is long enough; use the closed form (limiting absorption)")
-    advice = {
+    facts = {
+        STATUS_SUPERCRITICAL: f"speed {cases.speed[0]} m/s is not below the critical speed "
+                              f"v_cr = {cases.critical_speed[0]:.1f} m/s (eq. 7): no steady "
+                              "state exists",
+        STATUS_RESONANT: "undamped track (c = 0) loaded exactly at the moving cut-off "
+                         "frequency: the response is unbounded",
+        STATUS_NO_DECAY: "undamped load above the cut-off frequency radiates waves that never "
+                         "decay: no period is long enough",
         STATUS_PERIOD_TOO_SHORT: f"the period must exceed the train length "
                                  f"({2 * cases.half_length[0]} m)",
         STATUS_TOLERANCE_NOT_MET: f"the spectral solver cannot meet the tolerance "
-                                  f"{options.tolerance} within its largest number of modes; "
-                                  "give a larger tolerance",
+                                  f"{options.tolerance} within its largest number of modes",
         STATUS_ERROR_ABOVE_BOUND: f"the error estimate of the fixed discretisation exceeds the "
-                                  f"bound {options.error_bound} (or is not finite): give a "
-                                  "longer period or more modes, or let the spectral solver "
-                                  "choose them",
+                                  f"bound {options.error_bound} (or is not finite)",
     }
-    raise CaseStatusError(status, advice.get(status, f"status {status!r}: "
-                                                     f"{STATUSES.get(status, 'unknown status')}"))
+    message = (f"{facts[status]}; {STATUS_ADVICE[status]}" if status in facts else None)
+    error = {STATUS_SUPERCRITICAL: SupercriticalSpeedError, STATUS_RESONANT: ResonanceError,
+             }.get(status, CaseStatusError)
+    if status == STATUS_NO_DECAY:
+        raise NoDecayError(message)
+    raise error(status, message)
 
 
 #: The solvers, by name: one table (like SciPy's ``solve_ivp`` methods).  Adding a solver is one

@@ -24,6 +24,7 @@ from longtrack.core.model import (
 )
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import stress_utilisation
+from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK, CaseStatusError
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
@@ -77,6 +78,34 @@ _RMS_PARAMETERS = {"speed_kmh", "k", "c", "m", "E", "A", "train_length"}
 
 #: Parameters that may be zero (speed, damping, loads); the others must be positive.
 _MAY_BE_ZERO = {"speed_kmh", "c", "c_loaded", "theta0", "dtheta"}
+
+
+#: The summary's keys in the JSON of ``solve``: (name, unit suffix).
+_SUMMARY_KEYS = (("u_static_max", "m"), ("u_dyn_amp_max", "m"), ("u_total_max", "m"),
+                 ("xi_at_max", "m"), ("N_static_max", "N"), ("N_total_max", "N"),
+                 ("xi_at_N_max", "m"), ("N_tension_max", "N"), ("N_compression_max", "N"))
+
+
+def _strict(value):
+    """*value* with every non-finite float made None (JSON has no NaN or Infinity)."""
+    if isinstance(value, dict):
+        return {key: _strict(item) for key, item in value.items()}
+    if isinstance(value, list | tuple):
+        return [_strict(item) for item in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def _print_json(value) -> None:
+    """One strict JSON object on standard output: unknown numbers are null."""
+    print(json.dumps(_strict(value), indent=2, allow_nan=False))
+
+
+def _no_answer(command: str, status: str, message: str) -> int:
+    """One line on standard error naming the status and what to change; its exit code."""
+    print(f"longtrack {command}: no answer (status {status!r}): {message}", file=sys.stderr)
+    return STATUS_EXIT_CODES[status]
 
 
 def _paper_defaults() -> dict:
@@ -221,6 +250,13 @@ def _solve(args) -> int:
             cases, solver=args.solver, load=load,
             options=SolverOptions(tolerance=args.tol, discretisation=PAPER_DISCRETISATION
                                   if args.paper_mode else None))
+    except CaseStatusError as error:
+        if args.json:
+            _print_json({"solver": args.solver, "load": args.load,
+                         "foundation": args.foundation, "status": error.status,
+                         "message": str(error),
+                         **{f"{name}_{unit}": None for name, unit in _SUMMARY_KEYS}})
+        return _no_answer("solve", error.status, str(error))
     except ValueError as error:
         print(f"longtrack solve: error: {error}", file=sys.stderr)
         return 2
@@ -238,7 +274,7 @@ def _solve(args) -> int:
               "stress_utilisation": float(stress_utilisation(
                   solution.N_compression_max, solution.N_tension_max, area))}
     if args.json:
-        print(json.dumps(result, indent=2))
+        _print_json(result)
         return 0
     speed_kmh = result["v_m_s"] * KMH_PER_M_S
     rows = [
@@ -305,8 +341,10 @@ def _rms(args) -> int:
         "nodes": result.nodes, "status": result.status,
     }
     if args.json:
-        print(json.dumps(out, indent=2))
-        return 0 if result.status == "ok" else 1
+        _print_json(out)
+        return STATUS_EXIT_CODES[result.status]
+    if result.status != STATUS_OK:
+        return _no_answer("rms", result.status, str(CaseStatusError(result.status)))
     rows = [
         ("spectrum", args.spectrum, ""), ("band", f"{args.band} {wavelengths.shortest:g}–"
                                                   f"{wavelengths.longest:g}", "m"),
@@ -322,7 +360,7 @@ def _rms(args) -> int:
         ("status", result.status, ""),
     ]
     _print_table(rows)
-    return 0 if result.status == "ok" else 1
+    return 0
 
 
 def _nonlinear(args, cases, load) -> int:
@@ -347,12 +385,10 @@ def _nonlinear(args, cases, load) -> int:
         "dtheta_N_m": float(cases.dtheta[0]), "omega_rad_s": float(cases.omega[0]),
         "elastic_limit_m": limit, "r_max_N_m": float(cases.foundation_stiffness[0]) * limit,
         "r_max_loaded_N_m": float(cases.loaded_stiffness[0]) * limit,
-        **{f"{name}_{unit}": value[name] for name, unit in (
-            ("u_static_max", "m"), ("u_dyn_amp_max", "m"), ("u_total_max", "m"),
-            ("xi_at_max", "m"), ("N_static_max", "N"), ("N_total_max", "N"),
-            ("xi_at_N_max", "m"), ("N_tension_max", "N"), ("N_compression_max", "N"),
-            ("residual_creep", "m"))},
-        "beyond_elastic_limit": bool(value["u_total_max"] > limit),
+        **{f"{name}_{unit}": value[name]
+           for name, unit in (*_SUMMARY_KEYS, ("residual_creep", "m"))},
+        "beyond_elastic_limit": (bool(value["u_total_max"] > limit) if status == STATUS_OK
+                                 else None),
         "rail_stress_max_Pa": value["N_total_max"] / area,
         "stress_utilisation": float(stress_utilisation(value["N_compression_max"],
                                                        value["N_tension_max"], area)),
@@ -360,11 +396,12 @@ def _nonlinear(args, cases, load) -> int:
                                           "grid_change", "period_change")},
         "status": status,
     }
-    result = {key: None if isinstance(item, float) and math.isnan(item) else item
-              for key, item in result.items()}
+    result = _strict(result)
     if args.json:
-        print(json.dumps(result, indent=2))
-        return 0 if status == "ok" else 1
+        _print_json(result)
+        return STATUS_EXIT_CODES[status]
+    if status != STATUS_OK:
+        return _no_answer("solve", status, str(CaseStatusError(status)))
 
     def shown(key, scale, form):
         return "—" if result[key] is None else format(result[key] * scale, form)
@@ -385,7 +422,7 @@ def _nonlinear(args, cases, load) -> int:
         ("error estimate, rail force", shown("force_error_estimate", 1, ".2e"), "relative"),
         ("change over the last period", shown("period_change", 1, ".2e"), "relative"),
         ("status", status, "")))
-    return 0 if status == "ok" else 1
+    return 0
 
 
 def _print_table(rows) -> None:

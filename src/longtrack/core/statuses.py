@@ -6,7 +6,8 @@ from __future__ import annotations
 __all__ = ["STATUS_OK", "STATUS_SUPERCRITICAL", "STATUS_RESONANT", "STATUS_UNRESOLVED",
            "STATUS_NO_DECAY", "STATUS_PERIOD_TOO_SHORT", "STATUS_TOLERANCE_NOT_MET",
            "STATUS_ERROR_ABOVE_BOUND", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
-           "STATUS_ERROR_ABOVE_TOLERANCE", "STATUSES"]
+           "STATUS_ERROR_ABOVE_TOLERANCE", "STATUSES", "STATUS_ADVICE", "STATUS_EXIT_CODES",
+           "CaseStatusError"]
 
 STATUS_OK = "ok"
 
@@ -69,3 +70,42 @@ STATUSES: dict[str, str] = {
                              "study's tolerance",
 }
 
+
+
+#: What to change to get an answer, per status (the command line and the errors say it).
+STATUS_ADVICE: dict[str, str] = {
+    "supercritical": "give a speed below v_cr",
+    "resonant": "give c > 0",
+    "no_decay": "use the closed form (limiting absorption), or give c > 0",
+    "period_too_short": "give a period longer than the train",
+    "tolerance_not_met": "give a larger tolerance",
+    "error_above_bound": "give a longer period or more modes, a finer grid, or let the "
+                         "spectral solver choose them",
+    "unresolved": "give a looser tolerance, or a case of fewer wavelengths per train "
+                  "(a longer L_s, a coarser grid)",
+    "not_periodic": "give a longer travel, or more damping",
+    "at_rest": "give a speed > 0",
+    "error_above_tolerance": "give a larger tolerance",
+}
+
+#: The command line's exit code per status: 0 for 'ok', 2 for input it refuses, one code of
+#: its own for every other status (fixed: scripts may test them).
+STATUS_EXIT_CODES: dict[str, int] = {
+    "ok": 0, "supercritical": 10, "resonant": 11, "no_decay": 12, "period_too_short": 13,
+    "tolerance_not_met": 14, "error_above_bound": 15, "unresolved": 16, "not_periodic": 17,
+    "at_rest": 18, "error_above_tolerance": 19,
+}
+
+
+class CaseStatusError(ValueError):
+    """A single case has no answer: its status (a key of :data:`STATUSES`) is not 'ok'.
+
+    Attributes
+    ----------
+    status : str
+        The case's status.
+    """
+
+    def __init__(self, status: str, message: str | None = None):
+        super().__init__(message or f"{STATUSES[status]}; {STATUS_ADVICE[status]}")
+        self.status = status

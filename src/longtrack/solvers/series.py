@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from longtrack.core.cases import Cases, Roots, characteristic_roots
+from longtrack.core.statuses import STATUS_NO_DECAY, CaseStatusError
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import (
     Discretisation,
@@ -28,9 +29,12 @@ MAX_MODES = 2**17
 MAX_BATCH_ELEMENTS = 2**22  # complex values per batch of cases (memory bound)
 
 
-class NoDecayError(ValueError):
+class NoDecayError(CaseStatusError):
     """The response does not decay away from the train (c = 0 above cut-off): no period is long
     enough for a periodic method; use the closed form (limiting absorption)."""
+
+    def __init__(self, message: str):
+        super().__init__(STATUS_NO_DECAY, message)
 
 
 
