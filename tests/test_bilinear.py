@@ -137,3 +137,29 @@ def test_command_line_bilinear_constant_load(capsys):
     assert main(["solve", "--foundation", "bilinear", "--load", "distributed_phased"]) == 2
     assert ("--load distributed_phased: solver 'nonlinear' takes the load uniform, axles, "
             "axles_phased, not 'distributed_phased'") in capsys.readouterr().err
+
+
+def test_the_codes_braking_case_converges_to_its_round_off_floor():
+    """UIC 774-3's braking case, 20 kN/m over 300 m on the paper's k with u₀ = 2 mm (r_max =
+    12 kN/m: the track slips by ≈ 0.16 m): the fixed point reaches the round-off of its own
+    terms (it stalled at 1–2e-10 of q against a fixed 1e-10 and came back unresolved), a
+    residual below 1e-8 of q (an error in u of ≈ 1e-11 m at k = 6e6 N/m²), and its answer is the
+    one a looser tolerance converges to (1e-9 of q)."""
+    track = dict(axial_stiffness=EA, mass=MASS, speed=60 / 3.6, damping=9033.0,
+                 half_length=150.0, load=20e3, unloaded=Bilinear(12e3, 0.002), step=0.25)
+    tight = bilinear_steady_state(**track)
+    loose = bilinear_steady_state(**track, tolerance=1e-9)
+    assert tight.status == "ok" and loose.status == "ok"
+    assert tight.residual_creep > 0.1  # it really slips
+    peak = np.max(np.abs(loose.displacement))
+    assert np.max(np.abs(tight.displacement - loose.displacement)) <= 1e-6 * peak
+    assert tight.residual <= 1e-8
+
+
+def test_a_fixed_point_that_does_not_settle_says_so():
+    """Too few iterations for a slipping case: the status names what happened
+    ('not_converged'), not 'unresolved' (which means a case beyond the caps)."""
+    state = bilinear_steady_state(axial_stiffness=EA, mass=MASS, speed=60 / 3.6,
+                                  damping=9033.0, half_length=150.0, load=20e3,
+                                  unloaded=Bilinear(12e3, 0.002), step=0.25, max_iterations=3)
+    assert state.status == "not_converged" and state.residual > 1e-10

@@ -6,6 +6,7 @@ from __future__ import annotations
 __all__ = ["STATUS_OK", "STATUS_SUPERCRITICAL", "STATUS_RESONANT", "STATUS_UNRESOLVED",
            "STATUS_NO_DECAY", "STATUS_PERIOD_TOO_SHORT", "STATUS_TOLERANCE_NOT_MET",
            "STATUS_ERROR_ABOVE_BOUND", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
+           "STATUS_NOT_CONVERGED",
            "STATUS_ERROR_ABOVE_TOLERANCE", "STATUSES", "STATUS_ADVICE", "STATUS_EXIT_CODES",
            "CaseStatusError"]
 
@@ -47,6 +48,8 @@ STATUS_NOT_PERIODIC = "not_periodic"
 #: Status of a case at v = 0: the passage and the marching from ahead need a moving train.
 STATUS_AT_REST = "at_rest"
 
+#: The bilinear track's fixed point on the slip did not reach its tolerance in its iterations.
+STATUS_NOT_CONVERGED = "not_converged"
 #: The random-profile RMS search did not settle to its tolerance within the caps.
 STATUS_ERROR_ABOVE_TOLERANCE = "error_above_tolerance"
 
@@ -66,6 +69,8 @@ STATUSES: dict[str, str] = {
     "not_periodic": "the time-domain response near the train still changes from one load "
                     "period to the next by more than the error bound (the track keeps slipping)",
     "at_rest": "v = 0: the bilinear track's solver needs a moving train",
+    "not_converged": "the fixed point on the bilinear track's slip did not reach its tolerance "
+                     "within its iterations (ratcheting that does not settle)",
     "error_above_tolerance": "the RMS response's search over the train did not settle to the "
                              "study's tolerance",
 }
@@ -86,6 +91,7 @@ STATUS_ADVICE: dict[str, str] = {
     "not_periodic": "give a longer travel, or more damping",
     "at_rest": "give a speed > 0",
     "error_above_tolerance": "give a larger tolerance",
+    "not_converged": "give a coarser grid step, or more damping",
 }
 
 #: The command line's exit code per status: 0 for 'ok', 2 for input it refuses, one code of
@@ -93,7 +99,7 @@ STATUS_ADVICE: dict[str, str] = {
 STATUS_EXIT_CODES: dict[str, int] = {
     "ok": 0, "supercritical": 10, "resonant": 11, "no_decay": 12, "period_too_short": 13,
     "tolerance_not_met": 14, "error_above_bound": 15, "unresolved": 16, "not_periodic": 17,
-    "at_rest": 18, "error_above_tolerance": 19,
+    "at_rest": 18, "error_above_tolerance": 19, "not_converged": 20,
 }
 
 

@@ -25,6 +25,7 @@ import numpy as np
 from scipy.linalg import solve_banded
 
 from longtrack.core.resistance import Bilinear
+from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
 
 __all__ = ["BilinearSteadyState", "bilinear_steady_state", "march_return_mapping", "steady_points",
            "MAX_POINTS"]
@@ -153,7 +154,9 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
         Grid spacing [m].
     tolerance : float
         The iteration stops when the discrete equation holds to tolerance × |q| at every
-        point (the ``residual``).
+        point (the ``residual``), or to the round-off of its own terms where that is larger
+        (8 ε times the largest term D·u'' of the equation: a slipping track at u ≈ 0.15 m cannot
+        be solved more finely than that in double precision).
     """
     loaded = loaded or unloaded
     effective = axial_stiffness - mass * speed**2
@@ -208,17 +211,22 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
         rhs[0] = rhs[-1] = 0.0
         return solve_banded((1, 1), bands, rhs)
 
+    def round_off(u):
+        """The residual double precision leaves: 8 ε times the largest term of the stencil."""
+        terms = np.abs(upper * u[2:]) + np.abs(diagonal * u[1:-1]) + np.abs(lower * u[:-2])
+        return 8 * np.finfo(float).eps * float(np.max(terms))
+
     u = np.zeros(points)
     history_u, history_f = [], []
-    status, taken = "unresolved", 0
+    status, taken = STATUS_NOT_CONVERGED, 0
     for taken in range(1, max_iterations + 1):  # noqa: B007 - the count is reported
         mapped = picard(u)
         difference = mapped - u
         resistance, _, _ = march_return_mapping(mapped, stiffness, plastic)
         error = operator(mapped) - resistance + q
-        if float(np.max(np.abs(error[1:-1]))) <= tolerance * abs(load):
+        if float(np.max(np.abs(error[1:-1]))) <= max(tolerance * abs(load), round_off(mapped)):
             u = mapped
-            status = "ok"
+            status = STATUS_OK
             break
         history_u.append(mapped)
         history_f.append(difference)

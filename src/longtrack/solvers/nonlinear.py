@@ -34,6 +34,7 @@ from longtrack.core.solution import SUMMARY_FIELDS
 from longtrack.core.statuses import (
     STATUS_AT_REST,
     STATUS_ERROR_ABOVE_BOUND,
+    STATUS_NOT_CONVERGED,
     STATUS_NOT_PERIODIC,
     STATUS_OK,
     STATUS_UNRESOLVED,
@@ -133,7 +134,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
         return STATUS_UNRESOLVED, {}
     states = [_steady(case, load, step) for step in (_STEADY_STEP, 2 * _STEADY_STEP)]
     if any(state.status != STATUS_OK for state in states):
-        return STATUS_UNRESOLVED, {}
+        return STATUS_NOT_CONVERGED, {}
     static = [_steady_summary(state) for state in states]
     step = states[0].xi[1] - states[0].xi[0]
     varying = bool(varies(case)[0])
@@ -206,7 +207,8 @@ class NonlinearSolver(Solver):
     description = ("the bilinear track: moving-frame steady state (constant load), "
                    "fixed-frame time domain over a travel (varying load)")
     options = ("travel", "grid_spacing", "error_bound")
-    statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_ERROR_ABOVE_BOUND,
+    statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_NOT_CONVERGED,
+                STATUS_ERROR_ABOVE_BOUND,
                 STATUS_NOT_PERIODIC)
     foundations = ("bilinear",)
     loads = LOADS_IN_TIME
