@@ -94,7 +94,14 @@ SEMANTIC_MISTAKES = [
      "studies.fig2.foundation: unknown foundation 'slab'; known: uniform, loaded_unloaded, "
      "bilinear"),
     ("train too short for its axles", ("studies", "axles", "train"), {"length_m": 100.0},
-     "studies.axles.load: train_length 100.0 m is too short for 7 cars"),
+     "studies.axles.load: train_length 100.0 m is too short for 7 cars with bogie pivots 19.0 m "
+     "apart; give the axles' own positions (axle_positions_m"),
+    ("bilinear without its solver", ("studies", "loaded_unloaded", "foundation"), "bilinear",
+     "studies.loaded_unloaded.foundation: solver 'closed' cannot solve the 'bilinear' "
+     "foundation; it solves uniform, loaded_unloaded; use solver: nonlinear"),
+    ("a passage's travel under the closed form", ("studies", "fig2", "time_domain"),
+     {"travel_m": 800.0}, "studies.fig2.time_domain: goes with a solver that runs a passage "
+     "(solver: nonlinear), not solver: closed"),
     ("axle positions without axles", ("studies", "fig2", "axle_positions_m"), [-10.0, 10.0],
      "studies.fig2.axle_positions_m: goes with an axle load (axles, axles_phased), not load "
      "'uniform'"),
@@ -144,6 +151,24 @@ def test_axis_forms():
     assert list(axis_values({"start": 0, "stop": 300, "step": 100}, "a")) == [0, 100, 200, 300]
     assert list(axis_values({"start": 0, "stop": 250, "step": 100}, "a")) == [0, 100, 200]
     assert list(axis_values({"start": 5, "stop": 5, "num": 1}, "a")) == [5.0]
+
+
+@pytest.mark.parametrize("spec", [{"start": 0, "stop": 1, "num": 10**12},
+                                  {"start": 0, "stop": 1e6, "step": 1e-6},
+                                  {"start": 0, "stop": 1e308, "step": 1e-308}])
+def test_an_axis_is_counted_before_it_is_built(spec):
+    """10¹² values (7.3 TiB) were built by np.linspace inside the check before the size check
+    refused them; the length is refused first, naming the key, with nothing allocated (an
+    infinite count too)."""
+    import tracemalloc
+    tracemalloc.start()
+    with pytest.raises(ConfigError, match=r"^studies\.big\.speed_kmh: .* values is more than "
+                                          r"10,000,000 on one axis"):
+        axis_values(spec, "studies", "big", "speed_kmh")
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 1e6  # bytes
+    assert len(axis_values({"start": 0, "stop": 1, "num": 10**7}, "a")) == 10**7
 
 
 def test_study_overrides_top_level_values():

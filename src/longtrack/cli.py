@@ -30,7 +30,7 @@ from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
 from longtrack.loads.models import LOADS
 from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
-from longtrack.solvers.nonlinear import varies
+from longtrack.solvers.nonlinear import travel_problem, varies
 from longtrack.studies.config import paper_config
 
 __all__ = ["main", "build_parser"]
@@ -245,6 +245,10 @@ def _solve(args) -> int:
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
         if args.solver == "nonlinear":
+            problem = (travel_problem(args.travel, float(cases.half_length[0]) * 2)
+                       if varies(cases)[0] else None)
+            if problem is not None:
+                raise ValueError(f"--travel {problem}")
             return _nonlinear(args, cases, load)
         solution = solve_case(
             cases, solver=args.solver, load=load,

@@ -41,7 +41,8 @@ def axle_layout(train_length: float, cars: int, bogie_pivot_spacing: float,
     if pivot + wheel >= car_length / 2:
         raise ValueError(
             f"train_length {train_length} m is too short for {cars} cars with bogie pivots "
-            f"{2 * pivot} m apart"
+            f"{2 * pivot} m apart; give the axles' own positions (axle_positions_m, or "
+            "--axle-positions)"
         )
     centres = -train_length / 2 + car_length * (np.arange(cars) + 0.5)
     in_car = np.array([-pivot - wheel, -pivot + wheel, pivot - wheel, pivot + wheel])

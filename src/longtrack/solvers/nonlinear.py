@@ -43,6 +43,7 @@ from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import SingleCase, Solver, SolverOptions
 from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady_points
 from longtrack.solvers.timedomain import (
+    CREEP_WINDOW,
     LOADS_IN_TIME,
     MAX_UPDATES,
     integrate_passage,
@@ -50,8 +51,8 @@ from longtrack.solvers.timedomain import (
     time_domain_axles,
 )
 
-__all__ = ["NonlinearSolver", "summarise_nonlinear", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
-           "NONLINEAR_ESTIMATES", "varies"]
+__all__ = ["travel_problem", "NonlinearSolver", "summarise_nonlinear", "NONLINEAR_ESTIMATES",
+           "varies"]
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
@@ -126,6 +127,17 @@ def _change(fine: float, coarse: float) -> float:
     """Twice the relative change from the coarse grid to the fine one."""
     return 2 * abs(fine - coarse) / fine if fine > 0 else 2 * abs(coarse)
 
+
+
+def travel_problem(travel: float, train_length: float) -> str | None:
+    """Why a passage over *travel* [m] cannot give a train *train_length* [m] long its answer,
+    or None: it must run the train past its start by its length and the window behind it where
+    the residual creep is read."""
+    needed = train_length + CREEP_WINDOW
+    if travel > needed:
+        return None
+    return (f"{travel:g} m must be more than the train's length + {CREEP_WINDOW:g} m = "
+            f"{needed:g} m (the residual creep is read {CREEP_WINDOW:g} m behind the train)")
 
 def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
                ) -> tuple[str, dict]:

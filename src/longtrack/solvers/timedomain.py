@@ -32,9 +32,11 @@ from longtrack.loads.axles import AxleLoads
 from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 
-__all__ = ["TimeDomainResult", "integrate_passage", "passage_grid", "MAX_UPDATES",
+__all__ = ["CREEP_WINDOW", "TimeDomainResult", "integrate_passage", "passage_grid", "MAX_UPDATES",
            "LOADS_IN_TIME", "time_domain_axles"]
 
+#: How far behind the train the passage reads the residual creep [m] (its record window).
+CREEP_WINDOW = 300.0
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
 #: The load models (:data:`longtrack.loads.LOADS`) the integration takes: each axle's force is
@@ -248,7 +250,7 @@ def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: fl
 
 def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | None = None,
                       unloaded: Bilinear | None = None, loaded: Bilinear | None = None,
-                      dx: float = 0.5, window: float = 300.0, behind: float = 900.0,
+                      dx: float = 0.5, window: float = CREEP_WINDOW, behind: float = 900.0,
                       ahead: float = 900.0, ramp: float = 0.3, courant: float = 0.9,
                       record_periods: int = 2) -> TimeDomainResult:
     """Run the train of *case* over *travel* [m] of track from rest and record the last

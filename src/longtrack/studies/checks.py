@@ -19,6 +19,7 @@ from longtrack.core.parameters import axis_parameters, complete_columns
 from longtrack.core.registry import UnknownNameError
 from longtrack.irregularity.spectra import SPECTRA, Band
 from longtrack.loads.models import LOADS
+from longtrack.solvers.nonlinear import travel_problem
 from longtrack.studies.config import (
     MAX_NAME_LENGTH,
     RESERVED_NAMES,
@@ -99,14 +100,11 @@ def check_irregularity(config: dict, name: str) -> None:
 
 def _check_travel(settings: dict, name: str) -> None:
     """A passage in the time domain must run the train past its start by its length and the
-    300 m behind it where the residual creep is read."""
-    travel = settings["time_domain"]["travel_m"]
-    needed = settings["train"]["length_m"] + 300.0
-    if not travel > needed:
-        raise ConfigError(
-            f"studies.{name}.time_domain.travel_m (or solver.time_domain.travel_m): {travel:g} m "
-            f"must be more than the train's length + 300 m = {needed:g} m (the residual creep "
-            "is read 300 m behind the train)")
+    window behind it where the residual creep is read (:func:`travel_problem`)."""
+    problem = travel_problem(settings["time_domain"]["travel_m"], settings["train"]["length_m"])
+    if problem is not None:
+        raise ConfigError(f"studies.{name}.time_domain.travel_m (or "
+                          f"solver.time_domain.travel_m): {problem}")
 
 
 def check_config(config: dict) -> None:
@@ -149,9 +147,15 @@ def check_config(config: dict) -> None:
         for load in map(str, settings["axes"]["load"]):
             refusal = solver.refusal(load, settings["foundation"])
             if refusal is not None:
-                raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}")
+                able = [other for other, candidate in SOLVERS.items()
+                        if candidate.refusal(load, settings["foundation"]) is None]
+                raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
+                                  + (f"; use solver: {' or '.join(able)}" if able else ""))
         if "travel" in solver.options:
             _check_travel(settings, name)
+        elif "time_domain" in config["studies"][name]:
+            raise ConfigError(f"studies.{name}.time_domain: goes with a solver that runs a "
+                              f"passage (solver: nonlinear), not solver: {solver.name}")
         for model in map(str, settings["axes"]["load"]):
             try:
                 load = study_load(settings, model)

@@ -19,6 +19,7 @@ from longtrack.core.resistance import DEFAULT_ELASTIC_LIMIT
 from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
 
 __all__ = ["ConfigError", "paper_config", "complete_config", "RESERVED_NAMES", "MAX_NAME_LENGTH",
+           "MAX_AXIS_VALUES",
            "check_values", "axis_values"]
 
 
@@ -65,6 +66,9 @@ RESERVED_NAMES = ("report", "figures", "convergence", "cancellation", "irregular
                   "chunks", "time_domain")
 
 
+#: Most values of one axis: an axis is built in memory (8 bytes a value) before the study's
+#: size is checked against ``max_cases``.
+MAX_AXIS_VALUES = 10**7
 #: Longest study name (it becomes a folder and part of file names).
 MAX_NAME_LENGTH = 64
 
@@ -152,7 +156,8 @@ def _path(*keys) -> str:
 
 def axis_values(spec, *key_path) -> np.ndarray:
     """Values of an axis: a list, or {start, stop, num} (inclusive linspace), or
-    {start, stop, step} (start, start + step, … ≤ stop)."""
+    {start, stop, step} (start, start + step, … ≤ stop); its length is counted, and refused
+    beyond :data:`MAX_AXIS_VALUES`, before anything is built."""
     where = _path(*key_path)
     if isinstance(spec, list):
         if not spec:
@@ -165,12 +170,21 @@ def axis_values(spec, *key_path) -> np.ndarray:
         num = int(spec["num"])
         if num < 1:
             raise ConfigError(f"{where}.num: must be >= 1, got {num}")
+        _check_length(num, where)
         if num == 1:
             return np.array([start])
         return np.linspace(start, stop, num)
     step = float(spec["step"])
     if step <= 0:
         raise ConfigError(f"{where}.step: must be > 0, got {step}")
-    count = int(math.floor((stop - start) / step * (1 + 1e-12) + 1e-9)) + 1
+    count = (stop - start) / step * (1 + 1e-12) + 1e-9
+    _check_length(count + 1, where)
+    count = int(math.floor(count)) + 1
     return start + step * np.arange(count)
+
+
+def _check_length(count: float, where: str) -> None:
+    if not count <= MAX_AXIS_VALUES:
+        raise ConfigError(f"{where}: {count:,.0f} values is more than {MAX_AXIS_VALUES:,} on "
+                          "one axis (each axis is built in memory); use fewer")
 
