@@ -11,7 +11,7 @@ import yaml
 from test_workflow import ROOT
 
 import longtrack as lt
-import longtrack.solvers.nonlinear as nonlinear
+import longtrack.solvers.timedomain as timedomain
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
@@ -119,7 +119,7 @@ def test_slipping_track_leaves_creep_and_tight_bound_says_not_periodic():
 def test_statuses_of_cases_the_solver_cannot_run(monkeypatch):
     cases = Cases.from_model(TRACK, lt.PAPER_TRAIN, np.array([0.0, 3000.0, 60 / 3.6]),
                              lt.PAPER_IMPERFECTION)
-    monkeypatch.setattr(nonlinear, "MAX_UPDATES", 1000)  # nothing fits: bounded before alloc
+    monkeypatch.setattr(timedomain, "MAX_UPDATES", 1000)  # nothing fits: bounded before alloc
     out = summarise_cases(cases, "nonlinear", options=FAST)
     assert list(out["status"]) == ["at_rest", "supercritical", "unresolved"]
     assert np.isnan(out["u_total_max"]).all()
@@ -169,3 +169,20 @@ def test_a_bilinear_study_has_its_columns_units_and_numbers_whatever_the_chunks(
 def test_config_mistakes_name_the_key(study, message):
     with pytest.raises(ConfigError, match=message):
         bilinear_config(**study)
+
+
+def test_a_passage_is_bounded_in_memory_before_it_allocates():
+    """dx = 10 µm over a micrometre of travel passes the cap on node updates (few steps) but
+    would take ≈ 14 GB of nodes and record: refused before anything is allocated, and through
+    the solver the case is 'unresolved'."""
+    import tracemalloc
+
+    case = Cases.from_model(TRACK, lt.PAPER_TRAIN, 300 / 3.6, lt.PAPER_IMPERFECTION)
+    tracemalloc.start()
+    with pytest.raises(ValueError, match=r"would take 1\d\.\d GiB, more than 2 GiB"):
+        timedomain.integrate_passage(case, travel=1e-6, dx=1e-5)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    assert peak < 1e6  # bytes
+    options = lt.SolverOptions(travel=700.0, grid_spacing=1e-5)
+    assert list(summarise_cases(case, "nonlinear", options=options)["status"]) == ["unresolved"]

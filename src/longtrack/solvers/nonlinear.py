@@ -45,9 +45,8 @@ from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady
 from longtrack.solvers.timedomain import (
     CREEP_WINDOW,
     LOADS_IN_TIME,
-    MAX_UPDATES,
     integrate_passage,
-    passage_grid,
+    passage_problem,
     time_domain_axles,
 )
 
@@ -156,9 +155,8 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
         unloaded, loaded = _resistances(case)
         dx = options.grid_spacing
         for spacing in (dx, 2 * dx):
-            dt, steps, nodes = passage_grid(case, options.travel, spacing, _BEYOND, _BEYOND,
-                                            unloaded.stiffness, loaded.stiffness)
-            if steps * nodes > MAX_UPDATES:
+            if passage_problem(case, options.travel, spacing, _BEYOND, _BEYOND,
+                               unloaded.stiffness, loaded.stiffness) is not None:
                 return STATUS_UNRESOLVED, {}
         passages = [integrate_passage(case, travel=options.travel, load=load, unloaded=unloaded,
                                       loaded=loaded, dx=spacing, behind=_BEYOND, ahead=_BEYOND)

@@ -32,13 +32,16 @@ from longtrack.loads.axles import AxleLoads
 from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 
-__all__ = ["CREEP_WINDOW", "TimeDomainResult", "integrate_passage", "passage_grid", "MAX_UPDATES",
+__all__ = ["CREEP_WINDOW", "TimeDomainResult", "integrate_passage", "passage_grid",
+           "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES",
            "LOADS_IN_TIME", "time_domain_axles"]
 
 #: How far behind the train the passage reads the residual creep [m] (its record window).
 CREEP_WINDOW = 300.0
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
+#: Most memory one integration may take [bytes]: its node arrays and its record.
+MAX_PASSAGE_BYTES = 2**31
 #: The load models (:data:`longtrack.loads.LOADS`) the integration takes: each axle's force is
 #: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
 #: point of the train meets at its own phase varies like cos κx, which it would.
@@ -248,6 +251,30 @@ def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: fl
     return dt, steps, nodes
 
 
+def _record_bins(half: float, window: float, dx: float) -> int:
+    """Cells of the record: the train and the window either side of it."""
+    return int(round(2 * (half + window) / dx)) + 1
+
+
+def passage_problem(case: Cases, travel: float, dx: float, behind: float, ahead: float,
+                    stiffness: float, loaded_stiffness: float, window: float = CREEP_WINDOW,
+                    record_periods: int = 2, courant: float = 0.9) -> str | None:
+    """Why a passage (see :func:`integrate_passage`) would take more work or memory than its
+    caps (:data:`MAX_UPDATES` node updates, :data:`MAX_PASSAGE_BYTES`), or None: known before
+    anything is allocated."""
+    _, steps, nodes = passage_grid(case, travel, dx, behind, ahead, stiffness,
+                                   loaded_stiffness, courant)
+    if steps * nodes > MAX_UPDATES:
+        return (f"{steps:,} steps × {nodes:,} nodes is more than {MAX_UPDATES:,} node updates; "
+                "shorten the travel or coarsen dx")
+    bins = _record_bins(float(case.half_length[0]), window, dx)
+    memory = 8 * (5 * nodes + (4 * record_periods + 2) * bins)
+    if memory > MAX_PASSAGE_BYTES:
+        return (f"the passage would take {memory / 2**30:.1f} GiB, more than "
+                f"{MAX_PASSAGE_BYTES / 2**30:g} GiB; coarsen dx")
+    return None
+
+
 def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | None = None,
                       unloaded: Bilinear | None = None, loaded: Bilinear | None = None,
                       dx: float = 0.5, window: float = CREEP_WINDOW, behind: float = 900.0,
@@ -298,16 +325,17 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
     else:
         stiffness, loaded_stiffness = unloaded.stiffness, loaded.stiffness
         plastic, loaded_plastic = unloaded.plastic_resistance, loaded.plastic_resistance
+    problem = passage_problem(case, travel, dx, behind, ahead, stiffness, loaded_stiffness,
+                              window, record_periods, courant)
+    if problem is not None:
+        raise ValueError(problem)
     dt, steps, nodes = passage_grid(case, travel, dx, behind, ahead, stiffness,
                                     loaded_stiffness, courant)
-    if steps * nodes > MAX_UPDATES:
-        raise ValueError(f"{steps:,} steps × {nodes:,} nodes is more than {MAX_UPDATES:,} node "
-                         "updates; shorten the travel or coarsen dx")
     omega = float(case.omega[0])
     period = 2 * math.pi / omega if omega > 0 else 0.05
     period_steps = max(int(math.ceil(period / dt)), 1)
     record_from = max(steps - record_periods * period_steps, 0)
-    bins = int(round(2 * (half + window) / dx)) + 1
+    bins = _record_bins(half, window, dx)
     u_high, force_high = np.full((2, record_periods, bins), -np.inf)
     u_low, force_low = np.full((2, record_periods, bins), np.inf)
     final, final_slip = np.zeros((2, bins))
