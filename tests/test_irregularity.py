@@ -201,3 +201,20 @@ def test_refusals_and_statuses():
     assert result.status == "supercritical" and np.isnan(result.u_rms_max[0])
     assert result.profile_rms[0] == pytest.approx(
         math.sqrt(SPECTRA["german_low"].variance(*BANDS["D1"].wavenumbers)))
+
+
+def test_the_rms_work_is_bounded_before_each_doubling(monkeypatch):
+    """The quadrature's terms (wavenumbers × ξ points × axles, summed over its doublings) are
+    counted before each doubling: past the cap the case is 'unresolved' with the nodes it had,
+    where a millimetre band inside the node and grid caps ran for 11 minutes.  The same case
+    under the real cap is 'ok' (the cap leaves ordinary bands alone)."""
+    import longtrack.irregularity.rms as rms
+
+    load = LOADS["axles_phased"].build(185.0, None)
+    spectra = [SPECTRA["german_low"]]
+    ordinary = rms_response(_case(), load, spectra, BANDS["D1"], PER_PROFILE)
+    assert ordinary.status == "ok"
+    monkeypatch.setattr(rms, "MAX_TERMS", ordinary.nodes * 10_000)
+    capped = rms_response(_case(), load, spectra, BANDS["D1"], PER_PROFILE)
+    assert capped.status == "unresolved" and 0 < capped.nodes < ordinary.nodes
+    assert np.isnan(capped.u_rms_max[0])

@@ -38,7 +38,7 @@ from longtrack.loads.shapes import LoadDistribution
 
 __all__ = ["Spectrum", "Band", "rms_response", "RmsResult", "synthesise_profile",
            "superposed_response", "transfer", "RMS_STATUSES", "DEFAULT_PEAK_FACTOR", "MAX_NODES",
-           "MAX_GRID_POINTS"]
+           "MAX_GRID_POINTS", "MAX_TERMS"]
 
 #: Gauss–Legendre points per panel of the wavenumber quadrature.
 _ORDER = 8
@@ -50,6 +50,10 @@ MAX_NODES = 2**15
 MAX_GRID_POINTS = 2**16
 #: Grid spacing in units of the shortest length scale of the response (as the closed form).
 _GRID_SPACING = 0.5
+#: Most transfer-function terms (wavenumbers × ξ points × load pieces, summed over the
+#: quadrature's doublings) per case: beyond, 'unresolved' before the next doubling starts
+#: (bounds its time: a millimetre band within the caps above ran for 11 minutes).
+MAX_TERMS = 2**31
 #: Complex values evaluated per block of wavenumbers (bounds memory).
 _BLOCK_VALUES = 2**21
 #: Stated peak factor: a Gaussian response exceeds mean + 3σ 0.13 % of the time.
@@ -254,10 +258,12 @@ def rms_response(case: Cases, load: LoadDistribution, spectra: Sequence[Spectrum
     if uniform is None:
         return failed(STATUS_UNRESOLVED)
     grid, coarse = _with_breakpoints(uniform, load, float(case.half_length[0]))
-    panels, previous, nodes = _FIRST_PANELS, None, 0
+    panels, previous, nodes, terms = _FIRST_PANELS, None, 0, 0
+    pieces = len(load.axle_positions) if load.axle_positions is not None else 2
     while True:
         edges = _panel_edges(lower, upper, panels, breaks)
-        if (edges.size - 1) * _ORDER > MAX_NODES:
+        terms += (edges.size - 1) * _ORDER * grid.size * pieces
+        if (edges.size - 1) * _ORDER > MAX_NODES or terms > MAX_TERMS:
             return failed(STATUS_UNRESOLVED, nodes)
         var_u, var_n, nodes = _variances(case, load, spectra, edges, grid, load_per_profile)
         u = _maxima(var_u, grid, coarse)
