@@ -113,7 +113,10 @@ def test_rms_json_matches_the_library(capsys):
     (["rms", "--speed-kmh", "0"], "--speed-kmh: must be a finite number > 0"),
     (["rms", "--spectrum", "iso"], "invalid choice: 'iso'"),
     (["rms", "--load", "uniform"], "invalid choice: 'uniform'"),
-    (["rms", "--band", "short", "--short-wave-band", "2,1"], "0 < shortest < longest"),
+    (["rms", "--band", "short", "--short-wave-band", "2,1"], "0.001 m ≤ shortest < longest"),
+    (["rms", "--band", "short", "--short-wave-band=1e-300,1"], "0.001 m ≤ shortest < longest"),
+    (["rms", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
+    (["solve", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
     (["rms", "--load", "distributed_phased", "--axle-positions", "1,2"],
      "--axle-positions goes with --load axles_phased"),
 ])

@@ -118,7 +118,8 @@ SEMANTIC_MISTAKES = [
      "irregularity.rms.spectrum: unknown spectrum 'iso_8608'; known: german_low, german_high, "
      "fra_1"),
     ("short band reversed", ("irregularity", "rms", "short_wave_band_m"), [3.0, 0.3],
-     "irregularity.rms.short_wave_band_m: a wavelength band needs 0 < shortest < longest"),
+     "irregularity.rms.short_wave_band_m: a wavelength band needs 0.001 m ≤ shortest < "
+     "longest"),
     ("RMS study too large", ("irregularity", "rms", "speed_kmh"),
      {"start": 1, "stop": 400, "step": 0.1},
      "irregularity.rms: 11,973 RMS cases is more than 10,000 (one job)"),

@@ -255,10 +255,14 @@ MISTAKES = [
      "k_kN_m2: {start: 1, stop: 2, num: 100000}, c_Ns_m2: {start: 1, stop: 2, num: 100000}, "
      "Ls_m: {start: 1, stop: 2, num: 100000}, mass: [rails_only]}}",
      "studies.s: 100,000,000,000,000,000,000 cases is more than max_cases"),
-    ("profile grid beyond its cap", "studies: {s: {speed_kmh: [60], k_kN_m2: [6000], "
+    ("profile grid beyond its cap", "studies: {s: {speed_kmh: [60, 120], k_kN_m2: [6000], "
+     "c_Ns_m2: [9033], Ls_m: [0.75], mass: [rails_only], profiles: true, "
+     "profile_xi_m: {start: 0, stop: 1, num: 6000000}}}",
+     "studies.s.profile_xi_m: 2 cases × 6,000,000 points is more than max_profile_points"),
+    ("profile axis beyond what is built", "studies: {s: {speed_kmh: [60], k_kN_m2: [6000], "
      "c_Ns_m2: [9033], Ls_m: [0.75], mass: [rails_only], profiles: true, "
      "profile_xi_m: {start: 0, stop: 1, num: 20000000}}}",
-     "studies.s.profile_xi_m: 1 cases × 20,000,000 points is more than max_profile_points"),
+     "studies.s.profile_xi_m: 20,000,000 values is more than 10,000,000 on one axis"),
     ("oneOf in words", f"studies: {{s: {STUDY.replace('[0.75]', '{start: 1, stop: 2}')}}}",
      "studies.s.Ls_m: got {'start': 1, 'stop': 2}; allowed: {start, stop, num}"),
 ]
@@ -291,6 +295,12 @@ def test_snakemake_says_an_unknown_key_in_a_few_lines(tmp_path):
 def test_contradictory_command_line_flags_are_an_error(capsys):
     assert main(["solve", "--paper-mode", "--solver", "closed"]) == 2
     assert "--paper-mode" in capsys.readouterr().err
+
+
+def test_the_schemas_tolerance_limit_is_the_command_lines():
+    from longtrack.core.solution import MAX_TOLERANCE
+    limits = yaml.safe_load(SCHEMA.read_text())
+    assert limits["$defs"]["tolerance"]["exclusiveMaximum"] == MAX_TOLERANCE
 
 
 def test_the_schemas_mode_limit_is_the_solvers():

@@ -24,6 +24,7 @@ from longtrack.core.model import (
 )
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import stress_utilisation
+from longtrack.core.solution import MAX_TOLERANCE
 from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK, CaseStatusError
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
@@ -221,8 +222,8 @@ def _solve(args) -> int:
     try:
         if args.solver is None:
             args.solver = "nonlinear" if args.foundation == "bilinear" else "closed"
-        if args.tol >= 1:
-            raise ValueError(f"--tol must be below 1, got {args.tol}")
+        if not args.tol < MAX_TOLERANCE:
+            raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
         if args.paper_mode and "discretisation" not in SOLVERS[args.solver].options:
             raise ValueError(f"--paper-mode fixes the period and modes of a Fourier method; "
                              f"the {args.solver} solver has none (use --solver spectral or "
@@ -309,8 +310,8 @@ def _solve(args) -> int:
 
 def _rms(args) -> int:
     try:
-        if not 0 < args.tol < 1:
-            raise ValueError(f"--tol must lie in (0, 1), got {args.tol}")
+        if not 0 < args.tol < MAX_TOLERANCE:
+            raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
         if len(args.short_wave_band) != 2:
             raise ValueError("--short-wave-band takes two wavelengths, SHORTEST,LONGEST [m]")
         if args.axle_positions is not None and not args.load.startswith("axles"):

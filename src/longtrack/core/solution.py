@@ -8,8 +8,12 @@ import numpy as np
 
 from longtrack.core.maxima import Evaluator, maximise
 
-__all__ = ["Solution", "SUMMARY_FIELDS", "summarise"]
+__all__ = ["Solution", "SUMMARY_FIELDS", "MAX_TOLERANCE", "summarise"]
 
+
+#: The loosest relative tolerance a study or the command line takes (the config schema's
+#: ``$defs/tolerance`` has the same bound; a test keeps them equal).
+MAX_TOLERANCE = 0.1
 
 #: Summary scalars per case: name → (unit, meaning).  These are the Parquet columns of a study.
 SUMMARY_FIELDS: dict[str, tuple[str, str]] = {

@@ -134,6 +134,11 @@ def two_sided(spectrum: Spectrum, wavenumber) -> np.ndarray:
     return 0.5 * spectrum.density(np.abs(np.asarray(wavenumber, dtype=float)))
 
 
+#: The shortest wavelength a band may reach [m]: 1 mm, below the contact patch that filters a
+#: wheel's view of the rail (and where a band's wavenumbers would overflow the quadrature).
+SHORTEST_WAVELENGTH = 1e-3
+
+
 @dataclass(frozen=True)
 class Band:
     """A wavelength band λ₁ ≤ λ ≤ λ₂ [m] (EN 13848: D1 3–25 m, D2 25–70 m)."""
@@ -143,9 +148,9 @@ class Band:
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.shortest) and math.isfinite(self.longest)
-                and 0 < self.shortest < self.longest):
-            raise ValueError(f"a wavelength band needs 0 < shortest < longest [m], got "
-                             f"{self.shortest!r}–{self.longest!r}")
+                and SHORTEST_WAVELENGTH <= self.shortest < self.longest):
+            raise ValueError(f"a wavelength band needs {SHORTEST_WAVELENGTH:g} m ≤ shortest < "
+                             f"longest [m], got {self.shortest!r}–{self.longest!r}")
 
     @property
     def wavenumbers(self) -> tuple[float, float]:
