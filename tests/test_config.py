@@ -105,6 +105,13 @@ SEMANTIC_MISTAKES = [
     ("axle positions without axles", ("studies", "fig2", "axle_positions_m"), [-10.0, 10.0],
      "studies.fig2.axle_positions_m: goes with an axle load (axles, axles_phased), not load "
      "'uniform'"),
+    ("axle positions on a random profile without axles", ("irregularity", "rms"),
+     {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033], "mass": ["rails_only"],
+      "load": "distributed_phased", "axle_positions_m": [-10.0, 10.0]},
+     "irregularity.rms.axle_positions_m: goes with an axle load (axles, axles_phased), not "
+     "load 'distributed_phased'"),
+    ("a spectrum twice", ("irregularity", "rms", "spectrum"), ["fra_5", "fra_5"],
+     "irregularity.rms.spectrum: lists a spectrum more than once"),
     ("axle outside the train", ("studies", "axles", "axle_positions_m"), [-10.0, 100.0],
      "studies.axles.load: axle positions [100.0] m lie outside the train"),
     ("unknown role", ("report",), {"figure_2": "fig2"},
@@ -222,3 +229,14 @@ def test_a_jobs_params_hold_everything_its_settings_read():
     params = json.loads(study_params(config, "fig2"))
     assert "fig2_bilinear" not in params and "irregularity" not in params
     assert "report" not in params
+
+
+def test_axle_positions_go_with_a_load_axis_that_has_axle_loads():
+    """load: [uniform, axles_phased] with axle_positions_m was refused because one of its loads
+    has no axles; the positions apply to the axle loads, and the uniform rows are the uniform
+    load's."""
+    config = with_change(("studies", "fig2", "load"), ["uniform", "axles_phased"])
+    config["studies"]["fig2"]["axle_positions_m"] = [-60.0, -20.0, 20.0, 60.0]
+    settings = study_settings(checked(config), "fig2")
+    assert list(settings["axes"]["load"]) == ["uniform", "axles_phased"]
+    assert settings["axle_positions_m"] == [-60.0, -20.0, 20.0, 60.0]

@@ -74,10 +74,9 @@ def check_irregularity(config: dict, name: str) -> None:
             raise ConfigError(f"{where}.load: {model!r} is in phase along the train; a "
                               "random profile is fixed to the track: use axles_phased or "
                               "distributed_phased")
-        try:
-            study_load(settings, model)
-        except ValueError as error:
-            raise ConfigError(f"{where}.load: {error}") from None
+    _check_axle_positions(settings, where)
+    if len(set(settings["spectra"])) != len(settings["spectra"]):
+        raise ConfigError(f"{where}.spectrum: lists a spectrum more than once")
     for spectrum in settings["spectra"]:
         try:
             SPECTRA[spectrum]
@@ -96,6 +95,21 @@ def check_irregularity(config: dict, name: str) -> None:
     if size > MAX_RMS_CASES:
         raise ConfigError(f"{where}: {size:,} RMS cases is more than {MAX_RMS_CASES:,} "
                           "(one job); shorten its axes")
+
+
+def _check_axle_positions(settings: dict, where: str) -> None:
+    """Every load of the study's load axis fits its train, and ``axle_positions_m`` goes with
+    a load axis that has an axle load on it (they apply to its axle loads)."""
+    loads = {}
+    for model in map(str, settings["axes"]["load"]):
+        try:
+            loads[model] = study_load(settings, model)
+        except ValueError as error:
+            raise ConfigError(f"{where}.load: {error}") from None
+    if settings["axle_positions_m"] is not None and all(
+            load.axle_positions is None for load in loads.values()):
+        raise ConfigError(f"{where}.axle_positions_m: goes with an axle load (axles, "
+                          f"axles_phased), not load {', '.join(map(repr, loads))}")
 
 
 def _check_travel(settings: dict, name: str) -> None:
@@ -156,14 +170,7 @@ def check_config(config: dict) -> None:
         elif "time_domain" in config["studies"][name]:
             raise ConfigError(f"studies.{name}.time_domain: goes with a solver that runs a "
                               f"passage (solver: nonlinear), not solver: {solver.name}")
-        for model in map(str, settings["axes"]["load"]):
-            try:
-                load = study_load(settings, model)
-            except ValueError as error:
-                raise ConfigError(f"studies.{name}.load: {error}") from None
-            if settings["axle_positions_m"] is not None and load.axle_positions is None:
-                raise ConfigError(f"studies.{name}.axle_positions_m: goes with an axle load "
-                                  f"(axles, axles_phased), not load {model!r}")
+        _check_axle_positions(settings, f"studies.{name}")
     for name in config.get("irregularity") or {}:
         if name in config["studies"]:
             raise ConfigError(f"irregularity.{name}: a study of studies: has this name; "
