@@ -1,14 +1,14 @@
 """Read the report as a reader would: the HTML in headless Chromium, the PDF as page images.
 
 Chromium (Debian's `chromium`) and pdftoppm (`poppler-utils`) are installed by .ci/run; where a
-machine lacks them these tests skip and say why."""
+machine lacks them these tests skip and say why, and under CI they fail (real_parts.needs)."""
 
 import re
 import shutil
 import subprocess
 
-import pytest
 from pypdf import PdfReader
+from real_parts import needs
 
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 PDFTOPPM = shutil.which("pdftoppm")
@@ -24,8 +24,7 @@ window.addEventListener("load", () => {
 </script>"""
 
 
-@pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed "
-                                             "(.ci/run installs it)")
+@needs(CHROMIUM is not None, "Debian's chromium (package chromium)")
 def test_every_figure_loads_in_headless_chromium(small_run, tmp_path):
     html = (small_run / "results" / "report" / "report.html").read_text()
     page = tmp_path / "report.html"
@@ -44,7 +43,7 @@ def test_every_figure_loads_in_headless_chromium(small_run, tmp_path):
     assert loaded == total
 
 
-@pytest.mark.skipif(PDFTOPPM is None, reason="pdftoppm (poppler-utils) is not installed")
+@needs(PDFTOPPM is not None, "pdftoppm (Debian's poppler-utils)")
 def test_pdf_pages_render_to_images(small_run, tmp_path):
     pdf = small_run / "results" / "report" / "report.pdf"
     pages = len(PdfReader(pdf).pages)

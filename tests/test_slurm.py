@@ -8,8 +8,8 @@ import sys
 
 import numpy as np
 import pandas as pd
-import pytest
 import yaml
+from real_parts import needs
 from test_workflow import ROOT, copy_workflow
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
@@ -23,8 +23,8 @@ def _cluster_up() -> bool:
     return subprocess.run(["sinfo", "--noheader"], capture_output=True).returncode == 0
 
 
-@pytest.mark.skipif(not _cluster_up(), reason="no SLURM cluster answers sinfo (.ci/run "
-                                              "installs slurm-wlm and runs .ci/slurm-up)")
+@needs(_cluster_up(), "a SLURM cluster answering sinfo (Debian's slurm-wlm and munge, "
+                     "brought up by .ci/slurm-up)")
 def test_a_study_on_a_real_slurm_cluster_equals_the_local_run(tmp_path):
     tables = {}
     for where in ("local", "slurm"):
