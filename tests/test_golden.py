@@ -13,8 +13,9 @@ study's rail-force maxima (its search now holds the load's edges, where the forc
 ≤ 2e-8) and varying part (rounding, ≤ 8e-16); ``force_error_estimate`` where it now also covers
 the search for the largest tension or compression (#12: ≤ 1.7e-5 relative, or from 0 to
 ≤ 2.3e-9).  Added since, not changing the others: the columns N_tension_max,
-N_compression_max, k_loaded, c_loaded, elastic_limit and the code checks, and the study
-loaded_unloaded.  The numbers themselves are backed by the
+N_compression_max, k_loaded, c_loaded, elastic_limit and the code checks, and the studies
+loaded_unloaded, axles_phased and distributed_phased (the latter two extracted after the layers
+moved into folders, #17, whose report text was checked equal to the one before).  The numbers themselves are backed by the
 independent checks of the other tests (closed form against eq. (10), the plain Fourier series
 and the paper's 4×4 systems, time-domain integration); this file only guards against drift.
 """
