@@ -15,9 +15,10 @@ the search for the largest tension or compression (#12: ≤ 1.7e-5 relative, or 
 ≤ 2.3e-9).  Added since, not changing the others: the columns N_tension_max,
 N_compression_max, k_loaded, c_loaded, elastic_limit and the code checks, and the studies
 loaded_unloaded, axles_phased and distributed_phased (the latter two extracted after the layers
-moved into folders, #17, whose report text was checked equal to the one before).  The numbers themselves are backed by the
-independent checks of the other tests (closed form against eq. (10), the plain Fourier series
-and the paper's 4×4 systems, time-domain integration); this file only guards against drift.
+moved into folders, #17, whose report text was checked equal to the one before).  The numbers
+themselves are backed by the independent checks of the other tests (closed form against
+eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
+file only guards against drift.
 """
 
 import json

@@ -186,3 +186,19 @@ def test_a_passage_is_bounded_in_memory_before_it_allocates():
     assert peak < 1e6  # bytes
     options = lt.SolverOptions(travel=700.0, grid_spacing=1e-5)
     assert list(summarise_cases(case, "nonlinear", options=options)["status"]) == ["unresolved"]
+
+
+def test_a_load_period_the_passage_cannot_hold_is_not_ok():
+    """L_s = 500 m at 60 km/h: a load period is 500 m of travel, so a 600 m passage cannot
+    hold its record of two periods in its second half; it was 'ok' with u_dyn 65 % low, and is
+    now 'not_periodic' with NaN numbers (the same case at L_s = 5 m stays 'ok')."""
+    elastic = dataclasses.replace(lt.PAPER_IMPERFECTION, length=500.0)
+    case = Cases.from_model(TRACK, lt.PAPER_TRAIN, 60 / 3.6, elastic)
+    case = dataclasses.replace(case, elastic_limit=np.ones(1))  # the elastic limit: 1 m
+    options = SolverOptions(travel=600.0, grid_spacing=1.0)
+    out = summarise_cases(case, "nonlinear", options=options)
+    assert list(out["status"]) == ["not_periodic"] and np.isnan(out["u_total_max"][0])
+    shorter = Cases.from_model(TRACK, lt.PAPER_TRAIN, 60 / 3.6,
+                               dataclasses.replace(elastic, length=5.0))
+    shorter = dataclasses.replace(shorter, elastic_limit=np.ones(1))
+    assert list(summarise_cases(shorter, "nonlinear", options=options)["status"]) == ["ok"]

@@ -67,7 +67,9 @@ STATUSES: dict[str, str] = {
                          "(solver.error_bound) or not finite",
     "unresolved": "the case needs more resolution than the caps on work and memory allow",
     "not_periodic": "the time-domain response near the train still changes from one load "
-                    "period to the next by more than the error bound (the track keeps slipping)",
+                    "period to the next by more than the error bound (the track keeps slipping), "
+                    "or the passage is too short to hold its record of two load periods in its "
+                    "second half",
     "at_rest": "v = 0: the bilinear track's solver needs a moving train",
     "not_converged": "the fixed point on the bilinear track's slip did not reach its tolerance "
                      "within its iterations (ratcheting that does not settle)",

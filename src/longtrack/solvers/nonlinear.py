@@ -24,6 +24,7 @@ up over many periods.  A row is 'ok' only while both changes are within ``solver
 from __future__ import annotations
 
 import logging
+import math
 import time
 
 import numpy as np
@@ -45,6 +46,7 @@ from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady
 from longtrack.solvers.timedomain import (
     CREEP_WINDOW,
     LOADS_IN_TIME,
+    RECORD_PERIODS,
     integrate_passage,
     passage_problem,
     time_domain_axles,
@@ -152,6 +154,11 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     if not varying:
         fine, coarse, period_change = static[0], static[1], 0.0
     else:
+        # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
+        # the passage's second half, or it cannot show the passage settled.
+        period_travel = 2 * math.pi * float(case.speed[0]) / float(case.omega[0])
+        if RECORD_PERIODS * period_travel > options.travel / 2:
+            return STATUS_NOT_PERIODIC, {}
         unloaded, loaded = _resistances(case)
         dx = options.grid_spacing
         for spacing in (dx, 2 * dx):

@@ -32,12 +32,14 @@ from longtrack.loads.axles import AxleLoads
 from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 
-__all__ = ["CREEP_WINDOW", "TimeDomainResult", "integrate_passage", "passage_grid",
-           "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES",
+__all__ = ["CREEP_WINDOW", "RECORD_PERIODS", "TimeDomainResult", "integrate_passage",
+           "passage_grid", "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES",
            "LOADS_IN_TIME", "time_domain_axles"]
 
 #: How far behind the train the passage reads the residual creep [m] (its record window).
 CREEP_WINDOW = 300.0
+#: Load periods a passage records at its end.
+RECORD_PERIODS = 2
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
 #: Most memory one integration may take [bytes]: its node arrays and its record.
@@ -258,7 +260,8 @@ def _record_bins(half: float, window: float, dx: float) -> int:
 
 def passage_problem(case: Cases, travel: float, dx: float, behind: float, ahead: float,
                     stiffness: float, loaded_stiffness: float, window: float = CREEP_WINDOW,
-                    record_periods: int = 2, courant: float = 0.9) -> str | None:
+                    record_periods: int = RECORD_PERIODS, courant: float = 0.9
+                    ) -> str | None:
     """Why a passage (see :func:`integrate_passage`) would take more work or memory than its
     caps (:data:`MAX_UPDATES` node updates, :data:`MAX_PASSAGE_BYTES`), or None: known before
     anything is allocated."""
@@ -279,7 +282,7 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
                       unloaded: Bilinear | None = None, loaded: Bilinear | None = None,
                       dx: float = 0.5, window: float = CREEP_WINDOW, behind: float = 900.0,
                       ahead: float = 900.0, ramp: float = 0.3, courant: float = 0.9,
-                      record_periods: int = 2) -> TimeDomainResult:
+                      record_periods: int = RECORD_PERIODS) -> TimeDomainResult:
     """Run the train of *case* over *travel* [m] of track from rest and record the last
     *record_periods* periods of its varying load (or of 0.05 s each if it has none).
 
