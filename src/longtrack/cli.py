@@ -24,7 +24,7 @@ from longtrack.core.model import (
 )
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import stress_utilisation
-from longtrack.core.solution import MAX_TOLERANCE
+from longtrack.core.solution import MAX_TOLERANCE, SUMMARY_FIELDS
 from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK, CaseStatusError
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
@@ -82,9 +82,7 @@ _MAY_BE_ZERO = {"speed_kmh", "c", "c_loaded", "theta0", "dtheta"}
 
 
 #: The summary's keys in the JSON of ``solve``: (name, unit suffix).
-_SUMMARY_KEYS = (("u_static_max", "m"), ("u_dyn_amp_max", "m"), ("u_total_max", "m"),
-                 ("xi_at_max", "m"), ("N_static_max", "N"), ("N_total_max", "N"),
-                 ("xi_at_N_max", "m"), ("N_tension_max", "N"), ("N_compression_max", "N"))
+_SUMMARY_KEYS = tuple((name, unit) for name, (unit, _) in SUMMARY_FIELDS.items())
 
 
 def _strict(value):
