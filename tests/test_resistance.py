@@ -136,3 +136,18 @@ def test_frozen_or_slab_track_is_stiffer_and_holds_sw2_braking_elastically():
     assert np.max(np.abs(frozen.displacement)) == pytest.approx(35e3 / 1.2e8, rel=1e-3)
     ballast = bilinear_steady_state(**common, unloaded=CODE_RESISTANCE["ballast_unloaded"])
     assert ballast.residual_creep > 0.1
+
+
+def test_a_row_without_numbers_is_not_known_to_stay_elastic():
+    """A supercritical row has no numbers: its beyond_elastic_limit is null (unknown), not
+    False (it said the track stayed within the limit); the ok row beside it is known."""
+    from longtrack.core.resistance import code_checks
+
+    columns = {"A": np.full(2, 0.015374), "u_total_max": np.array([0.003, np.nan]),
+               "elastic_limit": np.full(2, 0.002), "N_total_max": np.array([1e5, np.nan]),
+               "N_compression_max": np.array([1e5, np.nan]),
+               "N_tension_max": np.array([0.0, np.nan])}
+    checks = code_checks(columns, np.array([True, False]))
+    assert bool(checks["beyond_elastic_limit"][0]) is True
+    assert checks["beyond_elastic_limit"].isna().tolist() == [False, True]
+    assert np.isnan(checks["rail_stress_max"][1]) and np.isnan(checks["stress_utilisation"][1])

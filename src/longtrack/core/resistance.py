@@ -159,12 +159,17 @@ CHECK_FIELDS = {
 def code_checks(columns, ok) -> dict:
     """The :data:`CHECK_FIELDS` of study rows from their summary columns (u_total_max,
     N_total_max, N_tension_max, N_compression_max [m, N]), the rail area A [m²] and the
-    elastic limit u₀ [m]; rows not *ok* get False and NaN."""
+    elastic limit u₀ [m]; rows not *ok* get NaN, and an unknown (null) beyond_elastic_limit:
+    a row without numbers is not known to stay within the limit."""
+    import pandas as pd
+
     area = np.asarray(columns["A"], dtype=float)
     beyond = np.asarray(columns["u_total_max"], dtype=float) > np.asarray(
         columns["elastic_limit"], dtype=float)
+    known = pd.array(beyond, dtype="boolean")
+    known[~np.asarray(ok, dtype=bool)] = pd.NA
     return {
-        "beyond_elastic_limit": np.where(ok, beyond, False),
+        "beyond_elastic_limit": known,
         "rail_stress_max": np.where(ok, np.asarray(columns["N_total_max"]) / area, np.nan),
         "stress_utilisation": np.where(ok, stress_utilisation(
             np.asarray(columns["N_compression_max"]), np.asarray(columns["N_tension_max"]),
