@@ -127,12 +127,13 @@ def test_command_line_bilinear_constant_load(capsys):
     assert result["residual_creep_m"] == pytest.approx(state.residual_creep, rel=1e-9)
     assert result["beyond_elastic_limit"] is True and result["status"] == "ok"
     # A varying load goes to the time domain: elastic at the paper's case (1.8 mm < 2 mm), so
-    # the linear closed form's peak.
-    assert main(["solve", "--foundation", "bilinear", "--travel", "50", "--json"]) == 0
+    # the linear closed form's peak, and no slip left behind.  (The travel must exceed the
+    # train's length + 300 m, as in a study.)
+    assert main(["solve", "--foundation", "bilinear", "--travel", "500", "--json"]) == 0
     timed = json.loads(capsys.readouterr().out)
     assert main(["solve", "--json"]) == 0
     linear = json.loads(capsys.readouterr().out)
-    assert timed["method"] == "time domain" and timed["residual_creep_m"] is None
+    assert timed["method"] == "time domain" and timed["residual_creep_m"] == 0.0
     assert timed["u_total_max_m"] == pytest.approx(linear["u_total_max_m"], rel=5e-3)
     assert main(["solve", "--foundation", "bilinear", "--load", "distributed_phased"]) == 2
     assert ("--load distributed_phased: solver 'nonlinear' takes the load uniform, axles, "
