@@ -30,7 +30,7 @@ from longtrack.solvers.paper import PaperSolver
 from longtrack.solvers.series import NoDecayError
 from longtrack.solvers.spectral import SpectralSolver
 
-__all__ = ["SOLVERS", "SupercriticalSpeedError", "ResonanceError", "solve",
+__all__ = ["SOLVERS", "solvers_taking", "SupercriticalSpeedError", "ResonanceError", "solve",
            "solve_case", "summarise_cases"]
 
 
@@ -187,3 +187,9 @@ SOLVERS: Registry[Solver] = Registry("solver", {
     "paper": PaperSolver(),
     "nonlinear": NonlinearSolver(),
 })
+
+
+def solvers_taking(load: str, foundation: str) -> list[str]:
+    """The names of the solvers that take the load model *load* on the foundation *foundation*
+    (:meth:`~longtrack.solvers.base.Solver.refusal` is None), in registry order."""
+    return [name for name, solver in SOLVERS.items() if solver.refusal(load, foundation) is None]

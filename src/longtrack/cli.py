@@ -13,7 +13,7 @@ import sys
 import numpy as np
 
 from longtrack import __version__
-from longtrack.api import SOLVERS, solve_case, summarise_cases
+from longtrack.api import SOLVERS, solve_case, solvers_taking, summarise_cases
 from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.model import (
     MASS_VARIANTS,
@@ -236,8 +236,7 @@ def _solve(args) -> int:
                              f"{' or '.join(with_loaded_stretch())}")
         refusal = SOLVERS[args.solver].refusal(args.load, args.foundation)
         if refusal is not None:
-            able = [name for name, solver in SOLVERS.items()
-                    if solver.refusal(args.load, args.foundation) is None]
+            able = solvers_taking(args.load, args.foundation)
             raise ValueError(f"--{refusal[0]} {getattr(args, refusal[0])}: {refusal[1]}"
                              + (f"; use --solver {' or '.join(able)}" if able else ""))
         cases = _case(args)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from longtrack.api import SOLVERS
+from longtrack.api import SOLVERS, solvers_taking
 from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.parameters import axis_parameters, complete_columns
 from longtrack.core.registry import UnknownNameError
@@ -161,8 +161,7 @@ def check_config(config: dict) -> None:
         for load in map(str, settings["axes"]["load"]):
             refusal = solver.refusal(load, settings["foundation"])
             if refusal is not None:
-                able = [other for other, candidate in SOLVERS.items()
-                        if candidate.refusal(load, settings["foundation"]) is None]
+                able = solvers_taking(load, settings["foundation"])
                 raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
                                   + (f"; use solver: {' or '.join(able)}" if able else ""))
         if "travel" in solver.options:
