@@ -29,7 +29,7 @@ wildcard_constraints:
 
 include: "workflow/rules/studies.smk"
 include: "workflow/rules/figures.smk"
-include: "workflow/rules/irregularity.smk"
+include: "workflow/rules/study_tables.smk"
 include: "workflow/rules/experiments.smk"
 include: "workflow/rules/report.smk"
 
@@ -41,4 +41,4 @@ rule all:
         "results/report/report.pdf",
         expand("results/{study}/summary.parquet", study=DEFAULT_STUDIES),
         expand("results/{study}/profiles.parquet", study=PROFILE_STUDIES),
-        expand(IRREGULARITY_TABLE, name=DEFAULT_IRREGULARITY),
+        DEFAULT_TABLES,

@@ -29,8 +29,8 @@ from common import write_results
 
 import longtrack as lt
 from longtrack.solvers.base import SolverOptions
-from longtrack.studies.checks import prepare_config
 from longtrack.studies.grid import cases_from_frame, solve_row, study_cases
+from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import chunk_count, study_settings, study_size
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -25,13 +25,13 @@ for study, path in zip(params.studies, inputs.summaries, strict=True):
     tables[study] = pd.read_parquet(path)
     metadata = pq.read_schema(path).metadata
     seconds[study] = float(json.loads(metadata.get(b"longtrack.solve_seconds", b"0")))
-irregularity = {}
-for role, path, study_json in zip(params.rms_roles, inputs.irregularity, params.rms_config,
+kind_tables = {}
+for role, path, study_json in zip(params.kind_roles, inputs.kind_tables, params.kind_config,
                                   strict=True):
     problem = summary_problem(path, config_fingerprint(study_json))
     if problem is not None:
         raise SystemExit(f"{path} is {problem}; remove it so that it is computed again")
-    irregularity[role] = pd.read_parquet(path)
+    kind_tables[role] = pd.read_parquet(path)
 time_domain = None
 for path in inputs.time_domain:
     problem = summary_problem(path, config_fingerprint(study_params(config, params.roles["fig2"])))
@@ -51,7 +51,7 @@ figures = {name: (Path(svg), Path(caption).read_text(encoding="utf-8").strip())
 render_report(
     config=config, summaries={study: tables[study] for study in params.listed},
     roles={role: tables[study] for role, study in params.roles.items()},
-    irregularity=irregularity, time_domain=time_domain, experiments=experiments,
+    kind_tables=kind_tables, time_domain=time_domain, experiments=experiments,
     seconds={study: seconds[study] for study in params.listed}, figures=figures,
     template=Path(inputs.template), css=Path(inputs.css),
     html_path=Path(snakemake.output.html), pdf_path=Path(snakemake.output.pdf),  # noqa: F821

@@ -2,7 +2,7 @@
 
 Each class of mistake goes through the same two steps as the Snakefile: the JSON schema
 (longtrack.studies.config.check_values, snakemake.utils.validate with its defaults, and
-longtrack.studies.checks.check_config)."""
+longtrack.studies.kinds.check_config)."""
 
 import copy
 import re
@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 import yaml
 
-from longtrack.studies.checks import prepare_config
 from longtrack.studies.config import ConfigError, axis_values
+from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings, study_size
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -142,7 +142,7 @@ SEMANTIC_MISTAKES = [
      "studies.axles_phased.load: solver 'paper' takes a load in phase along the train, not "
      "'axles_phased'; use closed or spectral"),
     ("rms role bound to a missing study", ("report",), {"rms": "nosuch"},
-     "report.rms: no irregularity study named 'nosuch'"),
+     "report.rms: no study named 'nosuch'; irregularity: rms"),
 ]
 
 
@@ -209,8 +209,8 @@ def test_a_jobs_params_hold_everything_its_settings_read():
     read that the params left out would fail (KeyError), not default silently."""
     import json
 
-    from longtrack.studies.irregularity import irregularity_settings
-    from longtrack.workflow import irregularity_params, study_params
+    from longtrack.studies.kinds import STUDY_KINDS, table_kinds
+    from longtrack.workflow import kind_params, study_params
 
     config = checked(BASE)
     config["strict"] = True  # a value only .get() reads: it must travel in the params too
@@ -223,9 +223,12 @@ def test_a_jobs_params_hold_everything_its_settings_read():
         assert given == whole, name
         assert given_axes.keys() == whole_axes.keys()
         assert all(np.array_equal(given_axes[key], whole_axes[key]) for key in whole_axes)
-    for name in config["irregularity"]:
-        assert irregularity_settings(json.loads(irregularity_params(config, name)), name) \
-            == irregularity_settings(config, name), name
+    assert table_kinds() == ["irregularity"]
+    for kind in table_kinds():
+        settings = STUDY_KINDS[kind].settings
+        for name in config[kind]:
+            assert settings(json.loads(kind_params(config, kind, name)), name) \
+                == settings(config, name), (kind, name)
     params = json.loads(study_params(config, "fig2"))
     assert "fig2_bilinear" not in params and "irregularity" not in params
     assert "report" not in params

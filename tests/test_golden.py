@@ -28,8 +28,8 @@ import numpy as np
 import pytest
 import yaml
 
-from longtrack.studies.checks import prepare_config
 from longtrack.studies.grid import profiles_table, solve_range
+from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -19,9 +19,9 @@ import longtrack.solvers.series as series
 from longtrack.cli import main
 from longtrack.core.cases import Cases
 from longtrack.solvers.spectral import ESTIMATES
-from longtrack.studies.checks import prepare_config
 from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import profiles_table, solve_range, study_columns
+from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings
 from longtrack.studies.tables import chunk_problem, merge_study, write_chunk, write_parquet
 

@@ -21,9 +21,9 @@ from longtrack.solvers.base import SolverOptions
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.segmented import segmented_evaluator
-from longtrack.studies.checks import prepare_config
 from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import solve_range, study_units
+from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings
 
 SCHEMA = ROOT / "config" / "schema.yaml"

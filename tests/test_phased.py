@@ -149,8 +149,8 @@ def test_load_is_a_study_axis():
 
     import yaml
 
-    from longtrack.studies.checks import prepare_config
     from longtrack.studies.grid import solve_range
+    from longtrack.studies.kinds import prepare_config
     from longtrack.studies.settings import study_settings
 
     root = Path(__file__).resolve().parents[1]

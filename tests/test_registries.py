@@ -20,9 +20,9 @@ from longtrack.core.registry import Registry, UnknownNameError
 from longtrack.report.figures import FIGURES, FigureInput, FigureSpec, draw
 from longtrack.solvers.base import SingleCase, Solver
 from longtrack.solvers.closed import summarise_closed
-from longtrack.studies.checks import prepare_config
 from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import study_cases, study_units
+from longtrack.studies.kinds import prepare_config
 from longtrack.studies.roles import ROLES, bind_roles
 from longtrack.studies.settings import study_settings
 from longtrack.studies.tables import merge_study, write_chunk
@@ -273,3 +273,162 @@ def test_a_toy_experiment_is_made_and_wired_by_registration_alone():
         assert params["train"] == config["train"] and "irregularity" not in params
     finally:
         EXPERIMENTS.unregister("toy")
+
+
+TOY_KIND = '''
+"""A toy study kind: the closed form's constant-load maximum over speed, one job per study."""
+import numpy as np
+import pandas as pd
+
+from longtrack.api import summarise_cases
+from longtrack.core.parameters import cases_from_columns, complete_columns
+from longtrack.studies.config import ConfigError
+from longtrack.studies.kinds import STUDY_KINDS, StudyKind
+from longtrack.studies.settings import SHARED_SECTIONS, base_settings
+
+
+def settings(config, name):
+    study = config["constant_load"][name]
+    return {**base_settings(config, study), "speed_kmh": list(study["speed_kmh"])}
+
+
+def check(config, name):
+    if min(config["constant_load"][name]["speed_kmh"]) < 0:
+        raise ConfigError(f"constant_load.{name}.speed_kmh: every speed must be >= 0 km/h")
+
+
+def table(settings):
+    columns = complete_columns({
+        "speed_kmh": np.array(settings["speed_kmh"], dtype=float),
+        "k": np.full(len(settings["speed_kmh"]), 6e6),
+        "c": np.full(len(settings["speed_kmh"]), 9033.0),
+        "mass_variant": np.array(["rails_only"] * len(settings["speed_kmh"])),
+        "load": np.array(["uniform"] * len(settings["speed_kmh"])),
+        "Ls": np.ones(len(settings["speed_kmh"]))}, settings)
+    summary = summarise_cases(cases_from_columns(columns))
+    return pd.DataFrame({"v_m_s": columns["v_m_s"], "u_static_max": summary["u_static_max"],
+                         "status": summary["status"]})
+
+
+STUDY_KINDS.register("constant_load", StudyKind(
+    "toy: the constant load's maximum over speed", settings, check, SHARED_SECTIONS,
+    {"constant": "toy"}, lambda settings: {"v_m_s": "m/s", "u_static_max": "m", "status": "-"},
+    table=table, mem_mb=500, runtime_min=5))
+'''
+
+
+def test_a_toy_study_kind_is_checked_made_and_built_by_registration_alone(tmp_path):
+    """A kind is a module with its settings, check and table, one row of STUDY_KINDS
+    (studies/kinds.py) and its section of config/schema.yaml: then the config check runs its
+    check, ``rule all`` builds its default studies through the rule ``study_table`` with the
+    kind's resources, and its table carries the kind's units.  (Here the module registers its
+    own row, and a ``sitecustomize`` loads it into Snakemake and the job: the stand-in for the
+    row in kinds.py.)"""
+    import os
+
+    import pyarrow.parquet as pq
+    from test_workflow import SNAKEMAKE, copy_workflow
+
+    copy_workflow(tmp_path)
+    toy = tmp_path / "toy"
+    toy.mkdir()
+    (toy / "toy_kind.py").write_text(TOY_KIND)
+    (toy / "sitecustomize.py").write_text("import toy_kind  # noqa: F401\n")
+    schema_path = tmp_path / "config" / "schema.yaml"
+    schema = yaml.safe_load(schema_path.read_text())
+    schema["properties"]["constant_load"] = {
+        "type": "object", "default": {}, "additionalProperties": {
+            "type": "object", "properties": {"speed_kmh": {"type": "array"},
+                                             "default": {"type": "boolean", "default": True}}}}
+    schema_path.write_text(yaml.safe_dump(schema, allow_unicode=True))
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["studies"] = {"fig1": config["studies"]["fig1"]}
+    config["irregularity"] = {}
+    config["constant_load"] = {"mine": {"speed_kmh": [0, 100, 200]},
+                               "spare": {"speed_kmh": [50], "default": False}}
+    config_path = tmp_path / "config" / "config.yaml"
+    environment = {**os.environ, "PYTHONPATH": str(toy)}
+
+    def run(*args):
+        return subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=tmp_path,
+                              capture_output=True, text=True, env=environment)
+
+    config["constant_load"]["mine"]["speed_kmh"] = [-10]
+    config_path.write_text(yaml.safe_dump(config))
+    refused = run("-n")
+    assert refused.returncode != 0
+    assert "constant_load.mine.speed_kmh: every speed must be >= 0 km/h" in (refused.stdout
+                                                                             + refused.stderr)
+    config["constant_load"]["mine"]["speed_kmh"] = [0, 100, 200]
+    config_path.write_text(yaml.safe_dump(config))
+    planned = run("-n")
+    assert planned.returncode == 0, planned.stderr[-3000:]
+    blocks = [block for block in planned.stdout.split("rule ")[1:]
+              if block.startswith("study_table:")]
+    assert len(blocks) == 1  # rule all builds the default study only, not `spare`
+    assert "output: results/constant_load/mine.parquet" in blocks[0]
+    assert "runtime=5, mem_mb=500" in blocks[0]  # the kind's resources
+    made = run("results/constant_load/mine.parquet")
+    assert made.returncode == 0, made.stderr[-3000:]
+    path = tmp_path / "results" / "constant_load" / "mine.parquet"
+    table = pd.read_parquet(path)
+    direct = lt.summarise_cases(lt.Cases.from_model(
+        lt.Track(2.1e11, 0.015374, 120.0, 6e6, 9033.0), lt.PAPER_TRAIN,
+        np.array([0, 100, 200]) / 3.6, lt.Imperfection(1.0, 10e-6, 1.2e9, 0.2)))
+    assert np.array_equal(table["u_static_max"].to_numpy(), direct["u_static_max"])
+    assert list(table["status"]) == list(direct["status"])
+    assert pq.read_schema(path).field("u_static_max").metadata[b"unit"] == b"m"
+
+
+def test_a_toy_foundation_runs_through_a_study_and_the_cli_by_registration_alone(
+        monkeypatch, tmp_path, capsys):
+    """One row of FOUNDATIONS (core/foundations.py) and its name among the foundations of a
+    solver that solves it (solvers/closed.py; config/schema.yaml lists the names): a study and
+    ``longtrack solve`` take it, its numbers are those of the same fields on loaded_unloaded,
+    its case ids its own, and a solver that does not take it is refused by name."""
+    import json
+
+    from longtrack.cli import main
+    from longtrack.core.foundations import FOUNDATIONS, FoundationModel
+    from longtrack.solvers.closed import ClosedSolver
+
+    FOUNDATIONS.register("stiff_under_train", FoundationModel(
+        "toy: a stiffer track under the train", loaded_stretch=True))
+    monkeypatch.setattr(ClosedSolver, "foundations",
+                        (*ClosedSolver.foundations, "stiff_under_train"))
+    try:
+        rows = {}
+        for foundation in ("stiff_under_train", "loaded_unloaded"):
+            config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+            config["studies"] = {"mine": {
+                "speed_kmh": [60, 160], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                "Ls_m": [0.75], "mass": ["rails_only"], "foundation": foundation,
+                "loaded_track": {"k_kN_m2": 30000}}}
+            config["report"] = {"fig2": "mine"}
+            prepare_config(config, SCHEMA)
+            write_chunk(study_settings(config, "mine"), 0, "mine", "fingerprint",
+                        tmp_path / f"{foundation}.parquet")
+            rows[foundation] = pd.read_parquet(tmp_path / f"{foundation}.parquet")
+        config["studies"]["mine"].update(foundation="stiff_under_train", solver="spectral")
+        with pytest.raises(ConfigError, match="solver 'spectral' cannot solve the "
+                                              "'stiff_under_train' foundation.*use solver: "
+                                              "closed"):
+            prepare_config(config, SCHEMA)
+        printed = {}
+        for foundation in ("stiff_under_train", "loaded_unloaded"):
+            assert main(["solve", "--foundation", foundation, "--k-loaded", "3e7",
+                         "--json"]) == 0
+            printed[foundation] = json.loads(capsys.readouterr().out)
+    finally:
+        FOUNDATIONS.unregister("stiff_under_train")
+    toy, twin = rows["stiff_under_train"], rows["loaded_unloaded"]
+    uniform = lt.summarise_cases(lt.Cases.from_model(
+        lt.Track(2.1e11, 0.015374, 120.0, 6e6, 9033.0), lt.PAPER_TRAIN, np.array([60]) / 3.6,
+        lt.Imperfection(0.75, 10e-6, 1.2e9, 0.2)))
+    assert np.array_equal(toy["u_total_max"], twin["u_total_max"])
+    assert toy["u_total_max"].iloc[0] < 0.9 * uniform["u_total_max"][0]  # k_L = 5 k: stiffer
+    assert not set(toy["case_id"]) & set(twin["case_id"])
+    assert printed["stiff_under_train"]["foundation"] == "stiff_under_train"
+    assert printed["stiff_under_train"]["u_total_max_m"] == printed["loaded_unloaded"][
+        "u_total_max_m"]
+

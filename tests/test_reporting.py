@@ -8,7 +8,7 @@ from test_workflow import ROOT
 
 from longtrack.report.analysis import critical_speed_table, peak_crossings, peak_outcome
 from longtrack.report.claims import claims
-from longtrack.studies.checks import prepare_config
+from longtrack.studies.kinds import prepare_config
 
 CONFIG = prepare_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
                         ROOT / "config" / "schema.yaml")

@@ -101,8 +101,8 @@ def test_study_rows_carry_the_code_checks():
 
     import yaml
 
-    from longtrack.studies.checks import prepare_config
     from longtrack.studies.grid import solve_range
+    from longtrack.studies.kinds import prepare_config
     from longtrack.studies.settings import study_settings
     root = Path(__file__).resolve().parents[1]
     config = yaml.safe_load((root / "config" / "config.yaml").read_text())

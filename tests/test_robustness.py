@@ -18,9 +18,9 @@ from test_workflow import ROOT, copy_workflow
 
 import longtrack as lt
 import longtrack.solvers.series as series
-import longtrack.studies.checks as configuration
 import longtrack.studies.grid as grid
 from longtrack.core.cases import Cases
+from longtrack.studies import kinds as configuration
 from longtrack.studies.config import ConfigError
 from longtrack.studies.settings import study_settings
 

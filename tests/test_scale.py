@@ -18,8 +18,8 @@ import yaml
 from test_workflow import ROOT, copy_workflow
 
 import longtrack as lt
-from longtrack.studies.checks import prepare_config
 from longtrack.studies.grid import solve_chunk, solve_row
+from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings
 
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())

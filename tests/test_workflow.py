@@ -267,7 +267,7 @@ def test_an_edit_outside_the_studies_reruns_no_study_chunk(small_run, tmp_path, 
         expected = {"fig2_bilinear", "report", "all"}
     elif edit == "irregularity":
         config["irregularity"]["rms"]["speed_kmh"] = [60, 200]
-        expected = {"irregularity", "report", "all"}
+        expected = {"study_table", "report", "all"}
     else:
         template = directory / "report" / "report.html.j2"
         template.write_text(template.read_text() + "\n")

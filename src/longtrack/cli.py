@@ -155,7 +155,7 @@ def build_parser() -> argparse.ArgumentParser:
     add("--solver", choices=SOLVERS.names(), default=None,
         help="method: " + "; ".join(f"{name}: {solver.description}"
                                     for name, solver in SOLVERS.items())
-             + " (closed; nonlinear for --foundation bilinear)")
+             + " (default: closed, or the first that takes the load and foundation)")
     add("--tol", type=_number(0.0, inclusive=False), default=1e-4,
         help="relative tolerance, spectral (1e-4)")
     add("--paper-mode", action="store_true",
@@ -218,8 +218,9 @@ def _case(args):
 
 def _solve(args) -> int:
     try:
-        if args.solver is None:
-            args.solver = "nonlinear" if args.foundation == "bilinear" else "closed"
+        if args.solver is None:  # the closed form where it applies, else one that does
+            able = solvers_taking(args.load, args.foundation)
+            args.solver = "closed" if "closed" in able or not able else able[0]
         if not args.tol < MAX_TOLERANCE:
             raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
         if args.paper_mode and "discretisation" not in SOLVERS[args.solver].options:

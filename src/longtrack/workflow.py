@@ -18,11 +18,12 @@ from pathlib import Path
 
 from longtrack.report.figures import FIGURES
 from longtrack.studies.experiments import EXPERIMENTS
-from longtrack.studies.settings import SHARED_SECTIONS, STUDY_SECTIONS
+from longtrack.studies.kinds import GRID, STUDY_KINDS
+from longtrack.studies.settings import STUDY_SECTIONS
 
 __all__ = ["table_path", "study_params", "figure_inputs", "drawable_figures",
-           "script_modules", "irregularity_params", "CONVERGENCE_TABLE", "CANCELLATION_TABLE",
-           "IRREGULARITY_TABLE", "EXPERIMENT_TABLE", "experiment_inputs",
+           "script_modules", "kind_params", "CONVERGENCE_TABLE", "CANCELLATION_TABLE",
+           "EXPERIMENT_TABLE", "experiment_inputs",
            "experiment_params"]
 
 #: The convergence errors of the study bound to the figure input's role.
@@ -34,8 +35,6 @@ _PACKAGE = Path(__file__).resolve().parent
 CANCELLATION_TABLE = "results/cancellation/map.parquet"
 #: The table of an experiment of :data:`~longtrack.studies.experiments.EXPERIMENTS`.
 EXPERIMENT_TABLE = "results/experiments/{name}.parquet"
-#: The RMS table of an ``irregularity:`` study.
-IRREGULARITY_TABLE = "results/irregularity/{name}.parquet"
 
 
 def table_path(kind: str, study: str) -> str:
@@ -51,24 +50,20 @@ def table_path(kind: str, study: str) -> str:
     return f"results/{study}/{kind}.parquet"
 
 
-def _params(config: Mapping, sections, kind: str, name: str) -> str:
-    """Canonical JSON of the config *sections* and study *name* of config key *kind*, without
-    its ``default`` flag."""
-    study = {key: value for key, value in config[kind][name].items() if key != "default"}
-    rest = {section: config[section] for section in sections if section in config}
-    return json.dumps({**rest, kind: {name: study}}, sort_keys=True)
+def kind_params(config: Mapping, key: str, name: str) -> str:
+    """Canonical JSON of what decides the numbers of study *name* of kind *key*
+    (:data:`~longtrack.studies.kinds.STUDY_KINDS`): the config sections its settings read and
+    the study itself, without its ``default`` flag."""
+    study = {item: value for item, value in config[key][name].items() if item != "default"}
+    rest = {section: config[section] for section in STUDY_KINDS[key].sections
+            if section in config}
+    return json.dumps({**rest, key: {name: study}}, sort_keys=True)
 
 
 def study_params(config: Mapping, name: str) -> str:
-    """Canonical JSON of what decides study *name*'s numbers: the sections the settings read
-    (:data:`~longtrack.studies.settings.STUDY_SECTIONS`) and the study itself."""
-    return _params(config, STUDY_SECTIONS, "studies", name)
-
-
-def irregularity_params(config: Mapping, name: str) -> str:
-    """Canonical JSON of what decides the ``irregularity:`` study *name*'s numbers: the shared
-    sections (:data:`~longtrack.studies.settings.SHARED_SECTIONS`) and the study itself."""
-    return _params(config, SHARED_SECTIONS, "irregularity", name)
+    """Canonical JSON of what decides parameter study *name*'s numbers (:func:`kind_params`:
+    the sections of :data:`~longtrack.studies.settings.STUDY_SECTIONS` and the study)."""
+    return kind_params(config, GRID, name)
 
 
 def experiment_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str]:

@@ -2,19 +2,25 @@ import json
 from pathlib import Path
 
 from longtrack.report.figures import FIGURES
-from longtrack.studies.checks import check_config
 from longtrack.studies.config import complete_config
 from longtrack.studies.experiments import made_experiments
-from longtrack.studies.roles import bind_irregularity_roles, bind_roles
+from longtrack.studies.kinds import (
+    STUDY_KINDS,
+    bind_kind_roles,
+    check_config,
+    default_names,
+    kind_table,
+    table_kinds,
+)
+from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import chunk_count, default_studies, study_settings
 from longtrack.workflow import (
     EXPERIMENT_TABLE,
-    IRREGULARITY_TABLE,
     drawable_figures,
     experiment_inputs,
     experiment_params,
     figure_inputs,
-    irregularity_params,
+    kind_params,
     script_modules,
     study_params,
 )
@@ -36,12 +42,17 @@ FIGURES_DRAWN = drawable_figures(ROLES)
 EXPERIMENTS_MADE = made_experiments(ROLES)
 # Studies the report reads: the default ones and every one bound to a role.
 REPORTED = list(dict.fromkeys([*DEFAULT_STUDIES, *ROLES.values()]))
-# Irregularity (RMS) studies: those rule all builds, and role -> study for the report.
-IRREGULARITY_STUDIES = list(config.get("irregularity") or {})
-DEFAULT_IRREGULARITY = [
-    name for name, study in (config.get("irregularity") or {}).items() if study["default"]
+# The study kinds made in one job per study (irregularity, ...): kind -> its studies, the
+# tables rule all builds, and (kind, role, study) for the report.
+TABLE_STUDIES = {kind: list(config.get(kind) or {}) for kind in table_kinds()}
+KIND_TABLE = "results/{kind}/{name}.parquet"
+DEFAULT_TABLES = [
+    kind_table(kind, name) for kind in TABLE_STUDIES for name in default_names(config, kind)
 ]
-RMS_ROLES = bind_irregularity_roles(config)
+KIND_ROLES = [
+    (kind, role, name) for kind in TABLE_STUDIES
+    for role, name in bind_kind_roles(config, kind).items()
+]
 
 
 def library(script):

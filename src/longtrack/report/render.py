@@ -72,20 +72,20 @@ def _data_uri(path: Path) -> str:
 
 def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                    roles: dict[str, pd.DataFrame], seconds: dict[str, float],
-                   irregularity: dict[str, pd.DataFrame] | None = None,
+                   kind_tables: dict[str, pd.DataFrame] | None = None,
                    time_domain: pd.DataFrame | None = None,
                    experiments: dict[str, pd.DataFrame] | None = None) -> dict:
     """Everything the template shows but the figures: tables by role, claims, study table.
 
     *summaries* are the summary tables of the listed studies (by study name), *roles* the
-    tables of the studies bound to the report's roles (by role), *irregularity* the RMS tables
-    of the irregularity studies bound to their roles
-    (:data:`longtrack.studies.roles.IRREGULARITY_ROLES`),
+    tables of the studies bound to the report's roles (by role), *kind_tables* the tables of
+    the studies of the other kinds (:data:`longtrack.studies.kinds.STUDY_KINDS`: the
+    ``irregularity:`` study's RMS table, role ``rms``) bound to their roles,
     *time_domain* the Fig. 2 peak cases on the bilinear track
     (:func:`longtrack.studies.fig2_bilinear.fig2_on_bilinear`), *experiments* the tables of
     the experiments (:data:`longtrack.studies.experiments.EXPERIMENTS`) by name.
     """
-    irregularity = irregularity or {}
+    kind_tables = kind_tables or {}
     experiments = experiments or {}
     readers = {**roles, **experiments}
     return {
@@ -100,11 +100,11 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                     if "fig2_bounds" in roles else None),
         "studies": study_table(summaries, seconds),
         "failed": failed_cases(summaries),
-        "claims": claims(config, {**readers, **irregularity}),
+        "claims": claims(config, {**readers, **kind_tables}),
         "total_seconds": sum(seconds.values()),
         "statuses": STATUSES,
         "phased": (phased_peaks(roles) if {"fig2", "axles_phased"} <= roles.keys() else None),
-        "rms": rms_tables(irregularity["rms"]) if "rms" in irregularity else None,
+        "rms": rms_tables(kind_tables["rms"]) if "rms" in kind_tables else None,
         "elastic": elastic_range(summaries),
         "loaded_unloaded": (loaded_unloaded_peaks(roles)
                             if {"fig2", "loaded_unloaded"} <= roles.keys() else None),
@@ -116,7 +116,7 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                                 if "code_load_cases_bilinear" in experiments else None),
         "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None
                           else None),
-        "rms_summary": rms_summary(irregularity["rms"]) if "rms" in irregularity else None,
+        "rms_summary": rms_summary(kind_tables["rms"]) if "rms" in kind_tables else None,
     }
 
 
@@ -124,7 +124,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                   roles: dict[str, pd.DataFrame], seconds: dict[str, float],
                   figures: dict[str, tuple[Path, str]], template: Path, css: Path,
                   html_path: Path, pdf_path: Path, built: str,
-                  irregularity: dict[str, pd.DataFrame] | None = None,
+                  kind_tables: dict[str, pd.DataFrame] | None = None,
                   time_domain: pd.DataFrame | None = None,
                   experiments: dict[str, pd.DataFrame] | None = None) -> None:
     """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint; both
@@ -137,7 +137,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
 
     context = {
         **report_context(config=config, summaries=summaries, roles=roles, seconds=seconds,
-                         irregularity=irregularity, time_domain=time_domain,
+                         kind_tables=kind_tables, time_domain=time_domain,
                          experiments=experiments),
         "config_yaml": yaml.safe_dump(config, sort_keys=False, allow_unicode=True,
                                       default_flow_style=None, width=95),

@@ -1,15 +1,15 @@
-"""Checks of a whole config before any job runs: the schema (with its defaults), then what the
-schema cannot say (ranges, registered names, sizes, roles), each mistake one message naming its
-key path.  The Snakefile and :func:`prepare_config` run the same steps.
+"""Checks of one study the schema cannot make (ranges, registered names, sizes), each mistake one
+message naming its key path: :func:`check_study` for a parameter study (``studies:``),
+:func:`check_irregularity` for an ``irregularity:`` study.  The whole config's checks (every
+kind, names, roles) are :func:`longtrack.studies.kinds.check_config`.
 
-Kept apart from :mod:`longtrack.studies` so that the solver's jobs do not depend on the modules
-only the checks read (the irregularity study's, for one).
+Kept apart from the settings so that the solver's jobs do not depend on the modules only the
+checks read (the irregularity study's, for one).
 """
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
@@ -22,31 +22,13 @@ from longtrack.loads.models import LOADS
 from longtrack.solvers.nonlinear import travel_problem
 from longtrack.studies.config import (
     MAX_NAME_LENGTH,
-    RESERVED_NAMES,
     ConfigError,
     axis_values,
-    check_values,
-    complete_config,
 )
 from longtrack.studies.irregularity import irregularity_settings
-from longtrack.studies.roles import bind_irregularity_roles, bind_roles
 from longtrack.studies.settings import study_load, study_settings, study_size
 
-__all__ = ["prepare_config", "check_config", "check_irregularity", "MAX_RMS_CASES"]
-
-
-def prepare_config(config: dict, schema: str | Path) -> dict:
-    """A config as the workflow sees it, in place: its values checked (:func:`check_values`),
-    validated against *schema* with its defaults filled in (``snakemake.utils.validate``, as
-    the Snakefile does), the paper's values completed, and checked (:func:`check_config`).
-    Returns *config*."""
-    from snakemake.utils import validate
-
-    check_values(config, schema)
-    validate(config, str(schema))
-    complete_config(config)
-    check_config(config)
-    return config
+__all__ = ["check_study", "check_irregularity", "check_name", "MAX_RMS_CASES"]
 
 
 #: Most RMS cases (speed × track × load × band) of one irregularity study: it runs as one job.
@@ -57,8 +39,6 @@ def check_irregularity(config: dict, name: str) -> None:
     """Checks of the ``irregularity:`` study *name* the schema cannot make (names, band,
     size, loads that meet the profile at their own phase); raises :class:`ConfigError`."""
     where = f"irregularity.{name}"
-    if name in RESERVED_NAMES or len(name) > MAX_NAME_LENGTH:
-        raise ConfigError(f"{where}: a study may not be named {name[:MAX_NAME_LENGTH]!r}")
     settings = irregularity_settings(config, name)
     axes = settings["axes"]
     for variant in axes["mass"]:
@@ -121,65 +101,60 @@ def _check_travel(settings: dict, name: str) -> None:
                           f"solver.time_domain.travel_m): {problem}")
 
 
-def check_config(config: dict) -> None:
-    """Checks the schema cannot make: axis ranges, mass variant names, the registered solver,
-    load and foundation names (and that the load fits the train), the report's roles.  Raises
-    :class:`ConfigError` naming the key path.  (Every axis has at least one value, so every
-    study has cases; physics out of range, such as a period shorter than the train, is a
-    per-case status, not a config error.)"""
-    for name in config["studies"]:
-        if name in RESERVED_NAMES or len(name) > MAX_NAME_LENGTH:
+def check_name(key: str, name: str, reserved: tuple[str, ...]) -> None:
+    """Study *name* of config section *key* is not one of the *reserved* names (folders of
+    ``results/`` the pipeline keeps for itself) and not longer than
+    :data:`~longtrack.studies.config.MAX_NAME_LENGTH`."""
+    if name in reserved or len(name) > MAX_NAME_LENGTH:
+        raise ConfigError(
+            f"{key}.{name[:MAX_NAME_LENGTH]}: a study may not be named "
+            + (f"{name!r}: results/{name}/ is the pipeline's own (reserved: "
+               f"{', '.join(reserved)})" if name in reserved
+               else f"with more than {MAX_NAME_LENGTH} characters"))
+
+
+def check_study(config: dict, name: str) -> None:
+    """Checks of parameter study *name* the schema cannot make: axis ranges, mass variant
+    names, the registered solver, load and foundation names (and that the load fits the
+    train).  Raises :class:`ConfigError` naming the key path.  (Every axis has at least one
+    value, so every study has cases; physics out of range, such as a period shorter than the
+    train, is a per-case status, not a config error.)"""
+    settings = study_settings(config, name)
+    known = settings["mass_variants_kg_m"]
+    for variant in settings["axes"]["mass"]:
+        if variant not in known:
             raise ConfigError(
-                f"studies.{name[:MAX_NAME_LENGTH]}: a study may not be named "
-                + (f"{name!r}: results/{name}/ is the pipeline's own (reserved: "
-                   f"{', '.join(RESERVED_NAMES)})" if name in RESERVED_NAMES
-                   else f"with more than {MAX_NAME_LENGTH} characters"))
-        settings = study_settings(config, name)
-        known = settings["mass_variants_kg_m"]
-        for variant in settings["axes"]["mass"]:
-            if variant not in known:
-                raise ConfigError(
-                    f"studies.{name}.mass: unknown mass variant {str(variant)!r}; known: "
-                    f"{', '.join(sorted(known))} (define it under mass_variants_kg_m)")
-        _check_size(config, settings, name)
-        _check_finite(settings, name)
-        if settings["profile_xi_m"] is not None:
-            axis_values(settings["profile_xi_m"], "studies", name, "profile_xi_m")
-        for key, registry, names in (("solver", SOLVERS, [settings["solver"]]),
-                                     ("load", LOADS, settings["axes"]["load"]),
-                                     ("foundation", FOUNDATIONS, [settings["foundation"]])):
-            for entry in map(str, names):
-                try:
-                    registry[entry]
-                except UnknownNameError as error:
-                    raise ConfigError(f"studies.{name}.{key}: {error}") from None
-        solver = SOLVERS[settings["solver"]]
-        if settings["loaded_track"] and not FOUNDATIONS[settings["foundation"]].loaded_stretch:
-            raise ConfigError(
-                f"studies.{name}.loaded_track: goes with foundation: "
-                f"{' or '.join(with_loaded_stretch())}, not {settings['foundation']!r}")
-        for load in map(str, settings["axes"]["load"]):
-            refusal = solver.refusal(load, settings["foundation"])
-            if refusal is not None:
-                able = solvers_taking(load, settings["foundation"])
-                raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
-                                  + (f"; use solver: {' or '.join(able)}" if able else ""))
-        if "travel" in solver.options:
-            _check_travel(settings, name)
-        elif "time_domain" in config["studies"][name]:
-            raise ConfigError(f"studies.{name}.time_domain: goes with a solver that runs a "
-                              f"passage (solver: nonlinear), not solver: {solver.name}")
-        _check_axle_positions(settings, f"studies.{name}")
-    for name in config.get("irregularity") or {}:
-        if name in config["studies"]:
-            raise ConfigError(f"irregularity.{name}: a study of studies: has this name; "
-                              "give the irregularity study its own")
-        check_irregularity(config, name)
-    try:
-        bind_roles(config)
-        bind_irregularity_roles(config)
-    except ValueError as error:
-        raise ConfigError(str(error)) from None
+                f"studies.{name}.mass: unknown mass variant {str(variant)!r}; known: "
+                f"{', '.join(sorted(known))} (define it under mass_variants_kg_m)")
+    _check_size(config, settings, name)
+    _check_finite(settings, name)
+    if settings["profile_xi_m"] is not None:
+        axis_values(settings["profile_xi_m"], "studies", name, "profile_xi_m")
+    for key, registry, names in (("solver", SOLVERS, [settings["solver"]]),
+                                 ("load", LOADS, settings["axes"]["load"]),
+                                 ("foundation", FOUNDATIONS, [settings["foundation"]])):
+        for entry in map(str, names):
+            try:
+                registry[entry]
+            except UnknownNameError as error:
+                raise ConfigError(f"studies.{name}.{key}: {error}") from None
+    solver = SOLVERS[settings["solver"]]
+    if settings["loaded_track"] and not FOUNDATIONS[settings["foundation"]].loaded_stretch:
+        raise ConfigError(
+            f"studies.{name}.loaded_track: goes with foundation: "
+            f"{' or '.join(with_loaded_stretch())}, not {settings['foundation']!r}")
+    for load in map(str, settings["axes"]["load"]):
+        refusal = solver.refusal(load, settings["foundation"])
+        if refusal is not None:
+            able = solvers_taking(load, settings["foundation"])
+            raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
+                              + (f"; use solver: {' or '.join(able)}" if able else ""))
+    if "travel" in solver.options:
+        _check_travel(settings, name)
+    elif "time_domain" in config["studies"][name]:
+        raise ConfigError(f"studies.{name}.time_domain: goes with a solver that runs a "
+                          f"passage (solver: nonlinear), not solver: {solver.name}")
+    _check_axle_positions(settings, f"studies.{name}")
 
 
 def _check_size(config: dict, settings: dict, name: str) -> None:

@@ -9,14 +9,14 @@ import numpy as np
 import pandas as pd
 
 from longtrack.core.model import varying_load_amplitude
-from longtrack.core.parameters import cases_from_columns, complete_columns
+from longtrack.core.parameters import cases_from_columns, complete_columns, parameter_units
 from longtrack.irregularity.rms import rms_response
 from longtrack.irregularity.spectra import SPECTRA, band
 from longtrack.loads.models import LOADS
 from longtrack.studies.config import ConfigError, axis_values
 from longtrack.studies.settings import base_settings
 
-__all__ = ["RMS_UNITS", "irregularity_settings", "rms_table"]
+__all__ = ["RMS_UNITS", "IRREGULARITY_ROLES", "irregularity_settings", "rms_table", "rms_units"]
 
 #: Units of the columns of an RMS table that are not case parameters.
 RMS_UNITS = {
@@ -26,6 +26,17 @@ RMS_UNITS = {
     "u_peak": "m", "N_peak": "N", "quadrature_error_estimate": "-",
     "search_error_estimate": "-", "nodes": "-", "status": "-",
 }
+
+
+#: Role → what the report expects of the ``irregularity:`` study bound to it.
+IRREGULARITY_ROLES: dict[str, str] = {
+    "rms": "RMS response to the vertical-profile spectra over speed and band (one track)",
+}
+
+
+def rms_units(settings: dict) -> dict[str, str]:
+    """Units of an RMS table's columns: the case parameters' and :data:`RMS_UNITS`."""
+    return {**parameter_units(), **RMS_UNITS}
 
 
 #: Case-parameter columns that an RMS case does not have (ω and κ run over the band; the

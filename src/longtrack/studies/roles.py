@@ -8,7 +8,7 @@ is bound.
 
 from __future__ import annotations
 
-__all__ = ["ROLES", "IRREGULARITY_ROLES", "bind_roles", "bind_irregularity_roles"]
+__all__ = ["ROLES", "bind_roles", "bind_study_roles"]
 
 #: Role → what the report expects of the study bound to it.
 ROLES: dict[str, str] = {
@@ -27,42 +27,26 @@ ROLES: dict[str, str] = {
 }
 
 
-#: Role → what the report expects of the ``irregularity:`` study bound to it.
-IRREGULARITY_ROLES: dict[str, str] = {
-    "rms": "RMS response to the vertical-profile spectra over speed and band (one track)",
-}
-
-
-def bind_irregularity_roles(config: dict) -> dict[str, str]:
-    """Role → ``irregularity:`` study name for every bound irregularity role of *config*."""
-    studies = config.get("irregularity") or {}
-    explicit = config.get("report") or {}
-    for role in IRREGULARITY_ROLES:
-        if role in explicit and explicit[role] not in studies:
-            raise ValueError(f"report.{role}: no irregularity study named {explicit[role]!r}; "
-                             f"irregularity studies: {', '.join(studies) or 'none'}")
-    return {role: explicit.get(role, role) for role in IRREGULARITY_ROLES
-            if role in explicit or role in studies}
-
-
-def bind_roles(config: dict) -> dict[str, str]:
-    """Role → study name for every bound role of *config*.
+def bind_study_roles(config: dict, key: str, roles) -> dict[str, str]:
+    """Role → study name of config section *key* for every bound role of *roles* (a role the
+    config's ``report:`` names, or one a study of *key* is named after).
 
     Raises
     ------
     ValueError
-        ``report.<role>`` names an unknown role or a study the config does not have.
+        ``report.<role>`` names a study *key* does not have.
     """
-    studies = config.get("studies", {})
+    studies = config.get(key) or {}
     explicit = config.get("report") or {}
-    for role, study in explicit.items():
-        if role in IRREGULARITY_ROLES:
-            continue
-        if role not in ROLES:
-            raise ValueError(f"report.{role}: unknown role {role!r}; known roles: "
-                             f"{', '.join([*ROLES, *IRREGULARITY_ROLES])}")
-        if study not in studies:
-            raise ValueError(f"report.{role}: no study named {study!r}; studies: "
-                             f"{', '.join(studies)}")
-    return {role: explicit.get(role, role) for role in ROLES
+    for role in roles:
+        if role in explicit and explicit[role] not in studies:
+            raise ValueError(f"report.{role}: no study named {explicit[role]!r}; "
+                             f"{key}: {', '.join(studies) or 'none'}")
+    return {role: explicit.get(role, role) for role in roles
             if role in explicit or role in studies}
+
+
+def bind_roles(config: dict) -> dict[str, str]:
+    """Role → parameter study (``studies:``) for every bound role of :data:`ROLES`
+    (:func:`bind_study_roles`)."""
+    return bind_study_roles(config, "studies", ROLES)

@@ -1,0 +1,23 @@
+# The study kinds made by one job per study (longtrack.studies.kinds.STUDY_KINDS, all but the
+# parameter grid): the irregularity (RMS) studies, one table each.
+rule study_table:
+    input:
+        library=library("study_table.py"),
+    output:
+        table=KIND_TABLE,
+    params:
+        config=lambda wildcards: kind_params(config, wildcards.kind, wildcards.name),
+        kind=lambda wildcards: wildcards.kind,
+        study=lambda wildcards: wildcards.name,
+    conda:
+        "../envs/longtrack.yaml"
+    log:
+        "results/{kind}/logs/{name}.log",
+    wildcard_constraints:
+        kind="|".join(TABLE_STUDIES) or "^$",
+        name="|".join(name for names in TABLE_STUDIES.values() for name in names) or "^$",
+    resources:
+        mem_mb=lambda wildcards: STUDY_KINDS[wildcards.kind].mem_mb,
+        runtime=lambda wildcards: STUDY_KINDS[wildcards.kind].runtime_min,
+    script:
+        "../../scripts/study_table.py"
