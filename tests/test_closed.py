@@ -140,3 +140,77 @@ def test_batch_maxima_never_miss_a_peak_over_the_papers_ranges():
         assert summary["u_total_max"][i] >= brute * (1 - 1e-12)
         assert summary["N_total_max"][i] >= force * (1 - 1e-12)
         assert summary["u_total_max"][i] <= brute * (1 + 1e-6)  # 5 mm is close already
+
+
+def _near_equal_peaks(xi, orders):
+    """B(ξ) = (1 + 10⁻³ ξ/100)(1.5 + 0.5 cos kξ), k = 2π/0.7317 rad/m, on 0–100 m: 137 peaks
+    whose heights rise by 10⁻³ from first to last, far less than a grid sampling them at
+    0.5/k spacing loses (up to ≈ 1 %): which grid sample is highest is set by where the grid
+    falls, not by the peaks.  Derivatives by hand."""
+    k = 2 * np.pi / 0.7317
+    ramp, slope = 1 + 1e-5 * xi, 1e-5
+    wave = 1.5 + 0.5 * np.cos(k * xi)
+    d_wave = -0.5 * k * np.sin(k * xi)
+    d2_wave = -0.5 * k**2 * np.cos(k * xi)
+    by_order = {0: ramp * wave, 1: slope * wave + ramp * d_wave,
+                2: 2 * slope * d_wave + ramp * d2_wave, 3: None}
+    return [(np.zeros_like(xi), by_order[q].astype(complex)) for q in orders]
+
+
+def test_the_maximum_is_the_global_one_among_near_equal_peaks(monkeypatch):
+    """Hand-derived: the global maximum of _near_equal_peaks on [0, 100 m] is just past the
+    last crest c = 136·0.7317 m, at c + δ with sin kδ = 2·10⁻⁵/((1 + 10⁻⁵ c)·0.5 k) to first
+    order (δ ≈ 5·10⁻⁷ m; the error of that is of order δ³k⁴, 10⁻¹³).  Found to 1e-12;
+    refining only the three best grid samples (NEAR_MAXIMA = 0) misses it by more than 5e-6."""
+    from longtrack.core import maxima
+
+    k = 2 * np.pi / 0.7317
+    grid = maxima.search_grid(np.zeros(1), np.full(1, 100.0), int(np.ceil(100 * k / 0.5)) + 1)
+    crest = 136 * 0.7317
+    shift = 2e-5 / ((1 + 1e-5 * crest) * 0.5 * k**2)
+    exact = (1 + 1e-5 * (crest + shift)) * (1.5 + 0.5 * np.cos(k * shift))
+    found = maxima.maximise(_near_equal_peaks, grid, static=False)
+    assert found.value[0] == pytest.approx(exact, rel=1e-12)
+    assert found.location[0] == pytest.approx(crest, abs=1e-6)
+    monkeypatch.setattr(maxima, "NEAR_MAXIMA", 0.0)
+    blind = maxima.maximise(_near_equal_peaks, grid, static=False)
+    assert blind.value[0] < exact * (1 - 5e-6)
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
+    """Eight axles at their own phases, random layout, speed and L_s: u_total_max,
+    u_dyn_amp_max and N_total_max within 1e-6 of an independent search (a grid of 200,001
+    points, its 40 best samples each refined by SciPy's bounded Brent search)."""
+    from scipy.optimize import minimize_scalar
+
+    from longtrack.core.cases import prepare
+    from longtrack.loads.models import LOADS
+    from longtrack.solvers.closed import _evaluator
+
+    rng = np.random.default_rng(seed)
+    positions = tuple(np.sort(rng.uniform(-90, 90, 8)))
+    load = LOADS["axles_phased"].build(185.0, positions)
+    cases = lt.Cases.from_model(lt.Track(2.1e11, 0.015374, 120.0, 6e6, 9033.0), lt.PAPER_TRAIN,
+                                np.array([rng.uniform(60, 250) / 3.6]),
+                                lt.Imperfection(rng.uniform(0.3, 1.2), 10e-6, 1.2e9, 0.2))
+    summary = lt.summarise_cases(cases, load=load)
+    prepared = prepare(cases)
+    evaluate = _evaluator(prepared.cases, prepared.static, prepared.dynamic, load)
+    axial = float(cases.axial_stiffness[0])
+    parts = {"u_total_max": (0, lambda a, b: abs(a.real) + abs(b)),
+             "u_dyn_amp_max": (0, lambda a, b: abs(b)),
+             "N_total_max": (1, lambda a, b: axial * (abs(a.real) + abs(b)))}
+    xi = np.linspace(-92.5, 92.5, 200_001)
+    spacing = xi[1] - xi[0]
+    for name, (order, value) in parts.items():
+        def minus(x, order=order, value=value):
+            ((a, b),) = evaluate(np.array([[x]]), (order,))
+            return -float(value(a[0, 0], b[0, 0]))
+
+        ((a, b),) = evaluate(xi[None, :], (order,))
+        sampled = value(a[0], b[0])
+        reference = max(-minimize_scalar(minus, bounds=(x - spacing, x + spacing),
+                                         method="bounded", options={"xatol": 1e-9}).fun
+                        for x in xi[np.argsort(sampled)[-40:]])
+        assert summary[name][0] == pytest.approx(reference, rel=1e-6), name

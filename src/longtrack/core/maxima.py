@@ -19,8 +19,15 @@ __all__ = ["Maximum", "maximise", "search_grid"]
 Evaluator = Callable[[np.ndarray, tuple[int, ...]], list[tuple[np.ndarray, np.ndarray]]]
 
 _NEWTON_STEPS = 4
-#: Local maxima of the grid refined per case.
+#: Local maxima of the grid refined per case, at least.
 _CANDIDATES = 3
+#: Every local maximum of the grid within this fraction of the best grid value is refined too:
+#: a peak sampled at spacing h ≤ 0.5/s (s the largest wavenumber of the functions, the
+#: solvers' search grids) may lie up to (s h)²/8 ≈ 3 % above its best sample, so a lower sample
+#: may hide the global maximum.
+NEAR_MAXIMA = 0.05
+#: Candidates refined together (memory: cases × this many points per evaluation).
+_CANDIDATES_PER_PASS = 32
 
 
 @dataclass(frozen=True)
@@ -99,37 +106,29 @@ def _candidates(f: np.ndarray, count: int) -> np.ndarray:
     return np.where(np.isfinite(np.take_along_axis(ranked, top, axis=1)), top, best)
 
 
-def maximise(
-    evaluate: Evaluator,
-    grid: np.ndarray,
-    *,
-    order: int = 0,
-    static: bool = True,
-    dynamic: bool = True,
-    grid_values: tuple[np.ndarray, np.ndarray] | None = None,
-    signed: np.ndarray | None = None,
-) -> Maximum:
-    """Maximum over ξ of |a⁽ᵠ⁾(ξ)| + |B⁽ᵠ⁾(ξ)| within each row of *grid* (n, p).
+def _near_maxima(f: np.ndarray) -> int:
+    """The most local maxima a row of *f* has within :data:`NEAR_MAXIMA` of its best value (a
+    flat run of equal values counts once)."""
+    padded = np.pad(f, ((0, 0), (1, 1)), constant_values=-np.inf)
+    peaks = (padded[:, 1:-1] > padded[:, :-2]) & (padded[:, 1:-1] >= padded[:, 2:])
+    best = np.max(f, axis=1, keepdims=True)
+    return int(np.max(np.sum(peaks & (f >= best - NEAR_MAXIMA * np.abs(best)), axis=1),
+                      initial=0))
 
-    The grid must resolve the functions (a few points per shortest length scale).  The
-    :data:`_CANDIDATES` highest local maxima of the grid are each refined by Newton steps on
-    f' = 0, kept within their two neighbours and only taken while f is concave, so that a peak
-    the grid undersamples is not lost to a neighbour that merely sampled higher.  The result is
-    never below the best grid value.  *grid_values*, if given, are (a⁽ᵠ⁾, B⁽ᵠ⁾) on the grid
-    already computed (e.g. by an FFT).  *signed* (±1 per case, shape (n,)) maximises
-    signed·a⁽ᵠ⁾ + |B⁽ᵠ⁾| instead: the largest value of a⁽ᵠ⁾ + Re(B⁽ᵠ⁾e^{iωt}) of that sign.
-    """
-    if grid_values is None:
-        (grid_values,) = evaluate(grid, (order,))
-    if signed is not None:
-        signed = np.asarray(signed, dtype=float)[:, None]
-    f = _value(*grid_values, static, dynamic, signed)
-    start = _candidates(f, _CANDIDATES)
-    value = np.take_along_axis(f, start, axis=1)
-    location = np.take_along_axis(grid, start, axis=1)
+
+def _refine(evaluate, grid, f, starts, order, static, dynamic, signed):
+    """Newton refinement of the grid maxima at *starts* (n, count), :data:`_CANDIDATES_PER_PASS`
+    columns at a time: each candidate's best value, its ξ and its last change (n, count)."""
+    if starts.shape[1] > _CANDIDATES_PER_PASS:
+        parts = [_refine(evaluate, grid, f, starts[:, first:first + _CANDIDATES_PER_PASS],
+                         order, static, dynamic, signed)
+                 for first in range(0, starts.shape[1], _CANDIDATES_PER_PASS)]
+        return tuple(np.concatenate(items, axis=1) for items in zip(*parts, strict=True))
+    value = np.take_along_axis(f, starts, axis=1)
+    location = np.take_along_axis(grid, starts, axis=1)
     last = grid.shape[1] - 1
-    lower = np.take_along_axis(grid, np.maximum(start - 1, 0), axis=1)
-    upper = np.take_along_axis(grid, np.minimum(start + 1, last), axis=1)
+    lower = np.take_along_axis(grid, np.maximum(starts - 1, 0), axis=1)
+    upper = np.take_along_axis(grid, np.minimum(starts + 1, last), axis=1)
     x = location.copy()
     previous = value.copy()
     change = np.zeros_like(value)
@@ -144,6 +143,38 @@ def maximise(
         with np.errstate(divide="ignore", invalid="ignore"):
             step = np.where(concave, -dfx / d2fx, 0.0)
         x = np.clip(x + step, lower, upper)
+    return value, location, change
+
+
+def maximise(
+    evaluate: Evaluator,
+    grid: np.ndarray,
+    *,
+    order: int = 0,
+    static: bool = True,
+    dynamic: bool = True,
+    grid_values: tuple[np.ndarray, np.ndarray] | None = None,
+    signed: np.ndarray | None = None,
+) -> Maximum:
+    """Maximum over ξ of |a⁽ᵠ⁾(ξ)| + |B⁽ᵠ⁾(ξ)| within each row of *grid* (n, p).
+
+    The grid must resolve the functions (a few points per shortest length scale).  The
+    :data:`_CANDIDATES` highest local maxima of the grid, and every other within
+    :data:`NEAR_MAXIMA` of the best, are each refined by Newton steps on f' = 0, kept within
+    their two neighbours and only taken while f is concave, so that a peak the grid
+    undersamples is not lost to a neighbour that merely sampled higher.  The result is
+    never below the best grid value.  *grid_values*, if given, are (a⁽ᵠ⁾, B⁽ᵠ⁾) on the grid
+    already computed (e.g. by an FFT).  *signed* (±1 per case, shape (n,)) maximises
+    signed·a⁽ᵠ⁾ + |B⁽ᵠ⁾| instead: the largest value of a⁽ᵠ⁾ + Re(B⁽ᵠ⁾e^{iωt}) of that sign.
+    """
+    if grid_values is None:
+        (grid_values,) = evaluate(grid, (order,))
+    if signed is not None:
+        signed = np.asarray(signed, dtype=float)[:, None]
+    f = _value(*grid_values, static, dynamic, signed)
+    count = max(_CANDIDATES, _near_maxima(f))
+    value, location, change = _refine(evaluate, grid, f, _candidates(f, count), order, static,
+                                      dynamic, signed)
     pick = np.argmax(value, axis=1)[:, None]
     return Maximum(value=np.take_along_axis(value, pick, axis=1)[:, 0],
                    location=np.take_along_axis(location, pick, axis=1)[:, 0],
