@@ -41,14 +41,18 @@ def _case(speed_kmh=60.0, damping=9033.0):
 
 
 @pytest.mark.parametrize("name", list(SPECTRA))
-@pytest.mark.parametrize("band_name", ["D1", "D2", "short"])
+@pytest.mark.parametrize("band_name", ["D1", "D2", "short", "1-2 mm", "1-3 mm", "1 mm-300 m"])
 def test_variance_closed_form_equals_quadrature(name, band_name):
-    """The spectrum's variance over a band: its partial-fraction primitive against adaptive
-    quadrature of the density (two independent ways)."""
+    """The spectrum's variance over a band: its closed form against adaptive quadrature of the
+    density (two independent ways), to 1e-12, millimetre wavelengths included (where the
+    partial fractions' primitives cancelled to 4e-4)."""
     spectrum = SPECTRA[name]
-    lower, upper = band(band_name, SHORT).wavenumbers
-    numeric, error = integrate.quad(spectrum.density, lower, upper, epsabs=0, epsrel=1e-12)
-    assert spectrum.variance(lower, upper) == pytest.approx(numeric, rel=1e-9)
+    given = {"1-2 mm": (1e-3, 2e-3), "1-3 mm": (1e-3, 3e-3), "1 mm-300 m": (1e-3, 300.0)}
+    lower, upper = (Band(*given[band_name]) if band_name in given
+                    else band(band_name, SHORT)).wavenumbers
+    numeric, error = integrate.quad(spectrum.density, lower, upper, epsabs=0, epsrel=1e-13,
+                                    limit=400, points=[spectrum.cutoff])
+    assert spectrum.variance(lower, upper) == pytest.approx(numeric, rel=1e-12)
 
 
 def test_german_total_variance_by_hand():

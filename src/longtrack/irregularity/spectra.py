@@ -75,13 +75,16 @@ class GermanSpectrum(Spectrum):
 
     def variance(self, lower, upper):
         # Partial fractions: Ω_c²/((Ω²+Ω_r²)(Ω²+Ω_c²))
-        #                    = Ω_c²/(Ω_c²−Ω_r²)·[1/(Ω²+Ω_r²) − 1/(Ω²+Ω_c²)].
-        def primitive(omega):
-            return (math.atan(omega / self.low) / self.low
-                    - math.atan(omega / self.cutoff) / self.cutoff)
+        #                    = Ω_c²/(Ω_c²−Ω_r²)·[1/(Ω²+Ω_r²) − 1/(Ω²+Ω_c²)],
+        # integrated from Ω to ∞: (b²·g(b) − a²·g(a))/Ω, a = Ω_r/Ω, b = Ω_c/Ω (_tail).
+        def tail(omega):
+            if omega == 0:
+                return math.pi / 2 / self.low - math.pi / 2 / self.cutoff
+            a, b = self.low / omega, self.cutoff / omega
+            return (b * b * _atan_excess(b) - a * a * _atan_excess(a)) / omega
 
         scale = self.amplitude * self.cutoff**2 / (self.cutoff**2 - self.low**2)
-        return scale * (primitive(upper) - primitive(lower))
+        return scale * (tail(lower) - tail(upper))
 
 
 @dataclass(frozen=True)
@@ -97,11 +100,27 @@ class FraSpectrum(Spectrum):
         return self.scale * self.amplitude * self.cutoff**2 / (omega2 * (omega2 + self.cutoff**2))
 
     def variance(self, lower, upper):
-        # k·A_v·[1/Ω² − 1/(Ω²+Ω_c²)]: primitive −1/Ω − atan(Ω/Ω_c)/Ω_c.
-        def primitive(omega):
-            return -1.0 / omega - math.atan(omega / self.cutoff) / self.cutoff
+        # k·A_v·[1/Ω² − 1/(Ω²+Ω_c²)], integrated from Ω to ∞: b²·g(b)/Ω, b = Ω_c/Ω.
+        def tail(omega):
+            if omega == 0:
+                return math.inf  # 1/Ω² at Ω → 0: no finite variance down to Ω = 0
+            b = self.cutoff / omega
+            return b * b * _atan_excess(b) / omega
 
-        return self.scale * self.amplitude * (primitive(upper) - primitive(lower))
+        return self.scale * self.amplitude * (tail(lower) - tail(upper))
+
+
+def _atan_excess(z: float) -> float:
+    """g(z) = (z − atan z)/z³ without cancellation (its series below z = 0.1).
+
+    The spectra's variances are differences of tails ∫_Ω^∞ written with it: the partial
+    fractions' primitives, atan(Ω/Ω_r)/Ω_r − atan(Ω/Ω_c)/Ω_c, cancel to 10⁻⁴ relative at
+    millimetre wavelengths; these lose no more than a few units of rounding (tested against
+    numerical quadrature)."""
+    if z < 0.1:
+        square = z * z
+        return sum((-square) ** n / (2 * n + 3) for n in range(8))
+    return (z - math.atan(z)) / z**3
 
 
 _GERMAN = ("German {} vertical profile (ORE B176; Claus & Schiehlen 1998): one-sided, "
