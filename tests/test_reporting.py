@@ -6,7 +6,12 @@ import pytest
 import yaml
 from test_workflow import ROOT
 
-from longtrack.report.analysis import critical_speed_table, peak_crossings, peak_outcome
+from longtrack.report.analysis import (
+    critical_speed_table,
+    peak_crossing_records,
+    peak_crossings,
+    peak_outcome,
+)
 from longtrack.report.claims import claims
 from longtrack.studies.kinds import prepare_config
 
@@ -36,15 +41,16 @@ def _synthetic(peak_of_c):
 
 def test_peak_crossing_is_found_by_interpolation():
     # Peak at 0.6 m for c = 10000, 0.8 m for 20000, 1.0 m for 30000: 0.75 m at c = 17500.
-    crossings = peak_crossings(_synthetic(lambda c: 0.4 + c / 50000))
-    assert crossings["c putting the peak at 0.75 m [N·s/m²]"].iloc[0] == "17500"
-    assert "c ≈ 17500" in peak_outcome(crossings)
+    synthetic = _synthetic(lambda c: 0.4 + c / 50000)
+    assert peak_crossing_records(synthetic)["crossings"].iloc[0] == pytest.approx((17500,))
+    assert peak_crossings(synthetic)["c putting the peak at 0.75 m [N·s/m²]"].iloc[0] == "17500"
+    assert "c ≈ 17500" in peak_outcome(peak_crossing_records(synthetic))
 
 
 def test_no_crossing_is_said_plainly():
-    crossings = peak_crossings(_synthetic(lambda c: 1.0 + c / 1e6))
-    assert crossings["c putting the peak at 0.75 m [N·s/m²]"].iloc[0] == "none"
-    assert peak_outcome(crossings).startswith("No combination")
+    synthetic = _synthetic(lambda c: 1.0 + c / 1e6)
+    assert peak_crossings(synthetic)["c putting the peak at 0.75 m [N·s/m²]"].iloc[0] == "none"
+    assert peak_outcome(peak_crossing_records(synthetic)).startswith("No combination")
 
 
 def test_report_verdicts_from_a_small_run(small_run):

@@ -16,8 +16,11 @@ from longtrack.core.parameters import PARAMETERS
 from longtrack.core.units import KMH_PER_M_S
 
 __all__ = ["peak_locations", "dynamic_factors", "paper_method_deviation", "critical_speed_table",
-           "dynamic_factor_table", "study_table", "failed_cases", "fig2_peaks",
-           "paper_method_error", "peak_crossings", "peak_outcome", "phased_peaks", "PHASED_LOADS",
+           "critical_speed_records", "dynamic_factor_table", "dynamic_factor_records",
+           "study_table", "failed_cases",
+           "fig2_peaks", "fig2_peak_records", "paper_method_error", "peak_crossings",
+           "peak_crossing_records",
+           "peak_outcome", "phased_peaks", "phased_peak_records", "PHASED_LOADS",
            "PAPER_CRITICAL_RANGE_KMH", "PAPER_PEAK_LS"]
 
 #: km/h per m/s.
@@ -77,29 +80,43 @@ def paper_method_deviation(fig2: pd.DataFrame, paper_method: pd.DataFrame) -> pd
     return merged
 
 
-def critical_speed_table(config: dict) -> pd.DataFrame:
-    """v_cr = √(EA/m) (eq. 7) for each mass variant, beside the paper's 4000–7000 km/h."""
+def critical_speed_records(config: dict) -> pd.DataFrame:
+    """v_cr = √(EA/m) (eq. 7) for each mass variant, SI: ``mass_variant``, ``m`` [kg/m],
+    ``v_cr`` [m/s], ``within_paper_range`` (the paper's 4000–7000 km/h)."""
     ea = config["track"]["E_Pa"] * config["track"]["A_m2"]
+    low, high = PAPER_CRITICAL_RANGE_KMH
     rows = []
     for name, mass in config["mass_variants_kg_m"].items():
         v = float(critical_speed(ea, mass))
-        low, high = PAPER_CRITICAL_RANGE_KMH
-        rows.append({"mass variant": name, "m [kg/m]": mass, "v_cr [m/s]": v,
-                     "v_cr [km/h]": v * KMH_PER_M_S,
-                     "within the paper's 4000–7000 km/h": "yes" if low <= v * KMH_PER_M_S <= high
-                     else "no"})
+        rows.append({"mass_variant": name, "m": mass, "v_cr": v,
+                     "within_paper_range": bool(low <= v * KMH_PER_M_S <= high)})
     return pd.DataFrame(rows)
+
+
+def critical_speed_table(config: dict) -> pd.DataFrame:
+    """:func:`critical_speed_records` for the report, in km/h beside m/s."""
+    records = critical_speed_records(config)
+    return pd.DataFrame({
+        "mass variant": records["mass_variant"], "m [kg/m]": records["m"],
+        "v_cr [m/s]": records["v_cr"], "v_cr [km/h]": records["v_cr"] * KMH_PER_M_S,
+        "within the paper's 4000–7000 km/h": np.where(records["within_paper_range"], "yes",
+                                                       "no")})
+
+
+def dynamic_factor_records(summary: pd.DataFrame, speed_kmh: float = 300.0) -> pd.DataFrame:
+    """:func:`dynamic_factors` at *speed_kmh* [km/h], per mass variant and k."""
+    factors = dynamic_factors(summary)
+    return factors[np.isclose(factors["speed_kmh"], speed_kmh)].reset_index(drop=True)
 
 
 def dynamic_factor_table(summary: pd.DataFrame, speed_kmh: float = 300.0) -> pd.DataFrame:
     """Dynamic factors of the constant-load response at *speed_kmh*, per mass variant and k."""
-    factors = dynamic_factors(summary)
-    at = factors[np.isclose(factors["speed_kmh"], speed_kmh)]
+    at = dynamic_factor_records(summary, speed_kmh)
     return pd.DataFrame({
         "mass variant": at["mass_variant"], "k [MN/m²]": at["k"] / 1e6,
         f"displacement factor at {speed_kmh:.0f} km/h": at["displacement_factor"],
         f"rail-force factor at {speed_kmh:.0f} km/h": at["force_factor"],
-    }).reset_index(drop=True)
+    })
 
 
 def study_table(summaries: dict[str, pd.DataFrame], seconds: dict[str, float]) -> pd.DataFrame:
@@ -134,19 +151,25 @@ def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20) -> pd.Data
     return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=columns)
 
 
+def fig2_peak_records(summary: pd.DataFrame) -> pd.DataFrame:
+    """:func:`peak_locations` per (mass variant, c), with the constant part's max|u₀|
+    ``u_static_max`` [m] and ``peak_ratio`` = peak max|u| / max|u₀|."""
+    peaks = peak_locations(summary)
+    static = summary.groupby(["mass_variant", "c"])["u_static_max"].first()
+    constant = np.array([float(static[(row.mass_variant, row.c)])
+                         for row in peaks.itertuples()])
+    return peaks.assign(u_static_max=constant, peak_ratio=peaks["peak_u"] / constant)
+
+
 def fig2_peaks(summary: pd.DataFrame) -> pd.DataFrame:
     """Peak of max|u| over L_s for each (mass variant, c), refined by a parabola; the peak L_s
     is NaN where max|u| is largest at an end of the L_s range (no peak inside it)."""
-    peaks = peak_locations(summary)
-    static = summary.groupby(["mass_variant", "c"])["u_static_max"].first()
-    rows = []
-    for row in peaks.itertuples():
-        constant = float(static[(row.mass_variant, row.c)])
-        rows.append({"mass variant": row.mass_variant, "c [N·s/m²]": row.c,
-                     "peak L_s [m]": row.peak_Ls, "peak max|u| [mm]": row.peak_u * 1e3,
-                     "constant part max|u₀| [mm]": constant * 1e3,
-                     "peak / constant part": row.peak_u / constant})
-    return pd.DataFrame(rows)
+    records = fig2_peak_records(summary)
+    return pd.DataFrame({
+        "mass variant": records["mass_variant"], "c [N·s/m²]": records["c"],
+        "peak L_s [m]": records["peak_Ls"], "peak max|u| [mm]": records["peak_u"] * 1e3,
+        "constant part max|u₀| [mm]": records["u_static_max"] * 1e3,
+        "peak / constant part": records["peak_ratio"]})
 
 
 def paper_method_error(fig2: pd.DataFrame, paper_method: pd.DataFrame) -> float:
@@ -154,37 +177,53 @@ def paper_method_error(fig2: pd.DataFrame, paper_method: pd.DataFrame) -> float:
     return float(paper_method_deviation(fig2, paper_method)["deviation"].max())
 
 
-def peak_crossings(summary: pd.DataFrame, target: float = PAPER_PEAK_LS) -> pd.DataFrame:
-    """For each (mass variant, k), the damping c [N·s/m²] at which the Fig. 2 peak sits at
-    L_s = *target* (linear interpolation between neighbouring c), if any."""
+def peak_crossing_records(summary: pd.DataFrame, target: float = PAPER_PEAK_LS
+                          ) -> pd.DataFrame:
+    """For each (mass variant, k): ``c_min``, ``c_max`` [N·s/m²] of the dampings with a peak
+    inside the L_s range (NaN if none), ``Ls_min``, ``Ls_max`` [m] of those peaks, and
+    ``crossings``, the dampings c at which the Fig. 2 peak sits at L_s = *target* [m] (linear
+    interpolation between neighbouring c; a tuple, empty if none)."""
     rows = []
     for (variant, stiffness), group in peak_locations(summary).groupby(["mass_variant", "k"]):
         group = group.sort_values("c").dropna(subset=["peak_Ls"])
         c, ls = group["c"].to_numpy(), group["peak_Ls"].to_numpy() - target
-        crossings = [c[i] - ls[i] * (c[i + 1] - c[i]) / (ls[i + 1] - ls[i])
-                     for i in range(len(c) - 1) if ls[i] * ls[i + 1] <= 0 and ls[i] != ls[i + 1]]
-        rows.append({"mass variant": variant, "k [kN/m²]": stiffness / 1e3,
-                     "c range with a peak [N·s/m²]":
-                         f"{c.min():.0f}–{c.max():.0f}" if len(c) else "none",
-                     "peak L_s over that range [m]":
-                         f"{ls.min() + target:.3f}–{ls.max() + target:.3f}" if len(c) else "–",
-                     "c putting the peak at 0.75 m [N·s/m²]":
-                         ", ".join(f"{x:.0f}" for x in crossings) or "none"})
+        crossings = tuple(float(c[i] - ls[i] * (c[i + 1] - c[i]) / (ls[i + 1] - ls[i]))
+                          for i in range(len(c) - 1)
+                          if ls[i] * ls[i + 1] <= 0 and ls[i] != ls[i + 1])
+        some = len(c) > 0
+        rows.append({"mass_variant": variant, "k": stiffness,
+                     "c_min": c.min() if some else np.nan, "c_max": c.max() if some else np.nan,
+                     "Ls_min": ls.min() + target if some else np.nan,
+                     "Ls_max": ls.max() + target if some else np.nan, "crossings": crossings})
     return pd.DataFrame(rows)
 
 
-def peak_outcome(crossings: pd.DataFrame) -> str:
-    """One plain sentence: which combinations put the Fig. 2 peak at 0.75 m, if any."""
-    key = "c putting the peak at 0.75 m [N·s/m²]"
-    hits = crossings[crossings[key] != "none"]
-    misses = sorted({row["mass variant"].replace("_", " ") for _, row in crossings.iterrows()}
-                    - {row["mass variant"].replace("_", " ") for _, row in hits.iterrows()})
+def peak_crossings(summary: pd.DataFrame, target: float = PAPER_PEAK_LS) -> pd.DataFrame:
+    """:func:`peak_crossing_records` for the report."""
+    return pd.DataFrame([{
+        "mass variant": row.mass_variant, "k [kN/m²]": row.k / 1e3,
+        "c range with a peak [N·s/m²]": (f"{row.c_min:.0f}–{row.c_max:.0f}"
+                                         if np.isfinite(row.c_min) else "none"),
+        "peak L_s over that range [m]": (f"{row.Ls_min:.3f}–{row.Ls_max:.3f}"
+                                         if np.isfinite(row.c_min) else "–"),
+        f"c putting the peak at {target:g} m [N·s/m²]":
+            ", ".join(f"{x:.0f}" for x in row.crossings) or "none",
+    } for row in peak_crossing_records(summary, target).itertuples()])
+
+
+def peak_outcome(crossings: pd.DataFrame, target: float = PAPER_PEAK_LS) -> str:
+    """One plain sentence: which combinations put the Fig. 2 peak at *target* [m], if any
+    (*crossings* from :func:`peak_crossing_records`)."""
+    hits = crossings[crossings["crossings"].map(len) > 0]
+    misses = sorted({variant.replace("_", " ") for variant in crossings["mass_variant"]}
+                    - {variant.replace("_", " ") for variant in hits["mass_variant"]})
     if hits.empty:
         return "No combination of damping, stiffness and mass within the paper's ranges puts " \
-               "the peak at 0.75 m."
-    sentences = [f"With {row['mass variant'].replace('_', ' ')} and k = "
-                 f"{row['k [kN/m²]']:.0f} kN/m², the peak is at 0.75 m for c ≈ {row[key]} N·s/m²."
-                 for _, row in hits.iterrows()]
+               f"the peak at {target:g} m."
+    sentences = [f"With {row.mass_variant.replace('_', ' ')} and k = {row.k / 1e3:.0f} kN/m², "
+                 f"the peak is at {target:g} m for c ≈ "
+                 f"{', '.join(f'{x:.0f}' for x in row.crossings)} N·s/m²."
+                 for row in hits.itertuples()]
     if misses:
         sentences.append(f"With {' or '.join(misses)} it never is, whatever c in the paper's "
                          "range.")
@@ -198,40 +237,35 @@ PHASED_LOADS = {"fig2": "in phase, uniform (the paper)", "axles": "in phase, axl
                 "axles_phased": "own phase, axles", "distributed_phased": "own phase, uniform"}
 
 
-def phased_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
-    """Per (mass variant, c) of the Fig. 2 conditions: the peak over L_s of the varying
-    amplitude max|U| [m] for each load bound (in phase and phased), the constant part, and
-    the ratio of the phased to the in-phase axle loads' peaks."""
+def phased_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per (mass variant, c) of the Fig. 2 conditions, SI: the constant part ``u_static_max``,
+    the peak over L_s of the varying amplitude max|U| of each load role bound
+    (``u_dyn_peak_<role>``, :data:`PHASED_LOADS`), and ``phased_ratio`` of the phased to the
+    in-phase axle loads' peaks (where both are bound)."""
     rows = []
-    keys = ["mass_variant", "c"]
-    for (variant, damping), group in roles["fig2"].groupby(keys):
-        row = {"mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
-               "constant part max|u₀| [mm]": float(group["u_static_max"].max()) * 1e3}
-        for role, label in PHASED_LOADS.items():
+    for (variant, damping), group in roles["fig2"].groupby(["mass_variant", "c"]):
+        row = {"mass_variant": variant, "c": damping,
+               "u_static_max": float(group["u_static_max"].max())}
+        for role in PHASED_LOADS:
             if role in roles:
                 frame = roles[role]
                 same = frame[(frame["mass_variant"] == variant) & (frame["c"] == damping)]
-                row[f"{label}: peak max|U| [mm]"] = float(same["u_dyn_amp_max"].max()) * 1e3
+                row[f"u_dyn_peak_{role}"] = float(same["u_dyn_amp_max"].max())
         if {"axles", "axles_phased"} <= roles.keys():
-            row["own phase / in phase (axles)"] = (row["own phase, axles: peak max|U| [mm]"]
-                                                   / row["in phase, axles: peak max|U| [mm]"])
+            row["phased_ratio"] = row["u_dyn_peak_axles_phased"] / row["u_dyn_peak_axles"]
         rows.append(row)
     return pd.DataFrame(rows)
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
+def phased_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """:func:`phased_peak_records` for the report, in mm, labelled by load."""
+    records = phased_peak_records(roles)
+    table = {"mass variant": records["mass_variant"],
+             "c [N·s/m²]": [f"{damping:.0f}" for damping in records["c"]],
+             "constant part max|u₀| [mm]": records["u_static_max"] * 1e3}
+    for role, label in PHASED_LOADS.items():
+        if f"u_dyn_peak_{role}" in records:
+            table[f"{label}: peak max|U| [mm]"] = records[f"u_dyn_peak_{role}"] * 1e3
+    if "phased_ratio" in records:
+        table["own phase / in phase (axles)"] = records["phased_ratio"]
+    return pd.DataFrame(table)

@@ -21,11 +21,11 @@ from longtrack.core.paper_statements import (
 )
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.report.analysis import (
-    critical_speed_table,
-    dynamic_factor_table,
-    fig2_peaks,
-    peak_crossings,
-    phased_peaks,
+    critical_speed_records,
+    dynamic_factor_records,
+    fig2_peak_records,
+    peak_crossing_records,
+    phased_peak_records,
 )
 from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import study_settings
@@ -59,12 +59,12 @@ def _variants(frame: pd.DataFrame, noun: str = "mass variants") -> str:
 
 def critical_speed_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """Critical speed 4000–7000 km/h (section 3, eq. 7) against v_cr = √(EA/m)."""
-    table = critical_speed_table(config)
-    speeds = ", ".join(f"{r['v_cr [km/h]']:.0f} km/h (m = {r['m [kg/m]']:g} kg/m)"
-                       for _, r in table.iterrows())
+    table = critical_speed_records(config)
+    speeds = ", ".join(f"{r.v_cr * KMH_PER_M_S:.0f} km/h (m = {r.m:g} kg/m)"
+                       for r in table.itertuples())
     ea = config["track"]["E_Pa"] * config["track"]["A_m2"]
     masses = [ea / (v / KMH_PER_M_S) ** 2 for v in PAPER_CRITICAL_RANGE_KMH[::-1]]
-    inside = (table["within the paper's 4000–7000 km/h"] == "yes").any()
+    inside = table["within_paper_range"].any()
     count = len(table)
     return {
         "claim": "critical speed 4000–7000 km/h (section 3, eq. 7)",
@@ -81,9 +81,9 @@ def dynamic_factor_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The dynamic factor of the constant load is negligible up to 300 km/h (section 3)."""
     study = roles["critical_speed"]
     limit = PAPER_NEGLIGIBLE_UP_TO_KMH
-    factors = dynamic_factor_table(study, limit)
-    worst_u = float(factors.iloc[:, 2].max() - 1)
-    worst_n = float(factors.iloc[:, 3].max() - 1)
+    factors = dynamic_factor_records(study, limit)
+    worst_u = float(factors["displacement_factor"].max() - 1)
+    worst_n = float(factors["force_factor"].max() - 1)
     at_limit = study[np.isclose(study["speed_kmh"], limit)]
     softening = float((at_limit["m"] * at_limit["v_m_s"] ** 2
                        / (at_limit["E"] * at_limit["A"])).max())
@@ -129,19 +129,19 @@ def response_extent_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
 def fig2_peak_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The Fig. 2 peak is at L_s = 0.75 m (section 5)."""
     fig2 = roles["fig2"]
-    peaks = fig2_peaks(fig2)
-    near = (peaks["peak L_s [m]"] - PAPER_PEAK_LS).abs() <= 0.02
+    peaks = fig2_peak_records(fig2)
+    near = (peaks["peak_Ls"] - PAPER_PEAK_LS).abs() <= 0.02
     low, high = fig2["Ls"].min(), fig2["Ls"].max()
     listing = "; ".join(
-        f"{r['mass variant'].replace('_', ' ')}, c = {r['c [N·s/m²]']:.0f}: "
-        + (f"{r['peak L_s [m]']:.3f} m" if np.isfinite(r["peak L_s [m]"])
-           else f"no peak inside {low:g}–{high:g} m") for _, r in peaks.iterrows())
+        f"{r.mass_variant.replace('_', ' ')}, c = {r.c:.0f}: "
+        + (f"{r.peak_Ls:.3f} m" if np.isfinite(r.peak_Ls)
+           else f"no peak inside {low:g}–{high:g} m") for r in peaks.itertuples())
     bounds = roles.get("fig2_bounds")
-    crossings = None if bounds is None else peak_crossings(bounds)
-    key = f"c putting the peak at {PAPER_PEAK_LS} m [N·s/m²]"
+    crossings = None if bounds is None else peak_crossing_records(bounds)
     possible = ([] if crossings is None else
-                [f"{r['mass variant'].replace('_', ' ')}, k = {r['k [kN/m²]']:.0f} kN/m²: "
-                 f"c ≈ {r[key]} N·s/m²" for _, r in crossings.iterrows() if r[key] != "none"])
+                [f"{r.mass_variant.replace('_', ' ')}, k = {r.k / 1e3:.0f} kN/m²: "
+                 f"c ≈ {', '.join(f'{x:.0f}' for x in r.crossings)} N·s/m²"
+                 for r in crossings.itertuples() if r.crossings])
     verdict = "agree" if near.any() else "undetermined" if possible else "disagree"
     tracks = fig2.drop_duplicates("mass_variant")
     resonance = 2 * np.pi * tracks["v_m_s"] / cutoff_frequency(tracks["k"], tracks["m"])
@@ -170,8 +170,7 @@ def fig2_peak_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
 def significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The effect of imperfections on the longitudinal response is significant (section 6)."""
     fig2 = roles["fig2"]
-    peaks = fig2_peaks(fig2)
-    significant = peaks["peak / constant part"].max()
+    significant = fig2_peak_records(fig2)["peak_ratio"].max()
     settings = study_settings(config, bind_roles(config)["fig2"])
     amplitude = settings["imperfection"]["amplitude_m"]
     return {
@@ -186,10 +185,10 @@ def significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
 def phased_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The same conclusion with each axle meeting the imperfection at its own phase: a fixed
     imperfection is met by successive wheels at successive phases (eq. 13 has them in phase)."""
-    peaks = phased_peaks(roles)
-    phased = peaks["own phase, axles: peak max|U| [mm]"]
-    in_phase = peaks["in phase, uniform (the paper): peak max|U| [mm]"]
-    constant = peaks["constant part max|u₀| [mm]"]
+    peaks = phased_peak_records(roles)
+    phased = peaks["u_dyn_peak_axles_phased"] * 1e3
+    in_phase = peaks["u_dyn_peak_fig2"] * 1e3
+    constant = peaks["u_static_max"] * 1e3
     fig2 = roles["axles_phased"]
     total = fig2.groupby(["mass_variant", "c"])["u_total_max"].max().to_numpy() * 1e3
     worst = float(np.max(total / constant.to_numpy()))
@@ -268,34 +267,35 @@ def elastic_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
 def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The significance conclusion once more on the code's bilinear track: the peak of the
     loaded/unloaded cases with and without slip (the ``bilinear`` study, time domain)."""
-    from longtrack.report.resistance import bilinear_peaks
+    from longtrack.report.resistance import bilinear_peak_records
 
-    table = bilinear_peaks(roles)
+    table = bilinear_peak_records(roles)
     if not len(table):
         return {"claim": "the effect of imperfections is significant (section 6), on the "
                          "code's bilinear track",
                 "inputs": "no ok rows in the bilinear study",
                 "ours": "—", "verdict": "undetermined", "why": "nothing to compare"}
-    departure = table["bilinear / linear"].sub(1).abs()
+    departure = table["ratio"].sub(1).abs()
     worst = table.loc[departure.idxmax()]
     bilinear = roles["bilinear"]
     ok_rows = int(bilinear["status"].eq("ok").sum())
-    changed = abs(float(worst["bilinear / linear"]) - 1) > UNCHANGED
+    changed = abs(float(worst["ratio"]) - 1) > UNCHANGED
     kept = [str(load) for load, group in table.groupby("load", sort=False)
             if departure[group.index].max() <= UNCHANGED]
     per_load = "; ".join(
-        f"{load}: ×{row['bilinear / linear']:.3g} ({row['bilinear: peak max|u| [mm]']:.3g} mm)"
+        f"{load}: ×{row['ratio']:.3g} ({row['bilinear_peak'] * 1e3:.3g} mm)"
         for load, row in ((load, table.loc[group.index[departure[group.index].argmax()]])
                           for load, group in table.groupby("load", sort=False)))
     return {
         "claim": "the effect of imperfections is significant (section 6), on the code's "
                  "bilinear track",
         "inputs": f"the bilinear study, {len(bilinear)} cases ({ok_rows} ok), load "
-                  f"{worst['load']}, L_s {worst['L_s [m]']} m, c = {worst['c [N·s/m²]']} "
-                  "N·s/m²; time domain, against the same cases on the linear track",
-        "ours": f"peak max|u| {worst['bilinear: peak max|u| [mm]']:.3g} mm against the linear "
-                f"{worst['linear: peak max|u| [mm]']:.3g} mm (×{worst['bilinear / linear']:.3g});"
-                f" residual creep up to {worst['largest residual creep [mm]']:.3g} mm; by load, "
+                  f"{worst['load']}, L_s {worst['Ls_min']:.2f}–{worst['Ls_max']:.2f} m, "
+                  f"c = {worst['c']:.0f} N·s/m²; time domain, against the same cases on the "
+                  "linear track",
+        "ours": f"peak max|u| {worst['bilinear_peak'] * 1e3:.3g} mm against the linear "
+                f"{worst['linear_peak'] * 1e3:.3g} mm (×{worst['ratio']:.3g});"
+                f" residual creep up to {worst['residual_creep'] * 1e3:.3g} mm; by load, "
                 f"the largest change: {per_load}",
         "verdict": "disagree" if changed else "agree",
         "why": "beyond u₀ the ballast slips at every cycle of the varying load: the peak is "

@@ -21,6 +21,7 @@ from longtrack.report.analysis import (
     failed_cases,
     fig2_peaks,
     paper_method_error,
+    peak_crossing_records,
     peak_crossings,
     peak_outcome,
     phased_peaks,
@@ -96,7 +97,7 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "crossings": peak_crossings(roles["fig2_bounds"]) if "fig2_bounds" in roles else None,
         "paper_error": (paper_method_error(roles["fig2"], roles["fig2_paper_method"])
                         if {"fig2", "fig2_paper_method"} <= roles.keys() else None),
-        "outcome": (peak_outcome(peak_crossings(roles["fig2_bounds"]))
+        "outcome": (peak_outcome(peak_crossing_records(roles["fig2_bounds"]))
                     if "fig2_bounds" in roles else None),
         "studies": study_table(summaries, seconds),
         "failed": failed_cases(summaries),

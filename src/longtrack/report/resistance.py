@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["elastic_range", "loaded_unloaded_peaks", "bilinear_peaks", "code_load_cases",
-           "code_load_cases_bilinear", "fig2_bilinear_table"]
+__all__ = ["elastic_range", "loaded_unloaded_peaks", "bilinear_peaks", "bilinear_peak_records",
+           "code_load_cases", "code_load_cases_bilinear", "fig2_bilinear_table"]
 
 
 def elastic_range(summaries: dict[str, pd.DataFrame]) -> pd.DataFrame:
@@ -51,11 +51,12 @@ def loaded_unloaded_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
-    """Per (load, mass variant, c) of the study bound to ``bilinear``: its peak max|u| over
-    its L_s against the same cases on the linear track (the experiment ``linear_twin``: the
-    closed form, with the study's k_L under the train), rows beyond u₀ in each, the largest
-    residual creep, and how close to periodic and how accurate the passages were."""
+def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """Per (load, mass variant, c) of the study bound to ``bilinear``, SI: its peak max|u|
+    over its L_s (``bilinear_peak`` [m], ok rows) against the same cases on the linear track
+    (``linear_peak``: the experiment ``linear_twin``, the closed form with the study's k_L
+    under the train), ``ratio`` of the two, rows beyond u₀ in each, the largest residual
+    creep [m], and how close to periodic and how accurate the passages were."""
     twin = roles["linear_twin"].set_index("case_id")
     rows = []
     for (model, variant, damping), group in roles["bilinear"].groupby(["load", "mass_variant",
@@ -68,20 +69,36 @@ def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
         bilinear = group[ok]
         linear_peak = linear["u_total_max"].to_numpy()
         rows.append({
-            "load": model, "mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
-            "L_s [m]": f"{group['Ls'].min():.2f}–{group['Ls'].max():.2f}",
-            "linear: peak max|u| [mm]": float(linear_peak.max()) * 1e3,
-            "linear: rows beyond u₀": f"{int((linear_peak > limit).sum())} of {len(group)}",
-            "bilinear: peak max|u| [mm]": float(bilinear["u_total_max"].max()) * 1e3,
-            "bilinear / linear": float(bilinear["u_total_max"].max() / linear_peak.max()),
-            "bilinear: rows beyond u₀": f"{int(bilinear['beyond_elastic_limit'].sum())} of "
-                                        f"{len(bilinear)} ok",
-            "largest residual creep [mm]": float(bilinear["residual_creep"].max()) * 1e3,
-            "largest period change": float(bilinear["period_change"].max()),
-            "largest error estimate": float(bilinear[["error_estimate",
-                                                      "force_error_estimate"]].to_numpy().max()),
+            "load": model, "mass_variant": variant, "c": damping,
+            "Ls_min": group["Ls"].min(), "Ls_max": group["Ls"].max(), "rows": len(group),
+            "linear_peak": float(linear_peak.max()),
+            "linear_beyond": int((linear_peak > limit).sum()),
+            "bilinear_peak": float(bilinear["u_total_max"].max()),
+            "ratio": float(bilinear["u_total_max"].max() / linear_peak.max()),
+            "ok_rows": len(bilinear),
+            "bilinear_beyond": int(bilinear["beyond_elastic_limit"].sum()),
+            "residual_creep": float(bilinear["residual_creep"].max()),
+            "period_change": float(bilinear["period_change"].max()),
+            "error_estimate": float(bilinear[["error_estimate",
+                                              "force_error_estimate"]].to_numpy().max()),
         })
     return pd.DataFrame(rows)
+
+
+def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
+    """:func:`bilinear_peak_records` for the report, in mm."""
+    return pd.DataFrame([{
+        "load": row.load, "mass variant": row.mass_variant, "c [N·s/m²]": f"{row.c:.0f}",
+        "L_s [m]": f"{row.Ls_min:.2f}–{row.Ls_max:.2f}",
+        "linear: peak max|u| [mm]": row.linear_peak * 1e3,
+        "linear: rows beyond u₀": f"{row.linear_beyond} of {row.rows}",
+        "bilinear: peak max|u| [mm]": row.bilinear_peak * 1e3,
+        "bilinear / linear": row.ratio,
+        "bilinear: rows beyond u₀": f"{row.bilinear_beyond} of {row.ok_rows} ok",
+        "largest residual creep [mm]": row.residual_creep * 1e3,
+        "largest period change": row.period_change,
+        "largest error estimate": row.error_estimate,
+    } for row in bilinear_peak_records(roles).itertuples()])
 
 
 def code_load_cases(table: pd.DataFrame) -> pd.DataFrame:
