@@ -2,13 +2,15 @@
 ξ = ±l_t, against an independent finite-difference solution of the moving-frame
 boundary-value problem and against a fixed-frame time-domain integration."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from scipy.linalg import solve_banded
 from timedomain import integrate_fixed_frame
 
 from longtrack.api import solve_case
-from longtrack.core.cases import Cases, characteristic_roots
+from longtrack.core.cases import Cases, characteristic_roots, prepare
 from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN, load_frequency
 from longtrack.loads.models import LOADS
 from longtrack.loads.shapes import UniformLoad
@@ -86,7 +88,15 @@ def test_closed_form_equals_finite_differences(part):
     (static, dynamic), = evaluate(xi[window][None, :], (0,))
     closed = static[0] if part == "constant" else dynamic[0]
     scale = np.max(np.abs(reference[window]))
-    assert np.max(np.abs(closed - reference[window])) <= 1e-4 * scale
+    assert np.max(np.abs(closed - reference[window])) <= 3e-7 * scale  # measured ≤ 2.8e-7
+    # The loaded stretch matters: the uniform track's closed form is ≥ 160 % of the peak off.
+    uniform_case = dataclasses.replace(case, loaded_stiffness=case.foundation_stiffness,
+                                       loaded_damping=case.foundation_damping)
+    prepared = prepare(uniform_case)
+    (static, dynamic), = closed_evaluator(prepared.cases, prepared.static, prepared.dynamic,
+                                          load)(xi[window][None, :], (0,))
+    uniform = static[0] if part == "constant" else dynamic[0]
+    assert np.max(np.abs(uniform - reference[window])) >= 1.6 * scale
 
 
 def test_equal_media_give_the_uniform_closed_form():

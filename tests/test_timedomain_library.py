@@ -16,19 +16,20 @@ from longtrack.solvers.timedomain import integrate_passage
 
 def test_linear_limit_is_the_closed_form():
     """The Fig. 2 case (60 km/h, L_s = 0.75 m, c = 9033 N·s/m²) after 50 m of travel: max|u| over
-    the last two periods within 0.5 % of the closed form's max(|u₀| + |U|) (measured 6e-5);
-    max|N| within 1 % (measured 2e-3; first order at the train's ends)."""
+    the last two periods within 6e-5 of the closed form's max(|u₀| + |U|) (measured 5.6e-5);
+    max|N| within 3e-3 (measured 2.4e-3; first order at the train's ends); the profile at the
+    last instant within 6e-4 of the peak (measured 5.4e-4)."""
     track = lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0)
     case = Cases.from_model(track, lt.PAPER_TRAIN, 60 / 3.6, lt.Imperfection(0.75, 10e-6,
                                                                              1.2e9, 0.2))
     result = integrate_passage(case, travel=50.0)
     model = UniformLoad()
     closed = summarise_closed(case, model)
-    assert result.u_total_max == pytest.approx(closed["u_total_max"][0], rel=5e-3)
-    assert result.N_total_max == pytest.approx(closed["N_total_max"][0], rel=1e-2)
+    assert result.u_total_max == pytest.approx(closed["u_total_max"][0], rel=6e-5)
+    assert result.N_total_max == pytest.approx(closed["N_total_max"][0], rel=3e-3)
     # And the whole profile at the last instant, u₀ + Re(U e^{iωT}), over ±300 m of the train.
     steady = lt.solve_case(case, load=model, xi=result.xi).total(result.steps * result.dt)
-    assert np.max(np.abs(result.final - steady)) <= 5e-3 * np.max(np.abs(steady))
+    assert np.max(np.abs(result.final - steady)) <= 6e-4 * np.max(np.abs(steady))
 
 
 def test_bilinear_passage_reaches_the_moving_frame_steady_state():
