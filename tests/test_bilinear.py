@@ -4,6 +4,7 @@ of the train (incremental, each node with its own slip history) where the track 
 
 import numpy as np
 import pytest
+from accuracy import stated
 from scipy.linalg import solve_banded
 
 from longtrack.core.cases import Cases
@@ -31,7 +32,8 @@ def test_elastic_steady_state_is_the_linear_closed_form():
                  theta0=20e3, dtheta=0.0, omega=0.0, loaded_stiffness=30e6)
     near = np.abs(state.xi) <= 300
     (a, _), = segmented_evaluator(case, UniformLoad())(state.xi[near][None, :], (0,))
-    assert np.max(np.abs(state.displacement[near] - a[0])) <= 1e-6 * np.max(np.abs(a))
+    error = np.max(np.abs(state.displacement[near] - a[0]))  # measured 4.5e-7 of the peak
+    assert error <= stated(1e-6) * np.max(np.abs(a))
     assert abs(state.residual_creep) <= 1e-9  # nothing slipped: nothing left behind
 
 
@@ -71,8 +73,9 @@ def _quasi_static_passage(*, load, resistance, travel, dx=0.5, pad=500.0):
 ])
 def test_plastic_steady_state_against_a_quasi_static_passage(load, resistance):
     """At a walking pace (inertia and damping ≤ 1e-4 of the stiffness terms) the moving-frame
-    steady state equals the fixed-frame incremental passage within 1 % of the peak, and the
-    residual creep behind the train is what the passage leaves there.  The passage approaches
+    steady state equals the fixed-frame incremental passage within 0.2 % of the peak (measured
+    1.7e-4 at 25 kN/m, 1.6e-3 at 35 kN/m), and the residual creep behind the train is what the
+    passage leaves there (within 0.2 %; measured 9e-5, 1.6e-3).  The passage approaches
     its steady state slowly (after 400 m of travel it is 24 % off, after 1200 m 0.5 %): it
     runs 2000 m."""
     state = bilinear_steady_state(axial_stiffness=EA, mass=MASS, speed=1.0, damping=9033.0,
@@ -83,8 +86,8 @@ def test_plastic_steady_state_against_a_quasi_static_passage(load, resistance):
     near = (xi >= -300) & (xi <= 300)
     steady = np.interp(xi[near], state.xi, state.displacement)
     peak = np.max(np.abs(steady))
-    assert np.max(np.abs(u[near] - steady)) <= 0.01 * peak
-    assert state.residual_creep == pytest.approx(u[near][0], rel=0.01, abs=0.01 * peak)
+    assert np.max(np.abs(u[near] - steady)) <= stated(2e-3) * peak
+    assert state.residual_creep == pytest.approx(u[near][0], rel=stated(2e-3), abs=0)
     assert abs(state.residual_creep) > 1e-5
 
 

@@ -4,6 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from accuracy import stated
 
 import longtrack as lt
 from longtrack.core.cases import Cases, characteristic_roots
@@ -160,7 +161,7 @@ def _near_equal_peaks(xi, orders):
 def test_the_maximum_is_the_global_one_among_near_equal_peaks(monkeypatch):
     """Hand-derived: the global maximum of _near_equal_peaks on [0, 100 m] is just past the
     last crest c = 136·0.7317 m, at c + δ with sin kδ = 2·10⁻⁵/((1 + 10⁻⁵ c)·0.5 k) to first
-    order (δ ≈ 5·10⁻⁷ m; the error of that is of order δ³k⁴, 10⁻¹³).  Found to 1e-12;
+    order (δ ≈ 5·10⁻⁷ m; the error of that is of order δ³k⁴, 10⁻¹³).  Found to the last bit;
     refining only the three best grid samples (NEAR_MAXIMA = 0) misses it by more than 5e-6."""
     from longtrack.core import maxima
 
@@ -170,7 +171,7 @@ def test_the_maximum_is_the_global_one_among_near_equal_peaks(monkeypatch):
     shift = 2e-5 / ((1 + 1e-5 * crest) * 0.5 * k**2)
     exact = (1 + 1e-5 * (crest + shift)) * (1.5 + 0.5 * np.cos(k * shift))
     found = maxima.maximise(_near_equal_peaks, grid, static=False)
-    assert found.value[0] == pytest.approx(exact, rel=1e-12)
+    assert found.value[0] == pytest.approx(exact, rel=stated(1e-15), abs=0)  # equal
     assert found.location[0] == pytest.approx(crest, abs=1e-6)
     monkeypatch.setattr(maxima, "NEAR_MAXIMA", 0.0)
     blind = maxima.maximise(_near_equal_peaks, grid, static=False)
@@ -180,7 +181,7 @@ def test_the_maximum_is_the_global_one_among_near_equal_peaks(monkeypatch):
 @pytest.mark.parametrize("seed", range(4))
 def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
     """Eight axles at their own phases, random layout, speed and L_s: u_total_max,
-    u_dyn_amp_max and N_total_max within 1e-6 of an independent search (a grid of 200,001
+    u_dyn_amp_max and N_total_max within 1e-7 of an independent search (a grid of 200,001
     points, its 40 best samples each refined by SciPy's bounded Brent search)."""
     from scipy.optimize import minimize_scalar
 
@@ -213,4 +214,4 @@ def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
         reference = max(-minimize_scalar(minus, bounds=(x - spacing, x + spacing),
                                          method="bounded", options={"xatol": 1e-9}).fun
                         for x in xi[np.argsort(sampled)[-40:]])
-        assert summary[name][0] == pytest.approx(reference, rel=1e-6), name
+        assert summary[name][0] == pytest.approx(reference, rel=stated(1e-7), abs=0), name

@@ -5,6 +5,7 @@ import math
 
 import numpy as np
 import pytest
+from accuracy import stated
 from scipy import integrate
 
 from longtrack.core.cases import Cases
@@ -44,15 +45,15 @@ def _case(speed_kmh=60.0, damping=9033.0):
 @pytest.mark.parametrize("band_name", ["D1", "D2", "short", "1-2 mm", "1-3 mm", "1 mm-300 m"])
 def test_variance_closed_form_equals_quadrature(name, band_name):
     """The spectrum's variance over a band: its closed form against adaptive quadrature of the
-    density (two independent ways), to 1e-12, millimetre wavelengths included (where the
-    partial fractions' primitives cancelled to 4e-4)."""
+    density (two independent ways), to 1e-14 (measured 1.3e-15), millimetre wavelengths
+    included (where the partial fractions' primitives cancelled to 4e-4)."""
     spectrum = SPECTRA[name]
     given = {"1-2 mm": (1e-3, 2e-3), "1-3 mm": (1e-3, 3e-3), "1 mm-300 m": (1e-3, 300.0)}
     lower, upper = (Band(*given[band_name]) if band_name in given
                     else band(band_name, SHORT)).wavenumbers
     numeric, error = integrate.quad(spectrum.density, lower, upper, epsabs=0, epsrel=1e-13,
                                     limit=400, points=[spectrum.cutoff])
-    assert spectrum.variance(lower, upper) == pytest.approx(numeric, rel=1e-12)
+    assert spectrum.variance(lower, upper) == pytest.approx(numeric, rel=stated(1e-14), abs=0)
 
 
 def test_german_total_variance_by_hand():
@@ -83,8 +84,8 @@ def test_conventions_give_the_same_variance(name):
                                   lower / (2 * np.pi), upper / (2 * np.pi), epsrel=1e-12)
     both_sides = 2 * integrate.quad(lambda w: two_sided(spectrum, -w), lower, upper,
                                     epsrel=1e-12)[0]
-    assert per_cycle == pytest.approx(expected, rel=1e-9)
-    assert both_sides == pytest.approx(expected, rel=1e-9)
+    assert per_cycle == pytest.approx(expected, rel=stated(3e-10), abs=0)  # measured 9.5e-11
+    assert both_sides == pytest.approx(expected, rel=stated(3e-10), abs=0)
     slip, _ = integrate.quad(spectrum.density, lower / (2 * np.pi), upper / (2 * np.pi))
     assert abs(slip / expected - 1) > 1.0
 
@@ -114,12 +115,53 @@ def test_transfer_is_the_phased_closed_form():
     assert np.max(np.abs(value)) == pytest.approx(expected, rel=1e-6)
 
 
+def _wheels_by_hand(case, positions, wavenumbers, xi):
+    """H_Ω(ξ) [m/m] without the transfer function under test: each wheel j a point load
+    F = μ_v·2·k_c·(2 l_t/N) per metre of profile amplitude, varying like e^{i(ωt + Ωξ_j)},
+    ω = Ωv, superposed.  One such load at ξ = 0 in the moving frame, u = U(ξ)e^{iωt}, gives
+    (mv² − EA)U″ − v(c + 2imω)U′ + (k + icω − mω²)U = F δ(ξ) (eq. 11 with ξ = x − vt), so
+    U = A e^{λ₋ξ} ahead (Re λ₋ < 0), A e^{λ₊ξ} behind (Re λ₊ > 0), and the jump of U′ at the
+    load gives A = F/((mv² − EA)(λ₋ − λ₊)).  Derived by hand; roots by numpy."""
+    ea, m, k, c, v = (float(getattr(case, name)[0]) for name in (
+        "axial_stiffness", "mass_per_length", "foundation_stiffness", "foundation_damping",
+        "speed"))
+    force = PER_PROFILE * 2 * float(case.half_length[0]) / len(positions)
+    response = np.zeros((len(wavenumbers), np.size(xi)), dtype=complex)
+    for row, wavenumber in enumerate(wavenumbers):
+        omega = wavenumber * v
+        a = m * v**2 - ea
+        roots = np.roots([a, -v * (c + 2j * m * omega), k + 1j * c * omega - m * omega**2])
+        ahead, behind = sorted(roots, key=lambda r: r.real)
+        amplitude = force / (a * (ahead - behind))
+        for position in positions:
+            distance = np.asarray(xi) - position
+            shape = np.where(distance >= 0, np.exp(ahead * np.maximum(distance, 0)),
+                             np.exp(behind * np.minimum(distance, 0)))
+            response[row] += amplitude * np.exp(1j * wavenumber * position) * shape
+    return response
+
+
+def test_the_hand_derived_wheels_are_the_transfer_function():
+    """The wheel-by-wheel response by hand equals the phased transfer function at wavelengths
+    across D1 (to round-off, 2e-15 of its size; measured 4.4e-16), so the Monte Carlo below
+    checks the integral against an independent response."""
+    positions = emu250_axle_positions(185.0)
+    load = PhasedLoad(AxleLoads(tuple(positions)))
+    wavenumbers = 2 * np.pi / np.array([3.0, 7.0, 24.0])
+    xi = np.linspace(-92.5, 92.5, 37)
+    by_hand = _wheels_by_hand(_case(), positions, wavenumbers, xi)
+    value, _ = transfer(_case(), load, wavenumbers, xi, PER_PROFILE)
+    assert np.max(np.abs(value - by_hand)) <= stated(2e-15) * np.max(np.abs(by_hand))
+
+
 def test_monte_carlo_matches_the_integral():
-    """Profiles synthesised from the spectrum with random phases (seeded), responses by
-    superposition of each component's phased response: the sample variance of u at the point of
-    the largest RMS matches ∫ S |H|² dΩ within 4 standard errors of a sample variance
-    (var(u²) ≤ 2σ⁴ for a random-phase sum, so SE ≤ σ²·√(2/M)) plus the midpoint rule's
-    discretisation error (measured: the same sum without sampling)."""
+    """Profiles synthesised from the spectrum with random phases (seeded), the response to each
+    by superposing the wheels' hand-derived responses (not the transfer function the integral
+    uses): the sample variance of u at the point of the largest RMS matches ∫ S |H|² dΩ within
+    4 standard errors of a sample variance (var(u²) ≤ 2σ⁴ for a random-phase sum, so
+    SE ≤ σ²·√(2/M)) plus the midpoint rule's discretisation error (measured: the same sum
+    without sampling)."""
+    positions = emu250_axle_positions(185.0)
     load = LOADS["axles_phased"].build(185.0, None)
     spectrum, wavelengths = SPECTRA["german_high"], BANDS["D1"]
     case = _case()
@@ -127,8 +169,7 @@ def test_monte_carlo_matches_the_integral():
     assert result.status == "ok"
     sigma2 = result.u_rms_max[0] ** 2
     wavenumbers, amplitudes = synthesise_profile(spectrum, wavelengths, 1500)
-    values, _ = transfer(case, load, wavenumbers, [result.xi_u_rms_max[0]], PER_PROFILE)
-    values = values[:, 0]
+    values = _wheels_by_hand(case, positions, wavenumbers, [result.xi_u_rms_max[0]])[:, 0]
     discrete = float(np.sum(amplitudes**2 / 2 * np.abs(values) ** 2))
     discretisation = abs(discrete / sigma2 - 1)
     assert discretisation < 2e-3
@@ -139,8 +180,8 @@ def test_monte_carlo_matches_the_integral():
         for _ in range(realisations // 2000)])
     profile = superposed_response(np.ones(1500), amplitudes,
                                   rng.uniform(0, 2 * np.pi, (4000, 1500)))
-    bound = 4 * math.sqrt(2 / realisations) + discretisation
-    assert abs(np.mean(samples**2) / sigma2 - 1) <= bound
+    standard_error = math.sqrt(2 / realisations)
+    assert abs(np.mean(samples**2) / sigma2 - 1) <= 4 * standard_error + discretisation
     # The synthesised profile itself has the spectrum's variance (same bound, fewer samples).
     expected = spectrum.variance(*wavelengths.wavenumbers)
     assert abs(np.mean(profile**2) / expected - 1) <= 4 * math.sqrt(2 / 4000) + 2e-3

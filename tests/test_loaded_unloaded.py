@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from accuracy import stated, stated_at_least
 from scipy.linalg import solve_banded
 from timedomain import integrate_fixed_frame
 
@@ -88,7 +89,7 @@ def test_closed_form_equals_finite_differences(part):
     (static, dynamic), = evaluate(xi[window][None, :], (0,))
     closed = static[0] if part == "constant" else dynamic[0]
     scale = np.max(np.abs(reference[window]))
-    assert np.max(np.abs(closed - reference[window])) <= 3e-7 * scale  # measured ≤ 2.8e-7
+    assert np.max(np.abs(closed - reference[window])) <= stated(3e-7) * scale  # measured 2.75e-7
     # The loaded stretch matters: the uniform track's closed form is ≥ 160 % of the peak off.
     uniform_case = dataclasses.replace(case, loaded_stiffness=case.foundation_stiffness,
                                        loaded_damping=case.foundation_damping)
@@ -96,7 +97,8 @@ def test_closed_form_equals_finite_differences(part):
     (static, dynamic), = closed_evaluator(prepared.cases, prepared.static, prepared.dynamic,
                                           load)(xi[window][None, :], (0,))
     uniform = static[0] if part == "constant" else dynamic[0]
-    assert np.max(np.abs(uniform - reference[window])) >= 1.6 * scale
+    # measured 1.64
+    assert np.max(np.abs(uniform - reference[window])) >= stated_at_least(1.6) * scale
 
 
 def test_equal_media_give_the_uniform_closed_form():
@@ -134,7 +136,8 @@ def test_summary_uses_the_loaded_track_under_the_train():
 ])
 def test_closed_form_against_the_fixed_frame_time_domain(speed_kmh, length, duration):
     """A fixed-frame integration in which every cell takes the loaded k, c while the train
-    stands on it (no matching enters) reaches the closed form within 0.5 % of the peak."""
+    stands on it (no matching enters) reaches the closed form within 0.06 % of the peak
+    (measured 4.7e-4 and 5.2e-4)."""
     case = _cases(speed_kmh=speed_kmh, length=length)
     xi, u, final_time = integrate_fixed_frame(
         axial_stiffness=float(case.axial_stiffness[0]), mass=float(case.mass_per_length[0]),
@@ -144,7 +147,7 @@ def test_closed_form_against_the_fixed_frame_time_domain(speed_kmh, length, dura
         loaded_stiffness=LOADED_K, loaded_damping=30000.0)
     near = np.abs(xi) < 600
     steady = solve_case(case, xi=xi[near]).total(final_time)
-    assert np.max(np.abs(u[near] - steady)) <= 0.005 * np.max(np.abs(steady))
+    assert np.max(np.abs(u[near] - steady)) <= stated(6e-4) * np.max(np.abs(steady))
 
 
 def test_command_line_and_config_take_the_loaded_track(capsys):

@@ -8,6 +8,7 @@ import dataclasses
 import numpy as np
 import pytest
 import yaml
+from accuracy import stated
 from test_workflow import ROOT
 
 import longtrack as lt
@@ -51,8 +52,9 @@ def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(mode
                                                                            length):
     """u₀ = 1 m: the track never slips, so the passage is the linear problem, whose closed form
     (for axles: point-load Green's functions) is an independent method.  Every maximum of the
-    row within the row's own estimate of it, max|u| also within 0.5 %; no slip left behind
-    (exactly 0).  Measured at dx = 1 m — uniform (60, 200 km/h): max|u| 3e-4 / 5e-5, U 5e-4 /
+    row within the row's own estimate of it, max|u| also within 4e-4 and max|N| within 2.5 %
+    (the README's figures at dx = 1 m); no slip left behind (exactly 0).  Measured at dx = 1 m
+    — uniform (60, 200 km/h): max|u| 3e-4 / 5e-5, U 5e-4 /
     1.5e-4, max|N| 0.44 % / 1.4 % (estimate 0.66 % / 2.8 %: first order at the train's ends),
     the steady state's u₀, N₀ 4e-7, 4e-5; axles in phase / at their own phases: max|u| 3e-4 /
     9e-5, U 5e-4 / 1.5e-2 (estimate 1.1e-2 / 4.5e-2), u₀ 7e-4 (a peak at an axle between grid
@@ -66,7 +68,8 @@ def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(mode
     for name, estimate in ESTIMATED:
         error = abs(out[name][0] / closed[name][0] - 1)
         assert error <= out[estimate][0], (name, error, out[estimate][0])
-    assert out["u_total_max"][0] == pytest.approx(closed["u_total_max"][0], rel=5e-3)
+    for name, figure in (("u_total_max", stated(4e-4)), ("N_total_max", stated(2.5e-2))):
+        assert out[name][0] == pytest.approx(closed[name][0], rel=figure, abs=0), name
     assert out["residual_creep"][0] == 0.0
     if model == "uniform":
         for name in ("u_static_max", "N_static_max"):  # the train's ends are grid points
@@ -91,11 +94,11 @@ def test_constant_load_is_the_steady_state_with_the_loaded_track_own_damping():
         (exact, _), = segmented_evaluator(case, UniformLoad())(state.xi[None, :], (0,))
         peak = np.max(np.abs(exact))
         errors.append(np.max(np.abs(state.displacement - exact[0].real)) / peak)
-    assert errors[0] <= 2e-5
+    assert errors[0] <= stated(1.2e-5)
     assert errors[1] <= errors[0] / 3.5  # second order: a quarter
     out = summarise_cases(case, "nonlinear", options=FAST)
     assert out["status"][0] == "ok"
-    assert out["u_total_max"][0] == pytest.approx(peak, rel=2e-5)
+    assert out["u_total_max"][0] == pytest.approx(peak, rel=stated(1.2e-5), abs=0)
     assert out["u_dyn_amp_max"][0] == 0.0
     assert out["period_change"][0] == 0.0
 

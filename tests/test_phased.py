@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from accuracy import stated, stated_at_least
 from timedomain import integrate_wheels
 
 import longtrack as lt
@@ -60,12 +61,13 @@ def test_time_domain_with_loads_read_under_each_wheel(kind, damping, speed_kmh, 
     solution = _steady(track, load, speed, length, xi[near])
     steady = np.real(solution.u_dynamic * np.exp(1j * solution.omega * time))
     peak = np.max(np.abs(solution.u_dynamic))
-    assert np.max(np.abs(u[near] - steady)) <= 0.005 * peak
+    assert np.max(np.abs(u[near] - steady)) <= stated(1e-3) * peak  # measured 2.7e-4 to 9.9e-4
 
 
 def test_the_phase_is_plus_kappa_xi_for_a_train_travelling_to_plus_x():
     """An asymmetric axle layout tells e^{+iκξ_j} from e^{−iκξ_j}: the time domain follows the
-    first; the second is far off.  Each as a sum of single in-phase axles (superposition)."""
+    first (within 0.1 % of the peak); the second is ≥ 100 % off.  Each as a sum of single
+    in-phase axles (superposition)."""
     track = dataclasses.replace(TRACK, foundation_damping=75000.0)
     positions = np.array([-80.0, -31.0, 12.5, 77.0])
     speed, length = 100 / 3.6, 4.0
@@ -89,7 +91,8 @@ def test_the_phase_is_plus_kappa_xi_for_a_train_travelling_to_plus_x():
         steady = np.real(amplitude * np.exp(1j * omega * time))
         return np.max(np.abs(u[near] - steady)) / np.max(np.abs(amplitude))
 
-    assert misfit(plus) <= 0.005 and misfit(minus) >= 0.2
+    assert misfit(plus) <= stated(1e-3)  # measured 5.1e-4
+    assert misfit(minus) >= stated_at_least(1.0)  # measured 1.10
 
 
 def test_axles_spaced_by_whole_imperfection_lengths_are_in_phase():
@@ -135,10 +138,11 @@ def test_phased_closed_form_against_the_plain_fourier_series(kind, length):
     (_, plain), = series.evaluate(xi[None, :], (0,))
     closed = lt.solve(track, lt.PAPER_TRAIN, speed, imperfection, load=load, xi=xi)
     scale = np.max(np.abs(closed.u_dynamic))
-    assert np.max(np.abs(plain[0] - closed.u_dynamic)) <= 1e-4 * scale
+    assert np.max(np.abs(plain[0] - closed.u_dynamic)) <= stated(1e-4) * scale
     automatic = lt.summarise_cases(cases, "spectral", load=load)
     assert automatic["status"][0] == "ok"
-    assert automatic["u_dyn_amp_max"][0] == pytest.approx(closed.u_dyn_amp_max, rel=1e-4)
+    assert automatic["u_dyn_amp_max"][0] == pytest.approx(closed.u_dyn_amp_max,
+                                                          rel=stated(1e-4), abs=0)
 
 
 def test_load_is_a_study_axis():

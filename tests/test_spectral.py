@@ -4,6 +4,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from accuracy import stated, stated_at_least
 
 import longtrack as lt
 from longtrack.core.model import beta
@@ -129,7 +130,7 @@ def test_printed_p1_is_wrong_and_derived_p1_is_right(length):
     printed_error = np.max(np.abs(printed.u_dynamic - closed.u_dynamic)) / np.max(
         np.abs(closed.u_dynamic))
     assert corrected_error <= 1e-3
-    assert printed_error >= 0.05
+    assert printed_error >= stated_at_least(0.05)
 
 
 def test_paper_period_error_estimate_tracks_true_error_for_light_damping():
@@ -149,3 +150,25 @@ def test_period_shorter_than_train_is_rejected():
     with pytest.raises(ValueError, match="period must exceed the train"):
         lt.solve(TRACK, TRAIN, 30.0, IMPERFECTION, solver="spectral",
                  discretisation=lt.Discretisation(period=150.0, modes=200))
+
+
+def test_the_papers_discretisation_is_off_by_up_to_3_percent_along_fig2():
+    """The README and the report say the paper's λ = 780 m, n = 1000 is off by up to 3 % along
+    the Fig. 2 curves, against the closed form.  The worst curve is the lightly damped one
+    with the rails and sleepers' mass (c = 9033 N·s/m², 653.3 kg/m; measured 3.1 % at
+    L_s = 0.68 m; the others ≤ 0.05 %); the error is the period: λ = 3 km with the same n is
+    within 10⁻⁵ there."""
+    track = dataclasses.replace(TRACK, mass_per_length=653.3, foundation_damping=9033.0)
+    each = [lt.Cases.from_model(track, TRAIN, 60 / 3.6,
+                                lt.Imperfection(length, 10e-6, 1.2e9, 0.2))
+            for length in np.linspace(0.3, 1.2, 91)]
+    cases = lt.Cases(**{name: np.concatenate([getattr(c, name) for c in each])
+                        for name in lt.Cases.__dataclass_fields__})
+    closed = lt.summarise_cases(cases)["u_total_max"]
+    worst = {}
+    for period in (780.0, 3000.0):
+        paper = lt.summarise_cases(cases, "spectral",
+                                   discretisation=lt.Discretisation(period, 1000))
+        worst[period] = np.max(np.abs(paper["u_total_max"] / closed - 1))
+    assert 0.025 <= worst[780.0] <= stated(0.035)  # "up to 3 %" (2.5–3.5 %)
+    assert worst[3000.0] <= 1e-5

@@ -4,6 +4,7 @@ the closed form, and on the bilinear track against the moving-frame steady state
 
 import numpy as np
 import pytest
+from accuracy import stated
 
 import longtrack as lt
 from longtrack.core.cases import Cases
@@ -25,17 +26,17 @@ def test_linear_limit_is_the_closed_form():
     result = integrate_passage(case, travel=50.0)
     model = UniformLoad()
     closed = summarise_closed(case, model)
-    assert result.u_total_max == pytest.approx(closed["u_total_max"][0], rel=6e-5)
-    assert result.N_total_max == pytest.approx(closed["N_total_max"][0], rel=3e-3)
+    assert result.u_total_max == pytest.approx(closed["u_total_max"][0], rel=stated(6e-5), abs=0)
+    assert result.N_total_max == pytest.approx(closed["N_total_max"][0], rel=stated(3e-3), abs=0)
     # And the whole profile at the last instant, u₀ + Re(U e^{iωT}), over ±300 m of the train.
     steady = lt.solve_case(case, load=model, xi=result.xi).total(result.steps * result.dt)
-    assert np.max(np.abs(result.final - steady)) <= 6e-4 * np.max(np.abs(steady))
+    assert np.max(np.abs(result.final - steady)) <= stated(6e-4) * np.max(np.abs(steady))
 
 
 def test_bilinear_passage_reaches_the_moving_frame_steady_state():
     """25 kN/m over the train on the code's unloaded ballast (20 kN/m plateau) at 200 km/h,
-    2000 m of travel: the displacement near the train within 1 % of the steady state's peak
-    (measured 1.5e-4), the residual creep within 1 %."""
+    2000 m of travel: the displacement near the train within 1.6e-4 of the steady state's peak
+    (measured 1.52e-4), the residual creep within 1e-4 (measured 5.2e-5)."""
     case = Cases(speed=200 / 3.6, youngs_modulus=2.1e11, rail_area=0.015374,
                  mass_per_length=653.3, foundation_stiffness=1e7, foundation_damping=9033.0,
                  half_length=92.5, theta0=25e3, dtheta=0.0, omega=0.0)
@@ -45,8 +46,8 @@ def test_bilinear_passage_reaches_the_moving_frame_steady_state():
                                   speed=200 / 3.6, damping=9033.0, half_length=92.5, load=25e3,
                                   unloaded=resistance, step=1.0)
     steady = np.interp(result.xi, state.xi, state.displacement)
-    assert np.max(np.abs(result.final - steady)) <= 0.01 * np.max(np.abs(steady))
-    assert result.residual_creep == pytest.approx(state.residual_creep, rel=1e-2)
+    assert np.max(np.abs(result.final - steady)) <= stated(1.6e-4) * np.max(np.abs(steady))
+    assert result.residual_creep == pytest.approx(state.residual_creep, rel=stated(1e-4), abs=0)
     assert result.residual_creep > resistance.elastic_limit  # the track was dragged along
 
 

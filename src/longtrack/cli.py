@@ -218,9 +218,12 @@ def _case(args):
 
 def _solve(args) -> int:
     try:
-        if args.solver is None:  # the closed form where it applies, else one that does
-            able = solvers_taking(args.load, args.foundation)
-            args.solver = "closed" if "closed" in able or not able else able[0]
+        if args.solver is None:  # the closed form where it applies, else one that does,
+            # else one that solves the foundation (which then names the load it refuses)
+            able = solvers_taking(args.load, args.foundation) or [
+                name for name, solver in SOLVERS.items()
+                if args.foundation in solver.foundations] or ["closed"]
+            args.solver = "closed" if "closed" in able else able[0]
         if not args.tol < MAX_TOLERANCE:
             raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
         if args.paper_mode and "discretisation" not in SOLVERS[args.solver].options:
