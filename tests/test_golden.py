@@ -15,7 +15,10 @@ the search for the largest tension or compression (#12: ≤ 1.7e-5 relative, or 
 ≤ 2.3e-9).  Added since, not changing the others: the columns N_tension_max,
 N_compression_max, k_loaded, c_loaded, elastic_limit and the code checks, and the studies
 loaded_unloaded, axles_phased and distributed_phased (the latter two extracted after the layers
-moved into folders, #17, whose report text was checked equal to the one before).  The numbers
+moved into folders, #17, whose report text was checked equal to the one before), two rows
+of the bilinear study (an elastic one and the slipping peak case) and small versions of the
+report's other tables (RMS, cancellation map, Fig. 2 on the bilinear track), extracted by
+``python tests/test_golden.py`` (#22).  The numbers
 themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.
@@ -25,12 +28,16 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
+from longtrack.studies.cancellation import study_cancellation
+from longtrack.studies.fig2_bilinear import fig2_on_bilinear
 from longtrack.studies.grid import profiles_table, solve_range
+from longtrack.studies.irregularity import irregularity_settings, rms_table
 from longtrack.studies.kinds import prepare_config
-from longtrack.studies.settings import study_settings
+from longtrack.studies.settings import study_settings, study_size
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = json.loads((Path(__file__).parent / "golden" / "default_studies.json").read_text())
@@ -62,3 +69,61 @@ def test_fig1_profiles_are_bit_identical():
         row = table.iloc[entry["index"]]
         for column, value in entry["values"].items():
             assert float.fromhex(value) == row[column], (entry["index"], column)
+
+
+def _rms() -> pd.DataFrame:
+    """The default RMS study at its first speed, in the D1 and short-wave bands."""
+    settings = irregularity_settings(CONFIG, "rms")
+    axes = {**settings["axes"], "speed_kmh": settings["axes"]["speed_kmh"][:1],
+            "band": ["D1", "short"]}
+    return rms_table({**settings, "axes": axes})
+
+
+def _cancellation() -> pd.DataFrame:
+    """A corner of the cancellation map (the rule's L_s, its first wheelbases and pivots)."""
+    return study_cancellation(study_settings(CONFIG, "fig2"), 0.75, [0.5, 0.75, 1.0, 1.25],
+                              [20.0, 20.5])
+
+
+def _fig2_bilinear() -> pd.DataFrame:
+    """The Fig. 2 peak cases on the bilinear track after a short travel on a coarse grid."""
+    settings = study_settings(CONFIG, "fig2")
+    summary = solve_range(settings, 0, study_size(settings), "fig2")
+    return fig2_on_bilinear(summary, [40.0], float(CONFIG["resistance"]["elastic_limit_m"]),
+                            1.0)
+
+
+#: The report's tables beyond the parameter studies, each as a small version of itself.
+TABLES = {"rms": _rms, "cancellation": _cancellation, "fig2_bilinear": _fig2_bilinear}
+
+
+def _encode(value) -> str:
+    return float(value).hex() if isinstance(value, float | np.floating) else str(value)
+
+
+@pytest.mark.parametrize("name", sorted(TABLES))
+def test_the_reports_other_tables_are_bit_identical(name):
+    table = TABLES[name]()
+    expected = GOLDEN["tables"][name]
+    assert list(table.columns) == list(expected[0]), name
+    assert len(table) == len(expected)
+    for index, (row, values) in enumerate(zip(table.to_dict("records"), expected,
+                                              strict=True)):
+        different = {column: (value, row[column]) for column, value in values.items()
+                     if not _same(value, row[column])}
+        assert not different, f"{name} row {index}: {different}"
+
+
+if __name__ == "__main__":  # extract the tables section again (a change that moves numbers)
+    path = Path(__file__).parent / "golden" / "default_studies.json"
+    golden = json.loads(path.read_text())
+    settings = study_settings(CONFIG, "bilinear")
+    golden["studies"]["bilinear"] = [  # an elastic case and the slipping peak case
+        {"index": index, "values": {column: _encode(value) for column, value in
+                                    solve_range(settings, index, index + 1, "bilinear")
+                                    .iloc[0].to_dict().items()}}
+        for index in (1, 6)]
+    golden["tables"] = {name: [{column: _encode(value) for column, value in row.items()}
+                               for row in build().to_dict("records")]
+                        for name, build in TABLES.items()}
+    path.write_text(json.dumps(golden, indent=1) + "\n")
