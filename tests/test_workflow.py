@@ -334,3 +334,44 @@ def test_stale_and_truncated_chunks_are_solved_again_not_merged(tmp_path):
     log = (tmp_path / "results" / "s" / "logs" / "merge.log").read_text()
     assert "chunk 0" in log and "config_sha256" in log and "solving it again" in log
     assert "chunk 1" in log and "unreadable" in log
+
+
+def test_the_report_refuses_a_summary_computed_from_another_config(small_run, tmp_path):
+    """After .snakemake/ is removed and a study's config changed, Snakemake sees nothing stale
+    (the outputs are newer than their inputs); the report, forced, must not read the old
+    summary as the new config's: it fails naming the table and how to redo it, and writes no
+    report."""
+    directory = tmp_path / "copy"
+    shutil.copytree(small_run, directory, symlinks=True)
+    shutil.rmtree(directory / ".snakemake")
+    report = directory / "results" / "report" / "report.html"
+    report.unlink()
+    config_path = directory / "config" / "config.yaml"
+    config = yaml.safe_load(config_path.read_text())
+    config["studies"]["grid"]["c_Ns_m2"] = [20000]
+    config_path.write_text(yaml.safe_dump(config))
+    process = snakemake(directory, "results/report/report.html", "--rerun-triggers", "mtime",
+                        "--forcerun", "report", check=False)
+    log = directory / "results" / "report" / "logs" / "report.log"
+    output = process.stdout + process.stderr + (log.read_text() if log.exists() else "")
+    assert process.returncode != 0
+    assert "results/grid/summary.parquet is" in output and "computed again" in output
+    assert not report.exists()
+
+
+def test_strict_fails_the_run_through_snakemake_and_leaves_no_summary(tmp_path):
+    """`strict: true`: a study with a case without a steady state fails its job, saying which
+    status and case, and no summary is written that a rerun would trust."""
+    copy_workflow(tmp_path)
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["studies"] = {"s": {"speed_kmh": [100, 20000], "k_kN_m2": [6000],
+                               "c_Ns_m2": [9033], "Ls_m": [0.75], "mass": ["rails_only"]}}
+    config["strict"] = True
+    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    process = snakemake(tmp_path, "results/s/summary.parquet", check=False)
+    logs = "".join(path.read_text() for path in (tmp_path / "results").rglob("*.log"))
+    output = process.stdout + process.stderr + logs
+    assert process.returncode != 0
+    assert "strict: true" in output and "supercritical" in output and "20000" in output
+    assert not (tmp_path / "results" / "s" / "summary.parquet").exists()
+    assert not list((tmp_path / "results" / "s").rglob("*.parquet"))
