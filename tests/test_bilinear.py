@@ -9,7 +9,7 @@ from scipy.linalg import solve_banded
 
 from longtrack.core.cases import Cases
 from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN
-from longtrack.core.resistance import CODE_RESISTANCE, Bilinear, return_mapping
+from longtrack.core.resistance import CODE_RESISTANCE, Bilinear
 from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.segmented import segmented_evaluator
@@ -37,6 +37,14 @@ def test_elastic_steady_state_is_the_linear_closed_form():
     assert abs(state.residual_creep) <= 1e-9  # nothing slipped: nothing left behind
 
 
+def _clipped_law(u, slip, k, r_max):
+    """The bilinear law, vectorised and written apart from the solvers' return mapping: the
+    trial force clipped to ±r_max, the excess taken up as slip.  Returns (r, u_p)."""
+    trial = k * (u - slip)
+    resistance = np.clip(trial, -r_max, r_max)
+    return resistance, slip + (trial - resistance) / k
+
+
 def _quasi_static_passage(*, load, resistance, travel, dx=0.5, pad=500.0):
     """EA u_xx − r = −q(x − x_c) at every position x_c of the train, moved by dx from rest
     (the train first appears at x_c = −l_t); r by the return mapping of each node's own history
@@ -50,7 +58,7 @@ def _quasi_static_passage(*, load, resistance, travel, dx=0.5, pad=500.0):
         distance = np.abs(x - centre)
         q = load * np.where(np.abs(distance - HALF) < dx / 2, 0.5, distance < HALF)
         for _ in range(50):
-            r, new_slip = return_mapping(u, slip, k, r_max)
+            r, new_slip = _clipped_law(u, slip, k, r_max)
             tangent = np.where(new_slip != slip, 0.0, k)
             residual = np.zeros_like(u)
             residual[1:-1] = EA * (u[2:] - 2 * u[1:-1] + u[:-2]) / dx**2 - r[1:-1] + q[1:-1]
@@ -63,7 +71,7 @@ def _quasi_static_passage(*, load, resistance, travel, dx=0.5, pad=500.0):
             u = u + delta
             if np.max(np.abs(delta)) <= 1e-12:
                 break
-        _, slip = return_mapping(u, slip, k, r_max)
+        _, slip = _clipped_law(u, slip, k, r_max)
     return x - centre, u
 
 

@@ -49,12 +49,41 @@ def test_hysteresis_cycle_of_the_moderate_unloaded_track():
     assert np.max(np.abs(r)) <= 12e3 * (1 + 1e-12)
 
 
-def test_return_mapping_is_path_independent_while_elastic_and_vectorised():
+def test_one_step_from_rest_by_hand():
     law = Bilinear(60e3)
-    u = np.array([0.0005, -0.0019, 0.0025, -0.004])
-    force, slip = return_mapping(u, np.zeros(4), law.stiffness, law.plastic_resistance)
-    assert np.allclose(force, [15e3, -57e3, 60e3, -60e3])
-    assert np.allclose(slip, [0.0, 0.0, 0.0005, -0.002])
+    steps = [return_mapping(u, 0.0, law.stiffness, law.plastic_resistance)
+             for u in (0.0005, -0.0019, 0.0025, -0.004)]
+    assert np.allclose(steps, [(15e3, 0.0), (-57e3, 0.0), (60e3, 0.0005), (-60e3, -0.002)],
+                       rtol=1e-12, atol=0)
+
+
+def test_cyclic_reverse_slip_dissipates_the_hand_derived_energy():
+    """Cycling ±3 mm on u₀ = 2 mm: from the second half-cycle on, the slip swings between
+    +1 and −1 mm and each full cycle dissipates r_max·4 mm (the loop's area: the plateaus
+    ±r_max over a slip travel of 2 × 2 mm), the same every cycle (no ratchet)."""
+    law = CODE_RESISTANCE["ballast_unloaded_moderate"]  # 12 kN/m
+    path = [0.0, 0.003] + [-0.003, 0.003] * 3
+    u, r, slip = _cycle(law, path, steps=4000)
+    cycles = [slice(4000 + 8000 * n, 12000 + 8000 * n) for n in range(3)]
+    for cycle in cycles:
+        energy = np.sum(0.5 * (r[cycle][1:] + r[cycle][:-1]) * np.diff(u[cycle]))
+        assert energy == pytest.approx(12e3 * 0.004, rel=1e-6)  # ∮ r du [J/m], loop up then down
+    assert slip == pytest.approx(0.001, rel=1e-9)
+
+
+def test_loaded_and_unloaded_plateaus_by_hand():
+    """The train's stretch slips at 60 kN/m (k_L = 30,000 kN/m²), then the train leaves and the
+    same point has 20 kN/m (k = 10,000 kN/m²) with the slip it carried (the time domain blends
+    the two by the part of a cell under the train): a hand-derived history."""
+    loaded, unloaded = CODE_RESISTANCE["ballast_loaded"], CODE_RESISTANCE["ballast_unloaded"]
+    slip = 0.0
+    history = [(loaded, 0.001, 30e3, 0.0), (loaded, 0.004, 60e3, 0.002),
+               (unloaded, 0.004, 20e3, 0.002), (unloaded, 0.003, 10e3, 0.002),
+               (unloaded, 0.0, -20e3, 0.002), (unloaded, -0.001, -20e3, 0.001),
+               (loaded, 0.0, -30e3, 0.001), (loaded, 0.004, 60e3, 0.002)]
+    for law, u, force, carried in history:
+        r, slip = return_mapping(u, slip, law.stiffness, law.plastic_resistance)
+        assert (r, slip) == (pytest.approx(force, rel=1e-12), pytest.approx(carried, rel=1e-12))
 
 
 def test_bad_resistance_is_refused():

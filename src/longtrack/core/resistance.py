@@ -53,31 +53,36 @@ class Bilinear:
         return self.plastic_resistance / self.elastic_limit
 
 
-def return_mapping(displacement, plastic_slip, stiffness, plastic_resistance):
-    """One return-mapping step of the bilinear law, vectorised over material points.
+def return_mapping(displacement: float, plastic_slip: float, stiffness: float,
+                   plastic_resistance: float) -> tuple[float, float]:
+    """One return-mapping step of the bilinear law at one material point: the one both solvers
+    of the bilinear track call (the moving-frame steady state's march and, compiled, the
+    time-domain passage), so the law is written once.
 
     Parameters
     ----------
-    displacement : array_like
-        u [m], the new total displacement of each point.
-    plastic_slip : array_like
-        u_p [m], the slip each point carried before this step.
-    stiffness : array_like
-        k [N/m²], the elastic slope.
-    plastic_resistance : array_like
-        r_max [N/m].
+    displacement : float
+        u [m], the point's new total displacement.
+    plastic_slip : float
+        u_p [m], the slip it carried before this step.
+    stiffness : float
+        k [N/m²], the elastic slope now (k_L while the train stands on the point).
+    plastic_resistance : float
+        r_max [N/m] now.
 
     Returns
     -------
-    resistance : ndarray
-        r [N/m], |r| ≤ r_max.
-    plastic_slip : ndarray
-        the updated u_p [m].
+    resistance : float
+        r [N/m], |r| ≤ r_max: k·(u − u_p) if within, else ±r_max.
+    plastic_slip : float
+        the updated u_p [m]: unchanged while elastic, else u ∓ r_max/k.
     """
-    trial = np.multiply(stiffness, np.subtract(displacement, plastic_slip))
-    resistance = np.clip(trial, -np.asarray(plastic_resistance), plastic_resistance)
-    slip = np.add(plastic_slip, np.divide(trial - resistance, stiffness))
-    return resistance, slip
+    trial = stiffness * (displacement - plastic_slip)
+    if trial > plastic_resistance:
+        return plastic_resistance, displacement - plastic_resistance / stiffness
+    if trial < -plastic_resistance:
+        return -plastic_resistance, displacement + plastic_resistance / stiffness
+    return trial, plastic_slip
 
 
 #: Elastic limit u₀ [m] of the rail's resistance in frozen ballast or on ballastless (slab)

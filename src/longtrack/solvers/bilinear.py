@@ -18,13 +18,12 @@ iterate on the right-hand side), Anderson-accelerated.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.linalg import solve_banded
 
-from longtrack.core.resistance import Bilinear
+from longtrack.core.resistance import Bilinear, return_mapping
 from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
 
 __all__ = ["BilinearSteadyState", "bilinear_steady_state", "march_return_mapping", "steady_points",
@@ -47,16 +46,10 @@ def march_return_mapping(displacement, stiffness, plastic_resistance):
     slipping = np.zeros(count, dtype=bool)
     carried = 0.0
     for i in range(count - 1, -1, -1):
-        trial = stiffness[i] * (displacement[i] - carried)
-        limit = plastic_resistance[i]
-        if abs(trial) > limit:
-            value = math.copysign(limit, trial)
-            carried = displacement[i] - value / stiffness[i]
-            slipping[i] = True
-        else:
-            value = trial
-        resistance[i] = value
-        slip[i] = carried
+        resistance[i], new = return_mapping(displacement[i], carried, stiffness[i],
+                                            plastic_resistance[i])
+        slipping[i] = new != carried
+        slip[i] = carried = new
     return resistance, slip, slipping
 
 

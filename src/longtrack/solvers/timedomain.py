@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from longtrack.core.cases import Cases
-from longtrack.core.resistance import Bilinear
+from longtrack.core.resistance import Bilinear, return_mapping
 from longtrack.loads.axles import AxleLoads
 from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
@@ -66,6 +66,10 @@ def time_domain_axles(load: LoadDistribution, case: Cases):
     return positions, phases, float(base._weight(half))
 
 
+#: The bilinear law of :mod:`longtrack.core.resistance`, compiled for the march.
+_return_mapping = njit(cache=True)(return_mapping)
+
+
 @njit(cache=True)
 def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
            stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
@@ -102,15 +106,7 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
             k = stiffness + (loaded_stiffness - stiffness) * covered
             limit = plastic + (loaded_plastic - plastic) * covered
             c = damping + (loaded_damping - damping) * covered
-            trial = k * (u[i] - slip[i])
-            if trial > limit:
-                resistance = limit
-                slip[i] = u[i] - limit / k
-            elif trial < -limit:
-                resistance = -limit
-                slip[i] = u[i] + limit / k
-            else:
-                resistance = trial
+            resistance, slip[i] = _return_mapping(u[i], slip[i], k, limit)
             if axles:
                 load = point_load[i]
                 point_load[i] = 0.0
