@@ -159,6 +159,25 @@ def test_a_bilinear_study_has_its_columns_units_and_numbers_whatever_the_chunks(
     assert bool(whole["beyond_elastic_limit"].iloc[1])
 
 
+def test_the_case_id_holds_the_nonlinear_solvers_options():
+    """A case's id changes with every option that changes its numbers (travel, grid spacing,
+    error bound), not with how the study is cut into chunks."""
+    from longtrack.studies.grid import study_cases
+
+    def ids(**study):
+        return tuple(study_cases(study_settings(bilinear_config(**study), "slip"))["case_id"])
+
+    base = ids()
+    assert len(set(base)) == 2
+    changed = [ids(time_domain={"travel_m": 600.0, "dx_m": 1.0}),
+               ids(time_domain={"travel_m": 500.0, "dx_m": 0.5}),
+               ids(error_bound=0.01)]
+    for other in changed:
+        assert not set(other) & set(base)
+    assert len({other for other in changed}) == 3
+    assert ids(chunk_size=1) == base
+
+
 @pytest.mark.parametrize(("study", "message"), [
     ({"load": "distributed_phased"}, "studies.slip.load: solver 'nonlinear' takes the load "
                                      "uniform, axles, axles_phased, not 'distributed_phased'"),

@@ -277,12 +277,17 @@ def test_an_edit_outside_the_studies_reruns_no_study_chunk(small_run, tmp_path, 
 
 
 def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_path):
+    """A study of another name bound to fig2, and mass variants of the config's own names
+    (no report code knows 'rails_and_sleepers'), end to end."""
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = {"paper_figure_two": SMALL_STUDIES["fig2"]}
     config["report"] = {"fig2": "paper_figure_two"}
     config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
-    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    config["mass_variants_kg_m"] = {"rails_and_sleepers": 653.3, "rails_only": 120.0}
+    text = yaml.safe_dump(config).replace("rails_and_sleepers", "heavy_sleepers")
+    assert "rails_and_sleepers" not in text and "rails_only" in text
+    (tmp_path / "config" / "config.yaml").write_text(text.replace("rails_only", "bare_rails"))
     snakemake(tmp_path)
     text = (tmp_path / "results" / "report" / "report.html").read_text()
     parser = _Images()
@@ -294,6 +299,8 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     assert "effect of imperfections on the longitudinal response is significant" in text
     assert "paper_figure_two" in text  # in the study table
     assert "on the bilinear track" in text  # the time-domain passages read the fig2 role
+    assert "heavy_sleepers" in text and "bare_rails" in text
+    assert "rails_and_sleepers" not in text and "rails_only" not in text
 
 
 def test_a_role_bound_to_a_missing_study_fails_before_any_job(tmp_path):
