@@ -172,3 +172,56 @@ def test_command_line_and_config_take_the_loaded_track(capsys):
     assert main(["solve", "--foundation", "loaded_unloaded", "--solver", "spectral"]) == 2
     assert ("--foundation loaded_unloaded: solver 'spectral' cannot solve the 'loaded_unloaded' "
             "foundation; it solves uniform; use --solver closed") in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("part, floor", [("varying in phase", 3e-7), ("varying phased", 2e-6)])
+def test_a_lightly_damped_loaded_stretch_at_its_cut_off_is_within_its_estimate_or_resonant(
+        part, floor):
+    """The loaded stretch at its own moving cut-off (L_s = 0.489 m at 60 km/h, k_L = 30,000
+    kN/m²) with c_L from 1e-12 to 1 N·s/m²: its two roots nearly merge and the matching
+    cancels large terms (at 1e-12 the closed form was 1.7 % off, marked ok).  Every 'ok' row
+    within its cancellation estimate of the finite-difference solution, plus that reference's
+    own error at this wavelength (*floor*: κh = 0.26 for the phased load); the rest
+    'resonant' with an estimate above 1e-6, NaN numbers."""
+    from longtrack.core.model import moving_cutoff_frequency
+    from longtrack.solvers.closed import MAX_CANCELLATION
+
+    base = _cases()
+    speed = float(base.speed[0])
+    cutoff = float(moving_cutoff_frequency(LOADED_K, float(base.axial_stiffness[0]),
+                                           float(base.mass_per_length[0]), speed))
+    load = LOADS["distributed_phased" if part == "varying phased" else "uniform"].build(
+        185.0, None)
+    statuses = []
+    for loaded_damping in (1e-12, 1e-6, 1e-3, 1.0):
+        case = _cases(length=2 * np.pi * speed / cutoff, loaded_damping=loaded_damping)
+        kappa, amplitude = float(case.imperfection_wavenumber[0]), float(case.dtheta[0])
+        summary = summarise_closed(case, load)
+        statuses.append(summary["status"][0])
+        estimate = summary["cancellation_estimate"][0]
+        if statuses[-1] != "ok":
+            assert statuses[-1] == "resonant" and estimate > MAX_CANCELLATION
+            assert np.isnan(summary["u_total_max"][0])
+            continue
+
+        def density(xi, inside, kappa=kappa, amplitude=amplitude):
+            phase = np.exp(1j * kappa * xi) if part == "varying phased" else 1.0
+            return amplitude * inside * phase
+
+        xi, reference = _extrapolated(case, float(case.omega[0]), density, step=0.02)
+        window = np.abs(xi) <= 600.0
+        (_, dynamic), = segmented_evaluator(case, load)(xi[window][None, :], (0,))
+        error = np.max(np.abs(dynamic[0] - reference[window])) / np.max(np.abs(reference))
+        assert error <= estimate + floor, (loaded_damping, error, estimate)
+    assert statuses[0] == "resonant" and statuses[-1] == "ok"
+
+
+def test_an_undamped_loaded_stretch_says_so_on_the_command_line(capsys):
+    """c_L = 0 at the loaded stretch's cut-off (c = 9033 outside): the status names the loaded
+    stretch and c_L, not an undamped track."""
+    from longtrack.cli import main
+    assert main(["solve", "--foundation", "loaded_unloaded", "--k", "1e7", "--k-loaded", "3e7",
+                 "--c-loaded", "0", "--Ls", "0.48869345838095335"]) == 11
+    said = capsys.readouterr().err
+    assert "status 'resonant'" in said and "loaded stretch under the train (c_L = 0" in said
+    assert "more damping c_L under the train" in said

@@ -159,8 +159,13 @@ def _raise_for_status(status: str, cases: Cases, options: SolverOptions) -> None
         STATUS_SUPERCRITICAL: f"speed {cases.speed[0]} m/s is not below the critical speed "
                               f"v_cr = {cases.critical_speed[0]:.1f} m/s (eq. 7): no steady "
                               "state exists",
-        STATUS_RESONANT: "undamped track (c = 0) loaded exactly at the moving cut-off "
-                         "frequency: the response is unbounded",
+        STATUS_RESONANT: (f"the loaded stretch under the train (c_L = "
+                          f"{cases.loaded_damping[0]:g} N·s/m², c = "
+                          f"{cases.foundation_damping[0]:g} outside) is undamped, or so lightly "
+                          "damped, at its own moving cut-off that the closed form's matching "
+                          "cannot resolve the response" if cases.segmented[0] else
+                          "undamped track (c = 0) loaded exactly at the moving cut-off "
+                          "frequency: the response is unbounded"),
         STATUS_NO_DECAY: "undamped load above the cut-off frequency radiates waves that never "
                          "decay: no period is long enough",
         STATUS_PERIOD_TOO_SHORT: f"the period must exceed the train length "

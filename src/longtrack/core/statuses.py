@@ -57,7 +57,10 @@ STATUS_ERROR_ABOVE_TOLERANCE = "error_above_tolerance"
 STATUSES: dict[str, str] = {
     "ok": "every number meets its tolerance (or, for a fixed discretisation, its error bound)",
     "supercritical": "v ≥ v_cr = √(EA/m): no steady state exists (eq. 7)",
-    "resonant": "undamped and loaded exactly at the moving cut-off: the response is unbounded",
+    "resonant": "undamped and loaded exactly at the moving cut-off: the response is unbounded; "
+                "or, on the loaded/unloaded track, the stretch under the train so lightly "
+                "damped at its own cut-off that the closed form's matching cannot resolve it "
+                "(cancellation_estimate above 1e-6)",
     "no_decay": "undamped above cut-off: the radiated waves never decay, which a periodic "
                 "method cannot represent",
     "period_too_short": "a fixed period not longer than the train",
@@ -82,7 +85,7 @@ STATUSES: dict[str, str] = {
 #: What to change to get an answer, per status (the command line and the errors say it).
 STATUS_ADVICE: dict[str, str] = {
     "supercritical": "give a speed below v_cr",
-    "resonant": "give c > 0",
+    "resonant": "give c > 0 (on the loaded/unloaded track, more damping c_L under the train)",
     "no_decay": "use the closed form (limiting absorption), or give c > 0",
     "period_too_short": "give a period longer than the train",
     "tolerance_not_met": "give a larger tolerance",

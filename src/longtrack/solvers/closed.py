@@ -16,13 +16,17 @@ import numpy as np
 from longtrack.core.cases import Cases, Roots, characteristic_roots, prepare
 from longtrack.core.maxima import search_grid
 from longtrack.core.solution import SUMMARY_FIELDS, summarise
-from longtrack.core.statuses import STATUS_UNRESOLVED
+from longtrack.core.statuses import STATUS_RESONANT, STATUS_UNRESOLVED
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.base import SingleCase, Solver, SolverOptions, evaluate_profiles
-from longtrack.solvers.segmented import loaded_cases, segmented_evaluator
+from longtrack.solvers.segmented import loaded_cases, matching_terms, segmented_evaluator
 
 __all__ = ["paper_eq10", "summarise_closed", "closed_evaluator", "profile_grid",
-           "ClosedSolver"]
+           "ClosedSolver", "ESTIMATES", "MAX_CANCELLATION"]
+
+#: The closed form's estimates: the search's changes of the displacement and rail-force
+#: maxima, and the loaded/unloaded matching's cancellation (0 on one medium).
+ESTIMATES = ("error_estimate", "force_error_estimate", "cancellation_estimate")
 
 _MIN_SEARCH_POINTS = 64
 #: Most search points per case: the shortest length scale of a case must be resolved over the
@@ -33,6 +37,9 @@ MAX_SEARCH_POINTS = 2**20
 _SEARCH_SPACING = 0.5
 #: Grid values per block of cases solved together (bounds memory; cache-friendly).
 _BLOCK_VALUES = 2**18
+#: Largest cancellation estimate of an 'ok' row on the loaded/unloaded track: beyond it the
+#: loaded stretch is too lightly damped at its cut-off for the matching to resolve it.
+MAX_CANCELLATION = 1e-6
 
 
 def paper_eq10(xi, theta0, foundation_stiffness, beta, half_length):
@@ -112,8 +119,7 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
     if not load.closed_form:
         raise ValueError(f"{type(load).__name__} has no closed form; use the spectral solver")
     prepared = prepare(cases, load)
-    out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, "error_estimate",
-                                                          "force_error_estimate")}
+    out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, *ESTIMATES)}
     ok, sub, static, dynamic = prepared.ok, prepared.cases, prepared.static, prepared.dynamic
     segmented = sub.segmented
     points = _search_points(sub, static, dynamic, load)
@@ -133,8 +139,32 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
                                  int(size)):
                 _summarise_block(out, ok[group], sub.subset(group), static.subset(group),
                                  dynamic.subset(group), load, int(size))
+    solved = ok[points > 0]
+    out["cancellation_estimate"][solved] = 0.0  # one medium: nothing to match, nothing cancels
+    matched = np.flatnonzero((points > 0) & segmented)
+    if matched.size:
+        _cancellation(out, prepared.status, ok[matched], sub.subset(matched), load)
     out["status"] = prepared.status
     return out
+
+
+def _cancellation(out, status, rows, cases_m: Cases, load) -> None:
+    """The matching's cancellation estimate ε·(terms/answer)² of the loaded/unloaded rows
+    (:func:`~longtrack.solvers.segmented.matching_terms`), for u₀ and U; rows beyond
+    :data:`MAX_CANCELLATION` become 'resonant' (numbers NaN, estimates kept)."""
+    static_terms, dynamic_terms = matching_terms(cases_m, load)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = [np.where(cases_m.theta0 == 0, 0.0,
+                           np.abs(cases_m.theta0) * static_terms / out["u_static_max"][rows]),
+                  np.where(cases_m.dtheta == 0, 0.0,
+                           np.abs(cases_m.dtheta) * dynamic_terms / out["u_dyn_amp_max"][rows])]
+    estimate = np.finfo(float).eps * np.maximum(*ratios) ** 2
+    estimate = np.where(np.isnan(estimate), np.inf, estimate)
+    out["cancellation_estimate"][rows] = estimate
+    bad = rows[~(estimate <= MAX_CANCELLATION)]
+    status[bad] = STATUS_RESONANT
+    for name in SUMMARY_FIELDS:
+        out[name][bad] = np.nan
 
 
 def _blocks(index: np.ndarray, points: int):
@@ -176,6 +206,7 @@ class ClosedSolver(Solver):
     description = "exact Green's function of eq. (12); vectorised over cases"
     options = ()
     statuses = ("supercritical", "resonant", STATUS_UNRESOLVED)
+    estimates = ESTIMATES
     foundations = ("uniform", "loaded_unloaded")
 
     def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions

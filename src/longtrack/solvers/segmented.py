@@ -26,7 +26,7 @@ import numpy as np
 
 from longtrack.core.cases import Cases, Roots, characteristic_roots
 
-__all__ = ["segmented_response", "loaded_cases", "segmented_evaluator"]
+__all__ = ["segmented_response", "loaded_cases", "segmented_evaluator", "matching_terms"]
 
 
 def loaded_cases(cases: Cases) -> Cases:
@@ -37,14 +37,8 @@ def loaded_cases(cases: Cases) -> Cases:
     return Cases(**fields)
 
 
-def segmented_response(particular, inner: Roots, outer: Roots, half_length, xi, orders
-                       ) -> list[np.ndarray]:
-    """d^q U/dξ^q at *xi* (n, p) of the three-region solution, for q in *orders*.
-
-    *particular*(x, orders) gives the infinite-inner-medium response P and its derivatives at
-    points x (n, p); *inner*, *outer* the roots of the loaded and unloaded track.
-    """
-    half = np.asarray(half_length, dtype=float)[:, None]
+def _matching(particular, inner: Roots, outer: Roots, half):
+    """P(±l) (n, 2), C₁, C₂ (n, 1) and E₁, E₂ of the matching at ξ = ±l (module docstring)."""
     ends = np.concatenate([half, -half], axis=1)
     value, slope = particular(ends, (0, 1))
     behind_in, ahead_in = inner.behind[:, None], inner.ahead[:, None]
@@ -58,6 +52,20 @@ def segmented_response(particular, inner: Roots, outer: Roots, half_length, xi, 
     determinant = a11 * a22 - a12 * a21
     c1 = (f1 * a22 - a12 * f2) / determinant
     c2 = (a11 * f2 - a21 * f1) / determinant
+    return value, c1, c2, e1, e2
+
+
+def segmented_response(particular, inner: Roots, outer: Roots, half_length, xi, orders
+                       ) -> list[np.ndarray]:
+    """d^q U/dξ^q at *xi* (n, p) of the three-region solution, for q in *orders*.
+
+    *particular*(x, orders) gives the infinite-inner-medium response P and its derivatives at
+    points x (n, p); *inner*, *outer* the roots of the loaded and unloaded track.
+    """
+    half = np.asarray(half_length, dtype=float)[:, None]
+    value, c1, c2, e1, e2 = _matching(particular, inner, outer, half)
+    behind_in, ahead_in = inner.behind[:, None], inner.ahead[:, None]
+    behind_out, ahead_out = outer.behind[:, None], outer.ahead[:, None]
     front = value[:, :1] + c1 + c2 * e2
     rear = value[:, 1:] + c1 * e1 + c2
     inside = np.abs(xi) <= half
@@ -105,3 +113,30 @@ def segmented_evaluator(cases: Cases, load):
         return [(theta0 * a.real, dtheta * b) for a, b in zip(u0, u, strict=True)]
 
     return evaluate
+
+
+def matching_terms(cases: Cases, load) -> tuple[np.ndarray, np.ndarray]:
+    """The size of the terms the matching adds up, per unit load: max(|P(±l)|, |C₁|, |C₂|) [m
+    per N/m] of the constant and of the varying part of each case.
+
+    Where the loaded stretch is lightly damped at its own moving cut-off, its two roots nearly
+    merge: P and the C-terms grow like 1/(r₊ − r₋) and cancel to the bounded answer, and the
+    rounding of r₊ − r₋ (relative ε·|b² + 4Da|-scale over |b² + 4Da|) grows like the square of
+    their size.  ``longtrack.solvers.closed`` turns it into the row's cancellation estimate,
+    ε·(terms/answer)², tested to bound the true error against a finite-difference solution.
+    """
+    loaded = loaded_cases(cases)
+    zero = np.zeros(len(cases))
+    half = cases.half_length
+    parts = []
+    for omega, convolve in ((zero, lambda roots, x, orders: load.green_convolution(
+            roots, half, x, orders)),
+                            (cases.omega, lambda roots, x, orders: load.dynamic_green_convolution(
+                                roots, half, cases.imperfection_wavenumber, x, orders))):
+        inner, outer = characteristic_roots(loaded, omega), characteristic_roots(cases, omega)
+        with np.errstate(all="ignore"):
+            value, c1, c2, _, _ = _matching(lambda x, orders, inner=inner, convolve=convolve:
+                                            convolve(inner, x, orders), inner, outer,
+                                            np.asarray(half, dtype=float)[:, None])
+        parts.append(np.max(np.abs(np.concatenate([value, c1, c2], axis=1)), axis=1))
+    return parts[0], parts[1]
