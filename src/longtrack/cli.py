@@ -29,7 +29,7 @@ from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK, CaseStatusErro
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
-from longtrack.loads.models import LOADS
+from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
 from longtrack.solvers.nonlinear import travel_problem, varies
 from longtrack.studies.config import paper_config
@@ -230,9 +230,9 @@ def _solve(args) -> int:
             raise ValueError(f"--paper-mode fixes the period and modes of a Fourier method; "
                              f"the {args.solver} solver has none (use --solver spectral or "
                              "paper)")
-        if args.axle_positions is not None and not args.load.startswith("axles"):
-            raise ValueError(f"--axle-positions goes with an axle load (--load axles or "
-                             f"axles_phased), not --load {args.load}")
+        if args.axle_positions is not None and args.load not in axle_load_names():
+            raise ValueError(f"--axle-positions goes with an axle load (--load "
+                             f"{' or '.join(axle_load_names())}), not --load {args.load}")
         loaded = [flag for flag, value in (("--k-loaded", args.k_loaded),
                                            ("--c-loaded", args.c_loaded)) if value is not None]
         if loaded and not FOUNDATIONS[args.foundation].loaded_stretch:

@@ -12,33 +12,7 @@ from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 
 __all__ = ["LOADS", "LoadModel", "LoadDistribution", "UniformLoad", "AxleLoads", "PhasedLoad",
-           "emu250_axle_positions"]
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
+           "emu250_axle_positions", "axle_load_names"]
 
 
 @dataclass(frozen=True)
@@ -82,3 +56,10 @@ LOADS: Registry[LoadModel] = Registry("load", {
                                     lambda train_length, positions=None:
                                     PhasedLoad(UniformLoad()), in_phase=False),
 })
+
+
+def axle_load_names() -> list[str]:
+    """The load models that are axle loads (they take ``axle_positions_m``), in registry order:
+    those whose distribution for a train of the paper's length has axle positions."""
+    return [name for name, model in LOADS.items()
+            if model.build(185.0, None).axle_positions is not None]

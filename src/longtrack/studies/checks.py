@@ -18,7 +18,7 @@ from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.parameters import axis_parameters, complete_columns
 from longtrack.core.registry import UnknownNameError
 from longtrack.irregularity.spectra import SPECTRA, Band
-from longtrack.loads.models import LOADS
+from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.nonlinear import travel_problem
 from longtrack.studies.config import (
     MAX_NAME_LENGTH,
@@ -88,8 +88,9 @@ def _check_axle_positions(settings: dict, where: str) -> None:
             raise ConfigError(f"{where}.load: {error}") from None
     if settings["axle_positions_m"] is not None and all(
             load.axle_positions is None for load in loads.values()):
-        raise ConfigError(f"{where}.axle_positions_m: goes with an axle load (axles, "
-                          f"axles_phased), not load {', '.join(map(repr, loads))}")
+        raise ConfigError(f"{where}.axle_positions_m: goes with an axle load "
+                          f"({', '.join(axle_load_names())}), not load "
+                          f"{', '.join(map(repr, loads))}")
 
 
 def _check_travel(settings: dict, name: str) -> None:
