@@ -358,7 +358,7 @@ def test_the_report_refuses_a_summary_computed_from_another_config(small_run, tm
     config["studies"]["grid"]["c_Ns_m2"] = [20000]
     config_path.write_text(yaml.safe_dump(config))
     process = snakemake(directory, "results/report/report.html", "--rerun-triggers", "mtime",
-                        "--forcerun", "report", check=False)
+                        "--allowed-rules", "report", "--forcerun", "report", check=False)
     log = directory / "results" / "report" / "logs" / "report.log"
     output = process.stdout + process.stderr + (log.read_text() if log.exists() else "")
     assert process.returncode != 0
