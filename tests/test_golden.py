@@ -18,7 +18,8 @@ loaded_unloaded, axles_phased and distributed_phased (the latter two extracted a
 moved into folders, #17, whose report text was checked equal to the one before), two rows
 of the bilinear study (an elastic one and the slipping peak case) and small versions of the
 report's other tables (RMS, cancellation map, Fig. 2 on the bilinear track), extracted by
-``python tests/test_golden.py`` (#22).  The numbers
+``python tests/test_golden.py`` (#22); the slipping bilinear row's error estimates since
+hold its change over the travel's second half (``travel_change``, #18).  The numbers
 themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.

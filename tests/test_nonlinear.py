@@ -103,20 +103,36 @@ def test_constant_load_is_the_steady_state_with_the_loaded_track_own_damping():
     assert out["period_change"][0] == 0.0
 
 
+def test_a_track_still_slipping_its_way_to_a_new_state_is_not_periodic():
+    """The Fig. 2 peak case on u₀ = 2 mm (r_max = 12 kN/m) slips at every load cycle and its
+    peak keeps growing over hundreds of metres (24, 33, 36 mm after 200, 600, 1200 m of
+    travel): consecutive periods differ by less than 1 %, but the record half-way through the
+    travel by more than the 10 % bound, so it is 'not_periodic', NaN numbers, its estimates
+    kept (it was 'ok' at every travel)."""
+    out = summarise_cases(paper_case(60.0, 1.08), "nonlinear", options=FAST)
+    assert out["status"][0] == "not_periodic"
+    assert out["period_change"][0] < 1e-2 and out["travel_change"][0] > FAST.error_bound
+    assert np.isnan(out["u_total_max"][0]) and np.isnan(out["residual_creep"][0])
+    assert out["error_estimate"][0] == out["travel_change"][0]
+
+
 def test_slipping_track_leaves_creep_and_tight_bound_says_not_periodic():
-    """The Fig. 2 peak case on u₀ = 2 mm (r_max = 12 kN/m): it slips, the creep is the slip
-    left 300 m behind the train; with the default 10 % bound it is 'ok', and a bound below its
-    own period_change makes it 'not_periodic' with NaN numbers but its estimates kept."""
-    case = paper_case(60.0, 1.08)
+    """The default bilinear study's peak case (loaded/unloaded slopes, c = 9033 N·s/m²,
+    L_s = 0.48 m) slips and settles: 'ok' within the default bound, the creep the slip left
+    300 m behind the train; a bound below its own travel change makes it 'not_periodic' with
+    NaN numbers but its estimates kept."""
+    case = paper_case(60.0, 0.48, foundation_stiffness=1e7, loaded_stiffness=3e7,
+                      loaded_damping=9033.0)
     out = summarise_cases(case, "nonlinear", options=FAST)
     assert out["status"][0] == "ok"
-    assert out["u_total_max"][0] > 4 * 0.002  # well beyond u₀: the track slipped
+    assert out["u_total_max"][0] > 3 * 0.002  # well beyond u₀: the track slipped
     assert out["residual_creep"][0] > 0.002
-    tight = dataclasses.replace(FAST, error_bound=out["period_change"][0] / 2)
+    unsettled = max(out["period_change"][0], out["travel_change"][0])
+    tight = dataclasses.replace(FAST, error_bound=unsettled / 2)
     strict = summarise_cases(case, "nonlinear", options=tight)
     assert strict["status"][0] == "not_periodic"
     assert np.isnan(strict["u_total_max"][0]) and np.isnan(strict["residual_creep"][0])
-    assert strict["period_change"][0] == out["period_change"][0]
+    assert strict["travel_change"][0] == out["travel_change"][0]
 
 
 def test_statuses_of_cases_the_solver_cannot_run(monkeypatch):

@@ -399,7 +399,7 @@ def _nonlinear(args, cases, load) -> int:
         "stress_utilisation": float(stress_utilisation(value["N_compression_max"],
                                                        value["N_tension_max"], area)),
         **{name: value[name] for name in ("error_estimate", "force_error_estimate",
-                                          "grid_change", "period_change")},
+                                          "grid_change", "period_change", "travel_change")},
         "status": status,
     }
     result = _strict(result)
@@ -427,6 +427,7 @@ def _nonlinear(args, cases, load) -> int:
         ("error estimate, displacement", shown("error_estimate", 1, ".2e"), "relative"),
         ("error estimate, rail force", shown("force_error_estimate", 1, ".2e"), "relative"),
         ("change over the last period", shown("period_change", 1, ".2e"), "relative"),
+        ("change over the travel's second half", shown("travel_change", 1, ".2e"), "relative"),
         ("status", status, "")))
     return 0
 

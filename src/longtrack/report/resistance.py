@@ -79,6 +79,7 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
             "bilinear_beyond": int(bilinear["beyond_elastic_limit"].sum()),
             "residual_creep": float(bilinear["residual_creep"].max()),
             "period_change": float(bilinear["period_change"].max()),
+            "travel_change": float(bilinear["travel_change"].max()),
             "error_estimate": float(bilinear[["error_estimate",
                                               "force_error_estimate"]].to_numpy().max()),
         })
@@ -97,6 +98,7 @@ def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
         "bilinear: rows beyond u₀": f"{row.bilinear_beyond} of {row.ok_rows} ok",
         "largest residual creep [mm]": row.residual_creep * 1e3,
         "largest period change": row.period_change,
+        "largest travel change": row.travel_change,
         "largest error estimate": row.error_estimate,
     } for row in bilinear_peak_records(roles).itertuples()])
 

@@ -16,9 +16,11 @@ at the kink of the train's ends, where the passage's sampled maximum converges l
 axle loads the displacement's also holds how far a peak at an axle between grid points can lie
 above the sampled one.
 ``period_change`` says how much max|u| still changed from the last load period but one to the
-last (0 for the constant load's steady state): on a slipping track the slip builds
-up over many periods.  A row is 'ok' only while both changes are within ``solver.error_bound``
-('error_above_bound', or 'not_periodic' where the period change is the larger one).
+last, ``travel_change`` how much from the same record half-way through the travel to the last
+(both 0 for the constant load's steady state): on a slipping track the slip builds up over
+hundreds of periods, which consecutive periods cannot show.  A row is 'ok' only while the
+changes are within ``solver.error_bound`` ('error_above_bound', or 'not_periodic' where a
+period or travel change is the larger one).
 """
 
 from __future__ import annotations
@@ -57,7 +59,7 @@ __all__ = ["travel_problem", "NonlinearSolver", "summarise_nonlinear", "NONLINEA
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
-                       "residual_creep")
+                       "travel_change", "residual_creep")
 _LOG = logging.getLogger(__name__)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
@@ -152,7 +154,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     step = states[0].xi[1] - states[0].xi[0]
     varying = bool(varies(case)[0])
     if not varying:
-        fine, coarse, period_change = static[0], static[1], 0.0
+        fine, coarse, period_change, travel_change = static[0], static[1], 0.0, 0.0
     else:
         # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
         # the passage's second half, or it cannot show the passage settled.
@@ -171,6 +173,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
         fine, coarse = (_passage_summary(result, part)
                         for result, part in zip(passages, static, strict=True))
         period_change = passages[0].period_change
+        travel_change = passages[0].travel_change
     grid_u = max(_change(fine[name], coarse[name])
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:
@@ -179,12 +182,13 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     grid_force = max(_change(fine[name], coarse[name])
                      for name in ("N_static_max", "N_total_max", "N_tension_max",
                                   "N_compression_max"))
+    unsettled = max(period_change, travel_change)
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
-              "error_estimate": max(grid_u, period_change),
-              "force_error_estimate": max(grid_force, period_change)}
+              "travel_change": travel_change, "error_estimate": max(grid_u, unsettled),
+              "force_error_estimate": max(grid_force, unsettled)}
     if not (values["error_estimate"] <= options.error_bound
             and values["force_error_estimate"] <= options.error_bound):
-        status = (STATUS_NOT_PERIODIC if period_change > options.error_bound
+        status = (STATUS_NOT_PERIODIC if unsettled > options.error_bound
                   else STATUS_ERROR_ABOVE_BOUND)
         return status, {name: values[name] for name in NONLINEAR_ESTIMATES
                         if name != "residual_creep"}

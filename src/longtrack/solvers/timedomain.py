@@ -73,10 +73,13 @@ _return_mapping = njit(cache=True)(return_mapping)
 @njit(cache=True)
 def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
            stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
-           half_length, speed, ramp, record_from, period_steps, window_low, axle_offsets,
-           axle_phases, axle_weight, u_high, u_low, force_high, force_low, final,
-           final_slip):  # pragma: no cover - compiled
+           half_length, speed, ramp, record_from, earlier_from, period_steps, window_low,
+           axle_offsets, axle_phases, axle_weight, u_high, u_low, force_high, force_low,
+           final, final_slip):  # pragma: no cover - compiled
+    # The record: the first half of its periods from earlier_from (half-way through the
+    # travel), the second half from record_from (the last periods).
     periods, bins = u_high.shape
+    half_periods = periods // 2
     u = np.zeros(nodes)
     u_old = np.zeros(nodes)
     u_new = np.zeros(nodes)
@@ -121,7 +124,13 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
         u_new[nodes - 1] = 0.0
         u_old, u, u_new = u, u_new, u_old
         if step >= record_from:
-            period = min((step - record_from) // period_steps, periods - 1)
+            period = half_periods + min((step - record_from) // period_steps,
+                                        half_periods - 1)
+        elif earlier_from <= step < earlier_from + half_periods * period_steps:
+            period = (step - earlier_from) // period_steps
+        else:
+            period = -1
+        if period >= 0:
             shift = speed * (t + dt)
             for i in range(1, nodes - 1):
                 b = int(round((x0 + i * dx - shift - window_low) / dx))
@@ -166,6 +175,10 @@ class TimeDomainResult:
     steps : int
         Time steps taken, of dt [s].
     dt : float
+    earlier_u_max : float
+        max|u| [m] near the train over as many load periods ending half-way through the
+        travel: with :attr:`travel_change`, whether the passage still moves over hundreds of
+        periods (a slip building up), which two consecutive periods cannot tell.
     """
 
     xi: np.ndarray
@@ -177,6 +190,7 @@ class TimeDomainResult:
     residual_creep: float
     steps: int
     dt: float
+    earlier_u_max: float = math.nan
 
     @property
     def envelope(self) -> np.ndarray:
@@ -225,6 +239,14 @@ class TimeDomainResult:
         return float(self.xi[np.argmax(self.force_envelope)])
 
     @property
+    def travel_change(self) -> float:
+        """The relative change of max|u| from the record half-way through the travel to the
+        last: 0 once the response near the train has stopped moving over the travel's second
+        half (an exponential approach changes more over that half than it has left to go)."""
+        peak = self.u_total_max
+        return float(abs(peak - self.earlier_u_max) / peak) if peak > 0 else 0.0
+
+    @property
     def period_change(self) -> float:
         """The relative change of max|u| from the last period but one to the last: 0 once the
         response near the train is periodic.  (max|N|, sampled on cells that move past the
@@ -267,7 +289,7 @@ def passage_problem(case: Cases, travel: float, dx: float, behind: float, ahead:
         return (f"{steps:,} steps × {nodes:,} nodes is more than {MAX_UPDATES:,} node updates; "
                 "shorten the travel or coarsen dx")
     bins = _record_bins(float(case.half_length[0]), window, dx)
-    memory = 8 * (5 * nodes + (4 * record_periods + 2) * bins)
+    memory = 8 * (5 * nodes + (8 * record_periods + 2) * bins)
     if memory > MAX_PASSAGE_BYTES:
         return (f"the passage would take {memory / 2**30:.1f} GiB, more than "
                 f"{MAX_PASSAGE_BYTES / 2**30:g} GiB; coarsen dx")
@@ -334,15 +356,19 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
     period = 2 * math.pi / omega if omega > 0 else 0.05
     period_steps = max(int(math.ceil(period / dt)), 1)
     record_from = max(steps - record_periods * period_steps, 0)
+    earlier_from = max(steps // 2 - record_periods * period_steps, 0)
     bins = _record_bins(half, window, dx)
-    u_high, force_high = np.full((2, record_periods, bins), -np.inf)
-    u_low, force_low = np.full((2, record_periods, bins), np.inf)
+    u_high, force_high = np.full((2, 2 * record_periods, bins), -np.inf)
+    u_low, force_low = np.full((2, 2 * record_periods, bins), np.inf)
     final, final_slip = np.zeros((2, bins))
     _march(-half - behind, dx, nodes, steps, dt, ea, mass, float(case.foundation_damping[0]),
            float(case.loaded_damping[0]), stiffness, loaded_stiffness, plastic, loaded_plastic,
            float(case.theta0[0]), float(case.dtheta[0]), omega, half, speed,
-           ramp, record_from, period_steps, -half - window, offsets, phases, axle_weight,
-           u_high, u_low, force_high, force_low, final, final_slip)
+           ramp, record_from, earlier_from, period_steps, -half - window, offsets, phases,
+           axle_weight, u_high, u_low, force_high, force_low, final, final_slip)
+    earlier = np.maximum(u_high[:record_periods], -u_low[:record_periods]).max()
+    u_high, u_low = u_high[record_periods:], u_low[record_periods:]
+    force_high, force_low = force_high[record_periods:], force_low[record_periods:]
     xi = -half - window + dx * np.arange(bins)
     # The window's rear end holds track the whole train passed over from rest only once the
     # train has run beyond its start by its length and the window.
@@ -350,6 +376,6 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
     return TimeDomainResult(xi=xi, u_high=u_high, u_low=u_low, force_high=force_high,
                             force_low=force_low, final=final,
                             residual_creep=float(final_slip[0]) if passed else math.nan,
-                            steps=steps, dt=dt)
+                            steps=steps, dt=dt, earlier_u_max=float(earlier))
 
 
