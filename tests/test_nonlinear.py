@@ -77,6 +77,36 @@ def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(mode
         assert 0 < out["period_change"][0] <= 1e-4
 
 
+@pytest.mark.parametrize("model", ["uniform", "axles", "axles_phased"])
+def test_every_ok_passage_in_the_elastic_limit_is_within_its_estimates(model):
+    """The issue's grid: damping 0, 100, 1000, 9033, 75,000 N·s/m² × L_s 0.3, 1.08, 5, 500 m,
+    u₀ = 1 m (the linear problem, whose closed form is independent): every 'ok' row within its
+    own estimates of the closed form, the rest not 'ok'.  Lightly damped tracks send the waves
+    the train radiates back from the passage's fixed ends (c = 100: max|u| 5.4 mm against the
+    closed form's 2.0 mm, c = 1000: max|N| 16.5 % off, both 'ok' before the reflection
+    estimate); L_s = 500 m has a load period longer than half the passage."""
+    load = LOADS[model].build(185.0, None)
+    statuses = {}
+    for damping in (0.0, 100.0, 1000.0, 9033.0, 75000.0):
+        for length in (0.3, 1.08, 5.0, 500.0):
+            case = paper_case(60.0, length, elastic_limit=1.0, foundation_damping=damping,
+                              loaded_damping=damping)
+            out = summarise_cases(case, "nonlinear", load=load, options=FAST)
+            statuses[damping, length] = out["status"][0]
+            if out["status"][0] != "ok":
+                assert out["status"][0] in ("error_above_bound", "not_periodic")
+                continue
+            closed = summarise_closed(case, load)
+            for name, estimate in ESTIMATED:
+                error = abs(out[name][0] / closed[name][0] - 1)
+                assert error <= out[estimate][0], (damping, length, name, error)
+    assert all(statuses[damping, length] != "ok" for damping in (0.0, 100.0, 1000.0)
+               for length in (0.3, 1.08, 5.0, 500.0))
+    assert "ok" in {statuses[damping, length] for damping in (9033.0, 75000.0)
+                    for length in (0.3, 1.08, 5.0)}
+    assert statuses[9033.0, 500.0] == "not_periodic"
+
+
 def test_constant_load_is_the_steady_state_with_the_loaded_track_own_damping():
     """Δθ = 0 goes to the moving-frame steady state.  Elastic, with k_L, c_L under the train
     different from k, c, it converges to the loaded/unloaded closed form (an independent method)

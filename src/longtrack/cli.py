@@ -399,7 +399,8 @@ def _nonlinear(args, cases, load) -> int:
         "stress_utilisation": float(stress_utilisation(value["N_compression_max"],
                                                        value["N_tension_max"], area)),
         **{name: value[name] for name in ("error_estimate", "force_error_estimate",
-                                          "grid_change", "period_change", "travel_change")},
+                                          "grid_change", "period_change", "travel_change",
+                                          "reflection_estimate")},
         "status": status,
     }
     result = _strict(result)
@@ -428,6 +429,7 @@ def _nonlinear(args, cases, load) -> int:
         ("error estimate, rail force", shown("force_error_estimate", 1, ".2e"), "relative"),
         ("change over the last period", shown("period_change", 1, ".2e"), "relative"),
         ("change over the travel's second half", shown("travel_change", 1, ".2e"), "relative"),
+        ("echo of the track's fixed ends", shown("reflection_estimate", 1, ".2e"), "relative"),
         ("status", status, "")))
     return 0
 

@@ -51,6 +51,7 @@ from longtrack.solvers.timedomain import (
     RECORD_PERIODS,
     integrate_passage,
     passage_problem,
+    reflection_estimate,
     time_domain_axles,
 )
 
@@ -59,7 +60,7 @@ __all__ = ["travel_problem", "NonlinearSolver", "summarise_nonlinear", "NONLINEA
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
-                       "travel_change", "residual_creep")
+                       "travel_change", "reflection_estimate", "residual_creep")
 _LOG = logging.getLogger(__name__)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
@@ -154,13 +155,17 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     step = states[0].xi[1] - states[0].xi[0]
     varying = bool(varies(case)[0])
     if not varying:
-        fine, coarse, period_change, travel_change = static[0], static[1], 0.0, 0.0
+        fine, coarse, period_change, travel_change, reflection = (static[0], static[1], 0.0,
+                                                                  0.0, 0.0)
     else:
         # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
         # the passage's second half, or it cannot show the passage settled.
         period_travel = 2 * math.pi * float(case.speed[0]) / float(case.omega[0])
         if RECORD_PERIODS * period_travel > options.travel / 2:
             return STATUS_NOT_PERIODIC, {}
+        reflection = reflection_estimate(case, _BEYOND, _BEYOND)
+        if not reflection <= options.error_bound:  # the ends' echoes would swamp the record
+            return STATUS_ERROR_ABOVE_BOUND, {"reflection_estimate": reflection}
         unloaded, loaded = _resistances(case)
         dx = options.grid_spacing
         for spacing in (dx, 2 * dx):
@@ -184,8 +189,9 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
                                   "N_compression_max"))
     unsettled = max(period_change, travel_change)
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
-              "travel_change": travel_change, "error_estimate": max(grid_u, unsettled),
-              "force_error_estimate": max(grid_force, unsettled)}
+              "travel_change": travel_change, "reflection_estimate": reflection,
+              "error_estimate": max(grid_u, unsettled, reflection),
+              "force_error_estimate": max(grid_force, unsettled, reflection)}
     if not (values["error_estimate"] <= options.error_bound
             and values["force_error_estimate"] <= options.error_bound):
         status = (STATUS_NOT_PERIODIC if unsettled > options.error_bound
