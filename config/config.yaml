@@ -119,8 +119,8 @@ studies:
     solver: nonlinear
     foundation: bilinear
     loaded_track: {k_kN_m2: 30000}
-    time_domain: {travel_m: 500, dx_m: 0.5}
-    chunk_size: 4          # about 8 s per case: seven jobs share the two cores
+    time_domain: {travel_m: 1000, dx_m: 0.5}  # the slipping rows settle (creep) by ~1000 m
+    chunk_size: 4          # about 15 s per case: seven jobs share the two cores
     default: true
   bigrid:                  # 10^6 cases over the paper's ranges, summaries only (benchmark)
     speed_kmh: {start: 10, stop: 300, num: 50}

@@ -148,21 +148,44 @@ def test_a_track_still_slipping_its_way_to_a_new_state_is_not_periodic():
 
 def test_slipping_track_leaves_creep_and_tight_bound_says_not_periodic():
     """The default bilinear study's peak case (loaded/unloaded slopes, c = 9033 N·s/m²,
-    L_s = 0.48 m) slips and settles: 'ok' within the default bound, the creep the slip left
-    300 m behind the train; a bound below its own travel change makes it 'not_periodic' with
+    L_s = 0.48 m) slips and settles over 1000 m: 'ok' within the default bound, the creep the
+    slip left 300 m behind the train; a bound below its own estimates makes it not 'ok' with
     NaN numbers but its estimates kept."""
     case = paper_case(60.0, 0.48, foundation_stiffness=1e7, loaded_stiffness=3e7,
                       loaded_damping=9033.0)
-    out = summarise_cases(case, "nonlinear", options=FAST)
+    settled = dataclasses.replace(FAST, travel=1000.0)
+    out = summarise_cases(case, "nonlinear", options=settled)
     assert out["status"][0] == "ok"
     assert out["u_total_max"][0] > 3 * 0.002  # well beyond u₀: the track slipped
     assert out["residual_creep"][0] > 0.002
-    unsettled = max(out["period_change"][0], out["travel_change"][0])
-    tight = dataclasses.replace(FAST, error_bound=unsettled / 2)
+    unsettled = max(out["period_change"][0], out["travel_change"][0],
+                    out["creep_error_estimate"][0])
+    tight = dataclasses.replace(settled, error_bound=unsettled / 2)
     strict = summarise_cases(case, "nonlinear", options=tight)
-    assert strict["status"][0] == "not_periodic"
+    # Below its own echo estimate too (3.9e-3 at c = 9033): refused before the passage runs.
+    assert strict["status"][0] == "error_above_bound"
     assert np.isnan(strict["u_total_max"][0]) and np.isnan(strict["residual_creep"][0])
-    assert strict["travel_change"][0] == out["travel_change"][0]
+    assert strict["reflection_estimate"][0] == out["reflection_estimate"][0]
+
+
+def test_the_creep_estimate_bounds_the_creep_still_to_come():
+    """The same case over 500 and 1000 m of travel against 1500 m (where the slip behind the
+    train has settled to 2e-4): the creep read at the window's rear end after 500 m was ≈ 21 %
+    short (the README's 4.1 mm) with no estimate; twice the change of the slip along the
+    window bounds what is still to come, and over the 10 % bound the row is not 'ok'."""
+    case = paper_case(60.0, 0.48, foundation_stiffness=1e7, loaded_stiffness=3e7,
+                      loaded_damping=9033.0)
+    unloaded, loaded = Bilinear(20e3), Bilinear(60e3)
+    passages = {travel: timedomain.integrate_passage(case, travel=travel, unloaded=unloaded,
+                                                     loaded=loaded, dx=1.0)
+                for travel in (500.0, 1000.0, 1500.0)}
+    reference = passages[1500.0].residual_creep
+    assert 2 * passages[1500.0].creep_change <= 2e-4  # the reference itself has settled
+    for travel in (500.0, 1000.0):
+        error = abs(passages[travel].residual_creep / reference - 1)
+        assert error <= 2 * passages[travel].creep_change, (travel, error)
+    assert 2 * passages[500.0].creep_change > 0.1  # not ok under the default bound
+    assert summarise_cases(case, "nonlinear", options=FAST)["status"][0] == "not_periodic"
 
 
 def test_statuses_of_cases_the_solver_cannot_run(monkeypatch):

@@ -60,7 +60,8 @@ __all__ = ["travel_problem", "NonlinearSolver", "summarise_nonlinear", "NONLINEA
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
-                       "travel_change", "reflection_estimate", "residual_creep")
+                       "travel_change", "reflection_estimate", "residual_creep",
+                       "creep_error_estimate")
 _LOG = logging.getLogger(__name__)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
@@ -157,6 +158,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     if not varying:
         fine, coarse, period_change, travel_change, reflection = (static[0], static[1], 0.0,
                                                                   0.0, 0.0)
+        creep_error = 0.0  # the steady state's creep is that of its own grid
     else:
         # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
         # the passage's second half, or it cannot show the passage settled.
@@ -179,6 +181,10 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
                         for result, part in zip(passages, static, strict=True))
         period_change = passages[0].period_change
         travel_change = passages[0].travel_change
+        # Twice the change of the slip along the track behind the train: the creep read at
+        # the window's rear end falls short where the response was still building up there
+        # (the default study's peak row: 4.1 mm after 500 m of travel, 5.2 mm after 1000 m).
+        creep_error = 2 * passages[0].creep_change
     grid_u = max(_change(fine[name], coarse[name])
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:
@@ -190,11 +196,13 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     unsettled = max(period_change, travel_change)
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
               "travel_change": travel_change, "reflection_estimate": reflection,
+              "creep_error_estimate": creep_error,
               "error_estimate": max(grid_u, unsettled, reflection),
               "force_error_estimate": max(grid_force, unsettled, reflection)}
     if not (values["error_estimate"] <= options.error_bound
-            and values["force_error_estimate"] <= options.error_bound):
-        status = (STATUS_NOT_PERIODIC if unsettled > options.error_bound
+            and values["force_error_estimate"] <= options.error_bound
+            and creep_error <= options.error_bound):
+        status = (STATUS_NOT_PERIODIC if max(unsettled, creep_error) > options.error_bound
                   else STATUS_ERROR_ABOVE_BOUND)
         return status, {name: values[name] for name in NONLINEAR_ESTIMATES
                         if name != "residual_creep"}

@@ -179,6 +179,9 @@ class TimeDomainResult:
         max|u| [m] near the train over as many load periods ending half-way through the
         travel: with :attr:`travel_change`, whether the passage still moves over hundreds of
         periods (a slip building up), which two consecutive periods cannot tell.
+    creep_nearer : float
+        The plastic slip u_p [m] at the end half-way along the window behind the train (NaN
+        where the residual creep is).
     """
 
     xi: np.ndarray
@@ -191,6 +194,19 @@ class TimeDomainResult:
     steps: int
     dt: float
     earlier_u_max: float = math.nan
+    creep_nearer: float = math.nan
+
+    @property
+    def creep_change(self) -> float:
+        """How much the slip left behind the train still changes along the track, relative to
+        it: :attr:`creep_nearer` against the residual creep (both on track the whole train has
+        passed).  Where the response built up as the train ran, the track it crossed early
+        keeps less slip than the track it crossed late, and the creep read at the window's
+        rear end falls short; 0 where nothing slipped, NaN where the creep is unknown."""
+        if self.creep_nearer == self.residual_creep:
+            return 0.0
+        return float(abs(self.creep_nearer - self.residual_creep)
+                     / max(abs(self.creep_nearer), abs(self.residual_creep)))
 
     @property
     def envelope(self) -> np.ndarray:
@@ -394,6 +410,8 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
     return TimeDomainResult(xi=xi, u_high=u_high, u_low=u_low, force_high=force_high,
                             force_low=force_low, final=final,
                             residual_creep=float(final_slip[0]) if passed else math.nan,
-                            steps=steps, dt=dt, earlier_u_max=float(earlier))
+                            steps=steps, dt=dt, earlier_u_max=float(earlier),
+                            creep_nearer=(float(final_slip[int(round(0.5 * window / dx))])
+                                          if passed else math.nan))
 
 
