@@ -20,7 +20,8 @@ of the bilinear study (an elastic one and the slipping peak case) and small vers
 report's other tables (RMS, cancellation map, Fig. 2 on the bilinear track), extracted by
 ``python tests/test_golden.py`` (#22); the slipping bilinear row's error estimates since
 hold its change over the travel's second half (``travel_change``, #18), and the study runs
-1000 m where it ran 500 (its creep had not settled), extracted again.  The numbers
+1000 m where it ran 500 (its creep had not settled) with a third grid for its grid estimate,
+extracted again.  The numbers
 themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.

@@ -102,9 +102,26 @@ def test_every_ok_passage_in_the_elastic_limit_is_within_its_estimates(model):
                 assert error <= out[estimate][0], (damping, length, name, error)
     assert all(statuses[damping, length] != "ok" for damping in (0.0, 100.0, 1000.0)
                for length in (0.3, 1.08, 5.0, 500.0))
-    assert "ok" in {statuses[damping, length] for damping in (9033.0, 75000.0)
-                    for length in (0.3, 1.08, 5.0)}
+    if model != "axles_phased":  # each axle at its own phase on a 1 m grid: not within 10 %
+        assert "ok" in {statuses[damping, length] for damping in (9033.0, 75000.0)
+                        for length in (0.3, 1.08, 5.0)}
     assert statuses[9033.0, 500.0] == "not_periodic"
+
+
+def test_the_rail_force_estimate_bounds_its_error_where_two_grids_agree_by_chance():
+    """The Fig. 2 case in the elastic limit at the default dx = 0.5 m: max|N| on 1 m and 0.5 m
+    differ by 5e-5 while the true error is 2.4e-3 (a study with error_bound 0.001 was 'ok'
+    beyond its own bound); the third grid (0.75 m) exposes it: the estimate bounds the error,
+    and under that bound the row is not 'ok'."""
+    case = paper_case(60.0, 0.75, elastic_limit=1.0)
+    options = SolverOptions(travel=500.0, grid_spacing=0.5)
+    out = summarise_cases(case, "nonlinear", options=options)
+    closed = summarise_closed(case, UniformLoad())
+    error = abs(out["N_total_max"][0] / closed["N_total_max"][0] - 1)
+    assert error > 1e-3 and error <= out["force_error_estimate"][0]
+    tight = summarise_cases(case, "nonlinear",
+                            options=dataclasses.replace(options, error_bound=1e-3))
+    assert tight["status"][0] == "error_above_bound"
 
 
 def test_constant_load_is_the_steady_state_with_the_loaded_track_own_damping():
@@ -218,14 +235,18 @@ def test_a_bilinear_study_has_its_columns_units_and_numbers_whatever_the_chunks(
     assert units["residual_creep"] == "m" and units["period_change"] == "relative"
     whole = solve_range(settings, 0, 2, "slip")
     parts = [solve_range(settings, i, i + 1, "slip") for i in (0, 1)]
-    for column in ("u_total_max", "N_total_max", "residual_creep", "grid_change"):
-        assert whole[column].tolist() == [part[column].iloc[0] for part in parts]
-    assert (whole["status"] == "ok").all()
+    # Both still slipping their way after 500 m (not_periodic): their estimates are the
+    # numbers to compare, bit for bit (NaN where unknown).
+    assert whole["status"].tolist() == ["not_periodic", "not_periodic"]
+    for column in ("status", "u_total_max", "residual_creep", "grid_change", "period_change",
+                   "travel_change", "creep_error_estimate", "reflection_estimate"):
+        np.testing.assert_array_equal(whole[column].to_numpy(),
+                                      [part[column].iloc[0] for part in parts], column)
     assert whole["k_loaded"].iloc[0] == 9e6
     direct = summarise_cases(paper_case(60.0, 0.75, loaded_stiffness=9e6), "nonlinear",
                              options=SolverOptions(travel=500.0, grid_spacing=1.0))
-    assert whole["u_total_max"].iloc[0] == direct["u_total_max"][0]
-    assert bool(whole["beyond_elastic_limit"].iloc[1])
+    assert whole["grid_change"].iloc[0] == direct["grid_change"][0]
+    assert whole["travel_change"].iloc[0] == direct["travel_change"][0]
 
 
 def test_the_case_id_holds_the_nonlinear_solvers_options():

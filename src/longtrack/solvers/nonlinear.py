@@ -10,9 +10,10 @@ k_L·u₀ under it (the case's ``elastic_limit`` u₀).  The load is spread over
 its axles, in phase or each axle at its own phase
 (:data:`~longtrack.solvers.timedomain.LOADS_IN_TIME`).
 
-Every number is computed twice, on the grid and on one twice as coarse: twice the relative
-change of the maxima is the ``grid_change`` estimate (a first-order bound: the rail force peaks
-at the kink of the train's ends, where the passage's sampled maximum converges like dx); under
+Every number is computed on three grids (dx, 1.5·dx, 2·dx): twice the fine grid's
+first-order error as either coarser grid tells it is the ``grid_change`` estimate (a bound:
+the rail force peaks at the kink of the train's ends, where the passage's sampled maximum
+converges like dx, not monotonically, so that two grids can agree by chance); under
 axle loads the displacement's also holds how far a peak at an axle between grid points can lie
 above the sampled one.
 ``period_change`` says how much max|u| still changed from the last load period but one to the
@@ -67,6 +68,8 @@ _LOG = logging.getLogger(__name__)
 _STEADY_STEP = 0.25
 #: Track beyond the train's start and end of a passage [m] (reflections come back damped).
 _BEYOND = 900.0
+#: The passage's grids in units of its dx: three, for the grid estimate (:func:`_change`).
+_GRIDS = np.array([1.0, 1.5, 2.0])
 
 
 def varies(cases: Cases) -> np.ndarray:
@@ -128,9 +131,14 @@ def _sampling(case: Cases, values: dict, step: float, dx: float) -> float:
                    (dx, values["N_total_max"], values["u_total_max"])))
 
 
-def _change(fine: float, coarse: float) -> float:
-    """Twice the relative change from the coarse grid to the fine one."""
-    return 2 * abs(fine - coarse) / fine if fine > 0 else 2 * abs(coarse)
+def _change(fine: float, middle: float, coarse: float) -> float:
+    """Twice the first-order error of the fine grid's value as two grid pairs tell it,
+    dx against 2·dx (|f − c|) and against 1.5·dx (2·|f − m|): a maximum sampled on cells that
+    move past the kinks of the train's ends converges like dx but not monotonically, so one
+    pair can agree by chance (the Fig. 2 case at dx = 0.5 m: a rail-force change of 5e-5
+    from 1 m to 0.5 m against a true error of 2.4e-3)."""
+    change = max(abs(fine - coarse), 2 * abs(fine - middle))
+    return 2 * change / fine if fine > 0 else 2 * change
 
 
 
@@ -158,6 +166,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     if not varying:
         fine, coarse, period_change, travel_change, reflection = (static[0], static[1], 0.0,
                                                                   0.0, 0.0)
+        middle = fine  # the steady state converges smoothly: two grids tell
         creep_error = 0.0  # the steady state's creep is that of its own grid
     else:
         # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
@@ -170,27 +179,27 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
             return STATUS_ERROR_ABOVE_BOUND, {"reflection_estimate": reflection}
         unloaded, loaded = _resistances(case)
         dx = options.grid_spacing
-        for spacing in (dx, 2 * dx):
+        for spacing in _GRIDS * dx:
             if passage_problem(case, options.travel, spacing, _BEYOND, _BEYOND,
                                unloaded.stiffness, loaded.stiffness) is not None:
                 return STATUS_UNRESOLVED, {}
         passages = [integrate_passage(case, travel=options.travel, load=load, unloaded=unloaded,
                                       loaded=loaded, dx=spacing, behind=_BEYOND, ahead=_BEYOND)
-                    for spacing in (dx, 2 * dx)]
-        fine, coarse = (_passage_summary(result, part)
-                        for result, part in zip(passages, static, strict=True))
+                    for spacing in _GRIDS * dx]
+        fine, middle, coarse = (_passage_summary(result, part) for result, part in
+                                zip(passages, (static[0], static[0], static[1]), strict=True))
         period_change = passages[0].period_change
         travel_change = passages[0].travel_change
         # Twice the change of the slip along the track behind the train: the creep read at
         # the window's rear end falls short where the response was still building up there
         # (the default study's peak row: 4.1 mm after 500 m of travel, 5.2 mm after 1000 m).
         creep_error = 2 * passages[0].creep_change
-    grid_u = max(_change(fine[name], coarse[name])
+    grid_u = max(_change(fine[name], middle[name], coarse[name])
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:
         grid_u = max(grid_u, _sampling(case, fine, step,
                                        options.grid_spacing if varying else step))
-    grid_force = max(_change(fine[name], coarse[name])
+    grid_force = max(_change(fine[name], middle[name], coarse[name])
                      for name in ("N_static_max", "N_total_max", "N_tension_max",
                                   "N_compression_max"))
     unsettled = max(period_change, travel_change)
