@@ -175,3 +175,16 @@ def test_a_fixed_point_that_does_not_settle_says_so():
                                   damping=9033.0, half_length=150.0, load=20e3,
                                   unloaded=Bilinear(12e3, 0.002), step=0.25, max_iterations=3)
     assert state.status == "not_converged" and state.residual > 1e-10
+
+
+def test_an_elastic_soft_track_leaves_no_creep():
+    """A very soft track (k = 20,000 N/m², decay length √(EA/k) ≈ 400 m, longer than the
+    grid reaches behind the train) that never slips (u₀ = 1 m): the displacement at the grid's
+    rear end is the elastic tail, not creep; the residual creep is the slip the track carries,
+    exactly 0 (it was reported as creep)."""
+    state = bilinear_steady_state(axial_stiffness=EA, mass=MASS, speed=60 / 3.6,
+                                  damping=9033.0, half_length=HALF, load=20e3,
+                                  unloaded=Bilinear(20e3, 1.0), step=1.0)
+    assert state.status == "ok"
+    assert abs(state.displacement[0]) > 1e-3  # the elastic tail reaches the rear end
+    assert state.residual_creep == 0.0

@@ -49,6 +49,8 @@ CONFIG = prepare_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_te
 
 
 def _same(expected: str, actual) -> bool:
+    if expected == "None":  # unknown, as pandas holds it
+        return actual is None or actual is pd.NA
     if isinstance(actual, float | np.floating):
         value = float.fromhex(expected)
         return (np.isnan(value) and np.isnan(actual)) or value == actual

@@ -101,7 +101,8 @@ class BilinearSteadyState:
     rail_force : ndarray
         N = EA u′ [N].
     residual_creep : float
-        u far behind the train [m]: the slip the track keeps once the train has passed.
+        The plastic slip u_p [m] at the grid's rear end: what the track keeps once the train
+        has passed (u there also holds the elastic tail where the track is soft).
     iterations : int
         Fixed-point iterations taken.
     residual : float
@@ -240,5 +241,5 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
         rail_force=axial_stiffness * _axle_slopes(_slope(u, h, np.flatnonzero(edge)), u, h,
                                                   node, part) if axles is not None
         else axial_stiffness * _slope(u, h, np.flatnonzero(edge)),
-        residual_creep=float(u[0]),
+        residual_creep=float(slip[0]),  # not u[0]: on soft track that is the elastic tail
         iterations=taken, residual=relative, status=status)

@@ -52,12 +52,11 @@ from longtrack.solvers.timedomain import (
     RECORD_PERIODS,
     integrate_passage,
     passage_problem,
-    reflection_estimate,
     time_domain_axles,
 )
 
-__all__ = ["travel_problem", "NonlinearSolver", "summarise_nonlinear", "NONLINEAR_ESTIMATES",
-           "varies"]
+__all__ = ["travel_problem", "reflection_estimate", "NonlinearSolver", "summarise_nonlinear",
+           "NONLINEAR_ESTIMATES", "varies"]
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
@@ -140,6 +139,24 @@ def _change(fine: float, middle: float, coarse: float) -> float:
     change = max(abs(fine - coarse), 2 * abs(fine - middle))
     return 2 * change / fine if fine > 0 else 2 * change
 
+
+
+def reflection_estimate(case: Cases, behind: float, ahead: float) -> float:
+    """How much of the response the waves reflected at the passage's fixed ends can add near
+    the train, relative to it [–]: known before the passage runs.
+
+    A wave leaving the train reaches an end at least *ahead* (or *behind*) metres away and
+    comes back at most at the bar's speed c_w = √(EA/m) (the train closing at v), so it has
+    been on its way at least t = 2·min(ahead, behind)/(c_w + v) and decays on the way like
+    e^{−c t/(2m)} (c the lighter of the damping outside and under the train; dispersion only
+    slows it, near the cut-off most).  Every later round trip takes as long again:
+    R/(1 − R), R = e^{−c t/(2m)}; infinite for an undamped track.
+    """
+    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
+    damping = min(float(case.foundation_damping[0]), float(case.loaded_damping[0]))
+    trip = 2 * min(ahead, behind) / (math.sqrt(ea / mass) + float(case.speed[0]))
+    returned = math.exp(-damping * trip / (2 * mass))
+    return returned / (1 - returned) if returned < 1 else math.inf
 
 
 def travel_problem(travel: float, train_length: float) -> str | None:

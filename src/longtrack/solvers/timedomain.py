@@ -34,7 +34,7 @@ from longtrack.loads.shapes import LoadDistribution, UniformLoad
 
 __all__ = ["CREEP_WINDOW", "RECORD_PERIODS", "TimeDomainResult", "integrate_passage",
            "passage_grid", "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES",
-           "LOADS_IN_TIME", "time_domain_axles", "reflection_estimate"]
+           "LOADS_IN_TIME", "time_domain_axles"]
 
 #: How far behind the train the passage reads the residual creep [m] (its record window).
 CREEP_WINDOW = 300.0
@@ -272,24 +272,6 @@ class TimeDomainResult:
             return math.nan
         peaks = np.maximum(self.u_high, -self.u_low).max(axis=1)
         return float(abs(peaks[-1] - peaks[-2]) / peaks[-1]) if peaks[-1] > 0 else 0.0
-
-
-def reflection_estimate(case: Cases, behind: float, ahead: float) -> float:
-    """How much of the response the waves reflected at the passage's fixed ends can add near
-    the train, relative to it [–]: known before the passage runs.
-
-    A wave leaving the train reaches an end at least *ahead* (or *behind*) metres away and
-    comes back at most at the bar's speed c_w = √(EA/m) (the train closing at v), so it has
-    been on its way at least t = 2·min(ahead, behind)/(c_w + v) and decays on the way like
-    e^{−c t/(2m)} (c the lighter of the damping outside and under the train; dispersion only
-    slows it, near the cut-off most).  Every later round trip takes as long again:
-    R/(1 − R), R = e^{−c t/(2m)}; infinite for an undamped track.
-    """
-    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
-    damping = min(float(case.foundation_damping[0]), float(case.loaded_damping[0]))
-    trip = 2 * min(ahead, behind) / (math.sqrt(ea / mass) + float(case.speed[0]))
-    returned = math.exp(-damping * trip / (2 * mass))
-    return returned / (1 - returned) if returned < 1 else math.inf
 
 
 def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: float,
