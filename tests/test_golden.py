@@ -17,7 +17,8 @@ N_compression_max, k_loaded, c_loaded, elastic_limit and the code checks, and th
 loaded_unloaded, axles_phased and distributed_phased (the latter two extracted after the layers
 moved into folders, #17, whose report text was checked equal to the one before), two rows
 of the bilinear study (an elastic one and the slipping peak case) and small versions of the
-report's other tables (RMS, cancellation map, Fig. 2 on the bilinear track), extracted by
+report's other tables (RMS, cancellation map, Fig. 2 on the bilinear track, every
+experiment of EXPERIMENTS), extracted by
 ``python tests/test_golden.py`` (#22); the slipping bilinear row's error estimates since
 hold its change over the travel's second half (``travel_change``, #18), and the study runs
 1000 m where it ran 500 (its creep had not settled) with a third grid for its grid estimate,
@@ -98,8 +99,27 @@ def _fig2_bilinear() -> pd.DataFrame:
                             1.0)
 
 
-#: The report's tables beyond the parameter studies, each as a small version of itself.
-TABLES = {"rms": _rms, "cancellation": _cancellation, "fig2_bilinear": _fig2_bilinear}
+def _experiment(name: str):
+    """An experiment of EXPERIMENTS on the default config, its roles' tables solved here (the
+    bilinear study's by its cases alone: the linear twin reads nothing else of it)."""
+    def build() -> pd.DataFrame:
+        from longtrack.studies.experiments import EXPERIMENTS
+        from longtrack.studies.grid import study_cases
+        roles = {"fig1": "fig1", "fig2": "fig2", "bilinear": "bilinear"}
+        tables = {}
+        for role in (*EXPERIMENTS[name].roles, *EXPERIMENTS[name].optional_roles):
+            settings = study_settings(CONFIG, roles[role])
+            tables[role] = (study_cases(settings) if role == "bilinear" else
+                            solve_range(settings, 0, study_size(settings), roles[role]))
+        return EXPERIMENTS[name].build({**CONFIG, "roles": roles}, tables)
+    return build
+
+
+#: The report's tables beyond the parameter studies, each as a small version of itself, and
+#: its experiments.
+TABLES = {"rms": _rms, "cancellation": _cancellation, "fig2_bilinear": _fig2_bilinear,
+          **{name: _experiment(name) for name in ("code_load_cases", "code_load_cases_bilinear",
+                                                  "response_extent", "linear_twin")}}
 
 
 def _encode(value) -> str:
