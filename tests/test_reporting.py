@@ -113,6 +113,14 @@ def test_bilinear_claim_compares_each_load_with_the_linear_track():
     verdict = bilinear_claim(CONFIG, tables)
     assert verdict["verdict"] == "disagree" and "(×2.5)" in verdict["ours"]
     assert "under the axles_phased load the peaks stay within 10 %" in verdict["why"]
+    # A row the passage could not resolve leaves both sides: the ratios stay those factors
+    # (they were taken against the linear peak of every row).
+    largest = frame[frame["load"] == "axles_phased"]["u_total_max"].idxmax()
+    unresolved = frame.copy()
+    unresolved.loc[largest, ["status", "u_total_max"]] = ["error_above_bound", np.nan]
+    table = bilinear_peaks({"bilinear": unresolved, "linear_twin": twin})
+    assert table.set_index("load")["bilinear / linear"].to_dict() == pytest.approx(
+        {"uniform": 2.5, "axles_phased": 1.0}, rel=1e-12)
 
 
 @pytest.mark.parametrize("experiment", ["code_load_cases", "code_load_cases_bilinear"])

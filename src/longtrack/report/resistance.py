@@ -55,8 +55,10 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     """Per (load, mass variant, c) of the study bound to ``bilinear``, SI: its peak max|u|
     over its L_s (``bilinear_peak`` [m], ok rows) against the same cases on the linear track
     (``linear_peak``: the experiment ``linear_twin``, the closed form with the study's k_L
-    under the train), ``ratio`` of the two, rows beyond u₀ in each, the largest residual
-    creep [m], and how close to periodic and how accurate the passages were."""
+    under the train, over the same ok rows: a row the passage could not resolve is left out of
+    both), ``ratio`` of the two, rows beyond u₀ in each (the linear ones of all rows), the
+    largest residual creep [m], and how close to periodic and how accurate the passages
+    were."""
     twin = roles["linear_twin"].set_index("case_id")
     rows = []
     for (model, variant, damping), group in roles["bilinear"].groupby(["load", "mass_variant",
@@ -68,13 +70,14 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
         limit = group["elastic_limit"].to_numpy()
         bilinear = group[ok]
         linear_peak = linear["u_total_max"].to_numpy()
+        same_rows = float(linear_peak[ok].max())
         rows.append({
             "load": model, "mass_variant": variant, "c": damping,
             "Ls_min": group["Ls"].min(), "Ls_max": group["Ls"].max(), "rows": len(group),
-            "linear_peak": float(linear_peak.max()),
+            "linear_peak": same_rows,
             "linear_beyond": int((linear_peak > limit).sum()),
             "bilinear_peak": float(bilinear["u_total_max"].max()),
-            "ratio": float(bilinear["u_total_max"].max() / linear_peak.max()),
+            "ratio": float(bilinear["u_total_max"].max() / same_rows),
             "ok_rows": len(bilinear),
             "bilinear_beyond": int(bilinear["beyond_elastic_limit"].sum()),
             "residual_creep": float(bilinear["residual_creep"].max()),
@@ -91,7 +94,7 @@ def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     return pd.DataFrame([{
         "load": row.load, "mass variant": row.mass_variant, "c [N·s/m²]": f"{row.c:.0f}",
         "L_s [m]": f"{row.Ls_min:.2f}–{row.Ls_max:.2f}",
-        "linear: peak max|u| [mm]": row.linear_peak * 1e3,
+        "linear: peak max|u| of the ok rows [mm]": row.linear_peak * 1e3,
         "linear: rows beyond u₀": f"{row.linear_beyond} of {row.rows}",
         "bilinear: peak max|u| [mm]": row.bilinear_peak * 1e3,
         "bilinear / linear": row.ratio,
