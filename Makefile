@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
 
-.PHONY: report test env bench bench-pipeline bench-bilinear clean lint
+.PHONY: report test env bench bench-pipeline bench-bilinear clean lint accuracy-tightened
 
 env: $(STAMP)
 
@@ -27,6 +27,10 @@ report: $(STAMP)
 # runs once) and the rest spread over both.
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -n 2 --dist loadgroup
+
+# Each figure of README's "Accuracy, as tested" tightened 10×, one at a time: its test must fail.
+accuracy-tightened: $(STAMP)
+	$(BIN)/python tests/tighten_each_figure.py
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -12,13 +12,20 @@ import os
 
 #: How much tighter than stated every figure is asserted (1: as stated).
 TIGHTEN = float(os.environ.get("LONGTRACK_TIGHTEN", "1"))
+#: Tighten only this figure (``LONGTRACK_TIGHTEN_ONLY=3e-7``), so that a test asserting two
+#: figures shows each of them failing (``tests/tighten_each_figure.py``); unset: all.
+ONLY = os.environ.get("LONGTRACK_TIGHTEN_ONLY")
+
+
+def _factor(figure: float) -> float:
+    return TIGHTEN if ONLY is None or float(ONLY) == figure else 1.0
 
 
 def stated(figure: float) -> float:
     """The upper bound *figure* a README or report statement makes, as asserted."""
-    return figure / TIGHTEN
+    return figure / _factor(figure)
 
 
 def stated_at_least(figure: float) -> float:
     """The lower bound *figure* a README or report statement makes, as asserted."""
-    return figure * TIGHTEN
+    return figure * _factor(figure)
