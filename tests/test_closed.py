@@ -171,7 +171,7 @@ def test_the_maximum_is_the_global_one_among_near_equal_peaks(monkeypatch):
     shift = 2e-5 / ((1 + 1e-5 * crest) * 0.5 * k**2)
     exact = (1 + 1e-5 * (crest + shift)) * (1.5 + 0.5 * np.cos(k * shift))
     found = maxima.maximise(_near_equal_peaks, grid, static=False)
-    assert found.value[0] == pytest.approx(exact, rel=stated(1e-15), abs=0)  # equal
+    assert found.value[0] == exact  # to the last bit
     assert found.location[0] == pytest.approx(crest, abs=1e-6)
     monkeypatch.setattr(maxima, "NEAR_MAXIMA", 0.0)
     blind = maxima.maximise(_near_equal_peaks, grid, static=False)

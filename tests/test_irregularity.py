@@ -181,7 +181,9 @@ def test_monte_carlo_matches_the_integral():
     profile = superposed_response(np.ones(1500), amplitudes,
                                   rng.uniform(0, 2 * np.pi, (4000, 1500)))
     standard_error = math.sqrt(2 / realisations)
-    assert abs(np.mean(samples**2) / sigma2 - 1) <= 4 * standard_error + discretisation
+    deviation = abs(np.mean(samples**2) / sigma2 - 1)
+    assert deviation <= 4 * standard_error + discretisation  # the statistical bound, 4.5 %
+    assert deviation <= stated(3e-3)  # these seeded realisations: measured 2.76e-3 (0.25 SE)
     # The synthesised profile itself has the spectrum's variance (same bound, fewer samples).
     expected = spectrum.variance(*wavelengths.wavenumbers)
     assert abs(np.mean(profile**2) / expected - 1) <= 4 * math.sqrt(2 / 4000) + 2e-3

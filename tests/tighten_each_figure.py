@@ -1,6 +1,7 @@
 """Tighten each figure of README's "Accuracy, as tested" by 10×, one at a time, and run the
-test that asserts it: each must fail (``make accuracy-tightened``; the README names the two
-rows that cannot).  Prints one line per row and exits 1 if a row's test still passes."""
+test that asserts it: each must fail (``make accuracy-tightened``; a row asserting exact
+equality has no figure to tighten).  Prints one line per row and exits 1 if a row's test still
+passes."""
 
 import os
 import re
@@ -11,18 +12,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).parent))
 from test_accuracy_table import ROOT, _rows  # noqa: E402
 
-#: Rows whose figure cannot be tightened (README): equal to the last bit; a statistical bound.
-CANNOT = {"tests/test_closed.py::test_the_maximum_is_the_global_one_among_near_equal_peaks",
-          "tests/test_irregularity.py::test_monte_carlo_matches_the_integral"}
-
 
 def main() -> int:
     still_pass = []
     for asserted, path, name in _rows():
         figure = re.search(r"\(([^)]*)\)", asserted)
         test = f"{path}::{name}"
-        if figure is None or test in CANNOT:
-            print(f"skipped  {test} ({asserted}: cannot be tightened)")
+        if figure is None:
+            print(f"exact    {test} ({asserted}: no figure to tighten)")
             continue
         environment = {**os.environ, "LONGTRACK_TIGHTEN": "10",
                        "LONGTRACK_TIGHTEN_ONLY": figure.group(1)}
