@@ -19,9 +19,10 @@ above the sampled one.
 ``period_change`` says how much max|u| still changed from the last load period but one to the
 last, ``travel_change`` how much from the same record half-way through the travel to the last
 (both 0 for the constant load's steady state): on a slipping track the slip builds up over
-hundreds of periods, which consecutive periods cannot show.  A row is 'ok' only while the
-changes are within ``solver.error_bound`` ('error_above_bound', or 'not_periodic' where a
-period or travel change is the larger one).
+hundreds of periods, which consecutive periods cannot show.  ``reflection_estimate`` bounds
+the echo of the passage's fixed ends (known before it runs), ``creep_error_estimate`` the
+creep still to come.  A row is 'ok' only while every estimate is within ``solver.error_bound``
+('error_above_bound', or 'not_periodic' where a period, travel or creep change is over it).
 """
 
 from __future__ import annotations
@@ -138,7 +139,6 @@ def _change(fine: float, middle: float, coarse: float) -> float:
     from 1 m to 0.5 m against a true error of 2.4e-3)."""
     change = max(abs(fine - coarse), 2 * abs(fine - middle))
     return 2 * change / fine if fine > 0 else 2 * change
-
 
 
 def reflection_estimate(case: Cases, behind: float, ahead: float) -> float:
