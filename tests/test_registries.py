@@ -124,7 +124,7 @@ def test_choices_of_schema_and_command_line_are_the_registries():
     solver = next(a for a in solve._actions if a.dest == "solver")
     assert tuple(solver.choices) == lt.SOLVERS.names()
     flags = {a.option_strings[0] for a in solve._actions if a.option_strings}
-    assert {p.cli_flag for p in PARAMETERS if p.cli_flag} <= flags
+    assert {p.cli_flag for p in PARAMETERS.values() if p.cli_flag} <= flags
 
 
 def test_report_roles_in_the_schema_are_the_roles_of_the_library():
@@ -139,9 +139,9 @@ def test_study_columns_are_the_parameter_table():
     config = prepare_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
                             SCHEMA)
     frame = study_cases(study_settings(config, "fig2"), 0, 3)
-    assert list(frame.columns) == ["case_id", *(p.column for p in PARAMETERS)]
+    assert list(frame.columns) == ["case_id", *(p.column for p in PARAMETERS.values())]
     units = study_units(study_settings(config, "fig2"))
-    assert list(units)[1:len(PARAMETERS) + 1] == [p.column for p in PARAMETERS]
+    assert list(units)[1:len(PARAMETERS) + 1] == [p.column for p in PARAMETERS.values()]
     # Hand-derived: k = 6000 kN/m² → 6e6 N/m²; ω = 2π·(60/3.6)/0.3; θ₀ = 0.2·24220;
     # Δθ = 0.2·2·10e-6·1.2e9 = 4800 N/m.
     first = frame.iloc[0]
@@ -432,3 +432,59 @@ def test_a_toy_foundation_runs_through_a_study_and_the_cli_by_registration_alone
     assert printed["stiff_under_train"]["u_total_max_m"] == printed["loaded_unloaded"][
         "u_total_max_m"]
 
+
+
+def test_a_toy_case_parameter_is_an_axis_a_column_an_id_and_a_flag_by_registration_alone(
+        tmp_path, capsys):
+    """One row of PARAMETERS (core/parameters.py) and its axis key in config/schema.yaml: a
+    study expands the axis (the last axis, varying fastest), its column carries the row's
+    unit, its values separate the case ids, the report lists it with the failed cases in its
+    config unit, and ``longtrack solve`` takes its flag."""
+    import json
+
+    import pyarrow.parquet as pq
+
+    from longtrack.cli import main
+    from longtrack.core.parameters import Parameter
+    from longtrack.report.analysis import failed_cases
+
+    schema = yaml.safe_load(SCHEMA.read_text())
+    schema["$defs"]["study"]["properties"]["toy_spacing_cm"] = {
+        "$ref": "#/$defs/nonnegative_axis"}
+    schema_path = tmp_path / "schema.yaml"
+    schema_path.write_text(yaml.safe_dump(schema, allow_unicode=True))
+    PARAMETERS.register("toy_spacing", Parameter(
+        "toy_spacing", "m", "toy d", "toy: a spacing", axis="toy_spacing_cm",
+        config_unit="cm", to_si=0.01, cli_flag="--toy-spacing", default=0.6, shown=True))
+    try:
+        config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+        config["studies"] = {"mine": {"speed_kmh": [60, 160], "k_kN_m2": [6000],
+                                      "c_Ns_m2": [9033], "Ls_m": [0.75], "mass": ["rails_only"],
+                                      "toy_spacing_cm": [50, 75]}}
+        config["report"] = {"fig2": "mine"}
+        prepare_config(config, schema_path)
+        settings = study_settings(config, "mine")
+        write_chunk(settings, 0, "mine", "fingerprint", tmp_path / "0.parquet")
+        rows = pd.read_parquet(tmp_path / "0.parquet")
+        unit = pq.read_schema(tmp_path / "0.parquet").field("toy_spacing").metadata
+        rows["status"] = "resonant"  # to be listed as the report lists cases without a result
+        listed = failed_cases({"mine": rows})
+        printed = {}
+        for flags in ([], ["--toy-spacing", "0.65"]):
+            assert main(["solve", *flags, "--json"]) == 0
+            printed[len(flags)] = json.loads(capsys.readouterr().out)
+        with pytest.raises(SystemExit) as refused:
+            main(["solve", "--toy-spacing", "-1"])
+        message = capsys.readouterr().err
+    finally:
+        PARAMETERS.unregister("toy_spacing")
+    assert list(rows["speed_kmh"]) == [60, 60, 160, 160]
+    assert list(rows["toy_spacing"]) == pytest.approx([0.5, 0.75, 0.5, 0.75], rel=1e-15)
+    assert unit[b"unit"] == b"m"
+    assert rows["case_id"].nunique() == 4
+    # the toy parameter changes no number: rows differing only in it are equal
+    assert np.array_equal(rows["u_total_max"].to_numpy()[::2],
+                          rows["u_total_max"].to_numpy()[1::2])
+    assert list(listed["toy d [cm]"]) == pytest.approx([50, 75, 50, 75], rel=1e-15)
+    assert printed[0] == printed[2]  # taken, and (a toy) it changes no number
+    assert refused.value.code == 2 and "--toy-spacing" in message

@@ -36,9 +36,6 @@ from longtrack.studies.config import paper_config
 
 __all__ = ["main", "build_parser"]
 
-#: Default speed of ``longtrack solve``: the paper's Fig. 2 speed [km/h].
-DEFAULT_SPEED_KMH = 60.0
-
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit code 2
@@ -109,12 +106,9 @@ def _no_answer(command: str, status: str, message: str) -> int:
 
 def _paper_defaults() -> dict:
     """Column → default value of every command-line parameter: the paper's section 5 case."""
-    columns = complete_columns({"speed_kmh": np.array([DEFAULT_SPEED_KMH]),
-                                "Ls": np.array([PAPER_IMPERFECTION.length]),
-                                "m": np.array([PAPER_TRACK.mass_per_length]),
-                                "k": np.array([PAPER_TRACK.foundation_stiffness]),
-                                "c": np.array([PAPER_TRACK.foundation_damping])},
-                               paper_config())
+    columns = complete_columns({parameter.column: np.array([parameter.default])
+                                for parameter in PARAMETERS.values()
+                                if parameter.default is not None}, paper_config())
     return {column: float(values[0]) for column, values in columns.items()}
 
 
@@ -126,7 +120,7 @@ def build_parser() -> argparse.ArgumentParser:
     solve_cmd = commands.add_parser(
         "solve", help="steady response of one case (defaults: the paper's section 5 example)")
     defaults = _paper_defaults()
-    for parameter in PARAMETERS:
+    for parameter in PARAMETERS.values():
         if parameter.cli_flag:
             solve_cmd.add_argument(
                 parameter.cli_flag, dest=parameter.column, default=None,
@@ -165,7 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     rms_cmd = commands.add_parser(
         "rms", help="RMS response to one random vertical-profile spectrum over one band")
-    for parameter in PARAMETERS:
+    for parameter in PARAMETERS.values():
         if parameter.cli_flag and parameter.column in _RMS_PARAMETERS:
             rms_cmd.add_argument(
                 parameter.cli_flag, dest=parameter.column, default=None,
@@ -205,7 +199,7 @@ def _case(args):
     value; v and ω derived from them."""
     defaults = _paper_defaults()
     given = {}
-    for parameter in PARAMETERS:
+    for parameter in PARAMETERS.values():
         if parameter.cli_flag:
             value = getattr(args, parameter.column, None)
             if value is None and parameter.derive is not None and parameter.field in (

@@ -18,17 +18,19 @@ import numpy as np
 
 from longtrack.core.cases import Cases
 from longtrack.core.model import (
+    PAPER_IMPERFECTION,
+    PAPER_TRACK,
     constant_load,
     imperfection_wavenumber,
     load_frequency,
     varying_load_amplitude,
 )
+from longtrack.core.paper_statements import PAPER_SPEED_KMH
+from longtrack.core.registry import Registry
 from longtrack.core.units import M_S_PER_KMH
 
 __all__ = ["Parameter", "PARAMETERS", "axis_parameters", "complete_columns",
            "cases_from_columns", "case_ids", "parameter_units"]
-
-#: m/s per km/h.
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,9 @@ class Parameter:
         derive(columns, settings) → values, from the columns before it and the settings.
     cli_flag : str, optional
         Option of ``longtrack solve``, in the column's unit.
+    default : float, optional
+        The value of a single case that neither the command line nor a setting gives (the
+        paper's section 5 example), in the column's unit.
     shown : bool
         Listed with the cases that have no result in the report.
     identifies : bool
@@ -79,6 +84,7 @@ class Parameter:
     setting: tuple[str, str] | None = None
     derive: Callable[[Mapping, Mapping], np.ndarray] | None = None
     cli_flag: str | None = None
+    default: float | None = None
     shown: bool = False
     identifies: bool = False
 
@@ -111,25 +117,26 @@ def _loaded(key: str, column: str, to_si: float):
     return derive
 
 
-PARAMETERS: tuple[Parameter, ...] = (
+_PARAMETER_ROWS: tuple[Parameter, ...] = (
     Parameter("speed_kmh", "km/h", "speed", "train speed v", axis="speed_kmh",
-              cli_flag="--speed-kmh", shown=True),
+              cli_flag="--speed-kmh", default=PAPER_SPEED_KMH, shown=True),
     Parameter("v_m_s", "m/s", "v", "train speed v", field="speed",
               derive=lambda columns, settings: columns["speed_kmh"] * M_S_PER_KMH),
     Parameter("k", "N/m^2", "k", "longitudinal foundation stiffness k",
               field="foundation_stiffness", axis="k_kN_m2", config_unit="kN/m²", to_si=1e3,
-              cli_flag="--k", shown=True),
+              cli_flag="--k", default=PAPER_TRACK.foundation_stiffness, shown=True),
     Parameter("c", "N*s/m^2", "c", "longitudinal foundation damping c",
               field="foundation_damping", axis="c_Ns_m2", config_unit="N·s/m²", cli_flag="--c",
-              shown=True),
+              default=PAPER_TRACK.foundation_damping, shown=True),
     Parameter("Ls", "m", "L_s", "imperfection length L_s", axis="Ls_m", cli_flag="--Ls",
-              shown=True),
+              default=PAPER_IMPERFECTION.length, shown=True),
     Parameter("mass_variant", "-", "mass variant", "name of a mass variant of the config",
               axis="mass"),
     Parameter("load", "-", "load", "load model over the train (longtrack.LOADS)",
               axis="load", identifies=True),
     Parameter("m", "kg/m", "m", "mass per unit length m (rails, optionally sleepers)",
-              field="mass_per_length", derive=_mass, cli_flag="--mass", shown=True),
+              field="mass_per_length", derive=_mass, cli_flag="--mass",
+              default=PAPER_TRACK.mass_per_length, shown=True),
     Parameter("E", "Pa", "E", "Young's modulus of rail steel E", field="youngs_modulus",
               setting=("track", "E_Pa"), cli_flag="--E"),
     Parameter("A", "m^2", "A", "cross-section area of the two rails A", field="rail_area",
@@ -157,14 +164,18 @@ PARAMETERS: tuple[Parameter, ...] = (
               field="elastic_limit", setting=("resistance", "elastic_limit_m"), cli_flag="--u0"),
 )
 
+#: Every case parameter by its column, in table order (a new one: :meth:`Registry.register`).
+PARAMETERS: Registry[Parameter] = Registry(
+    "case parameter", {parameter.column: parameter for parameter in _PARAMETER_ROWS})
+
 def axis_parameters() -> tuple[Parameter, ...]:
     """The parameters that are study axes, in axis order (the last varies fastest)."""
-    return tuple(parameter for parameter in PARAMETERS if parameter.axis)
+    return tuple(parameter for parameter in PARAMETERS.values() if parameter.axis)
 
 
 def parameter_units() -> dict[str, str]:
     """Column → unit of every parameter column, in table order."""
-    return {parameter.column: parameter.unit for parameter in PARAMETERS}
+    return {parameter.column: parameter.unit for parameter in PARAMETERS.values()}
 
 
 def complete_columns(given: Mapping[str, np.ndarray], settings: Mapping
@@ -177,7 +188,7 @@ def complete_columns(given: Mapping[str, np.ndarray], settings: Mapping
     """
     count = max((np.size(value) for value in given.values()), default=1)
     columns: dict[str, np.ndarray] = {}
-    for parameter in PARAMETERS:
+    for parameter in PARAMETERS.values():
         if parameter.column in given:
             value = given[parameter.column]
         elif parameter.setting is not None:
@@ -197,7 +208,7 @@ def cases_from_columns(columns: Mapping) -> Cases:
     with the parameter columns."""
     return Cases(**{parameter.field: np.asarray(columns[parameter.column], dtype=float)
                     * parameter.field_factor
-                    for parameter in PARAMETERS if parameter.field})
+                    for parameter in PARAMETERS.values() if parameter.field})
 
 
 def _splitmix(state: np.ndarray, bits: np.ndarray) -> np.ndarray:
@@ -217,10 +228,10 @@ def case_ids(columns: Mapping, method: Mapping) -> np.ndarray:
     parameter column then mixes its float64 bit pattern in (splitmix64, vectorised).  The id
     does not depend on the row's position, the chunking or the machine.
     """
-    numeric = [parameter.column for parameter in PARAMETERS
+    numeric = [parameter.column for parameter in PARAMETERS.values()
                if parameter.column in columns
                and np.asarray(columns[parameter.column]).dtype.kind == "f"]
-    text = [parameter.column for parameter in PARAMETERS
+    text = [parameter.column for parameter in PARAMETERS.values()
             if parameter.identifies and parameter.column in columns]
     canonical = json.dumps({"method": method, "parameters": numeric + text}, sort_keys=True,
                            separators=(",", ":"))

@@ -61,25 +61,6 @@ DEFAULT_PEAK_FACTOR = 3.0
 RMS_STATUSES = (STATUS_OK, STATUS_SUPERCRITICAL, STATUS_UNRESOLVED, STATUS_ERROR_ABOVE_TOLERANCE)
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 def _panel_edges(lower: float, upper: float, panels: int, breaks) -> np.ndarray:
     """Panel edges: *panels* geometric panels over [lower, upper], each break inside added."""
     edges = np.geomspace(lower, upper, panels + 1)
@@ -296,9 +277,3 @@ def superposed_response(transfer_values: np.ndarray, amplitudes: np.ndarray, pha
     """u = Re Σ_n a_n·e^{iφ_n}·H_n at t = 0 for each row of *phases* (realisations × components),
     H_n = *transfer_values* (components,) at one ξ: responses by superposition [m]."""
     return np.real(np.exp(1j * phases) @ (amplitudes * transfer_values))
-
-
-
-
-
-

@@ -139,7 +139,7 @@ def study_table(summaries: dict[str, pd.DataFrame], seconds: dict[str, float]) -
 def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20) -> pd.DataFrame:
     """The first *limit* cases per study whose status is not 'ok', with the inputs the
     parameter table marks as shown, in their config units."""
-    shown = [p for p in PARAMETERS if p.shown]
+    shown = [p for p in PARAMETERS.values() if p.shown]
     columns = ["study", "status", *(f"{p.label} [{p.display_unit}]" for p in shown)]
     parts = []
     for name, frame in summaries.items():

@@ -37,31 +37,6 @@ __all__ = ["FigureSpec", "FigureInput", "FIGURES", "draw", "save", "figure_fig1"
            "figure_peak_bounds", "figure_loads", "figure_phased", "figure_cancellation"]
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 def _variant_text(frame: pd.DataFrame) -> str:
     names = sorted(frame["mass_variant"].unique())
     return "both mass variants" if len(names) == 2 else \
@@ -146,8 +121,6 @@ def _draw_loads(tables, params):
     return figure_loads(tables["summary"], tables["axles"]), caption
 
 
-
-
 def _draw_phased(tables, params):
     first = tables["summary"].iloc[0]
     caption = ("Wheels at their own phase: the varying amplitude max|U| against L_s at the "
@@ -157,8 +130,6 @@ def _draw_phased(tables, params):
                "imperfection at its own phase e^{iκξ}; right: the ratio for the axle loads "
                "(assumed EMU-250 layout).")
     return figure_phased(tables), caption
-
-
 
 
 def _draw_cancellation(tables, params):

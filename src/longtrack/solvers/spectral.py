@@ -63,29 +63,6 @@ ESTIMATES = ("error_estimate", "force_error_estimate", "wrap_error", "truncation
 DISCRETISATION_UNITS = {"period": "m", "modes": "-"}
 
 
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 def summarise_spectral(cases: Cases, load: LoadDistribution | None = None, *,
                        tolerance: float = 1e-4,
                        discretisation: Discretisation | None = None,

@@ -37,63 +37,20 @@ __all__ = ["ConfigError", "study_size", "axis_values", "study_cases", "solve_ran
            "solve_row", "solver_options", "study_load", "study_columns", "at_imperfection_length"]
 
 
-#: Units of the columns every study's summary table starts with, and ends with; between them
-#: the estimate columns of the study's solver (:meth:`Solver.estimate_units`).
-_LEADING_UNITS = {
-    "case_id": "-", **parameter_units(), "omega0": "rad/s", "v_cr": "m/s",
-    **{name: unit for name, (unit, _) in SUMMARY_FIELDS.items()},
-}
-_TRAILING_UNITS = {**{name: unit for name, (unit, _) in CHECK_FIELDS.items()},
-                   "solver": "-", "status": "-"}
-
-
 def study_units(settings: dict) -> dict[str, str]:
-    """Column → unit of the study's summary table, in column order."""
-    return {**_LEADING_UNITS, **SOLVERS[settings["solver"]].estimate_units(),
-            **_TRAILING_UNITS}
+    """Column → unit of the study's summary table, in column order: the case id, the
+    parameters, ω₀, v_cr and the summary fields, the estimate columns of the study's solver
+    (:meth:`Solver.estimate_units`), the code checks, the solver and the status."""
+    return {"case_id": "-", **parameter_units(), "omega0": "rad/s", "v_cr": "m/s",
+            **{name: unit for name, (unit, _) in SUMMARY_FIELDS.items()},
+            **SOLVERS[settings["solver"]].estimate_units(),
+            **{name: unit for name, (unit, _) in CHECK_FIELDS.items()},
+            "solver": "-", "status": "-"}
 
 
 def study_columns(settings: dict) -> list[str]:
     """The columns of the study's summary table, in order."""
     return list(study_units(settings))
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
 
 
 def study_cases(settings: dict, start: int = 0, stop: int | None = None) -> pd.DataFrame:
@@ -126,7 +83,7 @@ def at_imperfection_length(frame: pd.DataFrame, length: float) -> pd.DataFrame:
 def cases_from_frame(frame: pd.DataFrame) -> Cases:
     """The :class:`Cases` of a table with the parameter columns of :func:`study_cases`."""
     return cases_from_columns({column: frame[column].to_numpy() for column in frame.columns
-                               if column in {p.column for p in PARAMETERS}})
+                               if column in {p.column for p in PARAMETERS.values()}})
 
 
 def _summarise_by_load(settings: dict, frame: pd.DataFrame) -> dict:
@@ -190,7 +147,7 @@ def solve_row(row, **options):
     value = (row.__getitem__ if isinstance(row, dict | pd.Series)
              else lambda name: getattr(row, name))
     cases = cases_from_columns({p.column: np.atleast_1d(value(p.column))
-                                for p in PARAMETERS if p.field})
+                                for p in PARAMETERS.values() if p.field})
     return solve_case(cases, **options)
 
 
@@ -229,30 +186,3 @@ def profiles_table(settings: dict) -> pd.DataFrame:
 PROFILE_UNITS = {"case_id": "-", "status": "-", "xi": "m", "u_static": "m", "U_c": "m",
                  "U_s": "m", "envelope_upper": "m", "envelope_lower": "m", "N_static": "N",
                  "N_c": "N", "N_s": "N", "N_envelope_upper": "N", "N_envelope_lower": "N"}
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
-
