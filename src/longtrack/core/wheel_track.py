@@ -1,0 +1,202 @@
+"""Vertical wheel–track interaction under a moving irregularity: the force a real wheel on a real
+track makes from a cosine vertical imperfection (the physical alternative to eq. 3).
+
+The classical moving-irregularity model in receptances (displacement per force) at the load's
+circular frequency ω = 2πv/L_s (eq. 2), with the time factor e^{iωt}:
+
+* wheel: a chain body share M_c — secondary (k₂, c₂) — bogie share M_b — primary (k₁, c₁) —
+  unsprung mass M_w, of dynamic stiffness D_w = −M_w·ω² + Z₁·D_b/(Z₁ + D_b),
+  D_b = −M_b·ω² + Z₂·D_c/(Z₂ + D_c), D_c = −M_c·ω², Z_i = k_i + iωc_i; α_W = 1/D_w;
+* contact: the linearised Hertz stiffness k_H, α_C = 1/k_H;
+* rail: an infinite Euler–Bernoulli beam (EI, m_r, one rail) on a continuous two-layer support
+  smeared over the sleeper spacing d — a pad (k_p, c_p per pad), half a sleeper (m_s), the
+  ballast under it (k_b, c_b) — of stiffness per metre
+  s(ω) = K_p·(K_b − m_s'·ω²)/(K_p + K_b − m_s'·ω²), K_p = (k_p + iωc_p)/d,
+  K_b = (k_b + iωc_b)/d, m_s' = m_s/d; α_R = i/(4EI)·Σ k_j⁻³ over the two roots with
+  Im k_j > 0 of EI·k⁴ + s(ω) − m_r·ω² = 0 (the residues of (1/2π)∫dk/(EI·k⁴ + s − m_r·ω²));
+* the wheel–rail force per wheel F = s₀/(α_W + α_C + α_R), per axle 2F (both rails carry s₀ in
+  phase, as eq. 3 has it).
+
+A rigid, infinitely heavy wheel on a rigid rail (α_W = α_R = 0) gives |F| = s₀·k_H, the contact
+spring law of eq. 3 read per wheel.  The model neglects the wheel's travel along the beam (the
+receptance is that of a standing wheel on a standing irregularity of the same frequency).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+__all__ = ["Vehicle", "VerticalTrack", "DEFAULT_VEHICLE", "DEFAULT_VERTICAL_TRACK",
+           "GRAVITY", "wheel_receptance", "contact_receptance", "support_stiffness",
+           "rail_receptance", "wheel_force"]
+
+#: Standard gravity [m/s²]: a wheel's static load is its chain's mass × g.
+GRAVITY = 9.80665
+
+
+def _require(owner: str, name: str, value: float, positive: bool) -> float:
+    value = float(value)
+    if not math.isfinite(value) or value < 0.0 or (positive and value == 0.0):
+        bound = "> 0" if positive else ">= 0"
+        raise ValueError(f"{owner}.{name} must be a finite number {bound}, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """The vertical chain of one wheel (shares of a bogie and a car body per wheel) and its
+    contact, in SI.
+
+    Parameters
+    ----------
+    unsprung_mass : float
+        M_w, the wheel's share of the wheelset [kg].
+    primary_stiffness, primary_damping : float
+        k₁ [N/m], c₁ [N·s/m], the primary suspension per wheel.
+    bogie_mass : float
+        M_b, the bogie frame's share per wheel [kg].
+    secondary_stiffness, secondary_damping : float
+        k₂ [N/m], c₂ [N·s/m], the secondary suspension per wheel.
+    body_mass : float
+        M_c, the car body's share per wheel [kg].
+    contact_stiffness : float
+        k_H, linearised Hertz contact stiffness [N/m].
+    """
+
+    unsprung_mass: float
+    primary_stiffness: float
+    primary_damping: float
+    bogie_mass: float
+    secondary_stiffness: float
+    secondary_damping: float
+    body_mass: float
+    contact_stiffness: float
+
+    def __post_init__(self) -> None:
+        for field in fields(self):
+            value = _require("vehicle", field.name, getattr(self, field.name),
+                             positive=not field.name.endswith("damping"))
+            object.__setattr__(self, field.name, value)
+
+    @property
+    def static_wheel_load(self) -> float:
+        """(M_w + M_b + M_c)·g, the wheel's static load [N]."""
+        return (self.unsprung_mass + self.bogie_mass + self.body_mass) * GRAVITY
+
+
+@dataclass(frozen=True)
+class VerticalTrack:
+    """One rail on its pads, sleepers and ballast, vertically, in SI.
+
+    Parameters
+    ----------
+    rail_bending_stiffness : float
+        EI of one rail [N·m²].
+    rail_mass : float
+        m_r, one rail's mass per metre [kg/m].
+    sleeper_spacing : float
+        d [m].
+    pad_stiffness, pad_damping : float
+        k_p [N/m], c_p [N·s/m] per pad.
+    sleeper_mass : float
+        m_s, half a sleeper [kg].
+    ballast_stiffness, ballast_damping : float
+        k_b [N/m], c_b [N·s/m] under half a sleeper.
+    """
+
+    rail_bending_stiffness: float
+    rail_mass: float
+    sleeper_spacing: float
+    pad_stiffness: float
+    pad_damping: float
+    sleeper_mass: float
+    ballast_stiffness: float
+    ballast_damping: float
+
+    def __post_init__(self) -> None:
+        for field in fields(self):
+            value = _require("track_vertical", field.name, getattr(self, field.name),
+                             positive=not field.name.endswith("damping"))
+            object.__setattr__(self, field.name, value)
+        if self.pad_damping == 0.0 and self.ballast_damping == 0.0:
+            raise ValueError("track_vertical: pad_damping and ballast_damping are both 0; an "
+                             "undamped infinite rail has no point receptance at the frequencies "
+                             "where its waves propagate: give either a damping > 0")
+
+
+#: Typical values (the issue's, stated as such in the report): 800 kg unsprung mass per wheel,
+#: primary 1.0 MN/m and 15 kN·s/m, 700 kg of bogie, secondary 0.3 MN/m and 10 kN·s/m, 6650 kg
+#: of car body (so that a wheel's static load is the paper's 80 kN), k_H = the paper's k_c.
+DEFAULT_VEHICLE = Vehicle(unsprung_mass=800.0, primary_stiffness=1.0e6, primary_damping=15e3,
+                          bogie_mass=700.0, secondary_stiffness=0.3e6, secondary_damping=10e3,
+                          body_mass=6650.0, contact_stiffness=1.2e9)
+
+#: Typical values: 60E1 rail (EI = 2.1e11 Pa × 3.0383e-5 m⁴, 60.21 kg/m), sleepers every
+#: 0.6 m, pads 200 MN/m and 20 kN·s/m, half of the paper's 320 kg sleeper, ballast 100 MN/m and
+#: 60 kN·s/m under half a sleeper.
+DEFAULT_VERTICAL_TRACK = VerticalTrack(
+    rail_bending_stiffness=2.1e11 * 3.0383e-5, rail_mass=60.21, sleeper_spacing=0.6,
+    pad_stiffness=200e6, pad_damping=20e3, sleeper_mass=160.0, ballast_stiffness=100e6,
+    ballast_damping=60e3)
+
+
+def _series(first, second):
+    """Dynamic stiffness of two in series, Z₁·Z₂/(Z₁ + Z₂) [N/m]."""
+    return first * second / (first + second)
+
+
+def _wheel_stiffness(omega, vehicle: Vehicle):
+    """D_w, the wheel chain's dynamic stiffness seen at the contact [N/m]."""
+    omega = np.asarray(omega, dtype=float)
+    body = -vehicle.body_mass * omega ** 2
+    secondary = vehicle.secondary_stiffness + 1j * omega * vehicle.secondary_damping
+    bogie = -vehicle.bogie_mass * omega ** 2 + _series(secondary, body)
+    primary = vehicle.primary_stiffness + 1j * omega * vehicle.primary_damping
+    return -vehicle.unsprung_mass * omega ** 2 + _series(primary, bogie)
+
+
+def wheel_receptance(omega, vehicle: Vehicle):
+    """α_W = 1/D_w [m/N], the wheel's receptance at ω [rad/s] (complex, e^{iωt})."""
+    return 1.0 / _wheel_stiffness(omega, vehicle)
+
+
+def contact_receptance(vehicle: Vehicle) -> float:
+    """α_C = 1/k_H [m/N]."""
+    return 1.0 / vehicle.contact_stiffness
+
+
+def support_stiffness(omega, track: VerticalTrack):
+    """s(ω) [N/m²], the pad–sleeper–ballast support per metre of rail (complex)."""
+    omega = np.asarray(omega, dtype=float)
+    spacing = track.sleeper_spacing
+    pad = (track.pad_stiffness + 1j * omega * track.pad_damping) / spacing
+    ballast = (track.ballast_stiffness + 1j * omega * track.ballast_damping) / spacing
+    sleeper = ballast - track.sleeper_mass / spacing * omega ** 2
+    return _series(pad, sleeper)
+
+
+def rail_receptance(omega, track: VerticalTrack):
+    """α_R [m/N], the point receptance of the infinite rail on its support at ω [rad/s].
+
+    α_R = i/(4EI)·Σ k_j⁻³ over the two roots with Im k_j > 0 of k⁴ = (m_r·ω² − s(ω))/EI.
+    """
+    omega = np.asarray(omega, dtype=float)
+    bending = track.rail_bending_stiffness
+    quartic = (track.rail_mass * omega ** 2 - support_stiffness(omega, track)) / bending
+    root = np.power(quartic.astype(complex), 0.25)[..., None] * np.array([1, 1j, -1, -1j])
+    upper = np.where(root.imag > 0.0, root ** -3.0, 0.0)
+    return 1j / (4.0 * bending) * upper.sum(axis=-1)
+
+
+def wheel_force(amplitude, omega, vehicle: Vehicle, track: VerticalTrack):
+    """F = s₀/(α_W + α_C + α_R) [N], the complex wheel–rail force amplitude per wheel under an
+    imperfection of amplitude s₀ [m] (per rail) met at ω [rad/s].
+
+    Written as s₀·D_w/(1 + D_w·(α_C + α_R)), which is finite where D_w = 0 (ω = 0: no force).
+    """
+    stiffness = _wheel_stiffness(omega, vehicle)
+    compliance = contact_receptance(vehicle) + rail_receptance(omega, track)
+    return np.multiply(amplitude, stiffness / (1.0 + stiffness * compliance))
