@@ -1,9 +1,9 @@
 """A 100-case study on the code's bilinear track end to end through Snakemake on 2 cores (the
-nonlinear solver: each case a moving-frame steady state and two time-domain passages over
-500 m), against the same 100 cases on the linear loaded/unloaded track (closed form) through
+nonlinear solver: each case a moving-frame steady state and time-domain passages over 500 m
+on three grids), against the same 100 cases on the linear loaded/unloaded track (closed form) through
 the same pipeline, in one run.
 
-    python benchmarks/bench_bilinear.py          (about 8 minutes)
+    python benchmarks/bench_bilinear.py          (about 9 minutes)
 
 Studies `bilinear_100` and `loaded_unloaded_100` of benchmarks/large_studies.yaml (20 chunks
 each).  Goal: ≤ 15 minutes on 2 cores.  Prints the figures and writes
