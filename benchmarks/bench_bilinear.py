@@ -1,7 +1,7 @@
 """A 100-case study on the code's bilinear track end to end through Snakemake on 2 cores (the
 nonlinear solver: each case a moving-frame steady state and time-domain passages over 500 m
-on three grids), against the same 100 cases on the linear loaded/unloaded track (closed form) through
-the same pipeline, in one run.
+on three grids), against the same 100 cases on the linear loaded/unloaded track (closed form)
+through the same pipeline, in one run.
 
     python benchmarks/bench_bilinear.py          (about 9 minutes)
 

@@ -122,6 +122,24 @@ studies:
     time_domain: {travel_m: 1000, dx_m: 0.5}  # the slipping rows settle (creep) by ~1000 m
     chunk_size: 4          # about 15 s per case: seven jobs share the two cores
     default: true
+  fig2_wheel_track:        # beyond the paper: Fig. 2 with the varying load a real wheel on a
+    speed_kmh: [60]        # real track makes (vertical wheel-track interaction, typical vehicle
+    k_kN_m2: [6000]        # and track of vehicle:, track_vertical:) instead of eq. (3)
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 91}
+    mass: [rails_and_sleepers, rails_only]
+    solver: closed
+    load_law: wheel_track
+    default: true
+  map_wheel_track:         # beyond the paper: where is the varying part significant under the
+    speed_kmh: {start: 10, stop: 300, step: 10}   # wheel-track law? corrugation to long waves
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033]
+    Ls_m: [0.05, 0.1, 0.15, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0, 5.0, 8.0, 12.0, 20.0]
+    mass: [rails_and_sleepers]
+    solver: closed
+    load_law: wheel_track
+    default: true
   bigrid:                  # 10^6 cases over the paper's ranges, summaries only (benchmark)
     speed_kmh: {start: 10, stop: 300, num: 50}
     k_kN_m2: {start: 4000, stop: 6000, num: 5}

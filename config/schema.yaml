@@ -33,6 +33,39 @@ $defs:
       amplitude_m: {$ref: "#/$defs/nonnegative", description: "s0 per rail [m]"}
       contact_stiffness_N_m: {$ref: "#/$defs/nonnegative", description: "k_c [N/m]"}
       mu_v: {$ref: "#/$defs/nonnegative", description: "factor of the varying load (eq. 2)"}
+  vehicle:
+    type: object
+    additionalProperties: false
+    description: "the wheel chain of load_law wheel_track, per wheel (typical values unless given)"
+    properties:
+      unsprung_mass_kg: {$ref: "#/$defs/positive", description: "unsprung mass M_w per wheel [kg]"}
+      primary_stiffness_N_m: {$ref: "#/$defs/positive", description: "primary suspension k_1 per wheel [N/m]"}
+      primary_damping_Ns_m: {$ref: "#/$defs/nonnegative", description: "primary suspension c_1 per wheel [N·s/m]"}
+      bogie_mass_kg: {$ref: "#/$defs/positive", description: "bogie frame share M_b per wheel [kg]"}
+      secondary_stiffness_N_m: {$ref: "#/$defs/positive", description: "secondary suspension k_2 per wheel [N/m]"}
+      secondary_damping_Ns_m: {$ref: "#/$defs/nonnegative", description: "secondary suspension c_2 per wheel [N·s/m]"}
+      body_mass_kg: {$ref: "#/$defs/positive", description: "car body share M_c per wheel [kg]"}
+      contact_stiffness_N_m: {$ref: "#/$defs/positive", description: "linearised Hertz contact stiffness k_H [N/m]"}
+      axles: {type: integer, minimum: 1, description: "axles of the train N_axles (default: those of the study's axle layout)"}
+  track_vertical:
+    type: object
+    additionalProperties: false
+    description: "the rail and its support of load_law wheel_track, per rail (typical values unless given)"
+    properties:
+      rail_EI_Nm2: {$ref: "#/$defs/positive", description: "bending stiffness EI of one rail [N·m²]"}
+      rail_mass_kg_m: {$ref: "#/$defs/positive", description: "mass of one rail m_r [kg/m]"}
+      sleeper_spacing_m: {$ref: "#/$defs/positive", description: "sleeper spacing d [m]"}
+      pad_stiffness_N_m: {$ref: "#/$defs/positive", description: "rail pad k_p [N/m]"}
+      pad_damping_Ns_m: {$ref: "#/$defs/nonnegative", description: "rail pad c_p [N·s/m]"}
+      sleeper_mass_kg: {$ref: "#/$defs/positive", description: "half a sleeper m_s [kg]"}
+      ballast_stiffness_N_m: {$ref: "#/$defs/positive", description: "ballast k_b under half a sleeper [N/m]"}
+      ballast_damping_Ns_m: {$ref: "#/$defs/nonnegative", description: "ballast c_b under half a sleeper [N·s/m]"}
+  load_law:
+    default: contact_spring
+    description: "a registered law of the varying load: contact_spring, wheel_track"
+    oneOf:
+      - {type: string}
+      - {type: array, minItems: 1, items: {type: string}}
   mass_variants:
     type: object
     minProperties: 1
@@ -113,6 +146,9 @@ $defs:
           - {type: string}
           - {type: array, minItems: 1, items: {type: string}}
       foundation: {type: string, default: uniform, description: "a registered foundation model: uniform, loaded_unloaded, bilinear"}
+      load_law: {$ref: "#/$defs/load_law"}
+      vehicle: {$ref: "#/$defs/vehicle"}
+      track_vertical: {$ref: "#/$defs/track_vertical"}
       loaded_track: {$ref: "#/$defs/loaded_track"}
       resistance: {$ref: "#/$defs/resistance"}
       axle_positions_m:
@@ -187,6 +223,8 @@ properties:
   mass_variants_kg_m: {$ref: "#/$defs/mass_variants"}
   train: {$ref: "#/$defs/train"}
   imperfection: {$ref: "#/$defs/imperfection"}
+  vehicle: {$ref: "#/$defs/vehicle"}
+  track_vertical: {$ref: "#/$defs/track_vertical"}
   solver:
     type: object
     additionalProperties: false
@@ -206,7 +244,7 @@ properties:
     additionalProperties: {type: string}
     description: >
       role -> study name: which study plays which part of the report (roles: fig1, fig2,
-      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded, bilinear; rms, an irregularity study; longtrack.studies.roles).  A role not
+      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded, bilinear, fig2_wheel_track, map_wheel_track; rms, an irregularity study; longtrack.studies.roles).  A role not
       named here is played by the study of the same name, if there is one.
   studies:
     type: object

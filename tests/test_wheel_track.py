@@ -119,7 +119,8 @@ def test_bad_vehicle_or_track_values_name_their_key():
         dataclasses.replace(VEHICLE, unsprung_mass=-1.0)
     with pytest.raises(ValueError, match=r"track_vertical\.sleeper_spacing must be .*> 0"):
         dataclasses.replace(TRACK, sleeper_spacing=0.0)
-    with pytest.raises(ValueError, match="pad_damping and ballast_damping are both 0"):
+    with pytest.raises(ValueError,
+                       match="pad_damping and track_vertical.ballast_damping are both 0"):
         dataclasses.replace(TRACK, pad_damping=0.0, ballast_damping=0.0)
     assert isinstance(VEHICLE, Vehicle) and isinstance(TRACK, VerticalTrack)
 

@@ -1,4 +1,5 @@
-"""Command line: ``longtrack solve``, ``longtrack rms`` and ``longtrack critical-speed``.
+"""Command line: ``longtrack solve``, ``longtrack rms``, ``longtrack wheel-force`` and
+``longtrack critical-speed``.
 
 Options take engineering units where named so (``--speed-kmh``); everything else is SI.
 """
@@ -15,6 +16,14 @@ import numpy as np
 from longtrack import __version__
 from longtrack.api import SOLVERS, solve_case, solvers_taking, summarise_cases
 from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
+from longtrack.core.load_laws import (
+    DEFAULT_LOAD_LAW,
+    LOAD_LAWS,
+    TRACK_VERTICAL_KEYS,
+    VEHICLE_KEYS,
+    track_from_config,
+    vehicle_from_config,
+)
 from longtrack.core.model import (
     MASS_VARIANTS,
     PAPER_IMPERFECTION,
@@ -25,14 +34,26 @@ from longtrack.core.model import (
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import stress_utilisation
 from longtrack.core.solution import MAX_TOLERANCE, SUMMARY_FIELDS
-from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK, CaseStatusError
-from longtrack.core.units import KMH_PER_M_S
+from longtrack.core.statuses import (
+    STATUS_CONTACT_LOSS,
+    STATUS_EXIT_CODES,
+    STATUS_OK,
+    CaseStatusError,
+)
+from longtrack.core.units import KMH_PER_M_S, M_S_PER_KMH
+from longtrack.core.wheel_track import (
+    contact_receptance,
+    rail_receptance,
+    wheel_force,
+    wheel_receptance,
+)
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
 from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
 from longtrack.solvers.nonlinear import travel_problem, varies
 from longtrack.studies.config import paper_config
+from longtrack.studies.settings import train_axles
 
 __all__ = ["main", "build_parser"]
 
@@ -112,6 +133,54 @@ def _paper_defaults() -> dict:
     return {column: float(values[0]) for column, values in columns.items()}
 
 
+#: The wheel–track law's options: (section, config key) → flag (SI, per wheel, pad or half
+#: sleeper).
+_WHEEL_TRACK_FLAGS = {
+    **{("vehicle", key): "--" + field.replace("_", "-") for key, field in VEHICLE_KEYS.items()},
+    **{("track_vertical", key): "--rail-EI" if field == "rail_bending_stiffness"
+       else "--" + field.replace("_", "-") for key, field in TRACK_VERTICAL_KEYS.items()},
+}
+
+
+def _add_wheel_track_options(command) -> None:
+    """--load-law (solve), --s0, --mu-v and the vehicle's and vertical track's values."""
+    defaults = paper_config()
+    add = command.add_argument
+    add("--s0", type=_number(0.0, inclusive=True), default=None,
+        help=f"imperfection amplitude s₀ per rail [m] ({PAPER_IMPERFECTION.amplitude:g})")
+    add("--mu-v", dest="mu_v", type=_number(0.0, inclusive=True), default=None,
+        help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
+    for (section, key), flag in _WHEEL_TRACK_FLAGS.items():
+        add(flag, dest=f"{section}.{key}", default=None,
+            type=_number(0.0, inclusive=key.endswith("damping_Ns_m")),
+            help=f"wheel_track law: {section}.{key} ({defaults[section][key]:g})")
+
+
+def _law_settings(args, axles: int) -> dict:
+    """The config-shaped settings of the varying load the options describe (the paper's, with
+    the options given replacing its values); ValueError naming the option for a bad one."""
+    settings = paper_config()
+    for key, value in (("amplitude_m", args.s0), ("mu_v", args.mu_v)):
+        if value is not None:
+            settings["imperfection"][key] = value
+    for section, key in _WHEEL_TRACK_FLAGS:
+        value = getattr(args, f"{section}.{key}")
+        if value is not None:
+            settings[section][key] = value
+    settings["vehicle"]["axles"] = axles
+    if axles is None:  # the law does not read the vehicle
+        return settings
+    try:
+        vehicle_from_config(settings["vehicle"])
+        track_from_config(settings["track_vertical"])
+    except ValueError as error:
+        message = str(error)
+        for (section, key), flag in _WHEEL_TRACK_FLAGS.items():
+            message = message.replace(f"{section}.{key} ", f"{flag} ")
+        raise ValueError(message) from None
+    return settings
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="longtrack", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"longtrack {__version__}")
@@ -128,6 +197,11 @@ def build_parser() -> argparse.ArgumentParser:
                 help=f"{parameter.description} [{parameter.unit}] "
                      f"({defaults[parameter.column]:g})")
     add = solve_cmd.add_argument
+    add("--load-law", choices=LOAD_LAWS.names(), default=DEFAULT_LOAD_LAW,
+        help="law of the varying load: " + "; ".join(f"{name}: {law.description}"
+                                                   for name, law in LOAD_LAWS.items())
+             + f" ({DEFAULT_LOAD_LAW}); --dtheta goes with {DEFAULT_LOAD_LAW} only")
+    _add_wheel_track_options(solve_cmd)
     add("--load", choices=LOADS.names(), default="uniform",
         help="load model: " + "; ".join(f"{name}: {model.description}"
                                         for name, model in LOADS.items()) + " (uniform)")
@@ -190,24 +264,41 @@ def build_parser() -> argparse.ArgumentParser:
         help="relative tolerance of the RMS maxima (1e-3)")
     add("--json", action="store_true", help="print one JSON object with SI keys")
 
+    wheel_cmd = commands.add_parser(
+        "wheel-force", help="the wheel–track law's varying force at one speed and L_s")
+    add = wheel_cmd.add_argument
+    add("--speed-kmh", type=_number(0.0, inclusive=True), default=defaults["speed_kmh"],
+        help=f"train speed v [km/h] ({defaults['speed_kmh']:g})")
+    add("--Ls", type=_number(0.0, inclusive=False), default=defaults["Ls"],
+        help=f"imperfection length L_s [m] ({defaults['Ls']:g})")
+    add("--train-length", type=_number(0.0, inclusive=False), default=defaults["train_length"],
+        help=f"train length 2·l_t [m], over which the axles' force is spread "
+             f"({defaults['train_length']:g})")
+    add("--axle-positions", type=_positions, default=None, metavar="X1,X2,...",
+        help="axle positions [m] (their number is N_axles; default: the assumed EMU-250 layout)")
+    _add_wheel_track_options(wheel_cmd)
+    add("--json", action="store_true", help="print one JSON object with SI keys")
+
     commands.add_parser("critical-speed", help="v_cr = √(EA/m) for the mass variants (eq. 7)")
     return parser
 
 
-def _case(args):
-    """The case the options describe: the paper's, with every option given replacing its
-    value; v and ω derived from them."""
+def _case(args, settings: dict | None = None):
+    """The case the options describe, and its parameter columns: the paper's, with every
+    option given replacing its value; v, ω and (unless --dtheta) Δθ under --load-law derived
+    from them, with the varying load's *settings* (default: the paper's)."""
     defaults = _paper_defaults()
-    given = {}
+    given = {"load_law": np.array([getattr(args, "load_law", DEFAULT_LOAD_LAW)])}
     for parameter in PARAMETERS.values():
         if parameter.cli_flag:
             value = getattr(args, parameter.column, None)
             if value is None and parameter.derive is not None and parameter.field in (
-                    "loaded_stiffness", "loaded_damping"):
-                continue  # the loaded track defaults to the unloaded one given
+                    "loaded_stiffness", "loaded_damping", "dtheta"):
+                continue  # derived: the loaded track from the unloaded one, Δθ by its law
             given[parameter.column] = np.array([defaults[parameter.column] if value is None
                                                 else value])
-    return cases_from_columns(complete_columns(given, paper_config()))
+    columns = complete_columns(given, settings or paper_config())
+    return cases_from_columns(columns), columns
 
 
 def _solve(args) -> int:
@@ -237,9 +328,24 @@ def _solve(args) -> int:
             able = solvers_taking(args.load, args.foundation)
             raise ValueError(f"--{refusal[0]} {getattr(args, refusal[0])}: {refusal[1]}"
                              + (f"; use --solver {' or '.join(able)}" if able else ""))
-        cases = _case(args)
+        if args.dtheta is not None and args.load_law != DEFAULT_LOAD_LAW:
+            raise ValueError(f"--dtheta goes with --load-law {DEFAULT_LOAD_LAW}; --load-law "
+                             f"{args.load_law} derives Δθ (give --s0, --mu-v)")
+        if args.dtheta is not None and (args.s0 is not None or args.mu_v is not None):
+            raise ValueError("--dtheta gives Δθ itself: leave out --s0 and --mu-v, or --dtheta")
+        vertical = [flag for (section, key), flag in _WHEEL_TRACK_FLAGS.items()
+                    if getattr(args, f"{section}.{key}") is not None]
+        if vertical and args.load_law != "wheel_track":
+            raise ValueError(f"{vertical[0]} goes with --load-law wheel_track")
+        train_length = args.train_length or _paper_defaults()["train_length"]
+        axles = (train_axles({"axle_positions_m": args.axle_positions,
+                              "train": {"length_m": train_length}})
+                 if args.load_law == "wheel_track" else None)
+        cases, columns = _case(args, _law_settings(args, axles))
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
+        if columns["contact_loss"][0]:
+            raise CaseStatusError(STATUS_CONTACT_LOSS)
         if args.solver == "nonlinear":
             problem = (travel_problem(args.travel, float(cases.half_length[0]) * 2)
                        if varies(cases)[0] else None)
@@ -253,6 +359,7 @@ def _solve(args) -> int:
     except CaseStatusError as error:
         if args.json:
             _print_json({"solver": args.solver, "load": args.load,
+                         "load_law": args.load_law,
                          "foundation": args.foundation, "status": error.status,
                          "message": str(error),
                          **{f"{name}_{unit}": None for name, unit in _SUMMARY_KEYS}})
@@ -263,7 +370,8 @@ def _solve(args) -> int:
     positions = load.axle_positions
     elastic_limit = float(cases.elastic_limit[0])
     area = float(cases.rail_area[0])
-    result = {**solution.to_dict(), "load": args.load,
+    result = {**solution.to_dict(), "load": args.load, "load_law": args.load_law,
+              "dtheta_N_m": float(cases.dtheta[0]),
               "axle_positions_m": None if positions is None else list(positions),
               "foundation": args.foundation,
               "k_loaded_N_m2": float(cases.loaded_stiffness[0]),
@@ -311,7 +419,7 @@ def _rms(args) -> int:
             raise ValueError("--short-wave-band takes two wavelengths, SHORTEST,LONGEST [m]")
         if args.axle_positions is not None and not args.load.startswith("axles"):
             raise ValueError(f"--axle-positions goes with --load axles_phased, not {args.load}")
-        cases = _case(args)
+        cases, _ = _case(args)
         wavelengths = band(args.band, args.short_wave_band)
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
@@ -375,6 +483,7 @@ def _nonlinear(args, cases, load) -> int:
     varying = bool(varies(cases)[0])
     result = {
         "solver": "nonlinear", "foundation": "bilinear", "load": args.load,
+        "load_law": args.load_law,
         "axle_positions_m": None if load.axle_positions is None else list(load.axle_positions),
         "method": "time domain" if varying else "moving-frame steady state",
         "travel_m": args.travel if varying else None, "dx_m": args.dx if varying else None,
@@ -446,12 +555,56 @@ def _critical_speed() -> int:
     return 0
 
 
+def _wheel_force(args) -> int:
+    """The wheel–track law at one speed and L_s: the force, its receptances and Δθ."""
+    try:
+        axles = train_axles({"axle_positions_m": args.axle_positions,
+                             "train": {"length_m": args.train_length}})
+        settings = _law_settings(args, axles)
+    except ValueError as error:
+        print(f"longtrack wheel-force: error: {error}", file=sys.stderr)
+        return 2
+    settings["train"]["length_m"] = args.train_length
+    omega = 2 * np.pi * args.speed_kmh * M_S_PER_KMH / args.Ls
+    vehicle = vehicle_from_config(settings["vehicle"])
+    track = track_from_config(settings["track_vertical"])
+    amplitude = settings["imperfection"]["amplitude_m"]
+    force = abs(complex(wheel_force(amplitude, omega, vehicle, track)))
+    dtheta, lost = LOAD_LAWS["wheel_track"].varying_load(np.array([omega]), settings)
+    static_axle_load = settings["train"]["q0_N_m"] * args.train_length / axles
+
+    def pair(value):
+        value = complex(value)
+        return [value.real, value.imag]
+
+    result = {"frequency_Hz": omega / (2 * np.pi), "omega_rad_s": omega, "s0_m": amplitude,
+              "wheel_force_amplitude_N": force, "axle_force_amplitude_N": 2 * force,
+              "static_axle_load_N": static_axle_load, "axles": axles,
+              "dtheta_N_m": float(dtheta[0]), "contact_loss": bool(lost[0]),
+              "receptance_wheel_m_N": pair(wheel_receptance(omega, vehicle)),
+              "receptance_contact_m_N": pair(contact_receptance(vehicle)),
+              "receptance_rail_m_N": pair(rail_receptance(omega, track))}
+    if args.json:
+        _print_json(result)
+    else:
+        _print_table((
+            ("frequency f = v/L_s", f"{result['frequency_Hz']:.2f}", "Hz"),
+            ("wheel force amplitude |F|", f"{force / 1e3:.4f}", "kN"),
+            ("axle force 2|F|", f"{2 * force / 1e3:.4f}", "kN"),
+            ("static axle load", f"{static_axle_load / 1e3:.2f}", "kN"),
+            ("Δθ over the train", f"{result['dtheta_N_m']:.3f}", "N/m"),
+            ("contact loss", str(result["contact_loss"]), "")))
+    return STATUS_EXIT_CODES[STATUS_CONTACT_LOSS] if result["contact_loss"] else 0
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     if args.command == "solve":
         return _solve(args)
     if args.command == "rms":
         return _rms(args)
+    if args.command == "wheel-force":
+        return _wheel_force(args)
     return _critical_speed()
 
 

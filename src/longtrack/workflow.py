@@ -38,8 +38,10 @@ EXPERIMENT_TABLE = "results/experiments/{name}.parquet"
 
 
 def table_path(kind: str, study: str) -> str:
-    """Where a study's table of *kind* ('summary', 'profiles', 'convergence', 'cancellation')
-    is written."""
+    """Where a study's table of *kind* ('summary', 'profiles', 'convergence', 'cancellation',
+    or 'experiment:<name>', an experiment's table) is written."""
+    if kind.startswith("experiment:"):
+        return EXPERIMENT_TABLE.format(name=kind.removeprefix("experiment:"))
     if kind == "convergence":
         return CONVERGENCE_TABLE
     if kind == "cancellation":

@@ -17,13 +17,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from longtrack.core.cases import Cases
+from longtrack.core.load_laws import DEFAULT_LOAD_LAW, varying_load
 from longtrack.core.model import (
     PAPER_IMPERFECTION,
     PAPER_TRACK,
     constant_load,
     imperfection_wavenumber,
     load_frequency,
-    varying_load_amplitude,
 )
 from longtrack.core.paper_statements import PAPER_SPEED_KMH
 from longtrack.core.registry import Registry
@@ -102,10 +102,10 @@ def _theta0(columns, settings):
     return constant_load(settings["train"]["mu"], settings["train"]["q0_N_m"])
 
 
-def _dtheta(columns, settings):
-    imperfection = settings["imperfection"]
-    return varying_load_amplitude(imperfection["mu_v"], imperfection["amplitude_m"],
-                                  imperfection["contact_stiffness_N_m"])
+def _varying_load(columns, settings):
+    """(Δθ, contact_loss) of the cases under their load laws (:data:`LOAD_LAWS`)."""
+    laws = columns.get("load_law", settings.get("load_law") or DEFAULT_LOAD_LAW)
+    return varying_load(laws, load_frequency(columns["v_m_s"], columns["Ls"]), settings)
 
 
 def _loaded(key: str, column: str, to_si: float):
@@ -134,6 +134,8 @@ _PARAMETER_ROWS: tuple[Parameter, ...] = (
               axis="mass"),
     Parameter("load", "-", "load", "load model over the train (longtrack.LOADS)",
               axis="load", identifies=True),
+    Parameter("load_law", "-", "load law", "law of the varying load (longtrack.LOAD_LAWS); "
+              "its effect is all in Δθ, which the case id holds", axis="load_law"),
     Parameter("m", "kg/m", "m", "mass per unit length m (rails, optionally sleepers)",
               field="mass_per_length", derive=_mass, cli_flag="--mass",
               default=PAPER_TRACK.mass_per_length, shown=True),
@@ -145,8 +147,13 @@ _PARAMETER_ROWS: tuple[Parameter, ...] = (
               field_factor=0.5, setting=("train", "length_m"), cli_flag="--train-length"),
     Parameter("theta0", "N/m", "θ₀", "constant longitudinal load θ₀ = μ·q₀ (eq. 1)",
               field="theta0", derive=_theta0, cli_flag="--theta0"),
-    Parameter("dtheta", "N/m", "Δθ", "amplitude of the varying load Δθ = μ_v·2·s₀·k_c "
-              "(eqs. 2, 3)", field="dtheta", derive=_dtheta, cli_flag="--dtheta"),
+    Parameter("dtheta", "N/m", "Δθ", "amplitude of the varying load Δθ (eqs. 2, 3: μ_v·2·s₀·k_c "
+              "under the contact-spring law)", field="dtheta",
+              derive=lambda columns, settings: _varying_load(columns, settings)[0],
+              cli_flag="--dtheta"),
+    Parameter("contact_loss", "-", "contact loss", "the varying axle force reaches the static "
+              "axle load (wheel_track law): the wheel would lift off, no linear answer",
+              derive=lambda columns, settings: _varying_load(columns, settings)[1]),
     Parameter("omega", "rad/s", "ω", "circular frequency of the varying load ω = 2πv/L_s "
               "(eq. 2)", field="omega",
               derive=lambda columns, settings: load_frequency(columns["v_m_s"], columns["Ls"])),

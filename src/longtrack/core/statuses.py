@@ -6,7 +6,7 @@ from __future__ import annotations
 __all__ = ["STATUS_OK", "STATUS_SUPERCRITICAL", "STATUS_RESONANT", "STATUS_UNRESOLVED",
            "STATUS_NO_DECAY", "STATUS_PERIOD_TOO_SHORT", "STATUS_TOLERANCE_NOT_MET",
            "STATUS_ERROR_ABOVE_BOUND", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
-           "STATUS_NOT_CONVERGED",
+           "STATUS_NOT_CONVERGED", "STATUS_CONTACT_LOSS",
            "STATUS_ERROR_ABOVE_TOLERANCE", "STATUSES", "STATUS_ADVICE", "STATUS_EXIT_CODES",
            "CaseStatusError"]
 
@@ -50,6 +50,9 @@ STATUS_AT_REST = "at_rest"
 
 #: The bilinear track's fixed point on the slip did not reach its tolerance in its iterations.
 STATUS_NOT_CONVERGED = "not_converged"
+#: Under the wheel–track law the varying axle force reaches the static axle load: the wheel
+#: would lift off and the linear contact law no longer holds.
+STATUS_CONTACT_LOSS = "contact_loss"
 #: The random-profile RMS search did not settle to its tolerance within the caps.
 STATUS_ERROR_ABOVE_TOLERANCE = "error_above_tolerance"
 
@@ -78,8 +81,10 @@ STATUSES: dict[str, str] = {
                      "within its iterations (ratcheting that does not settle)",
     "error_above_tolerance": "the RMS response's search over the train did not settle to the "
                              "study's tolerance",
+    "contact_loss": "under the wheel–track law the varying axle force 2|F| reaches the static "
+                    "axle load: the wheel would lift off, and the linear contact law (and so "
+                    "every number) no longer holds",
 }
-
 
 
 #: What to change to get an answer, per status (the command line and the errors say it).
@@ -97,6 +102,8 @@ STATUS_ADVICE: dict[str, str] = {
     "at_rest": "give a speed > 0",
     "error_above_tolerance": "give a larger tolerance",
     "not_converged": "give a coarser grid step, or more damping",
+    "contact_loss": "give a smaller imperfection amplitude s₀, or a speed or L_s away from the "
+                    "wheel–track resonance",
 }
 
 #: The command line's exit code per status: 0 for 'ok', 2 for input it refuses, one code of
@@ -104,7 +111,7 @@ STATUS_ADVICE: dict[str, str] = {
 STATUS_EXIT_CODES: dict[str, int] = {
     "ok": 0, "supercritical": 10, "resonant": 11, "no_decay": 12, "period_too_short": 13,
     "tolerance_not_met": 14, "error_above_bound": 15, "unresolved": 16, "not_periodic": 17,
-    "at_rest": 18, "error_above_tolerance": 19, "not_converged": 20,
+    "at_rest": 18, "error_above_tolerance": 19, "not_converged": 20, "contact_loss": 21,
 }
 
 

@@ -29,6 +29,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from longtrack.core.model import PAPER_IMPERFECTION
+
 __all__ = ["Vehicle", "VerticalTrack", "DEFAULT_VEHICLE", "DEFAULT_VERTICAL_TRACK",
            "GRAVITY", "wheel_receptance", "contact_receptance", "support_stiffness",
            "rail_receptance", "wheel_force"]
@@ -122,8 +124,8 @@ class VerticalTrack:
                              positive=not field.name.endswith("damping"))
             object.__setattr__(self, field.name, value)
         if self.pad_damping == 0.0 and self.ballast_damping == 0.0:
-            raise ValueError("track_vertical: pad_damping and ballast_damping are both 0; an "
-                             "undamped infinite rail has no point receptance at the frequencies "
+            raise ValueError("track_vertical.pad_damping and track_vertical.ballast_damping "
+                             "are both 0; an undamped infinite rail has no point receptance "
                              "where its waves propagate: give either a damping > 0")
 
 
@@ -132,7 +134,8 @@ class VerticalTrack:
 #: of car body (so that a wheel's static load is the paper's 80 kN), k_H = the paper's k_c.
 DEFAULT_VEHICLE = Vehicle(unsprung_mass=800.0, primary_stiffness=1.0e6, primary_damping=15e3,
                           bogie_mass=700.0, secondary_stiffness=0.3e6, secondary_damping=10e3,
-                          body_mass=6650.0, contact_stiffness=1.2e9)
+                          body_mass=6650.0,
+                          contact_stiffness=PAPER_IMPERFECTION.contact_stiffness)
 
 #: Typical values: 60E1 rail (EI = 2.1e11 Pa × 3.0383e-5 m⁴, 60.21 kg/m), sleepers every
 #: 0.6 m, pads 200 MN/m and 20 kN·s/m, half of the paper's 320 kg sleeper, ballast 100 MN/m and

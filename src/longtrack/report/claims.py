@@ -208,6 +208,55 @@ def phased_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> d
     }
 
 
+def wheel_track_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
+    """The same conclusion with the varying load a real wheel on a real track makes (the
+    wheel–track law) instead of eq. (3): the varying part against the constant one where the
+    paper's Fig. 2 peaks, and where over speed × L_s it still adds more than SIGNIFICANT."""
+    paper, wheel = roles["fig2"], roles["fig2_wheel_track"]
+    peaks = fig2_peak_records(paper)
+    keys = ["mass_variant", "c"]
+    ratios = []
+    for row in peaks[np.isfinite(peaks["peak_Ls"])].itertuples():
+        same = wheel[(wheel["mass_variant"] == row.mass_variant) & (wheel["c"] == row.c)]
+        nearest = same.loc[(same["Ls"] - row.peak_Ls).abs().idxmin()]
+        ratios.append(nearest["u_dyn_amp_max"] / nearest["u_static_max"])
+    ratios = pd.Series(ratios, dtype=float)
+    paper_ratio = (paper.groupby(keys)["u_dyn_amp_max"].max()
+                   / paper.groupby(keys)["u_static_max"].first())
+    worst = float((wheel["u_total_max"] / wheel["u_static_max"]).max())
+    ours = (f"varying/constant max|u| where the paper's Fig. 2 peaks: "
+            f"{ratios.min():.2g}–{ratios.max():.2g} (paper's law: "
+            f"{paper_ratio.min():.2g}–{paper_ratio.max():.2g}); peak max|u| "
+            f"{worst:.3f}× the constant part")
+    grid = roles.get("map_wheel_track")
+    if grid is not None:
+        share = grid["u_total_max"] / grid["u_static_max"] - 1
+        above = grid[share > SIGNIFICANT]
+        lost = int((grid["status"] == "contact_loss").sum())
+        ours += (f"; over {grid['speed_kmh'].min():.0f}–{grid['speed_kmh'].max():.0f} km/h × "
+                 f"L_s {grid['Ls'].min():g}–{grid['Ls'].max():g} m: "
+                 + (f"significant in {len(above)} of {len(grid)} cells, "
+                    f"{above['speed_kmh'].min():.0f}–{above['speed_kmh'].max():.0f} km/h at "
+                    f"L_s {above['Ls'].min():g}–{above['Ls'].max():g} m"
+                    if len(above) else "significant nowhere")
+                 + f", contact lost in {lost}")
+    amplitude = study_settings(config, bind_roles(config)["fig2_wheel_track"])[
+        "imperfection"]["amplitude_m"]
+    return {
+        "claim": "effect of imperfections significant — with the varying load a real wheel "
+                 "on a real track makes (beyond the paper)",
+        "inputs": f"the Fig. 2 cases, s₀ = {amplitude * 1e6:g} µm, wheel–track law (typical "
+                  "vehicle and track)",
+        "ours": ours,
+        "verdict": "agree" if worst > 1 + SIGNIFICANT else "disagree",
+        "why": "at 14–56 Hz a wheel follows a 10 µm imperfection almost freely: the force it "
+               "makes is set by its unsprung mass (M_w·ω²·s₀, hundreds of newtons), not the "
+               "contact spring's 2·s₀·k_c, and eq. (3) takes a force per axle as a force per "
+               "metre of train; only near the wheel–track resonance or with large amplitudes "
+               "does the varying part approach the constant one",
+    }
+
+
 def random_profile_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The conclusion once more, for random vertical profiles (German, FRA spectra) through the
     paper's own load law, each axle at its own phase."""
@@ -323,6 +372,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(fig2_peak_claim, ("fig2",)),
     Claim(significance_claim, ("fig2",)),
     Claim(phased_significance_claim, ("fig2", "axles_phased")),
+    Claim(wheel_track_significance_claim, ("fig2", "fig2_wheel_track")),
     Claim(random_profile_claim, ("fig2", "rms")),
     Claim(elastic_claim, ("fig2",)),
     Claim(bilinear_claim, ("bilinear", "linear_twin")),

@@ -18,6 +18,7 @@ import pandas as pd
 from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.core.registry import Registry
 from longtrack.loads.axles import EMU250_LAYOUT
+from longtrack.report.claims import SIGNIFICANT
 from longtrack.report.plots import (
     discretisation_text,
     figure_cancellation,
@@ -31,6 +32,12 @@ from longtrack.report.plots import (
     figure_phased,
     save,
 )
+from longtrack.report.wheel_track_plots import (
+    figure_fig2_laws,
+    figure_significance_map,
+    figure_wheel_track_load,
+)
+from longtrack.studies.settings import train_axles
 
 __all__ = ["FigureSpec", "FigureInput", "FIGURES", "draw", "save", "figure_fig1",
            "figure_fig2", "figure_dynamic_factor", "figure_map", "figure_convergence",
@@ -147,10 +154,52 @@ def _draw_cancellation(tables, params):
     return figure_cancellation(table), caption
 
 
+def _draw_wheel_track_load(tables, params):
+    paper = tables["paper"]
+    caption = (f"The varying load under the two laws at the Fig. 2 conditions (v = "
+               f"{paper['speed_kmh'].iloc[0]:.0f} km/h, s₀ = {params['amplitude_m'] * 1e6:g} µm, "
+               f"μ_v = {params['mu_v']:g}): (a) Δθ against L_s — the paper's eq. (3), "
+               "μ_v·2·s₀·k_c per metre, against each axle's μ_v·2|F| spread over the train, "
+               f"{params['axles']} axles over {params['train_length_m']:g} m; (b) what sets |F|: "
+               "one wheel's force per unit imperfection and its three receptances (typical "
+               "vehicle and track, listed in the model section).")
+    return figure_wheel_track_load(paper, tables["wheel_track"], tables["receptances"]), caption
+
+
+def _draw_fig2_laws(tables, params):
+    paper, wheel_track = tables["paper"], tables["wheel_track"]
+    ratio = (wheel_track.groupby(["mass_variant", "c"])["u_dyn_amp_max"].max()
+             / paper.groupby(["mass_variant", "c"])["u_dyn_amp_max"].max())
+    caption = ("Fig. 2 under the paper's load law and under the wheel–track law (both mass "
+               "variants, both dampings). The wheel–track law's varying amplitude peaks at "
+               f"{ratio.min():.2g}–{ratio.max():.2g} of the paper's.")
+    return figure_fig2_laws(paper, wheel_track), caption
+
+
+def _draw_significance_map(tables, params):
+    summary = tables["summary"]
+    lost = int((summary["status"] == "contact_loss").sum())
+    caption = (f"How much the varying part adds to max|u| under the wheel–track law, over speed "
+               f"and imperfection length (s₀ = {params['amplitude_m'] * 1e6:g} µm); the white "
+               f"line is +{params['significant']:.0%}, the paper's significance. "
+               f"{lost} of {len(summary)} cells lose contact (×, no number).")
+    return figure_significance_map(summary, params["significant"]), caption
+
+
+def _law_params(config: Mapping) -> dict:
+    imperfection = config["imperfection"]
+    axles = config["vehicle"].get("axles") or train_axles(
+        {"axle_positions_m": None, "train": config["train"]})
+    return {"amplitude_m": imperfection["amplitude_m"], "mu_v": imperfection["mu_v"],
+            "train_length_m": config["train"]["length_m"], "axles": axles,
+            "significant": SIGNIFICANT}
+
+
 @dataclass(frozen=True)
 class FigureInput:
     """A table a figure reads: the study bound to *role* (:mod:`longtrack.studies.roles`), its
-    ``summary`` or ``profiles``, or the ``convergence`` errors computed for that study."""
+    ``summary`` or ``profiles``, the ``convergence`` errors computed for that study, or an
+    experiment's table (``experiment:<name>``, made once *role* is bound)."""
 
     role: str
     table: str = "summary"
@@ -205,6 +254,14 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
         "summary": FigureInput("fig2"), "axles_phased": FigureInput("axles_phased"),
         "axles": FigureInput("axles", optional=True),
         "distributed_phased": FigureInput("distributed_phased", optional=True)}),
+    "wheel_track_load": FigureSpec(_draw_wheel_track_load, {
+        "paper": FigureInput("fig2"), "wheel_track": FigureInput("fig2_wheel_track"),
+        "receptances": FigureInput("fig2_wheel_track", "experiment:wheel_track_receptances")},
+        _law_params),
+    "fig2_laws": FigureSpec(_draw_fig2_laws, {"paper": FigureInput("fig2"),
+                                              "wheel_track": FigureInput("fig2_wheel_track")}),
+    "significance_map": FigureSpec(_draw_significance_map,
+                                   {"summary": FigureInput("map_wheel_track")}, _law_params),
 })
 
 

@@ -118,6 +118,10 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None
                           else None),
         "rms_summary": rms_summary(kind_tables["rms"]) if "rms" in kind_tables else None,
+        "laws": {role: ", ".join(sorted(map(str, frame["load_law"].unique())))
+                 for role, frame in roles.items() if "load_law" in frame},
+        "wheel_track": ({"vehicle": config["vehicle"], "track": config["track_vertical"]}
+                        if "fig2_wheel_track" in roles else None),
     }
 
 

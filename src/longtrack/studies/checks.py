@@ -15,6 +15,7 @@ import numpy as np
 
 from longtrack.api import SOLVERS, solvers_taking
 from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
+from longtrack.core.load_laws import LOAD_LAWS, track_from_config, vehicle_from_config
 from longtrack.core.parameters import axis_parameters, complete_columns
 from longtrack.core.registry import UnknownNameError
 from longtrack.irregularity.spectra import SPECTRA, Band
@@ -93,6 +94,29 @@ def _check_axle_positions(settings: dict, where: str) -> None:
                           f"{', '.join(map(repr, loads))}")
 
 
+def _check_load_laws(settings: dict, where: str) -> None:
+    """The study's load laws are registered; under the wheel–track law its ``vehicle:`` and
+    ``track_vertical:`` make a wheel and a track, and ``vehicle.axles`` is the layout's."""
+    laws = list(map(str, settings["axes"]["load_law"]))
+    for law in laws:
+        try:
+            LOAD_LAWS[law]
+        except UnknownNameError as error:
+            raise ConfigError(f"{where}.load_law: {error}") from None
+    if "wheel_track" not in laws:
+        return
+    try:
+        vehicle_from_config(settings["vehicle"])
+        track_from_config(settings["track_vertical"])
+    except ValueError as error:
+        raise ConfigError(f"{where} (or the top level): {error}") from None
+    positions = settings["axle_positions_m"]
+    if positions is not None and settings["vehicle"]["axles"] != len(positions):
+        raise ConfigError(f"{where}.vehicle.axles: {settings['vehicle']['axles']}, but "
+                          f"axle_positions_m has {len(positions)} axles; leave vehicle.axles "
+                          "out to take the layout's")
+
+
 def _check_travel(settings: dict, name: str) -> None:
     """A passage in the time domain must run the train past its start by its length and the
     window behind it where the residual creep is read (:func:`travel_problem`)."""
@@ -127,6 +151,7 @@ def check_study(config: dict, name: str) -> None:
             raise ConfigError(
                 f"studies.{name}.mass: unknown mass variant {str(variant)!r}; known: "
                 f"{', '.join(sorted(known))} (define it under mass_variants_kg_m)")
+    _check_load_laws(settings, f"studies.{name}")
     _check_size(config, settings, name)
     _check_finite(settings, name)
     if settings["profile_xi_m"] is not None:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from longtrack.core.load_laws import vehicle_config
 from longtrack.core.model import (
     MASS_VARIANTS,
     PAPER_IMPERFECTION,
@@ -29,7 +30,9 @@ class ConfigError(ValueError):
 
 def paper_config() -> dict:
     """The paper's section 5 values in the config's shape and units: the defaults of every
-    config (from :mod:`longtrack.core.model` and the paper's λ, n; nowhere else)."""
+    config (from :mod:`longtrack.core.model` and the paper's λ, n; nowhere else), and the
+    wheel–track law's typical vehicle and vertical track (:mod:`longtrack.core.wheel_track`),
+    which the paper does not state."""
     return {
         "track": {"E_Pa": PAPER_TRACK.youngs_modulus, "A_m2": PAPER_TRACK.rail_area},
         "mass_variants_kg_m": dict(MASS_VARIANTS),
@@ -43,6 +46,7 @@ def paper_config() -> dict:
                    "time_domain": {"travel_m": SolverOptions.travel,
                                    "dx_m": SolverOptions.grid_spacing}},
         "resistance": {"elastic_limit_m": DEFAULT_ELASTIC_LIMIT},
+        **vehicle_config(),
     }
 
 
@@ -50,7 +54,7 @@ def complete_config(config: dict) -> dict:
     """Fill, in place, every value of the paper's model the config leaves out
     (:func:`paper_config`); the config's own values win.  Returns *config*."""
     defaults = paper_config()
-    for section in ("track", "train", "imperfection"):
+    for section in ("track", "train", "imperfection", "vehicle", "track_vertical"):
         config[section] = {**defaults[section], **config.get(section, {})}
     config.setdefault("mass_variants_kg_m", defaults["mass_variants_kg_m"])
     solver = config.setdefault("solver", {})

@@ -16,6 +16,7 @@ import pandas as pd
 
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
+from longtrack.core.load_laws import track_from_config, vehicle_from_config
 from longtrack.core.paper_statements import (
     PAPER_DAMPING,
     PAPER_DAMPING_RANGE,
@@ -26,6 +27,12 @@ from longtrack.core.paper_statements import (
 from longtrack.core.registry import Registry
 from longtrack.core.resistance import CODE_LOAD_CASES, CODE_RESISTANCE, stress_utilisation
 from longtrack.core.units import KMH_PER_M_S
+from longtrack.core.wheel_track import (
+    contact_receptance,
+    rail_receptance,
+    wheel_force,
+    wheel_receptance,
+)
 from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
@@ -170,6 +177,24 @@ def linear_twin(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.DataF
     return pd.concat(out, ignore_index=True)
 
 
+def wheel_track_receptances(config: Mapping, tables: Mapping[str, pd.DataFrame]
+                            ) -> pd.DataFrame:
+    """The wheel–track law over frequency, 1 Hz – 1 kHz (300 points, logarithmic): the force
+    per unit imperfection |F|/s₀ [N/m] of one wheel and the magnitudes of its three
+    receptances |α_W|, |α_C|, |α_R| [m/N], for the config's ``vehicle:`` and
+    ``track_vertical:``."""
+    vehicle = vehicle_from_config(config["vehicle"])
+    track = track_from_config(config["track_vertical"])
+    frequency = np.geomspace(1.0, 1000.0, 300)
+    omega = 2 * np.pi * frequency
+    return pd.DataFrame({
+        "frequency": frequency,
+        "force_per_amplitude": np.abs(wheel_force(1.0, omega, vehicle, track)),
+        "receptance_wheel": np.abs(wheel_receptance(omega, vehicle)),
+        "receptance_contact": np.full(len(omega), contact_receptance(vehicle)),
+        "receptance_rail": np.abs(rail_receptance(omega, track))})
+
+
 @dataclass(frozen=True)
 class Experiment:
     """An experiment of the report.
@@ -208,6 +233,10 @@ EXPERIMENTS: Registry[Experiment] = Registry("experiment", {
                                   roles=("fig1",), optional_roles=("fig2",), sections=()),
     "linear_twin": Experiment(linear_twin, {"case_id": "-", "u_total_max": "m", "status": "-"},
                               roles=("bilinear",)),
+    "wheel_track_receptances": Experiment(wheel_track_receptances, {
+        "frequency": "Hz", "force_per_amplitude": "N/m", "receptance_wheel": "m/N",
+        "receptance_contact": "m/N", "receptance_rail": "m/N"},
+        roles=("fig2_wheel_track",), sections=("vehicle", "track_vertical")),
 })
 
 

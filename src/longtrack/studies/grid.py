@@ -28,7 +28,7 @@ from longtrack.core.parameters import (
 )
 from longtrack.core.resistance import CHECK_FIELDS, code_checks
 from longtrack.core.solution import SUMMARY_FIELDS
-from longtrack.core.statuses import STATUS_OK
+from longtrack.core.statuses import STATUS_CONTACT_LOSS, STATUS_OK
 from longtrack.studies.config import ConfigError, axis_values
 from longtrack.studies.settings import case_method, solver_options, study_load, study_size
 
@@ -113,6 +113,9 @@ def solve_range(settings: dict, start: int, stop: int, name: str = "study") -> p
         frame[key] = np.asarray(summary[key], dtype=float)
     frame["solver"] = settings["solver"]
     frame["status"] = np.asarray(summary["status"]).astype(str)
+    lost = frame["contact_loss"].to_numpy()
+    frame.loc[lost, "status"] = STATUS_CONTACT_LOSS
+    frame.loc[lost, [*SUMMARY_FIELDS, *SOLVERS[settings["solver"]].estimates]] = np.nan
     ok = frame["status"] == STATUS_OK
     for key, values in code_checks(frame, ok.to_numpy()).items():
         frame[key] = values

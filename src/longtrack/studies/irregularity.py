@@ -39,9 +39,9 @@ def rms_units(settings: dict) -> dict[str, str]:
     return {**parameter_units(), **RMS_UNITS}
 
 
-#: Case-parameter columns that an RMS case does not have (ω and κ run over the band; the
-#: track is uniform).
-_NOT_RMS_COLUMNS = ("Ls", "omega", "kappa", "dtheta", "k_loaded", "c_loaded")
+#: Case-parameter columns that an RMS case does not have (ω and κ run over the band, and the
+#: varying load with them; the track is uniform).
+_NOT_RMS_COLUMNS = ("Ls", "omega", "kappa", "dtheta", "contact_loss", "k_loaded", "c_loaded")
 
 
 def irregularity_settings(config: dict, name: str) -> dict:

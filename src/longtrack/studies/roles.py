@@ -24,6 +24,9 @@ ROLES: dict[str, str] = {
     "loaded_unloaded": "the Fig. 2 cases on the code's loaded/unloaded track (UIC 774-3)",
     "bilinear": "Fig. 2 cases on the code's bilinear track (nonlinear solver), against the same "
                 "cases on the linear track",
+    "fig2_wheel_track": "the Fig. 2 cases under the wheel–track law of the varying load",
+    "map_wheel_track": "a grid over speed and L_s under the wheel–track law (where the varying "
+                       "part is significant)",
 }
 
 

@@ -7,9 +7,8 @@ import copy
 import math
 
 from longtrack.api import SOLVERS
-from longtrack.core.parameters import (
-    axis_parameters,
-)
+from longtrack.core.load_laws import DEFAULT_LOAD_LAW
+from longtrack.core.parameters import axis_parameters
 from longtrack.loads.models import LOADS
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import Discretisation, SolverOptions
@@ -17,7 +16,7 @@ from longtrack.studies.config import ConfigError, axis_values
 
 __all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "STUDY_SECTIONS", "base_settings", "study_settings",
            "default_studies", "study_size", "chunk_count", "solver_options", "study_load",
-           "case_method"]
+           "case_method", "train_axles"]
 
 #: Settings a study may override (the rest of its keys are its own).
 OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
@@ -26,7 +25,8 @@ OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "toleranc
 
 
 #: Config sections every kind of study reads, each overridable key by key per study.
-SHARED_SECTIONS = ("track", "train", "imperfection", "mass_variants_kg_m", "resistance")
+SHARED_SECTIONS = ("track", "train", "imperfection", "mass_variants_kg_m", "resistance",
+                   "vehicle", "track_vertical")
 #: Every top-level config section :func:`study_settings` reads (besides ``studies``): a
 #: parameter study's jobs are given these and no others, so editing another section (the
 #: report's, ``fig2_bilinear:``, ``irregularity:``) reruns none of its chunks.
@@ -62,12 +62,20 @@ def study_settings(config: dict, name: str) -> dict:
             value = study[key]
             settings[key] = {**settings[key], **value} if isinstance(value, dict) else value
     for key in ("solver", "profiles", "profile_xi_m", "default", "spectral_paper_mode", "load",
-                "foundation", "axle_positions_m"):
+                "load_law", "foundation", "axle_positions_m"):
         settings[key] = copy.deepcopy(study.get(key))
     settings["solver"] = settings["solver"] or "closed"
     loads = settings.pop("load") or "uniform"
+    laws = settings.pop("load_law") or DEFAULT_LOAD_LAW
     settings["foundation"] = settings["foundation"] or "uniform"
-    axes = {**study, "load": [loads] if isinstance(loads, str) else loads}
+    axes = {**study, "load": [loads] if isinstance(loads, str) else loads,
+            "load_law": [laws] if isinstance(laws, str) else laws}
+    if "wheel_track" in axes["load_law"] and settings["vehicle"].get("axles") is None:
+        try:
+            settings["vehicle"]["axles"] = train_axles(settings)
+        except ValueError as error:
+            raise ConfigError(f"studies.{name}.load_law: wheel_track spreads each axle's force "
+                              f"over the train, but {error} (or vehicle.axles)") from None
     settings["axes"] = {parameter.axis: axis_values(axes[parameter.axis], "studies", name,
                                                     parameter.axis)
                         for parameter in axis_parameters()}
@@ -103,6 +111,15 @@ def solver_options(settings: dict) -> SolverOptions:
                          error_bound=settings["error_bound"],
                          travel=settings["time_domain"]["travel_m"],
                          grid_spacing=settings["time_domain"]["dx_m"])
+
+
+def train_axles(settings: dict) -> int:
+    """N_axles of the study's train: its ``axle_positions_m``, else the assumed layout's (the
+    wheel–track law spreads each axle's force over the train)."""
+    positions = settings.get("axle_positions_m")
+    if positions is not None:
+        return len(positions)
+    return len(LOADS["axles"].build(settings["train"]["length_m"], None).axle_positions)
 
 
 def study_load(settings: dict, model: str, train_length: float | None = None

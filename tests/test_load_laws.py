@@ -1,0 +1,147 @@
+"""The law of the varying load through studies, the config check and the command line: the
+paper's contact-spring law unchanged, the wheel–track law's Δθ as derived by hand from its
+force, its rows equal to the single case's, contact loss as a status."""
+
+import copy
+import dataclasses
+import json
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import yaml
+
+from longtrack.cli import main
+from longtrack.core.load_laws import vehicle_config
+from longtrack.core.wheel_track import DEFAULT_VEHICLE, DEFAULT_VERTICAL_TRACK, wheel_force
+from longtrack.studies.config import ConfigError
+from longtrack.studies.grid import solve_range, study_cases
+from longtrack.studies.kinds import prepare_config
+from longtrack.studies.settings import study_settings
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = ROOT / "config" / "schema.yaml"
+RAW = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+def _config(**study):
+    config = copy.deepcopy(RAW)
+    config["studies"]["mine"] = {"speed_kmh": [60, 120], "k_kN_m2": [6000],
+                                 "c_Ns_m2": [9033], "Ls_m": [0.2772, 0.75],
+                                 "mass": ["rails_and_sleepers"], "default": False, **study}
+    return prepare_config(config, SCHEMA)
+
+
+def test_naming_the_papers_law_changes_nothing():
+    """``load_law: contact_spring`` is the default: the same rows, case ids included."""
+    plain = solve_range(study_settings(_config(), "mine"), 0, 4, "mine")
+    named = solve_range(study_settings(_config(load_law="contact_spring"), "mine"), 0, 4, "mine")
+    pd.testing.assert_frame_equal(plain, named)
+    assert (plain["dtheta"] == 0.2 * 2 * 10e-6 * 1.2e9).all()
+
+
+def test_wheel_track_dtheta_is_each_axles_force_spread_over_the_train():
+    """Δθ = μ_v·2|F|·N_axles/(2l_t), |F| = s₀/|α_W + α_C + α_R| at ω = 2πv/L_s, for the 28
+    axles of the assumed EMU-250 over 185 m; the rows' ids differ from the paper law's."""
+    config = _config(load_law=["contact_spring", "wheel_track"])
+    frame = study_cases(study_settings(config, "mine"))
+    wheel = frame[frame["load_law"] == "wheel_track"]
+    omega = 2 * np.pi * wheel["v_m_s"].to_numpy() / wheel["Ls"].to_numpy()
+    force = np.abs(wheel_force(10e-6, omega, DEFAULT_VEHICLE, DEFAULT_VERTICAL_TRACK))
+    assert wheel["dtheta"].to_numpy() == pytest.approx(0.2 * 2 * force * 28 / 185.0, rel=1e-15)
+    assert frame["case_id"].nunique() == len(frame)
+
+
+def test_a_rigid_heavy_wheel_on_a_rigid_rail_is_the_papers_law_read_per_axle():
+    """The limit the paper's eq. (3) stands for: the wheel–track law then presses 2·s₀·k_H per
+    axle, and spread over the train gives the paper's Δθ × N_axles/(2l_t)."""
+    rigid = {"vehicle": {"unsprung_mass_kg": 1e30, "bogie_mass_kg": 1e30, "body_mass_kg": 1e30},
+             "track_vertical": {"rail_EI_Nm2": 1e60, "pad_stiffness_N_m": 1e30,
+                                "ballast_stiffness_N_m": 1e30}}
+    frame = study_cases(study_settings(_config(load_law="wheel_track", **rigid), "mine"))
+    assert frame["dtheta"].to_numpy() == pytest.approx(4800.0 * 28 / 185.0, rel=1e-12)
+
+
+def test_a_study_row_under_wheel_track_is_the_single_case_of_the_command_line(capsys):
+    rows = solve_range(study_settings(_config(load_law="wheel_track"), "mine"), 0, 4, "mine")
+    for row in rows.itertuples():
+        assert main(["solve", "--load-law", "wheel_track", "--speed-kmh", str(row.speed_kmh),
+                     "--Ls", repr(row.Ls), "--mass", repr(row.m), "--json"]) == 0
+        printed = json.loads(capsys.readouterr().out)
+        assert printed["load_law"] == "wheel_track"
+        assert printed["dtheta_N_m"] == row.dtheta
+        assert printed["u_total_max_m"] == row.u_total_max
+
+
+def test_contact_loss_is_a_status_with_no_numbers(capsys):
+    """At the P2 resonance (60 km/h, L_s = 0.2772 m) an imperfection of 0.5 mm makes an axle
+    force of about 540 kN, above the 160 kN static axle load: the wheel would lift off."""
+    config = _config(load_law="wheel_track", imperfection={"amplitude_m": 5e-4},
+                     speed_kmh=[60])
+    rows = solve_range(study_settings(config, "mine"), 0, 2, "mine")
+    lost = rows[rows["Ls"] == 0.2772]
+    assert list(lost["status"]) == ["contact_loss"]
+    assert lost["u_total_max"].isna().all() and lost["N_total_max"].isna().all()
+    assert (rows.loc[rows["Ls"] == 0.75, "status"] == "ok").all()
+    code = main(["solve", "--load-law", "wheel_track", "--s0", "5e-4", "--Ls", "0.2772",
+                 "--json"])
+    printed = json.loads(capsys.readouterr().out)
+    assert code == 21 and printed["status"] == "contact_loss"
+    assert printed["u_total_max_m"] is None
+
+
+@pytest.mark.parametrize(("study", "message"), [
+    ({"load_law": "rigid"}, r"studies\.mine\.load_law: unknown load law 'rigid'; known: "
+                            r"contact_spring, wheel_track"),
+    ({"load_law": "wheel_track", "track_vertical": {"pad_damping_Ns_m": 0,
+                                                    "ballast_damping_Ns_m": 0}},
+     r"track_vertical\.pad_damping_Ns_m and track_vertical\.ballast_damping_Ns_m are both 0"),
+    ({"load_law": "wheel_track", "load": "axles", "axle_positions_m": [-50, 0, 50],
+      "vehicle": {"axles": 28}},
+     r"studies\.mine\.vehicle\.axles: 28, but axle_positions_m has 3 axles"),
+])
+def test_a_bad_load_law_setting_names_its_key(study, message):
+    with pytest.raises(ConfigError, match=message):
+        _config(**study)
+
+
+def test_the_schema_refuses_a_negative_mass_naming_the_key():
+    config = copy.deepcopy(RAW)
+    config["vehicle"] = {"unsprung_mass_kg": -800}
+    with pytest.raises(Exception, match="unsprung_mass_kg"):
+        prepare_config(config, SCHEMA)
+
+
+def test_the_wheel_force_command_reports_the_receptances_and_the_force(capsys):
+    assert main(["wheel-force", "--speed-kmh", "60", "--Ls", "0.2772", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    total = sum(complex(*printed[f"receptance_{part}_m_N"]) for part in ("wheel", "contact",
+                                                                           "rail"))
+    assert printed["frequency_Hz"] == pytest.approx(60 / 3.6 / 0.2772, rel=1e-15)
+    assert printed["wheel_force_amplitude_N"] == pytest.approx(10e-6 / abs(total), rel=1e-12)
+    assert printed["axle_force_amplitude_N"] == 2 * printed["wheel_force_amplitude_N"]
+    assert printed["dtheta_N_m"] == pytest.approx(
+        0.2 * printed["axle_force_amplitude_N"] * 28 / 185, rel=1e-15)
+    assert printed["static_axle_load_N"] == pytest.approx(24220 * 185 / 28, rel=1e-15)
+    assert printed["contact_loss"] is False
+    heavier = dataclasses.replace(DEFAULT_VEHICLE, unsprung_mass=1600.0)
+    assert main(["wheel-force", "--speed-kmh", "60", "--Ls", "0.75", "--unsprung-mass", "1600",
+                 "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["wheel_force_amplitude_N"] == pytest.approx(
+        abs(wheel_force(10e-6, 2 * np.pi * 60 / 3.6 / 0.75, heavier, DEFAULT_VERTICAL_TRACK)),
+        rel=1e-15)
+
+
+def test_wheel_track_options_go_with_their_law(capsys):
+    assert main(["solve", "--unsprung-mass", "900"]) == 2
+    assert "--unsprung-mass goes with --load-law wheel_track" in capsys.readouterr().err
+    assert main(["solve", "--load-law", "wheel_track", "--dtheta", "100"]) == 2
+    assert "--dtheta goes with --load-law contact_spring" in capsys.readouterr().err
+
+
+def test_the_default_sections_are_the_library_defaults():
+    config = _config()
+    defaults = vehicle_config()
+    assert {k: v for k, v in config["vehicle"].items() if k != "axles"} == defaults["vehicle"]
+    assert config["track_vertical"] == defaults["track_vertical"]
