@@ -145,3 +145,25 @@ def test_the_default_sections_are_the_library_defaults():
     defaults = vehicle_config()
     assert {k: v for k, v in config["vehicle"].items() if k != "axles"} == defaults["vehicle"]
     assert config["track_vertical"] == defaults["track_vertical"]
+
+
+def test_the_reports_amplitudes_are_where_the_solver_crosses_them():
+    """The significance map's s₀ (max|U| = 10 % of max|u₀|) and contact-loss s₀, derived from a
+    row at 10 µm by linearity, are where the solver run at those amplitudes crosses them."""
+    from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
+
+    law = {"mu_v": 0.2, "axles": 28, "train_length_m": 185.0, "q0_N_m": 24220.0}
+    row = solve_range(study_settings(_config(load_law="wheel_track", speed_kmh=[160],
+                                             Ls_m=[0.75]), "mine"), 0, 1, "mine")
+    needed = float(significance_amplitude(row, 10e-6, 0.1).iloc[0])
+    lost = float(contact_loss_amplitude(row, 10e-6, law).iloc[0])
+    at_needed = solve_range(study_settings(_config(
+        load_law="wheel_track", speed_kmh=[160], Ls_m=[0.75],
+        imperfection={"amplitude_m": needed}), "mine"), 0, 1, "mine").iloc[0]
+    assert at_needed["u_dyn_amp_max"] / at_needed["u_static_max"] == pytest.approx(0.1,
+                                                                                   rel=1e-12)
+    for factor, status in ((0.999, "ok"), (1.001, "contact_loss")):
+        beside = solve_range(study_settings(_config(
+            load_law="wheel_track", speed_kmh=[160], Ls_m=[0.75],
+            imperfection={"amplitude_m": lost * factor}), "mine"), 0, 1, "mine").iloc[0]
+        assert beside["status"] == status

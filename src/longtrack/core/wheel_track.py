@@ -39,12 +39,17 @@ __all__ = ["Vehicle", "VerticalTrack", "DEFAULT_VEHICLE", "DEFAULT_VERTICAL_TRAC
 GRAVITY = 9.80665
 
 
-def _require(owner: str, name: str, value: float, positive: bool) -> float:
-    value = float(value)
-    if not math.isfinite(value) or value < 0.0 or (positive and value == 0.0):
-        bound = "> 0" if positive else ">= 0"
-        raise ValueError(f"{owner}.{name} must be a finite number {bound}, got {value!r}")
-    return value
+def _check_fields(instance, owner: str) -> None:
+    """Every field of a frozen dataclass *instance* as a finite float, > 0 (≥ 0 for a damping);
+    a ValueError names ``<owner>.<field>`` otherwise."""
+    for field in fields(instance):
+        value = float(getattr(instance, field.name))
+        positive = not field.name.endswith("damping")
+        if not math.isfinite(value) or value < 0.0 or (positive and value == 0.0):
+            bound = "> 0" if positive else ">= 0"
+            raise ValueError(f"{owner}.{field.name} must be a finite number {bound}, "
+                             f"got {value!r}")
+        object.__setattr__(instance, field.name, value)
 
 
 @dataclass(frozen=True)
@@ -78,10 +83,7 @@ class Vehicle:
     contact_stiffness: float
 
     def __post_init__(self) -> None:
-        for field in fields(self):
-            value = _require("vehicle", field.name, getattr(self, field.name),
-                             positive=not field.name.endswith("damping"))
-            object.__setattr__(self, field.name, value)
+        _check_fields(self, "vehicle")
 
     @property
     def static_wheel_load(self) -> float:
@@ -119,10 +121,7 @@ class VerticalTrack:
     ballast_damping: float
 
     def __post_init__(self) -> None:
-        for field in fields(self):
-            value = _require("track_vertical", field.name, getattr(self, field.name),
-                             positive=not field.name.endswith("damping"))
-            object.__setattr__(self, field.name, value)
+        _check_fields(self, "track_vertical")
         if self.pad_damping == 0.0 and self.ballast_damping == 0.0:
             raise ValueError("track_vertical.pad_damping and track_vertical.ballast_damping "
                              "are both 0; an undamped infinite rail has no point receptance "

@@ -21,7 +21,8 @@ __all__ = ["peak_locations", "dynamic_factors", "paper_method_deviation", "criti
            "fig2_peaks", "fig2_peak_records", "paper_method_error", "peak_crossings",
            "peak_crossing_records",
            "peak_outcome", "phased_peaks", "phased_peak_records", "PHASED_LOADS",
-           "PAPER_CRITICAL_RANGE_KMH", "PAPER_PEAK_LS"]
+           "PAPER_CRITICAL_RANGE_KMH", "PAPER_PEAK_LS", "significance_amplitude",
+           "contact_loss_amplitude"]
 
 #: km/h per m/s.
 
@@ -269,3 +270,18 @@ def phased_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     if "phased_ratio" in records:
         table["own phase / in phase (axles)"] = records["phased_ratio"]
     return pd.DataFrame(table)
+
+
+def significance_amplitude(summary: pd.DataFrame, amplitude: float, significant: float
+                           ) -> pd.Series:
+    """s₀ [m] at which the varying amplitude max|U| reaches *significant* × the constant part's
+    max|u₀| (max|U| is linear in s₀: the rows' *amplitude* scaled)."""
+    return amplitude * significant / (summary["u_dyn_amp_max"] / summary["u_static_max"])
+
+
+def contact_loss_amplitude(summary: pd.DataFrame, amplitude: float, params) -> pd.Series:
+    """s₀ [m] at which the axle force 2|F| reaches the static axle load q₀·2l_t/N_axles (2|F|
+    from the rows' Δθ = μ_v·2|F|·N_axles/(2l_t), linear in s₀)."""
+    axle_force = summary["dtheta"] * params["train_length_m"] / (params["mu_v"] * params["axles"])
+    static = params["q0_N_m"] * params["train_length_m"] / params["axles"]
+    return amplitude * static / axle_force

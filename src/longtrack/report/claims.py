@@ -21,11 +21,13 @@ from longtrack.core.paper_statements import (
 )
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.report.analysis import (
+    contact_loss_amplitude,
     critical_speed_records,
     dynamic_factor_records,
     fig2_peak_records,
     peak_crossing_records,
     phased_peak_records,
+    significance_amplitude,
 )
 from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import study_settings
@@ -224,22 +226,25 @@ def wheel_track_significance_claim(config: dict, roles: dict[str, pd.DataFrame])
     paper_ratio = (paper.groupby(keys)["u_dyn_amp_max"].max()
                    / paper.groupby(keys)["u_static_max"].first())
     worst = float((wheel["u_total_max"] / wheel["u_static_max"]).max())
-    ours = (f"varying/constant max|u| where the paper's Fig. 2 peaks: "
+    ours = (f"max|U|/max|u₀| where the paper's Fig. 2 peaks: "
             f"{ratios.min():.2g}–{ratios.max():.2g} (paper's law: "
             f"{paper_ratio.min():.2g}–{paper_ratio.max():.2g}); peak max|u| "
             f"{worst:.3f}× the constant part")
     grid = roles.get("map_wheel_track")
     if grid is not None:
-        share = grid["u_total_max"] / grid["u_static_max"] - 1
-        above = grid[share > SIGNIFICANT]
-        lost = int((grid["status"] == "contact_loss").sum())
+        settings = study_settings(config, bind_roles(config)["map_wheel_track"])
+        law = {"mu_v": settings["imperfection"]["mu_v"], "axles": settings["vehicle"]["axles"],
+               "train_length_m": settings["train"]["length_m"],
+               "q0_N_m": settings["train"]["q0_N_m"]}
+        s0 = settings["imperfection"]["amplitude_m"]
+        needed = significance_amplitude(grid, s0, SIGNIFICANT)
+        first_lost = int((contact_loss_amplitude(grid, s0, law) < needed).sum())
+        best = grid.loc[needed.idxmin()]
         ours += (f"; over {grid['speed_kmh'].min():.0f}–{grid['speed_kmh'].max():.0f} km/h × "
-                 f"L_s {grid['Ls'].min():g}–{grid['Ls'].max():g} m: "
-                 + (f"significant in {len(above)} of {len(grid)} cells, "
-                    f"{above['speed_kmh'].min():.0f}–{above['speed_kmh'].max():.0f} km/h at "
-                    f"L_s {above['Ls'].min():g}–{above['Ls'].max():g} m"
-                    if len(above) else "significant nowhere")
-                 + f", contact lost in {lost}")
+                 f"L_s {grid['Ls'].min():g}–{grid['Ls'].max():g} m, max|U| reaches "
+                 f"{SIGNIFICANT:.0%} of max|u₀| only from s₀ = {needed.min() * 1e3:.2g} mm "
+                 f"(at {best['speed_kmh']:.0f} km/h, L_s = {best['Ls']:g} m); the wheel "
+                 f"loses contact first in {first_lost} of {len(grid)} cells")
     amplitude = study_settings(config, bind_roles(config)["fig2_wheel_track"])[
         "imperfection"]["amplitude_m"]
     return {

@@ -18,6 +18,7 @@ import pandas as pd
 from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.core.registry import Registry
 from longtrack.loads.axles import EMU250_LAYOUT
+from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 from longtrack.report.claims import SIGNIFICANT
 from longtrack.report.plots import (
     discretisation_text,
@@ -178,12 +179,17 @@ def _draw_fig2_laws(tables, params):
 
 def _draw_significance_map(tables, params):
     summary = tables["summary"]
-    lost = int((summary["status"] == "contact_loss").sum())
-    caption = (f"How much the varying part adds to max|u| under the wheel–track law, over speed "
-               f"and imperfection length (s₀ = {params['amplitude_m'] * 1e6:g} µm); the white "
-               f"line is +{params['significant']:.0%}, the paper's significance. "
-               f"{lost} of {len(summary)} cells lose contact (×, no number).")
-    return figure_significance_map(summary, params["significant"]), caption
+    needed = significance_amplitude(summary, params["amplitude_m"], params["significant"])
+    lost = contact_loss_amplitude(summary, params["amplitude_m"], params)
+    caption = (f"Where imperfections matter under the wheel–track law: over speed and "
+               f"imperfection length, the amplitude s₀ at which the varying amplitude max|U| "
+               f"reaches {params['significant']:.0%} of the constant part's max|u₀| (the "
+               f"paper's significance; max|U| is linear in s₀). It ranges from "
+               f"{needed.min() * 1e3:.2g} to {needed.max() * 1e3:.3g} mm; the white line, if "
+               f"drawn, is the config's s₀ = {params['amplitude_m'] * 1e6:g} µm. In "
+               f"{int((lost < needed).sum())} of {len(summary)} cells (×) the wheel would lose "
+               "contact at a smaller s₀ than that.")
+    return figure_significance_map(summary, params), caption
 
 
 def _law_params(config: Mapping) -> dict:
@@ -192,7 +198,7 @@ def _law_params(config: Mapping) -> dict:
         {"axle_positions_m": None, "train": config["train"]})
     return {"amplitude_m": imperfection["amplitude_m"], "mu_v": imperfection["mu_v"],
             "train_length_m": config["train"]["length_m"], "axles": axles,
-            "significant": SIGNIFICANT}
+            "q0_N_m": config["train"]["q0_N_m"], "significant": SIGNIFICANT}
 
 
 @dataclass(frozen=True)

@@ -7,15 +7,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 from longtrack.report.plots import COLOURS, KN, MM, _pyplot
 
-__all__ = ["figure_wheel_track_load", "figure_fig2_laws", "figure_significance_map",
-           "varying_share"]
-
-
-def varying_share(summary: pd.DataFrame) -> pd.Series:
-    """max|u| / max|u₀| − 1: how much the varying part adds to the constant response."""
-    return summary["u_total_max"] / summary["u_static_max"] - 1.0
+__all__ = ["figure_wheel_track_load", "figure_fig2_laws", "figure_significance_map"]
 
 
 def figure_wheel_track_load(paper: pd.DataFrame, wheel_track: pd.DataFrame,
@@ -82,34 +77,37 @@ def figure_fig2_laws(paper: pd.DataFrame, wheel_track: pd.DataFrame):
     return figure
 
 
-def figure_significance_map(summary: pd.DataFrame, significant: float):
-    """What the varying part adds to max|u| under the wheel–track law over speed and L_s (log
-    colour), the line where it adds *significant*, and the cells of contact loss (×)."""
+def figure_significance_map(summary: pd.DataFrame, params):
+    """Over speed and L_s under the wheel–track law: the imperfection amplitude s₀ [mm] at which
+    the varying part reaches ``params['significant']`` of the constant one (log colour), the
+    config's s₀ as a contour, and the cells where the wheel loses contact first (×)."""
     from matplotlib.colors import LogNorm
 
     plt = _pyplot()
     figure, axes = plt.subplots(figsize=(7.0, 3.8), constrained_layout=True)
-    frame = summary.assign(share=varying_share(summary))
-    table = frame.pivot_table(index="Ls", columns="speed_kmh", values="share", dropna=False)
+    amplitude = params["amplitude_m"]
+    frame = summary.assign(
+        needed=significance_amplitude(summary, amplitude, params["significant"]) * MM,
+        lost=contact_loss_amplitude(summary, amplitude, params) * MM)
+    table = frame.pivot_table(index="Ls", columns="speed_kmh", values="needed", dropna=False)
     values = table.to_numpy()
-    floor = max(np.nanmin(values[values > 0]), 1e-6) if np.any(values > 0) else 1e-6
-    mesh = axes.pcolormesh(table.columns, table.index, np.clip(values, floor, None),
-                           shading="nearest", cmap="viridis", rasterized=True,
-                           norm=LogNorm(vmin=floor, vmax=max(np.nanmax(values), floor * 10)))
-    figure.colorbar(mesh, ax=axes).set_label("max|u| / max|u₀| − 1 [–]")
-    if np.nanmax(values) > significant > np.nanmin(values):
-        axes.contour(table.columns, table.index, values, levels=[significant], colors="white",
-                     linewidths=1.2)
-    lost = frame[frame["status"] == "contact_loss"]
-    if len(lost):
-        axes.plot(lost["speed_kmh"], lost["Ls"], "x", color="#ff7f0e", ms=4,
-                  label="contact loss")
+    mesh = axes.pcolormesh(table.columns, table.index, values, shading="nearest",
+                           cmap="viridis_r", rasterized=True,
+                           norm=LogNorm(vmin=np.nanmin(values), vmax=np.nanmax(values)))
+    figure.colorbar(mesh, ax=axes).set_label(
+        f"s₀ for max|U| = {params['significant']:.0%} of max|u₀| [mm]")
+    if np.nanmin(values) < amplitude * MM < np.nanmax(values):
+        axes.contour(table.columns, table.index, values, levels=[amplitude * MM],
+                     colors="white", linewidths=1.2)
+    first_lost = frame[frame["lost"] < frame["needed"]]
+    if len(first_lost):
+        axes.plot(first_lost["speed_kmh"], first_lost["Ls"], "x", color="#ff7f0e", ms=3,
+                  label="contact lost at a smaller s₀")
         axes.legend(loc="upper left", fontsize=7)
     axes.set_yscale("log")
     axes.set_xlabel("train speed v [km/h]")
     axes.set_ylabel("imperfection length L_s [m]")
     first = summary.iloc[0]
     axes.set_title(f"wheel–track law, k = {first['k'] / 1e6:.0f} MN/m², c = {first['c']:.0f} "
-                   f"N·s/m², {first['mass_variant'].replace('_', ' ')}; white: "
-                   f"+{significant:.0%}", fontsize=8)
+                   f"N·s/m², {first['mass_variant'].replace('_', ' ')}", fontsize=8)
     return figure
