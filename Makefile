@@ -39,6 +39,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_solver.py
 	$(BIN)/python benchmarks/bench_rms.py
 	$(BIN)/python benchmarks/bench_timedomain.py
+	$(BIN)/python benchmarks/bench_load_law.py
 
 bench-pipeline: $(STAMP)
 	$(BIN)/python benchmarks/bench_pipeline.py

@@ -160,5 +160,6 @@ irregularity:
     c_Ns_m2: [9033]
     mass: [rails_and_sleepers]
     load: axles_phased
+    load_law: [contact_spring, wheel_track]   # the paper's eq. (3), and a real wheel on a real track
     band: [D1, D2, short]
     short_wave_band_m: [0.3, 3.0]   # the paper's L_s range reaches down to 0.3 m

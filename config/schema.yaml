@@ -209,6 +209,9 @@ $defs:
         items: {$ref: "#/$defs/positive"}
         default: [0.3, 3.0]
         description: "[shortest, longest] wavelength of the band 'short' [m]"
+      load_law: {$ref: "#/$defs/load_law"}
+      vehicle: {$ref: "#/$defs/vehicle"}
+      track_vertical: {$ref: "#/$defs/track_vertical"}
       peak_factor: {$ref: "#/$defs/positive", default: 3.0, description: "stated peak = peak_factor x RMS"}
       tolerance: {$ref: "#/$defs/tolerance", default: 1.0e-3, description: "relative tolerance of the RMS maxima"}
       default: {type: boolean, default: true, description: "built by rule all"}

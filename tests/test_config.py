@@ -129,7 +129,7 @@ SEMANTIC_MISTAKES = [
      "longest"),
     ("RMS study too large", ("irregularity", "rms", "speed_kmh"),
      {"start": 1, "stop": 400, "step": 0.1},
-     "irregularity.rms: 11,973 RMS cases is more than 10,000 (one job)"),
+     "irregularity.rms: 23,946 RMS cases is more than 10,000 (one job)"),  # × 2 load laws
     ("RMS study named like a study", ("irregularity", "fig2"),
      {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033], "mass": ["rails_only"]},
      "irregularity.fig2: a study of studies: has this name"),

@@ -22,7 +22,9 @@ experiment of EXPERIMENTS), extracted by
 ``python tests/test_golden.py`` (#22); the slipping bilinear row's error estimates since
 hold its change over the travel's second half (``travel_change``, #18), and the study runs
 1000 m where it ran 500 (its creep had not settled) with a third grid for its grid estimate,
-extracted again.  The numbers
+extracted again; the RMS table gained its rows under the wheel–track law and the columns
+load_law, axle_force_rms and axle_force_error_estimate, and the studies the columns load_law and
+contact_loss, its paper-law rows bit for bit the old ones (#19).  The numbers
 themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.

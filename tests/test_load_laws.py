@@ -106,11 +106,18 @@ def test_a_bad_load_law_setting_names_its_key(study, message):
         _config(**study)
 
 
-def test_the_schema_refuses_a_negative_mass_naming_the_key():
+@pytest.mark.parametrize(("section", "values", "message"), [
+    ("vehicle", {"unsprung_mass_kg": -800},
+     "vehicle.unsprung_mass_kg: -800 is less than or equal to the minimum of 0"),
+    ("track_vertical", {"sleeper_spacing_m": 0},
+     "track_vertical.sleeper_spacing_m: 0 is less than or equal to the minimum of 0"),
+])
+def test_the_schema_refuses_a_bad_value_in_one_line_naming_the_key(section, values, message):
     config = copy.deepcopy(RAW)
-    config["vehicle"] = {"unsprung_mass_kg": -800}
-    with pytest.raises(Exception, match="unsprung_mass_kg"):
+    config[section] = values
+    with pytest.raises(ConfigError) as refused:
         prepare_config(config, SCHEMA)
+    assert str(refused.value) == message
 
 
 def test_the_wheel_force_command_reports_the_receptances_and_the_force(capsys):
@@ -167,3 +174,79 @@ def test_the_reports_amplitudes_are_where_the_solver_crosses_them():
             load_law="wheel_track", speed_kmh=[160], Ls_m=[0.75],
             imperfection={"amplitude_m": lost * factor}), "mine"), 0, 1, "mine").iloc[0]
         assert beside["status"] == status
+
+
+def _rms_settings(**study):
+    from longtrack.studies.irregularity import irregularity_settings
+
+    config = copy.deepcopy(RAW)
+    config["irregularity"] = {"mine": {"speed_kmh": [160], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                                       "mass": ["rails_and_sleepers"], "band": ["D1", "short"],
+                                       "spectrum": ["german_low", "fra_1"], **study}}
+    return irregularity_settings(prepare_config(config, SCHEMA), "mine")
+
+
+def test_random_profiles_under_a_rigid_wheel_are_the_papers_law_per_axle():
+    """With a rigid, infinitely heavy wheel on a rigid rail the wheel–track law's transfer is
+    eq. (3)'s × N_axles/(2l_t) at every wavelength: the RMS responses scale by exactly that.
+    (Such a wheel would lift off any of these profiles at the paper's axle load: a train of
+    q₀ = 10¹² N/m keeps it on; the RMS does not read q₀.)"""
+    from longtrack.studies.irregularity import rms_table
+
+    rigid = {"vehicle": {"unsprung_mass_kg": 1e30, "bogie_mass_kg": 1e30, "body_mass_kg": 1e30},
+             "track_vertical": {"rail_EI_Nm2": 1e60, "pad_stiffness_N_m": 1e30,
+                                "ballast_stiffness_N_m": 1e30}}
+    table = rms_table(_rms_settings(load_law=["contact_spring", "wheel_track"],
+                                    train={"q0_N_m": 1e12}, **rigid))
+    paper = table[table["load_law"] == "contact_spring"].reset_index(drop=True)
+    wheel = table[table["load_law"] == "wheel_track"].reset_index(drop=True)
+    assert (wheel["status"] == "ok").all() and (paper["status"] == "ok").all()
+    for column in ("u_rms_max", "N_rms_max"):
+        assert wheel[column].to_numpy() == pytest.approx(paper[column].to_numpy() * 28 / 185,
+                                                         rel=1e-12)
+    # the rigid wheel's axle force is eq. (3)'s per axle, 2·k_c·σ_z
+    assert wheel["axle_force_rms"].to_numpy() == pytest.approx(
+        2 * 1.2e9 * wheel["profile_rms"].to_numpy(), rel=1e-9)
+
+
+def test_random_profiles_lose_contact_where_three_sigma_of_the_axle_force_lifts_the_wheel():
+    """Each wheel–track row's axle-force RMS is the quadrature of ∫S(Ω)·(2|F(vΩ)|)²dΩ (SciPy's
+    adaptive quadrature, independent of the Gauss–Legendre panels), and a row is contact_loss,
+    with no numbers, exactly where 3 × it reaches the static axle load."""
+    from scipy import integrate
+
+    from longtrack.irregularity.spectra import SPECTRA, band
+    from longtrack.studies.irregularity import rms_table
+
+    settings = _rms_settings(load_law="wheel_track", speed_kmh=[160, 300])
+    table = rms_table(settings)
+    static = 24220.0 * 185.0 / 28
+    for row in table.itertuples():
+        lower, upper = band(row.band, settings["short_wave_band_m"]).wavenumbers
+        def integrand(log_wavenumber, row=row):
+            wavenumber = np.exp(log_wavenumber)
+            force = 2 * abs(wheel_force(1.0, wavenumber * row.v_m_s, DEFAULT_VEHICLE,
+                                        DEFAULT_VERTICAL_TRACK))
+            return SPECTRA[row.spectrum].density(wavenumber) * force ** 2 * wavenumber
+        reference = np.sqrt(integrate.quad(integrand, np.log(lower), np.log(upper),
+                                           epsabs=0, epsrel=1e-10, limit=500)[0])
+        assert row.axle_force_rms == pytest.approx(reference, rel=1e-3)
+        assert row.axle_force_error_estimate <= 1e-3
+        lost = 3 * row.axle_force_rms >= static
+        assert (row.status == "contact_loss") == lost
+        assert np.isnan(row.u_rms_max) == lost
+    assert (table["status"] == "contact_loss").any() and (table["status"] == "ok").any()
+
+
+def test_the_rms_command_under_wheel_track_is_the_tables_row(capsys):
+    from longtrack.studies.irregularity import rms_table
+
+    row = rms_table(_rms_settings(load_law="wheel_track", band=["D1"],
+                                  spectrum=["german_low"])).iloc[0]
+    assert main(["rms", "--load-law", "wheel_track", "--spectrum", "german_low", "--band", "D1",
+                 "--speed-kmh", "160", "--json"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["load_law"] == "wheel_track"
+    assert printed["u_rms_max_m"] == row["u_rms_max"]
+    assert printed["axle_force_rms_N"] == row["axle_force_rms"]
+    assert main(["rms", "--unsprung-mass", "900"]) == 2

@@ -10,6 +10,7 @@ import argparse
 import json
 import math
 import sys
+from functools import partial
 
 import numpy as np
 
@@ -21,6 +22,7 @@ from longtrack.core.load_laws import (
     LOAD_LAWS,
     TRACK_VERTICAL_KEYS,
     VEHICLE_KEYS,
+    static_axle_load,
     track_from_config,
     vehicle_from_config,
 )
@@ -29,7 +31,6 @@ from longtrack.core.model import (
     PAPER_IMPERFECTION,
     PAPER_TRACK,
     critical_speed,
-    varying_load_amplitude,
 )
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import stress_utilisation
@@ -53,6 +54,7 @@ from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
 from longtrack.solvers.nonlinear import travel_problem, varies
 from longtrack.studies.config import paper_config
+from longtrack.studies.irregularity import axle_force_rms
 from longtrack.studies.settings import train_axles
 
 __all__ = ["main", "build_parser"]
@@ -142,29 +144,42 @@ _WHEEL_TRACK_FLAGS = {
 }
 
 
-def _add_wheel_track_options(command) -> None:
-    """--load-law (solve), --s0, --mu-v and the vehicle's and vertical track's values."""
+def _add_wheel_track_options(command, profile: bool = False) -> None:
+    """--s0, --mu-v and the vehicle's and vertical track's values; for a random *profile*
+    (``rms``, which has its own --mu-v and --contact-stiffness) the vehicle's and track's
+    values but the contact stiffness."""
     defaults = paper_config()
     add = command.add_argument
-    add("--s0", type=_number(0.0, inclusive=True), default=None,
-        help=f"imperfection amplitude s₀ per rail [m] ({PAPER_IMPERFECTION.amplitude:g})")
-    add("--mu-v", dest="mu_v", type=_number(0.0, inclusive=True), default=None,
-        help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
+    if not profile:
+        add("--s0", type=_number(0.0, inclusive=True), default=None,
+            help=f"imperfection amplitude s₀ per rail [m] ({PAPER_IMPERFECTION.amplitude:g})")
+        add("--mu-v", dest="mu_v", type=_number(0.0, inclusive=True), default=None,
+            help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
     for (section, key), flag in _WHEEL_TRACK_FLAGS.items():
+        if profile and flag == "--contact-stiffness":
+            continue
         add(flag, dest=f"{section}.{key}", default=None,
             type=_number(0.0, inclusive=key.endswith("damping_Ns_m")),
             help=f"wheel_track law: {section}.{key} ({defaults[section][key]:g})")
+
+
+def _check_vertical_options(args) -> None:
+    """The vehicle's and track's options go with --load-law wheel_track (ValueError)."""
+    vertical = [flag for (section, key), flag in _WHEEL_TRACK_FLAGS.items()
+                if getattr(args, f"{section}.{key}", None) is not None]
+    if vertical and args.load_law != "wheel_track":
+        raise ValueError(f"{vertical[0]} goes with --load-law wheel_track")
 
 
 def _law_settings(args, axles: int) -> dict:
     """The config-shaped settings of the varying load the options describe (the paper's, with
     the options given replacing its values); ValueError naming the option for a bad one."""
     settings = paper_config()
-    for key, value in (("amplitude_m", args.s0), ("mu_v", args.mu_v)):
+    for key, value in (("amplitude_m", getattr(args, "s0", None)), ("mu_v", args.mu_v)):
         if value is not None:
             settings["imperfection"][key] = value
     for section, key in _WHEEL_TRACK_FLAGS:
-        value = getattr(args, f"{section}.{key}")
+        value = getattr(args, f"{section}.{key}", None)
         if value is not None:
             settings[section][key] = value
     settings["vehicle"]["axles"] = axles
@@ -253,9 +268,13 @@ def build_parser() -> argparse.ArgumentParser:
         default="axles_phased", help="load model, each point at its own phase (axles_phased)")
     add("--axle-positions", type=_positions, default=None, metavar="X1,X2,...",
         help="axle positions [m] in the moving frame (default: the assumed EMU-250 layout)")
+    add("--load-law", choices=LOAD_LAWS.names(), default=DEFAULT_LOAD_LAW,
+        help=f"law of the varying load ({DEFAULT_LOAD_LAW}); wheel_track: |F|/s₀ per wavelength")
+    _add_wheel_track_options(rms_cmd, profile=True)
     add("--contact-stiffness", type=_number(0.0, inclusive=False),
         default=PAPER_IMPERFECTION.contact_stiffness,
-        help=f"k_c [N/m] ({PAPER_IMPERFECTION.contact_stiffness:g})")
+        help=f"k_c of eq. (3), or k_H of the wheel–track law [N/m] "
+             f"({PAPER_IMPERFECTION.contact_stiffness:g})")
     add("--mu-v", type=_number(0.0, inclusive=True), default=PAPER_IMPERFECTION.load_factor,
         help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
     add("--peak-factor", type=_number(0.0, inclusive=False), default=DEFAULT_PEAK_FACTOR,
@@ -283,12 +302,13 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _case(args, settings: dict | None = None):
+def _case(args, settings: dict | None = None, law: str | None = None):
     """The case the options describe, and its parameter columns: the paper's, with every
-    option given replacing its value; v, ω and (unless --dtheta) Δθ under --load-law derived
-    from them, with the varying load's *settings* (default: the paper's)."""
+    option given replacing its value; v, ω and (unless --dtheta) Δθ under *law* (default
+    --load-law) derived from them, with the varying load's *settings* (default: the
+    paper's)."""
     defaults = _paper_defaults()
-    given = {"load_law": np.array([getattr(args, "load_law", DEFAULT_LOAD_LAW)])}
+    given = {"load_law": np.array([law or args.load_law])}
     for parameter in PARAMETERS.values():
         if parameter.cli_flag:
             value = getattr(args, parameter.column, None)
@@ -333,10 +353,7 @@ def _solve(args) -> int:
                              f"{args.load_law} derives Δθ (give --s0, --mu-v)")
         if args.dtheta is not None and (args.s0 is not None or args.mu_v is not None):
             raise ValueError("--dtheta gives Δθ itself: leave out --s0 and --mu-v, or --dtheta")
-        vertical = [flag for (section, key), flag in _WHEEL_TRACK_FLAGS.items()
-                    if getattr(args, f"{section}.{key}") is not None]
-        if vertical and args.load_law != "wheel_track":
-            raise ValueError(f"{vertical[0]} goes with --load-law wheel_track")
+        _check_vertical_options(args)
         train_length = args.train_length or _paper_defaults()["train_length"]
         axles = (train_axles({"axle_positions_m": args.axle_positions,
                               "train": {"length_m": train_length}})
@@ -415,21 +432,37 @@ def _rms(args) -> int:
     try:
         if not 0 < args.tol < MAX_TOLERANCE:
             raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
+        _check_vertical_options(args)
         if len(args.short_wave_band) != 2:
             raise ValueError("--short-wave-band takes two wavelengths, SHORTEST,LONGEST [m]")
         if args.axle_positions is not None and not args.load.startswith("axles"):
             raise ValueError(f"--axle-positions goes with --load axles_phased, not {args.load}")
-        cases, _ = _case(args)
+        cases, _ = _case(args, law=DEFAULT_LOAD_LAW)  # its Δθ is not read: the band's is
         wavelengths = band(args.band, args.short_wave_band)
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
-        per_profile = float(varying_load_amplitude(args.mu_v, 1.0, args.contact_stiffness))
-        result = rms_response(cases, load, [SPECTRA[args.spectrum]], wavelengths, per_profile,
-                              tolerance=args.tol)
+        settings = _law_settings(args, len(load.axle_positions) if load.axle_positions
+                                 is not None else train_axles({
+                                     "axle_positions_m": None,
+                                     "train": {"length_m": float(cases.half_length[0]) * 2}}))
+        settings["imperfection"]["contact_stiffness_N_m"] = args.contact_stiffness
+        settings["vehicle"]["contact_stiffness_N_m"] = args.contact_stiffness
+        settings["train"]["length_m"] = float(cases.half_length[0]) * 2
+        law = LOAD_LAWS[args.load_law]
+        spectra = [SPECTRA[args.spectrum]]
+        result = rms_response(cases, load, spectra, wavelengths,
+                              partial(law.per_amplitude, settings=settings), tolerance=args.tol)
+        force, force_estimate, lost = axle_force_rms(
+            law, settings, spectra, wavelengths, float(cases.speed[0]), tolerance=args.tol,
+            peak_factor=args.peak_factor)
+        per_profile = float(np.max(law.per_amplitude(
+            np.geomspace(*wavelengths.wavenumbers, 257) * float(cases.speed[0]), settings)))
     except ValueError as error:
         print(f"longtrack rms: error: {error}", file=sys.stderr)
         return 2
-    values = {name: float(getattr(result, name)[0]) for name in (
+    status = STATUS_CONTACT_LOSS if lost[0] else result.status
+    values = {name: float(getattr(result, name)[0]) if status == result.status
+              or name == "profile_rms" else math.nan for name in (
         "profile_rms", "u_rms_max", "xi_u_rms_max", "N_rms_max", "xi_N_rms_max",
         "quadrature_error_estimate", "search_error_estimate")}
     out = {
@@ -446,13 +479,15 @@ def _rms(args) -> int:
         "N_peak_N": args.peak_factor * values["N_rms_max"],
         "quadrature_error_estimate": values["quadrature_error_estimate"],
         "search_error_estimate": values["search_error_estimate"],
-        "nodes": result.nodes, "status": result.status,
+        "load_law": args.load_law, "axle_force_rms_N": float(force[0]),
+        "axle_force_error_estimate": float(force_estimate[0]),
+        "nodes": result.nodes, "status": status,
     }
     if args.json:
-        _print_json(out)
-        return STATUS_EXIT_CODES[result.status]
-    if result.status != STATUS_OK:
-        return _no_answer("rms", result.status, str(CaseStatusError(result.status)))
+        _print_json(_strict(out))
+        return STATUS_EXIT_CODES[status]
+    if status != STATUS_OK:
+        return _no_answer("rms", status, str(CaseStatusError(status)))
     rows = [
         ("spectrum", args.spectrum, ""), ("band", f"{args.band} {wavelengths.shortest:g}–"
                                                   f"{wavelengths.longest:g}", "m"),
@@ -571,7 +606,7 @@ def _wheel_force(args) -> int:
     amplitude = settings["imperfection"]["amplitude_m"]
     force = abs(complex(wheel_force(amplitude, omega, vehicle, track)))
     dtheta, lost = LOAD_LAWS["wheel_track"].varying_load(np.array([omega]), settings)
-    static_axle_load = settings["train"]["q0_N_m"] * args.train_length / axles
+    axle_load = static_axle_load(settings)
 
     def pair(value):
         value = complex(value)
@@ -579,7 +614,7 @@ def _wheel_force(args) -> int:
 
     result = {"frequency_Hz": omega / (2 * np.pi), "omega_rad_s": omega, "s0_m": amplitude,
               "wheel_force_amplitude_N": force, "axle_force_amplitude_N": 2 * force,
-              "static_axle_load_N": static_axle_load, "axles": axles,
+              "static_axle_load_N": axle_load, "axles": axles,
               "dtheta_N_m": float(dtheta[0]), "contact_loss": bool(lost[0]),
               "receptance_wheel_m_N": pair(wheel_receptance(omega, vehicle)),
               "receptance_contact_m_N": pair(contact_receptance(vehicle)),
@@ -591,7 +626,7 @@ def _wheel_force(args) -> int:
             ("frequency f = v/L_s", f"{result['frequency_Hz']:.2f}", "Hz"),
             ("wheel force amplitude |F|", f"{force / 1e3:.4f}", "kN"),
             ("axle force 2|F|", f"{2 * force / 1e3:.4f}", "kN"),
-            ("static axle load", f"{static_axle_load / 1e3:.2f}", "kN"),
+            ("static axle load", f"{axle_load / 1e3:.2f}", "kN"),
             ("Δθ over the train", f"{result['dtheta_N_m']:.3f}", "N/m"),
             ("contact loss", str(result["contact_loss"]), "")))
     return STATUS_EXIT_CODES[STATUS_CONTACT_LOSS] if result["contact_loss"] else 0

@@ -33,7 +33,8 @@ from longtrack.core.wheel_track import (
 )
 
 __all__ = ["LoadLaw", "LOAD_LAWS", "VEHICLE_KEYS", "TRACK_VERTICAL_KEYS", "vehicle_config",
-           "vehicle_from_config", "track_from_config", "varying_load", "DEFAULT_LOAD_LAW"]
+           "vehicle_from_config", "track_from_config", "varying_load", "static_axle_load",
+           "DEFAULT_LOAD_LAW"]
 
 #: The law of the paper's studies, and of any study that names none.
 DEFAULT_LOAD_LAW = "contact_spring"
@@ -94,13 +95,27 @@ class LoadLaw:
         varying_load(omega, settings) → (Δθ [N/m], contact_loss [bool]) per case, from ω
         [rad/s] and the config-shaped settings (``imperfection``, ``train``, ``vehicle``,
         ``track_vertical``).
+    per_amplitude : callable
+        per_amplitude(omega, settings) → Δθ per metre of imperfection amplitude [N/m per m]
+        (the law is linear in s₀; the random profiles' RMS integrates it over the band).
+    axle_force_per_amplitude : callable or None
+        axle_force_per_amplitude(omega, settings) → 2|F|/s₀ [N/m], the axle's varying force
+        per metre of amplitude, where the law knows it (contact loss is checked against it).
     sections : tuple of str
         The config sections it reads.
     """
 
     description: str
     varying_load: Callable[[np.ndarray, Mapping], tuple[np.ndarray, np.ndarray]]
+    per_amplitude: Callable[[np.ndarray, Mapping], np.ndarray]
+    axle_force_per_amplitude: Callable[[np.ndarray, Mapping], np.ndarray] | None
     sections: tuple[str, ...]
+
+
+def static_axle_load(settings: Mapping) -> float:
+    """q₀·2l_t/N_axles [N], the static load of one axle."""
+    train = settings["train"]
+    return train["q0_N_m"] * train["length_m"] / float(settings["vehicle"]["axles"])
 
 
 def _contact_spring(omega, settings):
@@ -110,26 +125,39 @@ def _contact_spring(omega, settings):
     return np.broadcast_to(dtheta, np.shape(omega)), np.zeros(np.shape(omega), dtype=bool)
 
 
+def _contact_spring_per_amplitude(omega, settings):
+    imperfection = settings["imperfection"]
+    return np.broadcast_to(varying_load_amplitude(imperfection["mu_v"], 1.0,
+                                                  imperfection["contact_stiffness_N_m"]),
+                           np.shape(omega))
+
+
+def _wheel_track_axle_force(omega, settings):
+    return 2.0 * np.abs(wheel_force(1.0, omega, vehicle_from_config(settings["vehicle"]),
+                                    track_from_config(settings["track_vertical"])))
+
+
+def _wheel_track_per_amplitude(omega, settings):
+    return (settings["imperfection"]["mu_v"] * _wheel_track_axle_force(omega, settings)
+            * float(settings["vehicle"]["axles"]) / settings["train"]["length_m"])
+
+
 def _wheel_track(omega, settings):
-    imperfection, train, vehicle = (settings["imperfection"], settings["train"],
-                                    settings["vehicle"])
-    axles = float(vehicle["axles"])
-    axle_force = 2.0 * np.abs(wheel_force(imperfection["amplitude_m"], omega,
-                                          vehicle_from_config(vehicle),
-                                          track_from_config(settings["track_vertical"])))
-    static_axle_load = train["q0_N_m"] * train["length_m"] / axles
-    dtheta = imperfection["mu_v"] * axle_force * axles / train["length_m"]
-    return dtheta, axle_force >= static_axle_load
+    amplitude = settings["imperfection"]["amplitude_m"]
+    axle_force = _wheel_track_axle_force(omega, settings) * amplitude
+    return (_wheel_track_per_amplitude(omega, settings) * amplitude,
+            axle_force >= static_axle_load(settings))
 
 
 LOAD_LAWS: Registry[LoadLaw] = Registry("load law", {
     "contact_spring": LoadLaw(
         "eq. (3) as the paper reads it: Δθ = μ_v·2·s₀·k_c per metre of train", _contact_spring,
-        ("imperfection",)),
+        _contact_spring_per_amplitude, None, ("imperfection",)),
     "wheel_track": LoadLaw(
         "the wheel chain on the rail and its support (receptances at ω = 2πv/L_s): each axle's "
         "μ_v·2|F| spread over the train; contact_loss where 2|F| reaches the static axle load",
-        _wheel_track, ("imperfection", "train", "vehicle", "track_vertical")),
+        _wheel_track, _wheel_track_per_amplitude, _wheel_track_axle_force,
+        ("imperfection", "train", "vehicle", "track_vertical")),
 })
 
 

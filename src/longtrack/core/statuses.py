@@ -102,8 +102,8 @@ STATUS_ADVICE: dict[str, str] = {
     "at_rest": "give a speed > 0",
     "error_above_tolerance": "give a larger tolerance",
     "not_converged": "give a coarser grid step, or more damping",
-    "contact_loss": "give a smaller imperfection amplitude s₀, or a speed or L_s away from the "
-                    "wheel–track resonance",
+    "contact_loss": "give a smaller imperfection amplitude s₀ (a smoother profile), or a speed or "
+                    "L_s away from the wheel–track resonance",
 }
 
 #: The command line's exit code per status: 0 for 'ok', 2 for input it refuses, one code of

@@ -36,7 +36,7 @@ from longtrack.core.statuses import (
 from longtrack.irregularity.spectra import Band, Spectrum
 from longtrack.loads.shapes import LoadDistribution
 
-__all__ = ["Spectrum", "Band", "rms_response", "RmsResult", "synthesise_profile",
+__all__ = ["Spectrum", "Band", "rms_response", "band_rms", "RmsResult", "synthesise_profile",
            "superposed_response", "transfer", "RMS_STATUSES", "DEFAULT_PEAK_FACTOR", "MAX_NODES",
            "MAX_GRID_POINTS", "MAX_TERMS"]
 
@@ -78,27 +78,40 @@ def _nodes(edges: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return nodes, weights
 
 
-def _at_wavenumbers(case: Cases, wavenumbers: np.ndarray, load_per_profile: float) -> Cases:
-    """The case repeated at each wavenumber Ω [rad/m]: κ = Ω, ω = Ωv, Δθ = *load_per_profile*."""
+def _per_profile(load_per_profile, omega: np.ndarray) -> np.ndarray:
+    """Δθ per metre of profile amplitude at each ω [rad/s]: a constant, or a law of ω."""
+    if callable(load_per_profile):
+        return np.asarray(load_per_profile(omega), dtype=float)
+    return np.full(np.shape(omega), float(load_per_profile))
+
+
+def _at_wavenumbers(case: Cases, wavenumbers: np.ndarray, load_per_profile) -> Cases:
+    """The case repeated at each wavenumber Ω [rad/m]: κ = Ω, ω = Ωv, Δθ = *load_per_profile*
+    (a constant or a law of ω)."""
     count = wavenumbers.size
     fields = {name: np.repeat(getattr(case, name), count) for name in (
         "speed", "youngs_modulus", "rail_area", "mass_per_length", "foundation_stiffness",
         "foundation_damping", "half_length", "theta0")}
-    return Cases(**fields, dtheta=load_per_profile, omega=wavenumbers * case.speed[0],
+    omega = wavenumbers * case.speed[0]
+    return Cases(**fields, dtheta=_per_profile(load_per_profile, omega), omega=omega,
                  imperfection_wavenumber=wavenumbers)
 
 
-def transfer(case: Cases, load: LoadDistribution, wavenumbers, xi, load_per_profile: float
+def transfer(case: Cases, load: LoadDistribution, wavenumbers, xi, load_per_profile
              ) -> tuple[np.ndarray, np.ndarray]:
     """H_Ω(ξ) [m/m] and dH_Ω/dξ [1/m]: the phased response amplitude per metre of profile
-    amplitude, shape (wavenumbers, points), for one *case* (its ω, κ, Δθ are not read)."""
+    amplitude, shape (wavenumbers, points), for one *case* (its ω, κ, Δθ are not read);
+    *load_per_profile* Δθ per metre of profile amplitude [N/m per m], a constant (eq. 3) or a
+    callable of ω [rad/s] (the wheel–track law: its phase is the same for every wheel, so
+    only its magnitude enters |H|)."""
     wavenumbers = np.asarray(wavenumbers, dtype=float)
     nodes = _at_wavenumbers(case, wavenumbers, load_per_profile)
     roots = characteristic_roots(nodes, nodes.omega)
     grid = np.broadcast_to(np.asarray(xi, dtype=float), (wavenumbers.size, np.size(xi)))
     value, slope = load.dynamic_green_convolution(roots, nodes.half_length, wavenumbers, grid,
                                                   (0, 1))
-    return load_per_profile * value, load_per_profile * slope
+    scale = nodes.dtheta[:, None]
+    return scale * value, scale * slope
 
 
 def _resonance(case: Cases) -> float:
@@ -195,7 +208,7 @@ def _relative(new, old):
 
 
 def rms_response(case: Cases, load: LoadDistribution, spectra: Sequence[Spectrum],
-                 wavelengths: Band, load_per_profile: float, *, tolerance: float = 1e-3
+                 wavelengths: Band, load_per_profile, *, tolerance: float = 1e-3
                  ) -> RmsResult:
     """RMS displacement and rail force of one case for each of *spectra* over one band.
 
@@ -210,8 +223,9 @@ def rms_response(case: Cases, load: LoadDistribution, spectra: Sequence[Spectrum
         One-sided S(Ω) [m²/(rad/m)]; one result per spectrum, one quadrature for all.
     wavelengths : Band
         λ₁ … λ₂ [m].
-    load_per_profile : float
-        Δθ per metre of profile amplitude [N/m per m] = μ_v·2·k_c (eq. 3).
+    load_per_profile : float or callable
+        Δθ per metre of profile amplitude [N/m per m]: μ_v·2·k_c (eq. 3), or a callable of
+        ω [rad/s] (a law of the varying load, :attr:`LoadLaw.per_amplitude`).
     tolerance : float
         Relative tolerance of the RMS maxima (quadrature and ξ search) [–].
     """
@@ -258,6 +272,25 @@ def rms_response(case: Cases, load: LoadDistribution, spectra: Sequence[Spectrum
     search = np.maximum(u[2], n[2])
     status = STATUS_OK if np.all(search <= tolerance) else STATUS_ERROR_ABOVE_TOLERANCE
     return RmsResult(profile, u[0], u[1], n[0], n[1], quadrature, search, nodes, status)
+
+
+def band_rms(spectra: Sequence[Spectrum], wavelengths: Band, speed: float, magnitude, *,
+             tolerance: float = 1e-3) -> tuple[np.ndarray, np.ndarray]:
+    """RMS over the band of a quantity whose magnitude per metre of profile amplitude is
+    *magnitude*(ω) at ω = vΩ [rad/s]: √∫ S(Ω)·magnitude(vΩ)² dΩ per spectrum (the axle force of
+    the wheel–track law, say), and its quadrature estimate (the relative change when the
+    Gauss–Legendre panels are doubled, until it is within *tolerance* or at MAX_NODES)."""
+    lower, upper = wavelengths.wavenumbers
+    panels, previous = _FIRST_PANELS, None
+    while True:
+        nodes, weights = _nodes(_panel_edges(lower, upper, panels, []))
+        density = np.stack([spectrum.density(nodes) for spectrum in spectra]) * weights[None, :]
+        value = np.sqrt(density @ np.asarray(magnitude(nodes * speed), dtype=float) ** 2)
+        if previous is not None:
+            change = _relative(value, previous)
+            if np.all(change <= tolerance) or 2 * nodes.size > MAX_NODES:
+                return value, change
+        previous, panels = value, 2 * panels
 
 
 def synthesise_profile(spectrum: Spectrum, wavelengths: Band, components: int

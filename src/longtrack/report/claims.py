@@ -21,13 +21,16 @@ from longtrack.core.paper_statements import (
 )
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.report.analysis import (
-    contact_loss_amplitude,
     critical_speed_records,
     dynamic_factor_records,
     fig2_peak_records,
     peak_crossing_records,
     phased_peak_records,
-    significance_amplitude,
+)
+from longtrack.report.verdicts import ABOUT, NEGLIGIBLE, SIGNIFICANT, UNCHANGED
+from longtrack.report.wheel_track_claims import (
+    wheel_track_random_profile_claim,
+    wheel_track_significance_claim,
 )
 from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import study_settings
@@ -37,14 +40,6 @@ __all__ = ["Claim", "CLAIMS", "claims", "phased_significance_claim", "PAPER_NEGL
 
 
 
-#: Verdict thresholds, each a relative change: below NEGLIGIBLE a change is negligible ("the
-#: dynamic factor is negligible"); within ABOUT a stated value holds ("about 300 m"); beyond
-#: SIGNIFICANT an effect is significant (the varying part adds more than 10 % to the constant
-#: response); within UNCHANGED a conclusion survives a model beyond the paper.
-NEGLIGIBLE = 0.01
-ABOUT = 0.1
-SIGNIFICANT = 0.1
-UNCHANGED = 0.1
 
 def _listing(values, scale: float = 1.0, form: str = "{:.0f}") -> str:
     """'a', 'a and b' or 'a, b and c' of the distinct values × scale."""
@@ -210,58 +205,6 @@ def phased_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> d
     }
 
 
-def wheel_track_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
-    """The same conclusion with the varying load a real wheel on a real track makes (the
-    wheel–track law) instead of eq. (3): the varying part against the constant one where the
-    paper's Fig. 2 peaks, and where over speed × L_s it still adds more than SIGNIFICANT."""
-    paper, wheel = roles["fig2"], roles["fig2_wheel_track"]
-    peaks = fig2_peak_records(paper)
-    keys = ["mass_variant", "c"]
-    ratios = []
-    for row in peaks[np.isfinite(peaks["peak_Ls"])].itertuples():
-        same = wheel[(wheel["mass_variant"] == row.mass_variant) & (wheel["c"] == row.c)]
-        nearest = same.loc[(same["Ls"] - row.peak_Ls).abs().idxmin()]
-        ratios.append(nearest["u_dyn_amp_max"] / nearest["u_static_max"])
-    ratios = pd.Series(ratios, dtype=float)
-    paper_ratio = (paper.groupby(keys)["u_dyn_amp_max"].max()
-                   / paper.groupby(keys)["u_static_max"].first())
-    worst = float((wheel["u_total_max"] / wheel["u_static_max"]).max())
-    ours = (f"max|U|/max|u₀| where the paper's Fig. 2 peaks: "
-            f"{ratios.min():.2g}–{ratios.max():.2g} (paper's law: "
-            f"{paper_ratio.min():.2g}–{paper_ratio.max():.2g}); peak max|u| "
-            f"{worst:.3f}× the constant part")
-    grid = roles.get("map_wheel_track")
-    if grid is not None:
-        settings = study_settings(config, bind_roles(config)["map_wheel_track"])
-        law = {"mu_v": settings["imperfection"]["mu_v"], "axles": settings["vehicle"]["axles"],
-               "train_length_m": settings["train"]["length_m"],
-               "q0_N_m": settings["train"]["q0_N_m"]}
-        s0 = settings["imperfection"]["amplitude_m"]
-        needed = significance_amplitude(grid, s0, SIGNIFICANT)
-        first_lost = int((contact_loss_amplitude(grid, s0, law) < needed).sum())
-        best = grid.loc[needed.idxmin()]
-        ours += (f"; over {grid['speed_kmh'].min():.0f}–{grid['speed_kmh'].max():.0f} km/h × "
-                 f"L_s {grid['Ls'].min():g}–{grid['Ls'].max():g} m, max|U| reaches "
-                 f"{SIGNIFICANT:.0%} of max|u₀| only from s₀ = {needed.min() * 1e3:.2g} mm "
-                 f"(at {best['speed_kmh']:.0f} km/h, L_s = {best['Ls']:g} m); the wheel "
-                 f"loses contact first in {first_lost} of {len(grid)} cells")
-    amplitude = study_settings(config, bind_roles(config)["fig2_wheel_track"])[
-        "imperfection"]["amplitude_m"]
-    return {
-        "claim": "effect of imperfections significant — with the varying load a real wheel "
-                 "on a real track makes (beyond the paper)",
-        "inputs": f"the Fig. 2 cases, s₀ = {amplitude * 1e6:g} µm, wheel–track law (typical "
-                  "vehicle and track)",
-        "ours": ours,
-        "verdict": "agree" if worst > 1 + SIGNIFICANT else "disagree",
-        "why": "at 14–56 Hz a wheel follows a 10 µm imperfection almost freely: the force it "
-               "makes is set by its unsprung mass (M_w·ω²·s₀, hundreds of newtons), not the "
-               "contact spring's 2·s₀·k_c, and eq. (3) takes a force per axle as a force per "
-               "metre of train; only near the wheel–track resonance or with large amplitudes "
-               "does the varying part approach the constant one",
-    }
-
-
 def random_profile_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The conclusion once more, for random vertical profiles (German, FRA spectra) through the
     paper's own load law, each axle at its own phase."""
@@ -379,6 +322,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(phased_significance_claim, ("fig2", "axles_phased")),
     Claim(wheel_track_significance_claim, ("fig2", "fig2_wheel_track")),
     Claim(random_profile_claim, ("fig2", "rms")),
+    Claim(wheel_track_random_profile_claim, ("fig2", "rms_wheel_track")),
     Claim(elastic_claim, ("fig2",)),
     Claim(bilinear_claim, ("bilinear", "linear_twin")),
 )
@@ -390,5 +334,8 @@ def claims(config: dict, roles: dict[str, pd.DataFrame]) -> list[dict]:
     *config* is a completed config (:func:`longtrack.studies.config.complete_config`); *roles* maps
     role → the summary table of the study bound to it (:func:`longtrack.studies.roles.bind_roles`).
     """
+    from longtrack.report.random_profiles import by_load_law
+
+    roles = by_load_law(roles)
     return [claim.check(config, roles) for claim in CLAIMS
             if all(role in roles for role in claim.roles)]

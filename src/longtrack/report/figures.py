@@ -19,7 +19,6 @@ from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.core.registry import Registry
 from longtrack.loads.axles import EMU250_LAYOUT
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
-from longtrack.report.claims import SIGNIFICANT
 from longtrack.report.plots import (
     discretisation_text,
     figure_cancellation,
@@ -33,6 +32,7 @@ from longtrack.report.plots import (
     figure_phased,
     save,
 )
+from longtrack.report.verdicts import SIGNIFICANT
 from longtrack.report.wheel_track_plots import (
     figure_fig2_laws,
     figure_significance_map,

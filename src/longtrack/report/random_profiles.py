@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-__all__ = ["RMS_BAND_LABELS", "rms_tables", "rms_summary"]
+__all__ = ["RMS_BAND_LABELS", "rms_tables", "rms_summary", "by_load_law"]
 
 
 #: Bands of the RMS tables in the report, in order, with their labels.
@@ -57,3 +57,15 @@ def rms_summary(table: pd.DataFrame) -> dict:
                          if (table["band"] == "short").any() else None),
     }
 
+
+def by_load_law(roles: dict[str, pd.DataFrame]) -> dict[str, pd.DataFrame]:
+    """*roles* with the ``rms`` table's rows split by their load law: ``rms`` keeps the
+    paper's (contact_spring), ``rms_wheel_track`` holds the wheel–track law's, if any."""
+    table = roles.get("rms")
+    if table is None or "load_law" not in table:
+        return roles
+    split = {**roles, "rms": table[table["load_law"] == "contact_spring"]}
+    wheel = table[table["load_law"] == "wheel_track"]
+    if len(wheel):
+        split["rms_wheel_track"] = wheel
+    return split

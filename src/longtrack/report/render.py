@@ -28,7 +28,7 @@ from longtrack.report.analysis import (
     study_table,
 )
 from longtrack.report.claims import claims
-from longtrack.report.random_profiles import rms_summary, rms_tables
+from longtrack.report.random_profiles import by_load_law, rms_summary, rms_tables
 from longtrack.report.resistance import (
     bilinear_peaks,
     code_load_cases,
@@ -87,6 +87,7 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
     the experiments (:data:`longtrack.studies.experiments.EXPERIMENTS`) by name.
     """
     kind_tables = kind_tables or {}
+    laws = by_load_law(kind_tables)
     experiments = experiments or {}
     readers = {**roles, **experiments}
     return {
@@ -105,7 +106,7 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "total_seconds": sum(seconds.values()),
         "statuses": STATUSES,
         "phased": (phased_peaks(roles) if {"fig2", "axles_phased"} <= roles.keys() else None),
-        "rms": rms_tables(kind_tables["rms"]) if "rms" in kind_tables else None,
+        "rms": rms_tables(laws["rms"]) if "rms" in laws else None,
         "elastic": elastic_range(summaries),
         "loaded_unloaded": (loaded_unloaded_peaks(roles)
                             if {"fig2", "loaded_unloaded"} <= roles.keys() else None),
@@ -117,12 +118,22 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                                 if "code_load_cases_bilinear" in experiments else None),
         "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None
                           else None),
-        "rms_summary": rms_summary(kind_tables["rms"]) if "rms" in kind_tables else None,
+        "rms_summary": rms_summary(laws["rms"]) if "rms" in laws else None,
+        "rms_wheel_track": (_rms_wheel_track(laws["rms_wheel_track"])
+                            if "rms_wheel_track" in laws else None),
         "laws": {role: ", ".join(sorted(map(str, frame["load_law"].unique())))
                  for role, frame in roles.items() if "load_law" in frame},
         "wheel_track": ({"vehicle": config["vehicle"], "track": config["track_vertical"]}
                         if "fig2_wheel_track" in roles else None),
     }
+
+
+def _rms_wheel_track(table: pd.DataFrame) -> dict:
+    """The wheel–track law's RMS rows for the report's prose: their summary and contact loss."""
+    return {**rms_summary(table), "contact_loss": int((table["status"] == "contact_loss").sum()),
+            "load_per_profile": float(table["load_per_profile"].max()),
+            "axle_force_rms": (float(table["axle_force_rms"].min()),
+                               float(table["axle_force_rms"].max()))}
 
 
 def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],

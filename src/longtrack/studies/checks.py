@@ -56,6 +56,7 @@ def check_irregularity(config: dict, name: str) -> None:
                               "random profile is fixed to the track: use axles_phased or "
                               "distributed_phased")
     _check_axle_positions(settings, where)
+    _check_load_laws(settings, where)
     if len(set(settings["spectra"])) != len(settings["spectra"]):
         raise ConfigError(f"{where}.spectrum: lists a spectrum more than once")
     for spectrum in settings["spectra"]:

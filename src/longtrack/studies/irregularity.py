@@ -4,19 +4,21 @@ speed × track × load × band × spectrum."""
 from __future__ import annotations
 
 import itertools
+from functools import partial
 
 import numpy as np
 import pandas as pd
 
-from longtrack.core.model import varying_load_amplitude
+from longtrack.core.load_laws import DEFAULT_LOAD_LAW, LOAD_LAWS, static_axle_load
 from longtrack.core.parameters import cases_from_columns, complete_columns, parameter_units
-from longtrack.irregularity.rms import rms_response
+from longtrack.irregularity.rms import band_rms, rms_response
 from longtrack.irregularity.spectra import SPECTRA, band
 from longtrack.loads.models import LOADS
 from longtrack.studies.config import ConfigError, axis_values
-from longtrack.studies.settings import base_settings
+from longtrack.studies.settings import base_settings, train_axles
 
-__all__ = ["RMS_UNITS", "IRREGULARITY_ROLES", "irregularity_settings", "rms_table", "rms_units"]
+__all__ = ["RMS_UNITS", "IRREGULARITY_ROLES", "irregularity_settings", "rms_table", "rms_units",
+           "axle_force_rms"]
 
 #: Units of the columns of an RMS table that are not case parameters.
 RMS_UNITS = {
@@ -24,7 +26,8 @@ RMS_UNITS = {
     "spectrum": "-", "load_per_profile": "N/m^2", "profile_rms": "m", "u_rms_max": "m",
     "xi_u_rms_max": "m", "N_rms_max": "N", "xi_N_rms_max": "m", "peak_factor": "-",
     "u_peak": "m", "N_peak": "N", "quadrature_error_estimate": "-",
-    "search_error_estimate": "-", "nodes": "-", "status": "-",
+    "search_error_estimate": "-", "axle_force_rms": "N", "axle_force_error_estimate": "-",
+    "nodes": "-", "status": "-",
 }
 
 
@@ -58,12 +61,22 @@ def irregularity_settings(config: dict, name: str) -> dict:
             "band": list(study["band"]), "mass": list(study["mass"])}
     for axis in ("speed_kmh", "k_kN_m2", "c_Ns_m2"):
         axes[axis] = axis_values(study[axis], "irregularity", name, axis).tolist()
+    laws = study.get("load_law") or DEFAULT_LOAD_LAW
+    axes["load_law"] = [laws] if isinstance(laws, str) else list(laws)
     positions = study.get("axle_positions_m")
-    return {**base_settings(config, study), "axes": axes,
-            "spectra": list(study.get("spectrum") or SPECTRA),
-            "short_wave_band_m": list(study["short_wave_band_m"]),
-            "peak_factor": float(study["peak_factor"]), "tolerance": float(study["tolerance"]),
-            "axle_positions_m": None if positions is None else tuple(positions)}
+    settings = {**base_settings(config, study), "axes": axes,
+                "spectra": list(study.get("spectrum") or SPECTRA),
+                "short_wave_band_m": list(study["short_wave_band_m"]),
+                "peak_factor": float(study["peak_factor"]),
+                "tolerance": float(study["tolerance"]),
+                "axle_positions_m": None if positions is None else tuple(positions)}
+    if "wheel_track" in axes["load_law"] and settings["vehicle"].get("axles") is None:
+        try:
+            settings["vehicle"]["axles"] = train_axles(settings)
+        except ValueError as error:
+            raise ConfigError(f"irregularity.{name}.load_law: wheel_track spreads each axle's "
+                              f"force over the train, but {error} (or vehicle.axles)") from None
+    return settings
 
 
 def rms_table(settings: dict) -> pd.DataFrame:
@@ -75,44 +88,67 @@ def rms_table(settings: dict) -> pd.DataFrame:
     ``tolerance`` and the config's track, train, imperfection and mass variants.
     """
 
-    imperfection = settings["imperfection"]
-    per_profile = float(varying_load_amplitude(imperfection["mu_v"], 1.0,
-                                               imperfection["contact_stiffness_N_m"]))
     spectra = [SPECTRA[name] for name in settings["spectra"]]
     axes = settings["axes"]
     rows = []
-    for load_name in axes["load"]:
+    for load_name, law_name in itertools.product(axes["load"], axes["load_law"]):
         load = LOADS[load_name].build(float(settings["train"]["length_m"]),
                                       settings.get("axle_positions_m"))
+        law = LOAD_LAWS[law_name]
         for mass, k, c, speed_kmh, band_name in itertools.product(
                 axes["mass"], axes["k_kN_m2"], axes["c_Ns_m2"], axes["speed_kmh"],
                 axes["band"]):
             columns = complete_columns({
                 "speed_kmh": np.array([speed_kmh]), "k": np.array([k * 1e3]),
                 "c": np.array([c]), "mass_variant": np.array([mass]),
-                "load": np.array([load_name]), "Ls": np.array([1.0])}, settings)
+                "load": np.array([load_name]), "load_law": np.array([law_name]),
+                "Ls": np.array([1.0])}, settings)
             case = cases_from_columns(columns)
             wavelengths = band(band_name, settings["short_wave_band_m"])
-            result = rms_response(case, load, spectra, wavelengths, per_profile,
+            result = rms_response(case, load, spectra, wavelengths,
+                                  partial(law.per_amplitude, settings=settings),
                                   tolerance=settings["tolerance"])
             common = {name: values[0] for name, values in columns.items()
                       if name not in _NOT_RMS_COLUMNS}
+            speed = float(case.speed[0])
+            probe = np.geomspace(*wavelengths.wavenumbers, 257) * speed
+            per_profile = float(np.max(law.per_amplitude(probe, settings)))
+            force, force_estimate, lost = axle_force_rms(
+                law, settings, spectra, wavelengths, speed, tolerance=settings["tolerance"],
+                peak_factor=settings["peak_factor"])
             for index, name in enumerate(settings["spectra"]):
+                status = "contact_loss" if lost[index] else result.status
+                known = 1.0 if status == result.status else np.nan
                 rows.append({
                     **common, "band": band_name,
                     "band_shortest_wavelength": wavelengths.shortest,
                     "band_longest_wavelength": wavelengths.longest,
                     "spectrum": name, "load_per_profile": per_profile,
                     "profile_rms": result.profile_rms[index],
-                    "u_rms_max": result.u_rms_max[index],
-                    "xi_u_rms_max": result.xi_u_rms_max[index],
-                    "N_rms_max": result.N_rms_max[index],
-                    "xi_N_rms_max": result.xi_N_rms_max[index],
+                    "u_rms_max": known * result.u_rms_max[index],
+                    "xi_u_rms_max": known * result.xi_u_rms_max[index],
+                    "N_rms_max": known * result.N_rms_max[index],
+                    "xi_N_rms_max": known * result.xi_N_rms_max[index],
                     "peak_factor": settings["peak_factor"],
-                    "u_peak": settings["peak_factor"] * result.u_rms_max[index],
-                    "N_peak": settings["peak_factor"] * result.N_rms_max[index],
+                    "u_peak": known * settings["peak_factor"] * result.u_rms_max[index],
+                    "N_peak": known * settings["peak_factor"] * result.N_rms_max[index],
                     "quadrature_error_estimate": result.quadrature_error_estimate[index],
                     "search_error_estimate": result.search_error_estimate[index],
-                    "nodes": result.nodes, "status": result.status})
+                    "axle_force_rms": force[index],
+                    "axle_force_error_estimate": force_estimate[index],
+                    "nodes": result.nodes, "status": status})
     return pd.DataFrame(rows)
+
+
+def axle_force_rms(law, settings, spectra, wavelengths, speed, *, tolerance, peak_factor):
+    """(RMS of the axle's varying force [N], its quadrature estimate, contact lost) per
+    spectrum at *speed* [m/s]: contact is lost where *peak_factor* × the RMS reaches the static
+    axle load.  NaN and never lost under a law that gives no axle force (the paper's)."""
+    if law.axle_force_per_amplitude is None:
+        unknown = np.full(len(spectra), np.nan)
+        return unknown, unknown, np.zeros(len(spectra), dtype=bool)
+    force, estimate = band_rms(spectra, wavelengths, speed,
+                               partial(law.axle_force_per_amplitude, settings=settings),
+                               tolerance=tolerance)
+    return force, estimate, peak_factor * force >= static_axle_load(settings)
 
