@@ -37,8 +37,8 @@ include: "workflow/rules/report.smk"
 rule all:
     default_target: True
     input:
-        "results/report/report.html",
-        "results/report/report.pdf",
-        expand("results/{study}/summary.parquet", study=DEFAULT_STUDIES),
-        expand("results/{study}/profiles.parquet", study=PROFILE_STUDIES),
+        PATHS["report_html"],
+        PATHS["report_pdf"],
+        expand(PATHS["summary"], study=DEFAULT_STUDIES),
+        expand(PATHS["profiles"], study=PROFILE_STUDIES),
         DEFAULT_TABLES,

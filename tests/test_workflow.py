@@ -382,3 +382,22 @@ def test_strict_fails_the_run_through_snakemake_and_leaves_no_summary(tmp_path):
     assert "strict: true" in output and "supercritical" in output and "20000" in output
     assert not (tmp_path / "results" / "s" / "summary.parquet").exists()
     assert not list((tmp_path / "results" / "s").rglob("*.parquet"))
+
+
+def test_the_rules_write_only_where_the_path_table_says():
+    """Every path a rule writes (its outputs, but for logs) is a pattern of
+    ``longtrack.studies.paths.PATHS``, written nowhere else, and every fixed folder of the table
+    is a name no study may take."""
+    import re
+
+    from longtrack.studies.config import RESERVED_NAMES
+    from longtrack.studies.paths import PATHS
+
+    rules = "".join(path.read_text() for path in [ROOT / "Snakefile",
+                                                   *sorted((ROOT / "workflow" / "rules")
+                                                           .glob("*.smk"))])
+    literals = [text for text in re.findall(r'"(results/[^"]*)"', rules) if "/logs/" not in text]
+    assert literals == []
+    folders = {pattern.split("/")[1] for pattern in PATHS.values()
+               if not pattern.split("/")[1].startswith("{")}
+    assert folders <= set(RESERVED_NAMES)

@@ -19,37 +19,26 @@ from pathlib import Path
 from longtrack.report.figures import FIGURES
 from longtrack.studies.experiments import EXPERIMENTS
 from longtrack.studies.kinds import GRID, STUDY_KINDS
+from longtrack.studies.paths import PATHS
 from longtrack.studies.settings import STUDY_SECTIONS
 
 __all__ = ["table_path", "study_params", "figure_inputs", "drawable_figures",
-           "script_modules", "kind_params", "CONVERGENCE_TABLE", "CANCELLATION_TABLE",
-           "EXPERIMENT_TABLE", "experiment_inputs",
-           "experiment_params"]
+           "script_modules", "kind_params", "PATHS", "experiment_inputs", "experiment_params"]
 
-#: The convergence errors of the study bound to the figure input's role.
-CONVERGENCE_TABLE = "results/convergence/errors.parquet"
 _PACKAGE = Path(__file__).resolve().parent
-
-
-#: The cancellation map of the study bound to the figure input's role.
-CANCELLATION_TABLE = "results/cancellation/map.parquet"
-#: The table of an experiment of :data:`~longtrack.studies.experiments.EXPERIMENTS`.
-EXPERIMENT_TABLE = "results/experiments/{name}.parquet"
 
 
 def table_path(kind: str, study: str) -> str:
     """Where a study's table of *kind* ('summary', 'profiles', 'convergence', 'cancellation',
     or 'experiment:<name>', an experiment's table) is written."""
     if kind.startswith("experiment:"):
-        return EXPERIMENT_TABLE.format(name=kind.removeprefix("experiment:"))
-    if kind == "convergence":
-        return CONVERGENCE_TABLE
-    if kind == "cancellation":
-        return CANCELLATION_TABLE
+        return PATHS["experiment"].format(experiment=kind.removeprefix("experiment:"))
+    if kind in ("convergence", "cancellation"):
+        return PATHS[kind]
     if kind not in ("summary", "profiles"):
         raise ValueError(f"unknown table kind {kind!r}; known: summary, profiles, convergence, "
-                         "cancellation")
-    return f"results/{study}/{kind}.parquet"
+                         "cancellation, experiment:<name>")
+    return PATHS[kind].format(study=study)
 
 
 def kind_params(config: Mapping, key: str, name: str) -> str:

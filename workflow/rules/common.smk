@@ -2,7 +2,9 @@ import json
 from pathlib import Path
 
 from longtrack.report.figures import FIGURES
+from longtrack.studies.cancellation import MAP_LENGTH, PIVOTS_OVER_LS, WHEELBASES_OVER_LS
 from longtrack.studies.config import complete_config
+from longtrack.studies.convergence import SWEEP_MODES, SWEEP_PERIODS_M
 from longtrack.studies.experiments import made_experiments
 from longtrack.studies.kinds import (
     STUDY_KINDS,
@@ -15,7 +17,7 @@ from longtrack.studies.kinds import (
 from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import chunk_count, default_studies, study_settings
 from longtrack.workflow import (
-    EXPERIMENT_TABLE,
+    PATHS,
     drawable_figures,
     experiment_inputs,
     experiment_params,
@@ -45,7 +47,6 @@ REPORTED = list(dict.fromkeys([*DEFAULT_STUDIES, *ROLES.values()]))
 # The study kinds made in one job per study (irregularity, ...): kind -> its studies, the
 # tables rule all builds, and (kind, role, study) for the report.
 TABLE_STUDIES = {kind: list(config.get(kind) or {}) for kind in table_kinds()}
-KIND_TABLE = "results/{kind}/{name}.parquet"
 DEFAULT_TABLES = [
     kind_table(kind, name) for kind in TABLE_STUDIES for name in default_names(config, kind)
 ]

@@ -5,7 +5,7 @@ rule experiment:
         unpack(lambda wildcards: experiment_inputs(wildcards.experiment, ROLES)),
         library=library("experiment.py"),
     output:
-        table="results/experiments/{experiment}.parquet",
+        table=PATHS["experiment"],
     params:
         experiment=lambda wildcards: wildcards.experiment,
         roles=lambda wildcards: list(experiment_inputs(wildcards.experiment, ROLES)),

@@ -5,9 +5,9 @@ rule figure:
         unpack(lambda wildcards: figure_inputs(wildcards.figure, ROLES)),
         library=library("figure.py"),
     output:
-        svg="results/figures/{figure}.svg",
-        png="results/figures/{figure}.png",
-        caption="results/figures/{figure}.txt",
+        svg=PATHS["figure_svg"],
+        png=PATHS["figure_png"],
+        caption=PATHS["figure_caption"],
     params:
         figure=lambda wildcards: FIGURES[wildcards.figure].params(config),
     conda:
@@ -28,12 +28,12 @@ rule convergence:
     input:
         library=library("convergence.py"),
     output:
-        errors="results/convergence/errors.parquet",
+        errors=PATHS["convergence"],
     params:
         config=lambda wildcards: study_params(config, ROLES["fig2"]),
         study=lambda wildcards: ROLES["fig2"],
-        periods_m=[300, 400, 500, 600, 780, 1000, 1500, 2000, 3000, 5000, 8000],
-        modes=[125, 250, 500, 1000, 2000, 4000, 8000],
+        periods_m=list(SWEEP_PERIODS_M),
+        modes=list(SWEEP_MODES),
     conda:
         "../envs/longtrack.yaml"
     log:
@@ -51,13 +51,13 @@ rule cancellation:
     input:
         library=library("cancellation.py"),
     output:
-        table="results/cancellation/map.parquet",
+        table=PATHS["cancellation"],
     params:
         config=lambda wildcards: study_params(config, ROLES["fig2"]),
         study=lambda wildcards: ROLES["fig2"],
-        imperfection_length_m=0.75,
-        wheelbase_over_Ls=[0.5 + 0.25 * i for i in range(31)],
-        pivot_over_Ls=[20.0 + 0.5 * i for i in range(25)],
+        imperfection_length_m=MAP_LENGTH,
+        wheelbase_over_Ls=list(WHEELBASES_OVER_LS),
+        pivot_over_Ls=list(PIVOTS_OVER_LS),
     conda:
         "../envs/longtrack.yaml"
     log:
@@ -73,10 +73,10 @@ rule cancellation:
 # time domain, after each travel of config fig2_bilinear.travel_m.
 rule fig2_bilinear:
     input:
-        summary=lambda wildcards: f"results/{ROLES['fig2']}/summary.parquet",
+        summary=lambda wildcards: PATHS["summary"].format(study=ROLES["fig2"]),
         library=library("fig2_bilinear.py"),
     output:
-        table="results/time_domain/fig2_bilinear.parquet",
+        table=PATHS["fig2_bilinear"],
     params:
         config=lambda wildcards: study_params(config, ROLES["fig2"]),
         travel_m=config["fig2_bilinear"]["travel_m"],

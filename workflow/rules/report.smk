@@ -1,17 +1,17 @@
 rule report:
     input:
-        figures=expand("results/figures/{figure}.svg", figure=FIGURES_DRAWN),
-        captions=expand("results/figures/{figure}.txt", figure=FIGURES_DRAWN),
-        summaries=expand("results/{study}/summary.parquet", study=REPORTED),
+        figures=expand(PATHS["figure_svg"], figure=FIGURES_DRAWN),
+        captions=expand(PATHS["figure_caption"], figure=FIGURES_DRAWN),
+        summaries=expand(PATHS["summary"], study=REPORTED),
         kind_tables=[kind_table(kind, name) for kind, role, name in KIND_ROLES],
-        time_domain=["results/time_domain/fig2_bilinear.parquet"] if "fig2" in ROLES else [],
-        experiments=[EXPERIMENT_TABLE.format(name=name) for name in EXPERIMENTS_MADE],
+        time_domain=[PATHS["fig2_bilinear"]] if "fig2" in ROLES else [],
+        experiments=expand(PATHS["experiment"], experiment=EXPERIMENTS_MADE),
         template="report/report.html.j2",
         css="report/style.css",
         library=library("render_report.py"),
     output:
-        html="results/report/report.html",
-        pdf="results/report/report.pdf",
+        html=PATHS["report_html"],
+        pdf=PATHS["report_pdf"],
     params:
         config=json.dumps(config, sort_keys=True),
         studies=REPORTED,

@@ -2,7 +2,7 @@ rule solve_chunk:
     input:
         library=library("solve_chunk.py"),
     output:
-        chunk="results/{study}/chunks/{chunk}.parquet",
+        chunk=PATHS["chunk"],
     params:
         config=lambda wildcards: study_params(config, wildcards.study),
     conda:
@@ -20,13 +20,13 @@ rule solve_chunk:
 rule merge_chunks:
     input:
         chunks=lambda wildcards: expand(
-            "results/{study}/chunks/{chunk}.parquet",
+            PATHS["chunk"],
             study=wildcards.study,
             chunk=range(CHUNKS[wildcards.study]),
         ),
         library=library("merge_chunks.py"),
     output:
-        summary="results/{study}/summary.parquet",
+        summary=PATHS["summary"],
     params:
         config=lambda wildcards: study_params(config, wildcards.study),
     conda:
@@ -44,7 +44,7 @@ rule solve_profiles:
     input:
         library=library("solve_profiles.py"),
     output:
-        profiles="results/{study}/profiles.parquet",
+        profiles=PATHS["profiles"],
     params:
         config=lambda wildcards: study_params(config, wildcards.study),
     conda:

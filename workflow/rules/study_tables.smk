@@ -4,7 +4,7 @@ rule study_table:
     input:
         library=library("study_table.py"),
     output:
-        table=KIND_TABLE,
+        table=PATHS["kind_table"],
     params:
         config=lambda wildcards: kind_params(config, wildcards.kind, wildcards.name),
         kind=lambda wildcards: wildcards.kind,

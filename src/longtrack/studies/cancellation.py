@@ -6,11 +6,20 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.loads.axles import AxleLoads, axle_layout
 from longtrack.loads.phased import PhasedLoad
 from longtrack.solvers.closed import summarise_closed
 
-__all__ = ["cancellation_map", "study_cancellation"]
+__all__ = ["cancellation_map", "study_cancellation", "MAP_LENGTH", "WHEELBASES_OVER_LS",
+           "PIVOTS_OVER_LS"]
+
+#: The report's cancellation map: at the paper's reported Fig. 2 peak L_s [m], bogie
+#: wheelbases a/L_s = 0.5 … 8 and pivot spacings b/L_s = 20 … 32 (the assumed EMU-250's
+#: bogies lie inside).
+MAP_LENGTH = PAPER_PEAK_LS
+WHEELBASES_OVER_LS = tuple(0.5 + 0.25 * i for i in range(31))
+PIVOTS_OVER_LS = tuple(20.0 + 0.5 * i for i in range(25))
 
 
 def cancellation_map(case, train_length: float, cars: int, wheelbase_ratios,

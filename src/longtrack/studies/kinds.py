@@ -33,6 +33,7 @@ from longtrack.studies.irregularity import (
     rms_table,
     rms_units,
 )
+from longtrack.studies.paths import PATHS
 from longtrack.studies.roles import ROLES, bind_study_roles
 from longtrack.studies.settings import SHARED_SECTIONS, STUDY_SECTIONS, study_settings
 
@@ -100,8 +101,8 @@ def table_kinds() -> list[str]:
 def kind_table(key: str, name: str) -> str:
     """Where study *name* of kind *key* is written (a grid study: its summary)."""
     if STUDY_KINDS[key].table is None:
-        return f"results/{name}/summary.parquet"
-    return f"results/{key}/{name}.parquet"
+        return PATHS["summary"].format(study=name)
+    return PATHS["kind_table"].format(kind=key, name=name)
 
 
 def default_names(config: Mapping, key: str) -> list[str]:
