@@ -24,18 +24,22 @@ window.addEventListener("load", () => {
 </script>"""
 
 
+def _dump_dom(page, tmp_path, *options):
+    """The DOM of *page* after load in headless Chromium (its own profile under *tmp_path*)."""
+    return subprocess.run(
+        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+         "--no-first-run", "--disable-background-networking", "--disable-component-update",
+         "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}", *options,
+         "--virtual-time-budget=15000", "--dump-dom", page.as_uri()],
+        capture_output=True, text=True, timeout=120)
+
+
 @needs(CHROMIUM is not None, "Debian's chromium (package chromium)")
 def test_every_figure_loads_in_headless_chromium(small_run, tmp_path):
     html = (small_run / "results" / "report" / "report.html").read_text()
     page = tmp_path / "report.html"
     page.write_text(html.replace("</body>", PROBE + "</body>"))
-    profile = tmp_path / "profile"
-    process = subprocess.run(
-        [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
-         "--no-first-run", "--disable-background-networking", "--disable-component-update",
-         "--disable-sync", f"--user-data-dir={profile}", "--virtual-time-budget=15000",
-         "--dump-dom", page.as_uri()],
-        capture_output=True, text=True, timeout=120)
+    process = _dump_dom(page, tmp_path)
     match = re.search(r'data-images="(\d+)/(\d+)"', process.stdout)
     assert match, process.stderr[-2000:]
     total, loaded = map(int, match.groups())
@@ -52,3 +56,61 @@ def test_pdf_pages_render_to_images(small_run, tmp_path):
     images = sorted(tmp_path.glob("page-*.png"))
     assert len(images) == pages >= 4
     assert all(image.stat().st_size > 2000 for image in images)  # not blank
+
+
+PDFTOTEXT = shutil.which("pdftotext")
+
+
+def _text_area() -> tuple[float, float]:
+    """The page's left and right margins [pt] from report/style.css's @page rule."""
+    from test_workflow import ROOT
+
+    css = (ROOT / "report" / "style.css").read_text()
+    page = css.split("@page", 1)[1]
+    top, right, bottom, left = (float(value) * 72 / 25.4 for value in re.search(
+        r"margin:\s*([\d.]+)mm\s+([\d.]+)mm\s+([\d.]+)mm\s+([\d.]+)mm", page).groups())
+    return left, right
+
+
+@needs(PDFTOTEXT is not None, "pdftotext (Debian's poppler-utils)")
+def test_no_word_of_the_pdf_lies_outside_the_text_area(small_run, tmp_path):
+    """Every word's box (pdftotext -bbox) lies between the page's left and right margins
+    (1 pt of slack): no table or caption runs off the page."""
+    boxes = tmp_path / "boxes.html"
+    subprocess.run([PDFTOTEXT, "-bbox", str(small_run / "results" / "report" / "report.pdf"),
+                    str(boxes)], check=True, timeout=120)
+    left, right = _text_area()
+    outside = []
+    for number, (width, body) in enumerate(re.findall(
+            r'<page width="([\d.]+)" height="[\d.]+">(.*?)</page>', boxes.read_text(), re.S),
+            start=1):
+        for x_min, x_max, word in re.findall(
+                r'<word xMin="([\d.]+)" yMin="[\d.]+" xMax="([\d.]+)" yMax="[\d.]+">(.*?)</word>',
+                body):
+            if float(x_min) < left - 1 or float(x_max) > float(width) - right + 1:
+                outside.append((number, word, float(x_max)))
+    assert outside == [], f"{len(outside)} words off the text area, first: {outside[:5]}"
+
+
+# Appended to a copy of the report: after load, list every table wider than its container.
+WIDTH_PROBE = """<script>
+window.addEventListener("load", () => {
+  const wide = Array.from(document.querySelectorAll("table")).filter(
+    table => table.scrollWidth > table.parentElement.clientWidth + 1);
+  document.body.setAttribute("data-wide", wide.length + ":" + wide.map(
+    table => (table.caption ? table.caption.textContent : table.rows[0].textContent)
+      .slice(0, 60)).join("|"));
+});
+</script>"""
+
+
+@needs(CHROMIUM is not None, "Debian's chromium (package chromium)")
+def test_no_html_table_is_wider_than_its_container_at_a4_width(small_run, tmp_path):
+    """In headless Chromium at the width of an A4 page (794 px at 96 dpi)."""
+    html = (small_run / "results" / "report" / "report.html").read_text()
+    page = tmp_path / "report.html"
+    page.write_text(html.replace("</body>", WIDTH_PROBE + "</body>"))
+    process = _dump_dom(page, tmp_path, "--window-size=794,1123")
+    match = re.search(r'data-wide="(\d+):([^"]*)"', process.stdout)
+    assert match, process.stderr[-2000:]
+    assert match.group(1) == "0", match.group(2)

@@ -56,6 +56,13 @@ SMALL_STUDIES = {
                  "load": ["uniform", "axles_phased"],
                  "foundation": "bilinear", "loaded_track": {"k_kN_m2": 30000},
                  "time_domain": {"travel_m": 500, "dx_m": 1.0}, "chunk_size": 1},
+    "fig2_wheel_track": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033, 75000],
+                         "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10},
+                         "mass": ["rails_and_sleepers", "rails_only"],
+                         "load_law": "wheel_track"},
+    "map_wheel_track": {"speed_kmh": [60, 160, 300], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                        "Ls_m": [0.1, 0.75, 5.0], "mass": ["rails_and_sleepers"],
+                        "load_law": "wheel_track"},
     "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
               "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
 }
@@ -63,7 +70,8 @@ SMALL_STUDIES = {
 SMALL_IRREGULARITY = {
     "rms": {"speed_kmh": [60, 300], "k_kN_m2": [6000], "c_Ns_m2": [9033],
             "mass": ["rails_and_sleepers"], "spectrum": ["german_low", "fra_5"],
-            "band": ["D1", "short"], "short_wave_band_m": [0.5, 3.0]},
+            "band": ["D1", "short"], "short_wave_band_m": [0.5, 3.0],
+            "load_law": ["contact_spring", "wheel_track"]},
 }
 
 
@@ -201,7 +209,8 @@ class _Images(html.parser.HTMLParser):
 
 SECTIONS = ["What was computed and why", "The model", "The paper's figures reproduced",
             "Unstated inputs bounded", "Numerics exposed", "Critical speed", "Beyond the paper",
-            "Wheels at their own phase", "The track's resistance as the code defines it",
+            "Wheels at their own phase", "The varying load a real wheel makes",
+            "The track's resistance as the code defines it",
             "Paper versus reproduction", "Studies", "Provenance"]
 
 
@@ -211,7 +220,9 @@ def test_html_report_parses_and_names_every_figure(small_run):
     parser.feed(text)
     assert parser.figures == [f"figure-{name}" for name in
                               ("fig1", "fig2", "peak_bounds", "convergence", "dynamic_factor",
-                               "map_displacement", "map_force", "loads", "phased", "cancellation")]
+                               "map_displacement", "map_force", "loads", "phased", "cancellation",
+                               "rms", "rms_wheel_track", "wheel_track_load", "fig2_laws",
+                               "significance_map")]
     assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
     for section in SECTIONS:
         assert any(section in heading for heading in parser.headings), section
@@ -292,9 +303,10 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     text = (tmp_path / "results" / "report" / "report.html").read_text()
     parser = _Images()
     parser.feed(text)
-    # the only figures whose roles are all bound: Fig. 2 and the cancellation map (it reads
-    # the track of the study bound to fig2)
-    assert parser.figures == ["figure-fig2", "figure-cancellation"]
+    # the only figures whose roles are all bound: Fig. 2, the cancellation map (it reads
+    # the track of the study bound to fig2) and the RMS figures (the default irregularity study)
+    assert parser.figures == ["figure-fig2", "figure-cancellation", "figure-rms",
+                              "figure-rms_wheel_track"]
     assert "Fig. 2 peak at L_s = 0.75 m" in text
     assert "effect of imperfections on the longitudinal response is significant" in text
     assert "paper_figure_two" in text  # in the study table

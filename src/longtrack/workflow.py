@@ -18,12 +18,14 @@ from pathlib import Path
 
 from longtrack.report.figures import FIGURES
 from longtrack.studies.experiments import EXPERIMENTS
-from longtrack.studies.kinds import GRID, STUDY_KINDS
+from longtrack.studies.kinds import GRID, STUDY_KINDS, bind_kind_roles, table_kinds
 from longtrack.studies.paths import PATHS
+from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import STUDY_SECTIONS
 
 __all__ = ["table_path", "study_params", "figure_inputs", "drawable_figures",
-           "script_modules", "kind_params", "PATHS", "experiment_inputs", "experiment_params"]
+           "script_modules", "kind_params", "PATHS", "experiment_inputs", "experiment_params",
+           "report_roles"]
 
 _PACKAGE = Path(__file__).resolve().parent
 
@@ -76,15 +78,27 @@ def experiment_params(config: Mapping, name: str, roles: Mapping[str, str]) -> s
                        "roles": {role: roles[role] for role in read}}, sort_keys=True)
 
 
+def report_roles(config: Mapping) -> dict[str, str]:
+    """Role → study of every bound role the report's figures may read: the parameter studies'
+    (:func:`~longtrack.studies.roles.bind_roles`) and those of the other study kinds."""
+    return {**bind_roles(config), **{role: name for kind in table_kinds()
+                                     for role, name in bind_kind_roles(config, kind).items()}}
+
+
 def figure_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str] | None:
-    """Input key → path of every table figure *name* reads, given role → study; None if a
-    role it needs is not bound (the figure is then not drawn)."""
+    """Input key → path of every table figure *name* reads, given role → study
+    (:func:`report_roles`); None if a role it needs is not bound (the figure is then not
+    drawn).  An input of table ``kind`` is the table of the study kind whose role it is."""
     paths = {}
     for key, item in FIGURES[name].inputs.items():
-        if item.role in roles:
+        if item.role not in roles:
+            if not item.optional:
+                return None
+        elif item.table == "kind":
+            kind = next(kind for kind in table_kinds() if item.role in STUDY_KINDS[kind].roles)
+            paths[key] = PATHS["kind_table"].format(kind=kind, name=roles[item.role])
+        else:
             paths[key] = table_path(item.table, roles[item.role])
-        elif not item.optional:
-            return None
     return paths
 
 

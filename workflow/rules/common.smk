@@ -23,6 +23,7 @@ from longtrack.workflow import (
     experiment_params,
     figure_inputs,
     kind_params,
+    report_roles,
     script_modules,
     study_params,
 )
@@ -39,7 +40,9 @@ CHUNKS = {name: chunk_count(settings) for name, settings in SETTINGS.items()}
 PROFILE_STUDIES = [name for name in DEFAULT_STUDIES if SETTINGS[name]["profiles"]]
 # Role -> study: the report's parts ask for studies by role (config key `report`).
 ROLES = bind_roles(config)
-FIGURES_DRAWN = drawable_figures(ROLES)
+# Role -> study of every kind, for the figures (an RMS figure reads the irregularity study).
+FIGURE_ROLES = report_roles(config)
+FIGURES_DRAWN = drawable_figures(FIGURE_ROLES)
 # The report's experiments whose roles are bound (longtrack.studies.experiments).
 EXPERIMENTS_MADE = made_experiments(ROLES)
 # Studies the report reads: the default ones and every one bound to a role.

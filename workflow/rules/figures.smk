@@ -2,7 +2,7 @@
 # HTML and the PDF), PNG, and its caption computed from the same data.
 rule figure:
     input:
-        unpack(lambda wildcards: figure_inputs(wildcards.figure, ROLES)),
+        unpack(lambda wildcards: figure_inputs(wildcards.figure, FIGURE_ROLES)),
         library=library("figure.py"),
     output:
         svg=PATHS["figure_svg"],

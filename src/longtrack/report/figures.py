@@ -32,6 +32,7 @@ from longtrack.report.plots import (
     figure_phased,
     save,
 )
+from longtrack.report.random_profile_plots import figure_rms
 from longtrack.report.verdicts import SIGNIFICANT
 from longtrack.report.wheel_track_plots import (
     figure_fig2_laws,
@@ -192,6 +193,21 @@ def _draw_significance_map(tables, params):
     return figure_significance_map(summary, params), caption
 
 
+def _draw_rms(tables, params, law):
+    table = tables["rms"]
+    rows = table[table["load_law"] == law] if "load_law" in table else table
+    lost = int((rows["status"] == "contact_loss").sum())
+    name = ("the paper's load law (eq. 3)" if law == "contact_spring"
+            else "the wheel–track law (section 9)")
+    caption = (f"RMS response to random vertical profiles under {name}: the largest RMS "
+               "displacement (top) and rail force (bottom) over the train against speed, one "
+               f"line per spectrum, per band; each wheel meets the profile at its own phase "
+               f"({rows['load'].iloc[0]}). Multiply by the peak factor "
+               f"{rows['peak_factor'].iloc[0]:g} for the stated peaks."
+               + (f" A gap is a row without an answer ({lost} lose contact)." if lost else ""))
+    return figure_rms(table, law), caption
+
+
 def _law_params(config: Mapping) -> dict:
     imperfection = config["imperfection"]
     axles = config["vehicle"].get("axles") or train_axles(
@@ -204,8 +220,9 @@ def _law_params(config: Mapping) -> dict:
 @dataclass(frozen=True)
 class FigureInput:
     """A table a figure reads: the study bound to *role* (:mod:`longtrack.studies.roles`), its
-    ``summary`` or ``profiles``, the ``convergence`` errors computed for that study, or an
-    experiment's table (``experiment:<name>``, made once *role* is bound)."""
+    ``summary`` or ``profiles``, the ``convergence`` errors computed for that study, an
+    experiment's table (``experiment:<name>``, made once *role* is bound), or the table of a
+    study of another kind bound to *role* (``kind``: the irregularity study's RMS table)."""
 
     role: str
     table: str = "summary"
@@ -268,6 +285,10 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
                                               "wheel_track": FigureInput("fig2_wheel_track")}),
     "significance_map": FigureSpec(_draw_significance_map,
                                    {"summary": FigureInput("map_wheel_track")}, _law_params),
+    "rms": FigureSpec(partial(_draw_rms, law="contact_spring"),
+                      {"rms": FigureInput("rms", "kind")}),
+    "rms_wheel_track": FigureSpec(partial(_draw_rms, law="wheel_track"),
+                                  {"rms": FigureInput("rms", "kind")}),
 })
 
 

@@ -1,35 +1,16 @@
-"""The report's numbers on random vertical irregularity: the RMS tables per band and their
-summary for the claim."""
+"""The report's numbers on random vertical irregularity: the RMS table's summary for the prose
+and the claims, its rows by law of the varying load."""
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
 
-__all__ = ["RMS_BAND_LABELS", "rms_tables", "rms_summary", "by_load_law"]
+__all__ = ["RMS_BAND_LABELS", "rms_summary", "by_load_law"]
 
 
 #: Bands of the RMS tables in the report, in order, with their labels.
 RMS_BAND_LABELS = {"D1": "D1 (3–25 m)", "D2": "D2 (25–70 m)", "short": "short waves"}
-
-
-def rms_tables(table: pd.DataFrame) -> dict[str, pd.DataFrame]:
-    """The RMS table of an irregularity study for the report: per quantity ('u' in mm, 'N' in
-    kN), rows band × spectrum, columns the speeds [km/h], the largest RMS over the train (of the
-    study's first track and load); a case that is not ok shows NaN."""
-    first = table[(table["k"] == table["k"].iloc[0]) & (table["c"] == table["c"].iloc[0])
-                  & (table["m"] == table["m"].iloc[0]) & (table["load"] == table["load"].iloc[0])]
-    ok = first.assign(u=np.where(first["status"] == "ok", first["u_rms_max"] * 1e3, np.nan),
-                      N=np.where(first["status"] == "ok", first["N_rms_max"] / 1e3, np.nan))
-    out = {}
-    for quantity in ("u", "N"):
-        pivot = ok.pivot_table(index=["band", "spectrum"], columns="speed_kmh", values=quantity,
-                               sort=False, dropna=False)
-        pivot.columns = [f"{speed:g}" for speed in pivot.columns]
-        pivot = pivot.reset_index()
-        pivot["band"] = pivot["band"].map(lambda name: RMS_BAND_LABELS.get(name, name))
-        out[quantity] = pivot
-    return out
 
 
 def rms_summary(table: pd.DataFrame) -> dict:

@@ -28,7 +28,7 @@ from longtrack.report.analysis import (
     study_table,
 )
 from longtrack.report.claims import claims
-from longtrack.report.random_profiles import by_load_law, rms_summary, rms_tables
+from longtrack.report.random_profiles import by_load_law, rms_summary
 from longtrack.report.resistance import (
     bilinear_peaks,
     code_load_cases,
@@ -106,7 +106,6 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "total_seconds": sum(seconds.values()),
         "statuses": STATUSES,
         "phased": (phased_peaks(roles) if {"fig2", "axles_phased"} <= roles.keys() else None),
-        "rms": rms_tables(laws["rms"]) if "rms" in laws else None,
         "elastic": elastic_range(summaries),
         "loaded_unloaded": (loaded_unloaded_peaks(roles)
                             if {"fig2", "loaded_unloaded"} <= roles.keys() else None),
@@ -126,6 +125,30 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
         "wheel_track": ({"vehicle": config["vehicle"], "track": config["track_vertical"]}
                         if "fig2_wheel_track" in roles else None),
     }
+
+
+#: Most columns of a table on the page (A4 at the report's font); a wider one is transposed
+#: when it has few rows, else split into parts that each repeat its text columns.
+MAX_TABLE_COLUMNS = 8
+#: Most rows of a table to transpose (they become its columns).
+MAX_TRANSPOSED_ROWS = MAX_TABLE_COLUMNS - 1
+
+
+def table_parts(frame: pd.DataFrame) -> list[pd.DataFrame]:
+    """*frame* as tables of at most :data:`MAX_TABLE_COLUMNS` columns: itself; transposed (a
+    column per row, named by its text cells, a row per numeric column) if it has at most
+    :data:`MAX_TRANSPOSED_ROWS` rows; else split, each part its text columns and some of the
+    numeric ones."""
+    if len(frame.columns) <= MAX_TABLE_COLUMNS:
+        return [frame]
+    text = [column for column in frame.columns if frame[column].dtype == object]
+    numbers = [column for column in frame.columns if column not in text]
+    if len(frame) <= MAX_TRANSPOSED_ROWS and text:
+        names = [", ".join(str(row[column]) for column in text) for _, row in frame.iterrows()]
+        return [pd.DataFrame({"": numbers, **{name: frame[numbers].iloc[index].tolist()
+                                               for index, name in enumerate(names)}})]
+    room = max(1, MAX_TABLE_COLUMNS - len(text))
+    return [frame[text + numbers[start:start + room]] for start in range(0, len(numbers), room)]
 
 
 def _rms_wheel_track(table: pd.DataFrame) -> dict:
@@ -165,6 +188,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
     }
     environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(template).parent),
                                      autoescape=True, undefined=jinja2.StrictUndefined)
+    environment.globals["table_parts"] = table_parts
     html = environment.get_template(Path(template).name).render(**context)
     for path in (html_path, pdf_path):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
