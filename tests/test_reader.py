@@ -114,3 +114,23 @@ def test_no_html_table_is_wider_than_its_container_at_a4_width(small_run, tmp_pa
     match = re.search(r'data-wide="(\d+):([^"]*)"', process.stdout)
     assert match, process.stderr[-2000:]
     assert match.group(1) == "0", match.group(2)
+
+
+@needs(PDFTOTEXT is not None, "pdftotext (Debian's poppler-utils)")
+def test_the_pdf_opens_with_the_summary_and_its_contents_give_the_right_pages(small_run):
+    """Page 1 is the summary (the results-in-brief table); each line of the contents names a
+    section and the page its heading is on; figures and tables are numbered 1, 2, 3, …"""
+    pdf = str(small_run / "results" / "report" / "report.pdf")
+    pages = subprocess.run([PDFTOTEXT, "-layout", pdf, "-"], check=True, capture_output=True,
+                           text=True, timeout=120).stdout.split("\f")
+    assert "Summary" in pages[0] and "Table 1. Results in brief" in pages[0]
+    text = "\f".join(pages)
+    entries = re.findall(r"^(\d+)\. ([^.\n]+?) \.{3,} (\d+)$", text, re.M)
+    assert len(entries) >= 10
+    for number, title, page in entries:
+        heading = re.compile(rf"^\s*{number}\. {re.escape(title.strip())}\s*$", re.M)
+        assert heading.search(pages[int(page) - 1]), (number, title, page)
+    assert [int(number) for number, _, _ in entries] == list(range(1, len(entries) + 1))
+    for kind in ("Figure", "Table"):
+        numbers = [int(n) for n in re.findall(rf"^\s*{kind} (\d+)\. ", text, re.M)]
+        assert numbers == list(range(1, len(numbers) + 1)) and len(numbers) >= 3, kind

@@ -1,6 +1,7 @@
 """The Snakemake workflow: dry run, lint, a small config end to end, the report's contents."""
 
 import html.parser
+import re
 import shutil
 import subprocess
 import sys
@@ -214,6 +215,23 @@ SECTIONS = ["What was computed and why", "The model", "The paper's figures repro
             "Paper versus reproduction", "Studies", "Provenance"]
 
 
+def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_section(small_run):
+    """The summary's table has a row per claim of the claims section, with the same verdicts;
+    the contents link every numbered section, in order; every table has a caption."""
+    text = (small_run / "results" / "report" / "report.html").read_text()
+    summary = text.split('<section id="summary"', 1)[1].split("</section>", 1)[0]
+    claims = text.split('<section id="claims">', 1)[1].split("</section>", 1)[0]
+    verdicts = re.compile(r'<td class="verdict (\w+)">')
+    assert verdicts.findall(summary) == verdicts.findall(claims) != []
+    contents = text.split('<nav id="contents">', 1)[1].split("</nav>", 1)[0]
+    linked = re.findall(r'<a href="#([\w-]+)">(\d+)\. ', contents)
+    sections = re.findall(r'<section id="([\w-]+)">\s*<h2>(\d+)\. ', text)
+    assert linked == sections and len(sections) >= 12
+    assert [int(number) for _, number in sections] == list(range(1, len(sections) + 1))
+    tables = re.findall(r"<table[^>]*>\s*(<caption>)?", text)
+    assert tables and all(tables), f"{tables.count('')} of {len(tables)} tables lack a caption"
+
+
 def test_html_report_parses_and_names_every_figure(small_run):
     text = (small_run / "results" / "report" / "report.html").read_text()
     parser = _Images()
@@ -278,7 +296,7 @@ def test_an_edit_outside_the_studies_reruns_no_study_chunk(small_run, tmp_path, 
         expected = {"fig2_bilinear", "report", "all"}
     elif edit == "irregularity":
         config["irregularity"]["rms"]["speed_kmh"] = [60, 200]
-        expected = {"study_table", "report", "all"}
+        expected = {"study_table", "figure", "report", "all"}  # the RMS figures read it
     else:
         template = directory / "report" / "report.html.j2"
         template.write_text(template.read_text() + "\n")

@@ -198,7 +198,7 @@ def _draw_rms(tables, params, law):
     rows = table[table["load_law"] == law] if "load_law" in table else table
     lost = int((rows["status"] == "contact_loss").sum())
     name = ("the paper's load law (eq. 3)" if law == "contact_spring"
-            else "the wheel–track law (section 9)")
+            else "the wheel–track law")
     caption = (f"RMS response to random vertical profiles under {name}: the largest RMS "
                "displacement (top) and rail force (bottom) over the train against speed, one "
                f"line per spectrum, per band; each wheel meets the profile at its own phase "

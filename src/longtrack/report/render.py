@@ -6,9 +6,11 @@ from __future__ import annotations
 
 import base64
 import hashlib
+import html as htmllib
 import importlib.metadata
 import json
 import os
+import re
 import subprocess
 from pathlib import Path
 
@@ -151,6 +153,18 @@ def table_parts(frame: pd.DataFrame) -> list[pd.DataFrame]:
     return [frame[text + numbers[start:start + room]] for start in range(0, len(numbers), room)]
 
 
+def _numbered(template, context: dict) -> str:
+    """The report rendered twice: first to find its sections (``<section id>`` with an
+    ``<h2>``, in order, but those of class ``unnumbered``), then with their numbers
+    (``sections``: anchor → number) and the table of contents (``contents``)."""
+    draft = template.render(**context, sections={}, contents=[])
+    found = re.findall(r'<section id="([\w-]+)">\s*<h2>([^<]*)</h2>', draft)
+    sections = {anchor: number for number, (anchor, _) in enumerate(found, start=1)}
+    contents = [(anchor, f"{sections[anchor]}. {htmllib.unescape(title).strip()}")
+                for anchor, title in found]
+    return template.render(**context, sections=sections, contents=contents)
+
+
 def _rms_wheel_track(table: pd.DataFrame) -> dict:
     """The wheel–track law's RMS rows for the report's prose: their summary and contact loss."""
     return {**rms_summary(table), "contact_loss": int((table["status"] == "contact_loss").sum()),
@@ -178,6 +192,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
         **report_context(config=config, summaries=summaries, roles=roles, seconds=seconds,
                          kind_tables=kind_tables, time_domain=time_domain,
                          experiments=experiments),
+        "config": config,
         "config_yaml": yaml.safe_dump(config, sort_keys=False, allow_unicode=True,
                                       default_flow_style=None, width=95),
         "provenance": provenance(config),
@@ -189,7 +204,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
     environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(template).parent),
                                      autoescape=True, undefined=jinja2.StrictUndefined)
     environment.globals["table_parts"] = table_parts
-    html = environment.get_template(Path(template).name).render(**context)
+    html = _numbered(environment.get_template(Path(template).name), context)
     for path in (html_path, pdf_path):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
     temporary_html = Path(html_path).with_name(f".{Path(html_path).name}.tmp")
