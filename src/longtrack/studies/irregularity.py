@@ -15,7 +15,7 @@ from longtrack.irregularity.rms import band_rms, rms_response
 from longtrack.irregularity.spectra import SPECTRA, band
 from longtrack.loads.models import LOADS
 from longtrack.studies.config import ConfigError, axis_values
-from longtrack.studies.settings import base_settings, train_axles
+from longtrack.studies.settings import base_settings, fill_train_axles
 
 __all__ = ["RMS_UNITS", "IRREGULARITY_ROLES", "irregularity_settings", "rms_table", "rms_units",
            "axle_force_rms"]
@@ -70,12 +70,7 @@ def irregularity_settings(config: dict, name: str) -> dict:
                 "peak_factor": float(study["peak_factor"]),
                 "tolerance": float(study["tolerance"]),
                 "axle_positions_m": None if positions is None else tuple(positions)}
-    if "wheel_track" in axes["load_law"] and settings["vehicle"].get("axles") is None:
-        try:
-            settings["vehicle"]["axles"] = train_axles(settings)
-        except ValueError as error:
-            raise ConfigError(f"irregularity.{name}.load_law: wheel_track spreads each axle's "
-                              f"force over the train, but {error} (or vehicle.axles)") from None
+    fill_train_axles(settings, axes["load_law"], f"irregularity.{name}")
     return settings
 
 

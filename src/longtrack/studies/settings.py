@@ -16,7 +16,7 @@ from longtrack.studies.config import ConfigError, axis_values
 
 __all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "STUDY_SECTIONS", "base_settings", "study_settings",
            "default_studies", "study_size", "chunk_count", "solver_options", "study_load",
-           "case_method", "train_axles"]
+           "case_method", "train_axles", "fill_train_axles"]
 
 #: Settings a study may override (the rest of its keys are its own).
 OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
@@ -70,12 +70,7 @@ def study_settings(config: dict, name: str) -> dict:
     settings["foundation"] = settings["foundation"] or "uniform"
     axes = {**study, "load": [loads] if isinstance(loads, str) else loads,
             "load_law": [laws] if isinstance(laws, str) else laws}
-    if "wheel_track" in axes["load_law"] and settings["vehicle"].get("axles") is None:
-        try:
-            settings["vehicle"]["axles"] = train_axles(settings)
-        except ValueError as error:
-            raise ConfigError(f"studies.{name}.load_law: wheel_track spreads each axle's force "
-                              f"over the train, but {error} (or vehicle.axles)") from None
+    fill_train_axles(settings, axes["load_law"], f"studies.{name}")
     settings["axes"] = {parameter.axis: axis_values(axes[parameter.axis], "studies", name,
                                                     parameter.axis)
                         for parameter in axis_parameters()}
@@ -111,6 +106,19 @@ def solver_options(settings: dict) -> SolverOptions:
                          error_bound=settings["error_bound"],
                          travel=settings["time_domain"]["travel_m"],
                          grid_spacing=settings["time_domain"]["dx_m"])
+
+
+def fill_train_axles(settings: dict, laws, where: str) -> None:
+    """Set ``vehicle.axles`` (N_axles, :func:`train_axles`) in *settings*, in place, where one
+    of the *laws* is the wheel–track law and the config leaves it out; a train its layout does
+    not fit is a ConfigError naming *where*."""
+    if "wheel_track" not in laws or settings["vehicle"].get("axles") is not None:
+        return
+    try:
+        settings["vehicle"]["axles"] = train_axles(settings)
+    except ValueError as error:
+        raise ConfigError(f"{where}.load_law: wheel_track spreads each axle's force over the "
+                          f"train, but {error} (or vehicle.axles)") from None
 
 
 def train_axles(settings: dict) -> int:
