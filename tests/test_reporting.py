@@ -1,5 +1,7 @@
 """What the report concludes, checked against independent hand derivations."""
 
+import copy
+
 import numpy as np
 import pandas as pd
 import pytest
@@ -134,3 +136,14 @@ def test_the_code_load_cases_take_a_config_with_its_own_mass_variants(experiment
     assert reference_mass(CONFIG) == ("rails_and_sleepers", 653.3)
     build = EXPERIMENTS[experiment].build
     pd.testing.assert_frame_equal(build(renamed, {}), build(CONFIG, {}))
+
+
+def test_the_appendix_lists_the_values_that_differ_from_the_papers():
+    from longtrack.report.render import config_changes
+
+    config = copy.deepcopy(CONFIG)
+    assert config_changes(config) == []  # the shipped config is the paper's
+    config["train"]["length_m"] = 200.0
+    config["vehicle"]["unsprung_mass_kg"] = 900.0
+    assert config_changes(config) == [("train.length_m", 200.0, 185.0),
+                                      ("vehicle.unsprung_mass_kg", 900.0, 800.0)]

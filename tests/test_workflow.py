@@ -230,6 +230,8 @@ def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_sect
     assert [int(number) for _, number in sections] == list(range(1, len(sections) + 1))
     tables = re.findall(r"<table[^>]*>\s*(<caption>)?", text)
     assert tables and all(tables), f"{tables.count('')} of {len(tables)} tables lack a caption"
+    used = yaml.safe_load((small_run / "results" / "report" / "config_used.yaml").read_text())
+    assert list(used["studies"]) == list(SMALL_STUDIES) and 'href="config_used.yaml"' in text
 
 
 def test_html_report_parses_and_names_every_figure(small_run):

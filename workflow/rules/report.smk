@@ -12,6 +12,7 @@ rule report:
     output:
         html=PATHS["report_html"],
         pdf=PATHS["report_pdf"],
+        config=PATHS["report_config"],
     params:
         config=json.dumps(config, sort_keys=True),
         studies=REPORTED,

@@ -39,6 +39,7 @@ from longtrack.report.resistance import (
     fig2_bilinear_table,
     loaded_unloaded_peaks,
 )
+from longtrack.studies.config import paper_config
 
 __all__ = ["render_report", "report_context", "provenance", "PACKAGES"]
 
@@ -153,6 +154,21 @@ def table_parts(frame: pd.DataFrame) -> list[pd.DataFrame]:
     return [frame[text + numbers[start:start + room]] for start in range(0, len(numbers), room)]
 
 
+def config_changes(config: dict) -> list[tuple[str, object, object]]:
+    """(key, value used, the paper's value) of every key of the paper's sections
+    (:func:`~longtrack.studies.config.paper_config`) the config sets otherwise, dotted."""
+    def flat(value, prefix=""):
+        if isinstance(value, dict):
+            return {key: item for name, sub in value.items()
+                    for key, item in flat(sub, f"{prefix}{name}.").items()}
+        return {prefix[:-1]: value}
+
+    paper = flat(paper_config())
+    used = flat({section: config.get(section) for section in paper_config()})
+    return [(key, used.get(key), value) for key, value in paper.items()
+            if used.get(key) != value]
+
+
 def _numbered(template, context: dict) -> str:
     """The report rendered twice: first to find its sections (``<section id>`` with an
     ``<h2>``, in order, but those of class ``unnumbered``), then with their numbers
@@ -176,12 +192,13 @@ def _rms_wheel_track(table: pd.DataFrame) -> dict:
 def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                   roles: dict[str, pd.DataFrame], seconds: dict[str, float],
                   figures: dict[str, tuple[Path, str]], template: Path, css: Path,
-                  html_path: Path, pdf_path: Path, built: str,
+                  html_path: Path, pdf_path: Path, built: str, config_path: Path | None = None,
                   kind_tables: dict[str, pd.DataFrame] | None = None,
                   time_domain: pd.DataFrame | None = None,
                   experiments: dict[str, pd.DataFrame] | None = None) -> None:
-    """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint; both
-    written to temporary names and renamed, so a failed run leaves no half-written report.
+    """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint, and
+    the config as used to *config_path* (YAML) if given; each written to a temporary name and
+    renamed, so a failed run leaves no half-written report.
 
     *figures* maps a figure name to its SVG file and caption."""
     import jinja2
@@ -193,8 +210,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                          kind_tables=kind_tables, time_domain=time_domain,
                          experiments=experiments),
         "config": config,
-        "config_yaml": yaml.safe_dump(config, sort_keys=False, allow_unicode=True,
-                                      default_flow_style=None, width=95),
+        "config_changes": config_changes(config),
         "provenance": provenance(config),
         "built": built,
         "figures": {name: {"name": name, "src": _data_uri(path), "caption": caption}
@@ -207,6 +223,12 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
     html = _numbered(environment.get_template(Path(template).name), context)
     for path in (html_path, pdf_path):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
+    if config_path is not None:
+        temporary = Path(config_path).with_name(f".{Path(config_path).name}.tmp")
+        temporary.write_text(yaml.safe_dump(config, sort_keys=False, allow_unicode=True,
+                                            default_flow_style=None, width=95),
+                             encoding="utf-8")
+        os.replace(temporary, config_path)
     temporary_html = Path(html_path).with_name(f".{Path(html_path).name}.tmp")
     temporary_pdf = Path(pdf_path).with_name(f".{Path(pdf_path).name}.tmp")
     try:

@@ -22,4 +22,5 @@ PATHS: dict[str, str] = {
     "figure_caption": "results/figures/{figure}.txt",
     "report_html": "results/report/report.html",
     "report_pdf": "results/report/report.pdf",
+    "report_config": "results/report/config_used.yaml",
 }
