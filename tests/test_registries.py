@@ -131,8 +131,13 @@ def test_report_roles_in_the_schema_are_the_roles_of_the_library():
     text = yaml.safe_load(SCHEMA.read_text())["properties"]["report"]["description"]
     listed = text.split("(roles: ", 1)[1].split(";", 1)[0].split(", ")
     assert listed == list(ROLES)
+    from longtrack.studies.kinds import STUDY_KINDS
+
     figure_roles = {item.role for spec in FIGURES.values() for item in spec.inputs.values()}
-    assert figure_roles <= set(ROLES)
+    kind_roles = {role for kind in STUDY_KINDS.values() for role in kind.roles}
+    assert figure_roles <= set(ROLES) | kind_roles
+    assert {item.role for spec in FIGURES.values() for item in spec.inputs.values()
+            if item.table == "kind"} <= kind_roles
 
 
 def test_study_columns_are_the_parameter_table():

@@ -158,12 +158,16 @@ def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
 
 
 def test_rms_table_has_units_and_equals_the_library(small_run):
-    """The irregularity study's table: one row per speed × band × spectrum, SI columns with
-    their units, each row the library's rms_response for that case."""
+    """The irregularity study's table: one row per speed × band × spectrum × load law, SI
+    columns with their units, each row of the paper's law the library's rms_response for that
+    case."""
     from longtrack.irregularity.rms import rms_response
     from longtrack.irregularity.spectra import SPECTRA, band
     path = small_run / "results" / "irregularity" / "rms.parquet"
-    table = pd.read_parquet(path)
+    everything = pd.read_parquet(path)
+    assert len(everything) == 16 and list(everything["load_law"].unique()) == [
+        "contact_spring", "wheel_track"]
+    table = everything[everything["load_law"] == "contact_spring"]
     assert len(table) == 8 and set(table["status"]) == {"ok"}
     schema = pq.read_schema(path)
     for column, unit in (("u_rms_max", "m"), ("N_rms_max", "N"), ("profile_rms", "m"),
@@ -178,7 +182,7 @@ def test_rms_table_has_units_and_equals_the_library(small_run):
     assert row["u_rms_max"] == pytest.approx(expected.u_rms_max[0], rel=1e-12)
     assert row["N_peak"] == pytest.approx(3 * expected.N_rms_max[0], rel=1e-12)
     text = (small_run / "results" / "report" / "report.html").read_text()
-    assert "Random track irregularity" in text and "RMS rail force" in text
+    assert "Random track irregularity" in text and "RMS response to random vertical" in text
     assert "for random track irregularity (beyond the paper)" in text
 
 
@@ -231,7 +235,7 @@ def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_sect
     tables = re.findall(r"<table[^>]*>\s*(<caption>)?", text)
     assert tables and all(tables), f"{tables.count('')} of {len(tables)} tables lack a caption"
     used = yaml.safe_load((small_run / "results" / "report" / "config_used.yaml").read_text())
-    assert list(used["studies"]) == list(SMALL_STUDIES) and 'href="config_used.yaml"' in text
+    assert set(used["studies"]) == set(SMALL_STUDIES) and 'href="config_used.yaml"' in text
 
 
 def test_html_report_parses_and_names_every_figure(small_run):

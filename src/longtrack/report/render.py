@@ -156,17 +156,24 @@ def table_parts(frame: pd.DataFrame) -> list[pd.DataFrame]:
 
 def config_changes(config: dict) -> list[tuple[str, object, object]]:
     """(key, value used, the paper's value) of every key of the paper's sections
-    (:func:`~longtrack.studies.config.paper_config`) the config sets otherwise, dotted."""
+    (:func:`~longtrack.studies.config.paper_config`) the config sets otherwise, dotted; the
+    mass variants where their masses differ (their names are the config's own)."""
     def flat(value, prefix=""):
         if isinstance(value, dict):
             return {key: item for name, sub in value.items()
                     for key, item in flat(sub, f"{prefix}{name}.").items()}
         return {prefix[:-1]: value}
 
-    paper = flat(paper_config())
-    used = flat({section: config.get(section) for section in paper_config()})
-    return [(key, used.get(key), value) for key, value in paper.items()
-            if used.get(key) != value]
+    defaults = paper_config()
+    masses = defaults.pop("mass_variants_kg_m")
+    paper = flat(defaults)
+    used = flat({section: config.get(section) for section in defaults})
+    changes = [(key, used.get(key), value) for key, value in paper.items()
+               if used.get(key) != value]
+    own = config.get("mass_variants_kg_m") or {}
+    if sorted(own.values()) != sorted(masses.values()):  # names are the config's own
+        changes.append(("mass_variants_kg_m", own, sorted(masses.values())))
+    return changes
 
 
 def _numbered(template, context: dict) -> str:
