@@ -56,6 +56,7 @@ render_report(
     template=Path(inputs.template), css=Path(inputs.css),
     html_path=Path(snakemake.output.html), pdf_path=Path(snakemake.output.pdf),  # noqa: F821
     config_path=Path(snakemake.output.config),  # noqa: F821
+    data_path=Path(snakemake.output.data),  # noqa: F821
     built=datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
 )
 logging.info("report written")

@@ -236,6 +236,12 @@ def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_sect
     assert tables and all(tables), f"{tables.count('')} of {len(tables)} tables lack a caption"
     used = yaml.safe_load((small_run / "results" / "report" / "config_used.yaml").read_text())
     assert set(used["studies"]) == set(SMALL_STUDIES) and 'href="config_used.yaml"' in text
+    linked = sorted(set(re.findall(r'href="data/([\w-]+)\.csv"', text)))
+    folder = small_run / "results" / "report" / "data"
+    written = sorted(path.stem for path in folder.glob("*.csv"))
+    assert linked == written and "claims" in linked and len(linked) >= 8
+    claims_csv = pd.read_csv(folder / "claims.csv")
+    assert list(claims_csv["verdict"]) == verdicts.findall(claims)
 
 
 def test_html_report_parses_and_names_every_figure(small_run):

@@ -13,6 +13,7 @@ rule report:
         html=PATHS["report_html"],
         pdf=PATHS["report_pdf"],
         config=PATHS["report_config"],
+        data=directory(PATHS["report_data"]),
     params:
         config=json.dumps(config, sort_keys=True),
         studies=REPORTED,

@@ -11,6 +11,7 @@ import importlib.metadata
 import json
 import os
 import re
+import shutil
 import subprocess
 from pathlib import Path
 
@@ -154,6 +155,17 @@ def table_parts(frame: pd.DataFrame) -> list[pd.DataFrame]:
     return [frame[text + numbers[start:start + room]] for start in range(0, len(numbers), room)]
 
 
+def _write_data(tables: dict[str, pd.DataFrame], folder: Path) -> None:
+    """Each table as ``<name>.csv`` in *folder*, written beside it and renamed into place."""
+    temporary = folder.with_name(f".{folder.name}.tmp")
+    shutil.rmtree(temporary, ignore_errors=True)
+    temporary.mkdir(parents=True)
+    for name, frame in tables.items():
+        frame.to_csv(temporary / f"{name}.csv", index=False)
+    shutil.rmtree(folder, ignore_errors=True)
+    os.replace(temporary, folder)
+
+
 def config_changes(config: dict) -> list[tuple[str, object, object]]:
     """(key, value used, the paper's value) of every key of the paper's sections
     (:func:`~longtrack.studies.config.paper_config`) the config sets otherwise, dotted; the
@@ -200,12 +212,14 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                   roles: dict[str, pd.DataFrame], seconds: dict[str, float],
                   figures: dict[str, tuple[Path, str]], template: Path, css: Path,
                   html_path: Path, pdf_path: Path, built: str, config_path: Path | None = None,
+                  data_path: Path | None = None,
                   kind_tables: dict[str, pd.DataFrame] | None = None,
                   time_domain: pd.DataFrame | None = None,
                   experiments: dict[str, pd.DataFrame] | None = None) -> None:
-    """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint, and
-    the config as used to *config_path* (YAML) if given; each written to a temporary name and
-    renamed, so a failed run leaves no half-written report.
+    """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint, the
+    config as used to *config_path* (YAML) and every named table as CSV in the folder
+    *data_path*, if given; each written to a temporary name and renamed, so a failed run
+    leaves no half-written report.
 
     *figures* maps a figure name to its SVG file and caption."""
     import jinja2
@@ -227,9 +241,18 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
     environment = jinja2.Environment(loader=jinja2.FileSystemLoader(Path(template).parent),
                                      autoescape=True, undefined=jinja2.StrictUndefined)
     environment.globals["table_parts"] = table_parts
+    data = {"claims": pd.DataFrame(context["claims"])}
+
+    def keep(name: str, frame: pd.DataFrame) -> str:
+        data[name] = frame
+        return ""
+
+    environment.globals["keep"] = keep
     html = _numbered(environment.get_template(Path(template).name), context)
     for path in (html_path, pdf_path):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
+    if data_path is not None:
+        _write_data(data, Path(data_path))
     if config_path is not None:
         temporary = Path(config_path).with_name(f".{Path(config_path).name}.tmp")
         temporary.write_text(yaml.safe_dump(config, sort_keys=False, allow_unicode=True,

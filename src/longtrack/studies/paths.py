@@ -23,4 +23,5 @@ PATHS: dict[str, str] = {
     "report_html": "results/report/report.html",
     "report_pdf": "results/report/report.pdf",
     "report_config": "results/report/config_used.yaml",
+    "report_data": "results/report/data",
 }
