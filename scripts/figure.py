@@ -5,7 +5,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from longtrack.report.figures import draw
+from longtrack.report.figures import draw, figure_data
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")
@@ -17,4 +17,7 @@ caption = draw(name, tables, snakemake.params.figure, output.svg, output.png)  #
 temporary = Path(output.caption).with_name(f".{Path(output.caption).name}.tmp")
 temporary.write_text(caption + "\n", encoding="utf-8")
 temporary.replace(output.caption)
+temporary = Path(output.data).with_name(f".{Path(output.data).name}.tmp")
+figure_data(tables).to_csv(temporary, index=False)
+temporary.replace(output.data)
 logging.info("figure %s written", name)

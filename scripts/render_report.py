@@ -48,6 +48,7 @@ for name, path, experiment_json in zip(params.experiments, inputs.experiments,
 figures = {name: (Path(svg), Path(caption).read_text(encoding="utf-8").strip())
            for name, svg, caption in zip(params.figures, inputs.figures, inputs.captions,
                                          strict=True)}
+figure_data = dict(zip(params.figures, map(Path, inputs.figure_data), strict=True))
 render_report(
     config=config, summaries={study: tables[study] for study in params.listed},
     roles={role: tables[study] for role, study in params.roles.items()},
@@ -56,7 +57,7 @@ render_report(
     template=Path(inputs.template), css=Path(inputs.css),
     html_path=Path(snakemake.output.html), pdf_path=Path(snakemake.output.pdf),  # noqa: F821
     config_path=Path(snakemake.output.config),  # noqa: F821
-    data_path=Path(snakemake.output.data),  # noqa: F821
+    data_path=Path(snakemake.output.data), figure_data=figure_data,  # noqa: F821
     built=datetime.datetime.now(datetime.UTC).strftime("%Y-%m-%d %H:%M UTC"),
 )
 logging.info("report written")

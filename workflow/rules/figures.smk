@@ -8,6 +8,7 @@ rule figure:
         svg=PATHS["figure_svg"],
         png=PATHS["figure_png"],
         caption=PATHS["figure_caption"],
+        data=PATHS["figure_data"],
     params:
         figure=lambda wildcards: FIGURES[wildcards.figure].params(config),
     conda:

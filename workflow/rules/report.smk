@@ -2,6 +2,7 @@ rule report:
     input:
         figures=expand(PATHS["figure_svg"], figure=FIGURES_DRAWN),
         captions=expand(PATHS["figure_caption"], figure=FIGURES_DRAWN),
+        figure_data=expand(PATHS["figure_data"], figure=FIGURES_DRAWN),
         summaries=expand(PATHS["summary"], study=REPORTED),
         kind_tables=[kind_table(kind, name) for kind, role, name in KIND_ROLES],
         time_domain=[PATHS["fig2_bilinear"]] if "fig2" in ROLES else [],

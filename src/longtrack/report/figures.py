@@ -41,7 +41,7 @@ from longtrack.report.wheel_track_plots import (
 )
 from longtrack.studies.settings import train_axles
 
-__all__ = ["FigureSpec", "FigureInput", "FIGURES", "draw", "save", "figure_fig1",
+__all__ = ["FigureSpec", "FigureInput", "FIGURES", "draw", "figure_data", "save", "figure_fig1",
            "figure_fig2", "figure_dynamic_factor", "figure_map", "figure_convergence",
            "figure_peak_bounds", "figure_loads", "figure_phased", "figure_cancellation"]
 
@@ -290,6 +290,13 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
     "rms_wheel_track": FigureSpec(partial(_draw_rms, law="wheel_track"),
                                   {"rms": FigureInput("rms", "kind")}),
 })
+
+
+def figure_data(tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """The numbers a figure is drawn from: its input tables stacked, each row with the key of
+    the input it comes from (column ``input``), SI columns as in the tables."""
+    return pd.concat([table.assign(input=key)[["input", *table.columns]]
+                      for key, table in tables.items()], ignore_index=True)
 
 
 def draw(name: str, tables: Mapping[str, pd.DataFrame], params: Mapping, svg: str | Path,

@@ -155,13 +155,16 @@ def table_parts(frame: pd.DataFrame) -> list[pd.DataFrame]:
     return [frame[text + numbers[start:start + room]] for start in range(0, len(numbers), room)]
 
 
-def _write_data(tables: dict[str, pd.DataFrame], folder: Path) -> None:
-    """Each table as ``<name>.csv`` in *folder*, written beside it and renamed into place."""
+def _write_data(tables: dict[str, pd.DataFrame], folder: Path, files: dict[str, Path]) -> None:
+    """Each table as ``<name>.csv`` in *folder*, and a copy of each of *files* (name → CSV)
+    as ``<name>.csv``, written beside it and renamed into place."""
     temporary = folder.with_name(f".{folder.name}.tmp")
     shutil.rmtree(temporary, ignore_errors=True)
     temporary.mkdir(parents=True)
     for name, frame in tables.items():
         frame.to_csv(temporary / f"{name}.csv", index=False)
+    for name, path in files.items():
+        shutil.copyfile(path, temporary / f"{name}.csv")
     shutil.rmtree(folder, ignore_errors=True)
     os.replace(temporary, folder)
 
@@ -212,13 +215,14 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                   roles: dict[str, pd.DataFrame], seconds: dict[str, float],
                   figures: dict[str, tuple[Path, str]], template: Path, css: Path,
                   html_path: Path, pdf_path: Path, built: str, config_path: Path | None = None,
-                  data_path: Path | None = None,
+                  data_path: Path | None = None, figure_data: dict[str, Path] | None = None,
                   kind_tables: dict[str, pd.DataFrame] | None = None,
                   time_domain: pd.DataFrame | None = None,
                   experiments: dict[str, pd.DataFrame] | None = None) -> None:
     """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint, the
     config as used to *config_path* (YAML) and every named table as CSV in the folder
-    *data_path*, if given; each written to a temporary name and renamed, so a failed run
+    *data_path* (with each figure's data, *figure_data*: name → its CSV, as
+    ``figure-<name>.csv``), if given; each written to a temporary name and renamed, so a failed run
     leaves no half-written report.
 
     *figures* maps a figure name to its SVG file and caption."""
@@ -252,7 +256,8 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
     for path in (html_path, pdf_path):
         Path(path).parent.mkdir(parents=True, exist_ok=True)
     if data_path is not None:
-        _write_data(data, Path(data_path))
+        _write_data(data, Path(data_path), {f"figure-{name}": path for name, path
+                                            in (figure_data or {}).items()})
     if config_path is not None:
         temporary = Path(config_path).with_name(f".{Path(config_path).name}.tmp")
         temporary.write_text(yaml.safe_dump(config, sort_keys=False, allow_unicode=True,

@@ -20,6 +20,7 @@ PATHS: dict[str, str] = {
     "figure_svg": "results/figures/{figure}.svg",
     "figure_png": "results/figures/{figure}.png",
     "figure_caption": "results/figures/{figure}.txt",
+    "figure_data": "results/figures/{figure}.csv",
     "report_html": "results/report/report.html",
     "report_pdf": "results/report/report.pdf",
     "report_config": "results/report/config_used.yaml",
