@@ -147,3 +147,12 @@ def test_the_appendix_lists_the_values_that_differ_from_the_papers():
     config["vehicle"]["unsprung_mass_kg"] = 900.0
     assert config_changes(config) == [("train.length_m", 200.0, 185.0),
                                       ("vehicle.unsprung_mass_kg", 900.0, 800.0)]
+
+
+def test_the_cases_without_a_result_are_at_most_25_rows():
+    from longtrack.report.analysis import failed_cases
+
+    frame = pd.DataFrame({"status": ["resonant"] * 30, "speed_kmh": np.arange(30.0),
+                          "k": 6e6, "c": 0.0, "Ls": 1.0, "m": 120.0})
+    listed = failed_cases({"one": frame, "two": frame})
+    assert len(listed) == 25 and list(listed["study"]).count("one") == 20

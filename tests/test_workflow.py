@@ -234,6 +234,9 @@ def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_sect
     assert [int(number) for _, number in sections] == list(range(1, len(sections) + 1))
     tables = re.findall(r"<table[^>]*>\s*(<caption>)?", text)
     assert tables and all(tables), f"{tables.count('')} of {len(tables)} tables lack a caption"
+    for table in re.findall(r"<table.*?</table>", text, re.S):  # no wall of numbers
+        header = re.search(r"<tr>(.*?)</tr>", table, re.S).group(1)
+        assert table.count("<tr") - 1 <= 25 and header.count("<t") <= 8, table[:200]
     used = yaml.safe_load((small_run / "results" / "report" / "config_used.yaml").read_text())
     assert set(used["studies"]) == set(SMALL_STUDIES) and 'href="config_used.yaml"' in text
     linked = sorted(set(re.findall(r'href="data/([\w-]+)\.csv"', text)))

@@ -137,9 +137,11 @@ def study_table(summaries: dict[str, pd.DataFrame], seconds: dict[str, float]) -
     return pd.DataFrame(rows)
 
 
-def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20) -> pd.DataFrame:
-    """The first *limit* cases per study whose status is not 'ok', with the inputs the
-    parameter table marks as shown, in their config units."""
+def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20,
+                 total: int = 25) -> pd.DataFrame:
+    """The first *limit* cases per study whose status is not 'ok', at most *total* in all (a
+    table of the report), with the inputs the parameter table marks as shown, in their config
+    units."""
     shown = [p for p in PARAMETERS.values() if p.shown]
     columns = ["study", "status", *(f"{p.label} [{p.display_unit}]" for p in shown)]
     parts = []
@@ -149,7 +151,8 @@ def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20) -> pd.Data
             parts.append(pd.DataFrame({
                 "study": name, "status": bad["status"],
                 **{f"{p.label} [{p.display_unit}]": bad[p.column] / p.to_si for p in shown}}))
-    return pd.concat(parts, ignore_index=True) if parts else pd.DataFrame(columns=columns)
+    return (pd.concat(parts, ignore_index=True).head(total) if parts
+            else pd.DataFrame(columns=columns))
 
 
 def fig2_peak_records(summary: pd.DataFrame) -> pd.DataFrame:
