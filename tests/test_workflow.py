@@ -227,6 +227,7 @@ def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_sect
     claims = text.split('<section id="claims">', 1)[1].split("</section>", 1)[0]
     verdicts = re.compile(r'<td class="verdict (\w+)">')
     assert verdicts.findall(summary) == verdicts.findall(claims) != []
+    assert '<div class="summary-figure">' in summary and "Figure 2, section 3" in summary
     contents = text.split('<nav id="contents">', 1)[1].split("</nav>", 1)[0]
     linked = re.findall(r'<a href="#([\w-]+)">(\d+)\. ', contents)
     sections = re.findall(r'<section id="([\w-]+)">\s*<h2>(\d+)\. ', text)

@@ -193,14 +193,18 @@ def config_changes(config: dict) -> list[tuple[str, object, object]]:
 
 def _numbered(template, context: dict) -> str:
     """The report rendered twice: first to find its sections (``<section id>`` with an
-    ``<h2>``, in order, but those of class ``unnumbered``), then with their numbers
-    (``sections``: anchor → number) and the table of contents (``contents``)."""
-    draft = template.render(**context, sections={}, contents=[])
+    ``<h2>``, in order, but those of class ``unnumbered``) and figures, then with their numbers
+    (``sections``: anchor → number; ``figure_numbers``: figure → number, as the stylesheet's
+    counter numbers them) and the table of contents (``contents``)."""
+    draft = template.render(**context, sections={}, contents=[], figure_numbers={})
     found = re.findall(r'<section id="([\w-]+)">\s*<h2>([^<]*)</h2>', draft)
     sections = {anchor: number for number, (anchor, _) in enumerate(found, start=1)}
     contents = [(anchor, f"{sections[anchor]}. {htmllib.unescape(title).strip()}")
                 for anchor, title in found]
-    return template.render(**context, sections=sections, contents=contents)
+    figure_numbers = {name: number for number, name in enumerate(
+        re.findall(r'<figure id="figure-(\w+)"', draft), start=1)}
+    return template.render(**context, sections=sections, contents=contents,
+                           figure_numbers=figure_numbers)
 
 
 def _rms_wheel_track(table: pd.DataFrame) -> dict:
