@@ -54,7 +54,7 @@ from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
 from longtrack.solvers.nonlinear import travel_problem, varies
 from longtrack.studies.config import paper_config
-from longtrack.studies.irregularity import axle_force_rms
+from longtrack.studies.irregularity import axle_force_rms, band_load_per_profile
 from longtrack.studies.settings import train_axles
 
 __all__ = ["main", "build_parser"]
@@ -441,10 +441,9 @@ def _rms(args) -> int:
         wavelengths = band(args.band, args.short_wave_band)
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
         load.validate(float(cases.half_length[0]))
-        settings = _law_settings(args, len(load.axle_positions) if load.axle_positions
-                                 is not None else train_axles({
-                                     "axle_positions_m": None,
-                                     "train": {"length_m": float(cases.half_length[0]) * 2}}))
+        settings = _law_settings(args, train_axles({
+            "axle_positions_m": args.axle_positions,
+            "train": {"length_m": float(cases.half_length[0]) * 2}}))
         settings["imperfection"]["contact_stiffness_N_m"] = args.contact_stiffness
         settings["vehicle"]["contact_stiffness_N_m"] = args.contact_stiffness
         settings["train"]["length_m"] = float(cases.half_length[0]) * 2
@@ -455,8 +454,7 @@ def _rms(args) -> int:
         force, force_estimate, lost = axle_force_rms(
             law, settings, spectra, wavelengths, float(cases.speed[0]), tolerance=args.tol,
             peak_factor=args.peak_factor)
-        per_profile = float(np.max(law.per_amplitude(
-            np.geomspace(*wavelengths.wavenumbers, 257) * float(cases.speed[0]), settings)))
+        per_profile = band_load_per_profile(law, settings, wavelengths, float(cases.speed[0]))
     except ValueError as error:
         print(f"longtrack rms: error: {error}", file=sys.stderr)
         return 2

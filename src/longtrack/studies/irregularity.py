@@ -18,7 +18,7 @@ from longtrack.studies.config import ConfigError, axis_values
 from longtrack.studies.settings import base_settings, fill_train_axles
 
 __all__ = ["RMS_UNITS", "IRREGULARITY_ROLES", "irregularity_settings", "rms_table", "rms_units",
-           "axle_force_rms"]
+           "axle_force_rms", "band_load_per_profile"]
 
 #: Units of the columns of an RMS table that are not case parameters.
 RMS_UNITS = {
@@ -106,8 +106,7 @@ def rms_table(settings: dict) -> pd.DataFrame:
             common = {name: values[0] for name, values in columns.items()
                       if name not in _NOT_RMS_COLUMNS}
             speed = float(case.speed[0])
-            probe = np.geomspace(*wavelengths.wavenumbers, 257) * speed
-            per_profile = float(np.max(law.per_amplitude(probe, settings)))
+            per_profile = band_load_per_profile(law, settings, wavelengths, speed)
             force, force_estimate, lost = axle_force_rms(
                 law, settings, spectra, wavelengths, speed, tolerance=settings["tolerance"],
                 peak_factor=settings["peak_factor"])
@@ -133,6 +132,13 @@ def rms_table(settings: dict) -> pd.DataFrame:
                     "axle_force_error_estimate": force_estimate[index],
                     "nodes": result.nodes, "status": status})
     return pd.DataFrame(rows)
+
+
+def band_load_per_profile(law, settings, wavelengths, speed) -> float:
+    """The largest Δθ per metre of profile amplitude [N/m per m] of *law* over the band at
+    *speed* [m/s] (257 wavelengths; the constant of eq. 3 under the paper's law)."""
+    probe = np.geomspace(*wavelengths.wavenumbers, 257) * speed
+    return float(np.max(law.per_amplitude(probe, settings)))
 
 
 def axle_force_rms(law, settings, spectra, wavelengths, speed, *, tolerance, peak_factor):
