@@ -111,7 +111,7 @@ studies:
     default: true
   bilinear:                # beyond the paper: the loaded_unloaded cases around its peak on the
     speed_kmh: [60]        # code's bilinear ballast (slips at 20 kN/m outside, 60 kN/m under the
-    k_kN_m2: [10000]       # train, u0 2 mm); the varying load in the time domain, over the train
+    k_kN_m2: [10000]       # train, u0 2 mm); the varying load's periodic state, over the train
     c_Ns_m2: [9033, 75000] # and on the axles, each at its own phase
     Ls_m: {start: 0.42, stop: 0.54, num: 7}
     mass: [rails_and_sleepers]
@@ -119,8 +119,8 @@ studies:
     solver: nonlinear
     foundation: bilinear
     loaded_track: {k_kN_m2: 30000}
-    time_domain: {travel_m: 1000, dx_m: 0.5}  # the slipping rows settle (creep) by ~1000 m
-    chunk_size: 4          # about 15 s per case: seven jobs share the two cores
+    nonlinear: {method: periodic, phases: 64}   # time_domain: a passage (time_domain: travel_m)
+    chunk_size: 14         # about a second per case: two jobs share the two cores
     default: true
   fig2_wheel_track:        # beyond the paper: Fig. 2 with the varying load a real wheel on a
     speed_kmh: [60]        # real track makes (vertical wheel-track interaction, typical vehicle

@@ -98,6 +98,13 @@ $defs:
     properties:
       travel_m: {type: number, exclusiveMinimum: 0, maximum: 5000, description: "how far the train runs over the track [m]; at least its length + 300 m (the residual creep is read there)"}
       dx_m: {type: number, exclusiveMinimum: 0.05, maximum: 5, description: "grid spacing [m] (the estimate compares it with twice it)"}
+  nonlinear_solver:
+    type: object
+    additionalProperties: false
+    description: "how the nonlinear solver solves the varying load on the bilinear track"
+    properties:
+      method: {enum: [periodic, time_domain], description: "periodic: its periodic steady state in the moving frame; time_domain: a passage of the train over time_domain.travel_m (the independent reference)"}
+      phases: {enum: [32, 64, 128, 256, 512], description: "the periodic state's samples per load period of a material point's history (on phases/4 grid points per L_s; the estimate compares it with half as many)"}
   error_bound:
     type: number
     exclusiveMinimum: 0
@@ -139,6 +146,7 @@ $defs:
       mass: {type: array, minItems: 1, items: {type: string}, description: "mass variant names"}
       solver: {type: string, default: closed, description: "a registered solver, nonlinear for the bilinear foundation: closed, spectral, paper, nonlinear"}
       time_domain: {$ref: "#/$defs/time_domain_solver"}
+      nonlinear: {$ref: "#/$defs/nonlinear_solver"}
       load:
         default: uniform
         description: "a registered load model over the train: uniform, axles, axles_phased, distributed_phased"
@@ -237,6 +245,7 @@ properties:
       error_bound: {$ref: "#/$defs/error_bound", default: 0.1}
       paper_mode: {$ref: "#/$defs/paper_mode"}
       time_domain: {$ref: "#/$defs/time_domain_solver"}
+      nonlinear: {$ref: "#/$defs/nonlinear_solver"}
   chunk_size: {$ref: "#/$defs/chunk_size", default: 20000}
   max_cases: {type: integer, minimum: 1, default: 1000000000, description: "largest number of cases a study may have"}
   max_profile_points: {type: integer, minimum: 1, default: 10000000, description: "largest number of rows (cases x points) of a study's profiles"}

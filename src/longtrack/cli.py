@@ -51,7 +51,12 @@ from longtrack.core.wheel_track import (
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
 from longtrack.loads.models import LOADS, axle_load_names
-from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
+from longtrack.solvers.base import (
+    NONLINEAR_METHODS,
+    PAPER_DISCRETISATION,
+    PERIODIC_PHASES,
+    SolverOptions,
+)
 from longtrack.solvers.nonlinear import travel_problem, varies
 from longtrack.studies.config import paper_config
 from longtrack.studies.irregularity import axle_force_rms, band_load_per_profile
@@ -229,10 +234,17 @@ def build_parser() -> argparse.ArgumentParser:
                                         for name, model in FOUNDATIONS.items())
              + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
                "loaded one's (default: the same); bilinear: the constant load as a steady "
-               "state, a varying one in the time domain over --travel")
+               "state, a varying one at its periodic state (--nonlinear-method)")
+    add("--nonlinear-method", choices=NONLINEAR_METHODS, default=SolverOptions.nonlinear_method,
+        help="--foundation bilinear with a varying load: periodic: its periodic state in the "
+             "moving frame; time_domain: a passage over --travel, the independent reference "
+             f"({SolverOptions.nonlinear_method})")
+    add("--phases", type=int, choices=PERIODIC_PHASES, default=SolverOptions.phases,
+        help="the periodic state's samples per load period of a material point's history (the "
+             f"estimate compares it with half as many) ({SolverOptions.phases})")
     add("--travel", type=_number(0.0, inclusive=False), default=SolverOptions.travel,
-        help="--foundation bilinear with a varying load: how far the train runs in the time "
-             f"domain [m] ({SolverOptions.travel:g})")
+        help="--nonlinear-method time_domain: how far the train runs [m] "
+             f"({SolverOptions.travel:g})")
     add("--dx", type=_number(0.0, inclusive=False), default=SolverOptions.grid_spacing,
         help=f"its grid spacing [m] ({SolverOptions.grid_spacing:g})")
     add("--solver", choices=SOLVERS.names(), default=None,
@@ -365,7 +377,8 @@ def _solve(args) -> int:
             raise CaseStatusError(STATUS_CONTACT_LOSS)
         if args.solver == "nonlinear":
             problem = (travel_problem(args.travel, float(cases.half_length[0]) * 2)
-                       if varies(cases)[0] else None)
+                       if varies(cases)[0] and args.nonlinear_method == "time_domain"
+                       else None)
             if problem is not None:
                 raise ValueError(f"--travel {problem}")
             return _nonlinear(args, cases, load)
@@ -506,20 +519,24 @@ def _rms(args) -> int:
 
 def _nonlinear(args, cases, load) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
-    moving-frame steady state, a varying load's passage over --travel metres."""
-    options = SolverOptions(travel=args.travel, grid_spacing=args.dx)
+    moving-frame steady state, a varying load's periodic state or passage over --travel."""
+    options = SolverOptions(travel=args.travel, grid_spacing=args.dx,
+                            nonlinear_method=args.nonlinear_method, phases=args.phases)
     summary = summarise_cases(cases, "nonlinear", load=load, options=options)
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])
     limit = float(cases.elastic_limit[0])
     area = float(cases.rail_area[0])
     varying = bool(varies(cases)[0])
+    passage = varying and args.nonlinear_method == "time_domain"
     result = {
         "solver": "nonlinear", "foundation": "bilinear", "load": args.load,
         "load_law": args.load_law,
         "axle_positions_m": None if load.axle_positions is None else list(load.axle_positions),
-        "method": "time domain" if varying else "moving-frame steady state",
-        "travel_m": args.travel if varying else None, "dx_m": args.dx if varying else None,
+        "method": (("time_domain" if passage else "periodic") if varying
+                   else "moving-frame steady state"),
+        "phases": args.phases if varying and not passage else None,
+        "travel_m": args.travel if passage else None, "dx_m": args.dx if passage else None,
         "v_m_s": float(cases.speed[0]), "k_N_m2": float(cases.foundation_stiffness[0]),
         "k_loaded_N_m2": float(cases.loaded_stiffness[0]),
         "c_Ns_m2": float(cases.foundation_damping[0]),
@@ -536,7 +553,8 @@ def _nonlinear(args, cases, load) -> int:
                                                        value["N_tension_max"], area)),
         **{name: value[name] for name in ("error_estimate", "force_error_estimate",
                                           "grid_change", "period_change", "travel_change",
-                                          "reflection_estimate")},
+                                          "reflection_estimate", "creep_error_estimate",
+                                          "fixed_point_residual")},
         "status": status,
     }
     result = _strict(result)
@@ -554,7 +572,9 @@ def _nonlinear(args, cases, load) -> int:
         ("foundation", f"bilinear, r_max {result['r_max_N_m'] / 1e3:g} / "
                        f"{result['r_max_loaded_N_m'] / 1e3:g} kN/m outside / under the train",
          ""),
-        *((("travel", f"{args.travel:g}", "m"),) if varying else ()),
+        *((("travel", f"{args.travel:g}", "m"),) if passage else ()),
+        *((("phases (samples per load period)", f"{args.phases}", ""),)
+          if varying and not passage else ()),
         ("max |u₀| (constant load)", shown("u_static_max_m", 1e3, ".4f"), "mm"),
         ("max |u| total", shown("u_total_max_m", 1e3, ".4f"), "mm"),
         ("beyond u₀", f"{result['beyond_elastic_limit']} ({limit * 1e3:g} mm)", ""),
@@ -563,9 +583,14 @@ def _nonlinear(args, cases, load) -> int:
         ("residual creep", shown("residual_creep_m", 1e3, ".4f"), "mm"),
         ("error estimate, displacement", shown("error_estimate", 1, ".2e"), "relative"),
         ("error estimate, rail force", shown("force_error_estimate", 1, ".2e"), "relative"),
-        ("change over the last period", shown("period_change", 1, ".2e"), "relative"),
-        ("change over the travel's second half", shown("travel_change", 1, ".2e"), "relative"),
-        ("echo of the track's fixed ends", shown("reflection_estimate", 1, ".2e"), "relative"),
+        *((("change over the last period", shown("period_change", 1, ".2e"), "relative"),
+           ("change over the travel's second half", shown("travel_change", 1, ".2e"),
+            "relative"),
+           ("echo of the track's fixed ends", shown("reflection_estimate", 1, ".2e"),
+            "relative")) if passage else
+          (("error estimate, residual creep", shown("creep_error_estimate", 1, ".2e"),
+            "relative"),
+           ("fixed point's residual", shown("fixed_point_residual", 1, ".2e"), "relative"))),
         ("status", status, "")))
     return 0
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 __all__ = ["STATUS_OK", "STATUS_SUPERCRITICAL", "STATUS_RESONANT", "STATUS_UNRESOLVED",
            "STATUS_NO_DECAY", "STATUS_PERIOD_TOO_SHORT", "STATUS_TOLERANCE_NOT_MET",
            "STATUS_ERROR_ABOVE_BOUND", "STATUS_NOT_PERIODIC", "STATUS_AT_REST",
-           "STATUS_NOT_CONVERGED", "STATUS_CONTACT_LOSS",
+           "STATUS_NOT_CONVERGED", "STATUS_CONTACT_LOSS", "STATUS_NO_PERIODIC_STATE",
            "STATUS_ERROR_ABOVE_TOLERANCE", "STATUSES", "STATUS_ADVICE", "STATUS_EXIT_CODES",
            "CaseStatusError"]
 
@@ -50,6 +50,10 @@ STATUS_AT_REST = "at_rest"
 
 #: The bilinear track's fixed point on the slip did not reach its tolerance in its iterations.
 STATUS_NOT_CONVERGED = "not_converged"
+#: The periodic state on the bilinear track was not found: its fixed point on the slip did not
+#: settle (ratcheting that does not settle within the iterations), or the slip reaches further
+#: from the train than the grid may grow.
+STATUS_NO_PERIODIC_STATE = "no_periodic_state"
 #: Under the wheel–track law the varying axle force reaches the static axle load: the wheel
 #: would lift off and the linear contact law no longer holds.
 STATUS_CONTACT_LOSS = "contact_loss"
@@ -79,6 +83,10 @@ STATUSES: dict[str, str] = {
     "at_rest": "v = 0: the bilinear track's solver needs a moving train",
     "not_converged": "the fixed point on the bilinear track's slip did not reach its tolerance "
                      "within its iterations (ratcheting that does not settle)",
+    "no_periodic_state": "the bilinear track's periodic state in the moving frame was not found: "
+                         "its fixed point on the slip did not settle within its iterations "
+                         "(ratcheting that does not settle), or the slip reaches further from "
+                         "the train than its grid may grow",
     "error_above_tolerance": "the RMS response's search over the train did not settle to the "
                              "study's tolerance",
     "contact_loss": "under the wheel–track law the varying axle force 2|F| reaches the static "
@@ -102,6 +110,8 @@ STATUS_ADVICE: dict[str, str] = {
     "at_rest": "give a speed > 0",
     "error_above_tolerance": "give a larger tolerance",
     "not_converged": "give a coarser grid step, or more damping",
+    "no_periodic_state": "give more damping, or solve it as a passage (nonlinear_method "
+                         "time_domain) to see how it builds up",
     "contact_loss": "give a smaller imperfection amplitude s₀ (a smoother profile), or a speed or "
                     "L_s away from the wheel–track resonance",
 }
@@ -112,6 +122,7 @@ STATUS_EXIT_CODES: dict[str, int] = {
     "ok": 0, "supercritical": 10, "resonant": 11, "no_decay": 12, "period_too_short": 13,
     "tolerance_not_met": 14, "error_above_bound": 15, "unresolved": 16, "not_periodic": 17,
     "at_rest": 18, "error_above_tolerance": 19, "not_converged": 20, "contact_loss": 21,
+    "no_periodic_state": 22,
 }
 
 

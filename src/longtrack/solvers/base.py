@@ -23,10 +23,15 @@ if TYPE_CHECKING:
     from longtrack.core.cases import Cases
     from longtrack.loads.shapes import LoadDistribution
 
-__all__ = ["SolverOptions", "SingleCase", "Solver", "evaluate_profiles", "P1_FORMS"]
+__all__ = ["SolverOptions", "SingleCase", "Solver", "evaluate_profiles", "P1_FORMS",
+           "NONLINEAR_METHODS", "PERIODIC_PHASES"]
 
 #: The two forms of P₁ in eq. (19): the one derived from eq. (15), and the one printed.
 P1_FORMS = ("corrected", "printed")
+#: How the nonlinear solver solves the varying load on the bilinear track.
+NONLINEAR_METHODS = ("periodic", "time_domain")
+#: The periodic state's resolutions: samples per load period of a material point's history.
+PERIODIC_PHASES = (32, 64, 128, 256, 512)
 _PROFILE_BLOCK = 256  # ξ points per block of direct evaluation (bounds memory)
 
 
@@ -84,6 +89,14 @@ class SolverOptions:
         How far the train runs over the track in the time domain [m] (nonlinear solver).
     grid_spacing : float
         Grid spacing dx of the time domain [m] (nonlinear solver).
+    nonlinear_method : {'periodic', 'time_domain'}
+        How the nonlinear solver finds the varying load's response on the bilinear track: its
+        periodic steady state in the moving frame, or a passage in the time domain over
+        *travel* (the independent reference).
+    phases : int
+        The periodic state's resolution: samples per load period of each material point's
+        history (on a grid of phases/4 points per imperfection length), a power of two from
+        32 to 512 (its estimate compares it with half as many).
     """
 
     tolerance: float = 1e-4
@@ -92,8 +105,17 @@ class SolverOptions:
     error_bound: float = 0.1
     travel: float = 600.0
     grid_spacing: float = 0.5
+    nonlinear_method: str = "periodic"
+    phases: int = 64
 
     def __post_init__(self) -> None:
+        if self.nonlinear_method not in NONLINEAR_METHODS:
+            raise ValueError(f"nonlinear_method must be one of {', '.join(NONLINEAR_METHODS)}, "
+                             f"got {self.nonlinear_method!r}")
+        if self.phases not in PERIODIC_PHASES:
+            raise ValueError(f"phases must be one of {', '.join(map(str, PERIODIC_PHASES))}, "
+                             f"got {self.phases!r}")
+        object.__setattr__(self, "phases", int(self.phases))
         for name in ("travel", "grid_spacing"):
             value = float(getattr(self, name))
             if not (math.isfinite(value) and value > 0):

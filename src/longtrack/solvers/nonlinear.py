@@ -1,11 +1,14 @@
 """The solver of the bilinear track (UIC 774-3), one case at a time.
 
 The constant load θ₀ alone has a steady state in the moving frame
-(:func:`longtrack.solvers.bilinear.bilinear_steady_state`); the load θ₀ + Δθ cos ωt has none that a
-closed form gives, so the train is run over the track in the fixed frame
-(:func:`longtrack.solvers.timedomain.integrate_passage`) for ``travel`` metres and the response
-near it
-recorded over its last two load periods.  The resistance is r_max = k·u₀ outside the train and
+(:func:`longtrack.solvers.bilinear.bilinear_steady_state`).  The load θ₀ + Δθ cos ωt has a
+periodic one there (``nonlinear_method`` 'periodic', the default:
+:func:`longtrack.solvers.periodic.solve_periodic`, at ``phases`` and half as many, whose change
+is the ``grid_change``; ``fixed_point_residual`` what its fixed point on the slip left), or the
+train is run over the track in the fixed frame (:func:`longtrack.solvers.timedomain.
+integrate_passage`, 'time_domain', the independent reference) for ``travel`` metres and the
+response near it recorded over its last two load periods; the rest of this docstring is
+about the passage.  The resistance is r_max = k·u₀ outside the train and
 k_L·u₀ under it (the case's ``elastic_limit`` u₀).  The load is spread over the train or on
 its axles, in phase or each axle at its own phase
 (:data:`~longtrack.solvers.timedomain.LOADS_IN_TIME`).
@@ -39,6 +42,7 @@ from longtrack.core.solution import SUMMARY_FIELDS
 from longtrack.core.statuses import (
     STATUS_AT_REST,
     STATUS_ERROR_ABOVE_BOUND,
+    STATUS_NO_PERIODIC_STATE,
     STATUS_NOT_CONVERGED,
     STATUS_NOT_PERIODIC,
     STATUS_OK,
@@ -47,6 +51,7 @@ from longtrack.core.statuses import (
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import SingleCase, Solver, SolverOptions
 from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady_points
+from longtrack.solvers.periodic import solve_periodic
 from longtrack.solvers.timedomain import (
     CREEP_WINDOW,
     LOADS_IN_TIME,
@@ -62,7 +67,7 @@ __all__ = ["travel_problem", "reflection_estimate", "NonlinearSolver", "summaris
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
                        "travel_change", "reflection_estimate", "residual_creep",
-                       "creep_error_estimate")
+                       "creep_error_estimate", "fixed_point_residual")
 _LOG = logging.getLogger(__name__)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
@@ -118,6 +123,14 @@ def _passage_summary(result, static: dict) -> dict:
             "xi_at_N_max": result.xi_at_N_max, "N_tension_max": result.N_tension_max,
             "N_compression_max": result.N_compression_max,
             "residual_creep": result.residual_creep}
+
+
+def _periodic_summary(state, static: dict) -> dict:
+    """The summary fields of a periodic state; the constant-load ones from the steady state."""
+    return {"u_static_max": static["u_static_max"], "N_static_max": static["N_static_max"],
+            **{name: getattr(state, name) for name in (
+                "u_dyn_amp_max", "u_total_max", "xi_at_max", "N_total_max", "xi_at_N_max",
+                "N_tension_max", "N_compression_max", "residual_creep")}}
 
 
 def _sampling(case: Cases, values: dict, step: float, dx: float) -> float:
@@ -179,13 +192,28 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
         return STATUS_NOT_CONVERGED, {}
     static = [_steady_summary(state) for state in states]
     step = states[0].xi[1] - states[0].xi[0]
+    residual = max(state.residual for state in states)
     varying = bool(varies(case)[0])
     if not varying:
         fine, coarse, period_change, travel_change, reflection = (static[0], static[1], 0.0,
                                                                   0.0, 0.0)
         middle = fine  # the steady state converges smoothly: two grids tell
         creep_error = 0.0  # the steady state's creep is that of its own grid
-    else:
+    elif options.nonlinear_method == "periodic":
+        unloaded, loaded = _resistances(case)
+        reason, periodic, rough = solve_periodic(case, load, unloaded, loaded, options.phases)
+        if reason is not None:
+            _LOG.info("nonlinear: no periodic state: %s", reason)
+            return (STATUS_NO_PERIODIC_STATE if reason in ("not_converged", "slip_reach")
+                    else STATUS_UNRESOLVED), {}
+        fine, coarse = (_periodic_summary(state, part) for state, part in
+                        ((periodic, static[0]), (rough, static[1])))
+        middle, period_change, travel_change, reflection = fine, 0.0, 0.0, 0.0
+        residual = max(residual, periodic.residual, rough.residual)
+        creep_error = _change(fine["residual_creep"], fine["residual_creep"],
+                              coarse["residual_creep"])
+        dx = float(periodic.xi[1] - periodic.xi[0])
+    elif options.nonlinear_method == "time_domain":
         # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
         # the passage's second half, or it cannot show the passage settled.
         period_travel = 2 * math.pi * float(case.speed[0]) / float(case.omega[0])
@@ -214,15 +242,14 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     grid_u = max(_change(fine[name], middle[name], coarse[name])
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:
-        grid_u = max(grid_u, _sampling(case, fine, step,
-                                       options.grid_spacing if varying else step))
+        grid_u = max(grid_u, _sampling(case, fine, step, dx if varying else step))
     grid_force = max(_change(fine[name], middle[name], coarse[name])
                      for name in ("N_static_max", "N_total_max", "N_tension_max",
                                   "N_compression_max"))
     unsettled = max(period_change, travel_change)
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
               "travel_change": travel_change, "reflection_estimate": reflection,
-              "creep_error_estimate": creep_error,
+              "creep_error_estimate": creep_error, "fixed_point_residual": residual,
               "error_estimate": max(grid_u, unsettled, reflection),
               "force_error_estimate": max(grid_force, unsettled, reflection)}
     if not (values["error_estimate"] <= options.error_bound
@@ -265,12 +292,12 @@ class NonlinearSolver(Solver):
     load's passage in the time domain."""
 
     name = "nonlinear"
-    description = ("the bilinear track: moving-frame steady state (constant load), "
-                   "fixed-frame time domain over a travel (varying load)")
-    options = ("travel", "grid_spacing", "error_bound")
+    description = ("the bilinear track: moving-frame steady state (constant load), its "
+                   "periodic state in the moving frame or a passage in the time domain "
+                   "(varying load)")
+    options = ("nonlinear_method", "phases", "travel", "grid_spacing", "error_bound")
     statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_NOT_CONVERGED,
-                STATUS_ERROR_ABOVE_BOUND,
-                STATUS_NOT_PERIODIC)
+                STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_PERIODIC, STATUS_NO_PERIODIC_STATE)
     foundations = ("bilinear",)
     loads = LOADS_IN_TIME
     estimates = NONLINEAR_ESTIMATES

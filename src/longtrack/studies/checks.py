@@ -177,10 +177,14 @@ def check_study(config: dict, name: str) -> None:
             raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
                               + (f"; use solver: {' or '.join(able)}" if able else ""))
     if "travel" in solver.options:
-        _check_travel(settings, name)
-    elif "time_domain" in config["studies"][name]:
-        raise ConfigError(f"studies.{name}.time_domain: goes with a solver that runs a "
-                          f"passage (solver: nonlinear), not solver: {solver.name}")
+        if settings["nonlinear"]["method"] == "time_domain":
+            _check_travel(settings, name)
+    else:
+        for key in ("time_domain", "nonlinear"):
+            if key in config["studies"][name]:
+                raise ConfigError(f"studies.{name}.{key}: goes with the solver of the "
+                                  f"bilinear track (solver: nonlinear), not solver: "
+                                  f"{solver.name}")
     _check_axle_positions(settings, f"studies.{name}")
 
 

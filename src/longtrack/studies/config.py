@@ -44,7 +44,9 @@ def paper_config() -> dict:
         "solver": {"paper_mode": {"period_m": PAPER_DISCRETISATION.period,
                                   "modes": PAPER_DISCRETISATION.modes},
                    "time_domain": {"travel_m": SolverOptions.travel,
-                                   "dx_m": SolverOptions.grid_spacing}},
+                                   "dx_m": SolverOptions.grid_spacing},
+                   "nonlinear": {"method": SolverOptions.nonlinear_method,
+                                 "phases": SolverOptions.phases}},
         "resistance": {"elastic_limit_m": DEFAULT_ELASTIC_LIMIT},
         **vehicle_config(),
     }
@@ -58,7 +60,7 @@ def complete_config(config: dict) -> dict:
         config[section] = {**defaults[section], **config.get(section, {})}
     config.setdefault("mass_variants_kg_m", defaults["mass_variants_kg_m"])
     solver = config.setdefault("solver", {})
-    for part in ("paper_mode", "time_domain"):
+    for part in ("paper_mode", "time_domain", "nonlinear"):
         solver[part] = {**defaults["solver"][part], **solver.get(part, {})}
     config["resistance"] = {**defaults["resistance"], **config.get("resistance", {})}
     return config

@@ -20,7 +20,7 @@ __all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "STUDY_SECTIONS", "base_settings", 
 
 #: Settings a study may override (the rest of its keys are its own).
 OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
-               "error_bound", "paper_mode", "time_domain", "chunk_size", "resistance",
+               "error_bound", "paper_mode", "time_domain", "nonlinear", "chunk_size", "resistance",
                "loaded_track")
 
 
@@ -53,6 +53,7 @@ def study_settings(config: dict, name: str) -> dict:
         "error_bound": config["solver"]["error_bound"],
         "paper_mode": dict(config["solver"]["paper_mode"]),
         "time_domain": dict(config["solver"]["time_domain"]),
+        "nonlinear": dict(config["solver"]["nonlinear"]),
         "chunk_size": config["chunk_size"],
         "strict": config.get("strict", False),
         "loaded_track": dict(config.get("loaded_track") or {}),
@@ -105,7 +106,9 @@ def solver_options(settings: dict) -> SolverOptions:
     return SolverOptions(tolerance=settings["tolerance"], discretisation=_discretisation(settings),
                          error_bound=settings["error_bound"],
                          travel=settings["time_domain"]["travel_m"],
-                         grid_spacing=settings["time_domain"]["dx_m"])
+                         grid_spacing=settings["time_domain"]["dx_m"],
+                         nonlinear_method=settings["nonlinear"]["method"],
+                         phases=settings["nonlinear"]["phases"])
 
 
 def fill_train_axles(settings: dict, laws, where: str) -> None:

@@ -1,0 +1,499 @@
+"""The varying load on the bilinear track at its periodic steady state, in the moving frame.
+
+Seen from the train (ξ = x − v t, train centre 0, + ahead) the response to θ₀ + Δθ·cos(ωt + φ)
+on the bilinear track is periodic in time with the load's period T = 2π/ω once the passage has
+settled.  A material point x crosses the moving frame along ξ = x − v t: its phase
+ψ = ωt + κξ = κx (κ = ω/v = 2π/L_s) stays fixed, so the field lives on a grid (ξ_i, ψ_q) whose
+lines ψ = const are material points — the slip u_p each carries is marched along its line from
+ahead of the train (at rest, no slip) to behind, by the return mapping of
+:mod:`longtrack.core.resistance`, with no interpolation.
+
+The displacement is w = w_lin + w_slip.  w_lin is the exact linear response of the elastic
+track (k, c; k_L, c_L under the train) to the load, from the closed form
+(:func:`longtrack.solvers.segmented.segmented_evaluator`): u₀(ξ) + Re(U(ξ)·e^{iωt}).  w_slip is
+the response of the same track to the slip's force k·u_p, time harmonic by time harmonic
+(w = Σ W_n(ξ)·e^{inωt}; at a fixed ξ the samples of the M lines are M equispaced phases, so the
+change between line samples and harmonics is an exact FFT):
+
+    D W_n″ + (c v + 2i m v nω) W_n′ − (k − m n²ω² + i nω c) W_n = −k P_n,   D = EA − m v²,
+
+one tridiagonal system per harmonic (second-order differences), closed by exact discrete
+transparent ends: ahead the decaying discrete root, behind the decaying root on top of the
+slip pattern the track keeps (u_p frozen at its material points, P_n ∝ e^{inκξ}).  A fixed point
+on the slip (march ← displacement ← slip), Anderson-accelerated as in
+:mod:`longtrack.solvers.bilinear`, gives the periodic state in one solve.
+
+Resolution: the grid has *samples_per_period* points per L_s along ξ (each material line's
+history sampled that often per load period) and at most ``max_step``; *lines* phases
+(harmonics up to lines/2 − 1).  The maxima over the period are taken on 8× as many phases,
+at every node and at the train's ends and axles (where u and N have kinks).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from longtrack.core.cases import Cases
+from longtrack.core.resistance import Bilinear, return_mapping
+from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
+from longtrack.loads.shapes import LoadDistribution
+from longtrack.solvers.anderson import Anderson
+from longtrack.solvers.segmented import segmented_evaluator
+
+__all__ = ["PeriodicResolution", "PeriodicState", "periodic_state", "periodic_problem",
+           "MAX_PERIODIC_BYTES"]
+
+#: Most memory one periodic solve may take [bytes] (known before anything is allocated).
+MAX_PERIODIC_BYTES = 2**31
+#: Iterates the Anderson mixing remembers.
+_ANDERSON_DEPTH = 8
+#: Growth of the fixed point's residual over its best at which the mixing starts again.
+_RESTART = 100.0
+#: Phases per line phase on which the maxima over the period are taken.
+_REFINE = 8
+#: How far either side of a kink (train end, axle) its one-sided values are read [m].
+_SIDE = 1e-7
+
+
+@dataclass(frozen=True)
+class PeriodicResolution:
+    """The resolution of a periodic solve.
+
+    Parameters
+    ----------
+    samples_per_period : int
+        Grid points per imperfection length L_s along ξ (a material point's history is sampled
+        this often per load period), ≥ 4.
+    lines : int
+        Material lines (phases) per period, even, ≥ 4: harmonics 0 … lines/2 − 1.
+    max_step : float
+        Largest ξ spacing [m].
+    ahead, behind : float
+        How far the grid reaches ahead of and behind the train [m]; no material point may slip
+        within the outer half of either (the ends assume none does beyond them).
+    """
+
+    samples_per_period: int = 32
+    lines: int = 32
+    max_step: float = 0.25
+    ahead: float = 100.0
+    behind: float = 300.0
+    substeps: int = 1
+
+    def __post_init__(self) -> None:
+        if int(self.samples_per_period) != self.samples_per_period or self.samples_per_period < 4:
+            raise ValueError("samples_per_period must be a whole number >= 4, got "
+                             f"{self.samples_per_period!r}")
+        if int(self.substeps) != self.substeps or self.substeps < 1:
+            raise ValueError(f"substeps must be a whole number >= 1, got {self.substeps!r}")
+        if int(self.lines) != self.lines or self.lines < 4 or self.lines % 2:
+            raise ValueError(f"lines must be an even whole number >= 4, got {self.lines!r}")
+        for name in ("max_step", "ahead", "behind"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0 m, got {value!r}")
+
+    def grid(self, half_length: float, imperfection_length: float) -> tuple[float, int]:
+        """(spacing h [m], nodes) of the ξ grid for a train of half-length l_t [m]."""
+        span = 2 * half_length + self.ahead + self.behind
+        step = min(self.max_step, imperfection_length / self.samples_per_period)
+        nodes = int(math.ceil(span / step)) + 1
+        return span / (nodes - 1), nodes
+
+    def memory(self, nodes: int) -> int:
+        """Bytes a solve on *nodes* grid points takes at most (fields, history, harmonics)."""
+        harmonics = self.lines // 2
+        fields = nodes * self.lines * (2 * _ANDERSON_DEPTH + 8 + 3 * self.substeps)
+        return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * _REFINE * self.lines
+
+
+def periodic_problem(case: Cases, resolution: PeriodicResolution) -> str | None:
+    """Why *case* cannot be solved at *resolution* within :data:`MAX_PERIODIC_BYTES`, or None."""
+    kappa = float(case.imperfection_wavenumber[0])
+    _, nodes = resolution.grid(float(case.half_length[0]), 2 * math.pi / kappa)
+    memory = resolution.memory(nodes)
+    if memory > MAX_PERIODIC_BYTES:
+        return (f"the periodic solve would take {memory / 2**30:.1f} GiB on {nodes:,} nodes × "
+                f"{resolution.lines} lines, more than {MAX_PERIODIC_BYTES / 2**30:g} GiB; "
+                "lower samples_per_period or lines")
+    return None
+
+
+@dataclass(frozen=True)
+class PeriodicState:
+    """The periodic steady state of one case (summary scalars; the fields are not kept).
+
+    Attributes
+    ----------
+    u_total_max, u_dyn_amp_max : float
+        max over ξ, t of |u| [m]; max over ξ of half the range of u over a period [m].
+    xi_at_max : float
+        ξ [m] of u_total_max.
+    N_total_max, N_tension_max, N_compression_max : float
+        max |N|, largest tension, largest compression over ξ, t [N].
+    xi_at_N_max : float
+        ξ [m] of N_total_max.
+    residual_creep : float
+        The slip u_p [m] the track keeps behind the train, averaged over an imperfection
+        length (the material points' pattern within L_s; its range is ``creep_range``).
+    creep_range : float
+        max − min over the lines of that slip [m].
+    slip_reach : tuple of float
+        ξ [m] of the rearmost and foremost grid point where a material point slipped (NaN,
+        NaN if none did).
+    xi : ndarray
+        The grid [m].
+    harmonics : ndarray (harmonic, node)
+        W_n of u on *xi* [m] (u = Σ W_n e^{inωt} over n = −(lines/2 − 1) … lines/2 − 1).
+    iterations : int
+    residual : float
+        max |G(u_p) − u_p| of the fixed point at the end, relative to max|u| [–].
+    status : str
+        'ok' or 'not_converged'.
+    """
+
+    u_total_max: float
+    u_dyn_amp_max: float
+    xi_at_max: float
+    N_total_max: float
+    N_tension_max: float
+    N_compression_max: float
+    xi_at_N_max: float
+    residual_creep: float
+    creep_range: float
+    slip_reach: tuple[float, float]
+    xi: np.ndarray
+    harmonics: np.ndarray
+    iterations: int
+    residual: float
+    status: str
+
+
+#: The bilinear law compiled for the march.
+_return_mapping = njit(cache=True)(return_mapping)
+
+
+@njit(cache=True)
+def _march_lines(displacement, stiffness, plastic, slip):  # pragma: no cover - compiled
+    """u_p on every (node, line) from u there, each line marched from the last node (ahead,
+    no slip) to the first; returns the lowest and highest node where a line slipped (−1, −1
+    if none)."""
+    nodes, lines = displacement.shape
+    carried = np.zeros(lines)
+    rearmost, foremost = -1, -1
+    for i in range(nodes - 1, -1, -1):
+        for q in range(lines):
+            _, new = _return_mapping(displacement[i, q], carried[q], stiffness[i], plastic[i])
+            if new != carried[q]:
+                rearmost = i
+                if foremost < 0:
+                    foremost = i
+            carried[q] = new
+            slip[i, q] = new
+    return rearmost, foremost
+
+
+def _transparent_root(lower, diagonal, upper, inside: bool):
+    """The root z of lower + diagonal·z + upper·z² = 0 inside (|z| < 1) or outside the unit
+    circle, per harmonic: W_j = z^j decays ahead (inside) or behind (outside)."""
+    root = np.sqrt(diagonal * diagonal - 4 * upper * lower)
+    first, second = (-diagonal + root) / (2 * upper), (-diagonal - root) / (2 * upper)
+    smaller = np.abs(first) < np.abs(second)
+    return np.where(smaller == inside, first, second)
+
+
+@njit(cache=True)
+def _factor(lower, diagonal, upper):  # pragma: no cover - compiled
+    """LU factors of tridiagonal systems (one per row of the arrays; Thomas, no pivoting: the
+    second-difference term 2D/h² dominates every diagonal)."""
+    ratio = np.empty_like(diagonal)
+    pivot = np.empty_like(diagonal)
+    for n in range(diagonal.shape[0]):
+        pivot[n, 0] = diagonal[n, 0]
+        for i in range(1, diagonal.shape[1]):
+            ratio[n, i - 1] = upper[n, i - 1] / pivot[n, i - 1]
+            pivot[n, i] = diagonal[n, i] - lower[n, i] * ratio[n, i - 1]
+    return ratio, pivot
+
+
+@njit(cache=True)
+def _solve(lower, ratio, pivot, rhs):  # pragma: no cover - compiled
+    """Solve the factored tridiagonal systems for *rhs* (overwritten with the solution)."""
+    count, nodes = rhs.shape
+    for n in range(count):
+        rhs[n, 0] = rhs[n, 0] / pivot[n, 0]
+        for i in range(1, nodes):
+            rhs[n, i] = (rhs[n, i] - lower[n, i] * rhs[n, i - 1]) / pivot[n, i]
+        for i in range(nodes - 2, -1, -1):
+            rhs[n, i] -= ratio[n, i] * rhs[n, i + 1]
+    return rhs
+
+
+class _Track:
+    """The elastic track's harmonic operators on the ξ grid (module docstring)."""
+
+    def __init__(self, case: Cases, xi: np.ndarray, under: np.ndarray, harmonics: int):
+        h = xi[1] - xi[0]
+        ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
+        speed, omega = float(case.speed[0]), float(case.omega[0])
+        effective = ea - mass * speed**2
+        outside = (float(case.foundation_stiffness[0]), float(case.foundation_damping[0]))
+        inside = (float(case.loaded_stiffness[0]), float(case.loaded_damping[0]))
+        self.stiffness = outside[0] + under * (inside[0] - outside[0])
+        damping = outside[1] + under * (inside[1] - outside[1])
+        kappa = float(case.imperfection_wavenumber[0])
+        frequency = np.arange(harmonics)[:, None] * omega
+
+        def stencil(k, c):
+            first = c * speed + 2j * mass * speed * frequency
+            zeroth = k - mass * frequency**2 + 1j * frequency * c
+            return (effective / h**2 - first / (2 * h), -2 * effective / h**2 - zeroth,
+                    effective / h**2 + first / (2 * h))
+
+        lower, diagonal, upper = (np.ascontiguousarray(np.broadcast_to(part, (harmonics,
+                                                                              xi.size)))
+                                  for part in stencil(self.stiffness, damping))
+        diagonal = diagonal.copy()
+        low_out, diag_out, up_out = (part[:, 0] for part in stencil(*outside))
+        ahead = _transparent_root(low_out, diag_out, up_out, inside=True)
+        behind = _transparent_root(low_out, diag_out, up_out, inside=False)
+        diagonal[:, -1] += upper[:, -1] * ahead
+        diagonal[:, 0] += lower[:, 0] / behind
+        # Behind node 0 the slip pattern P_n(ξ₀)·e^{inκ(ξ − ξ₀)} the track keeps drives the
+        # discrete particular solution G ρ^j (ρ = e^{inκh}); the ghost node carries it.
+        rho = np.exp(1j * np.arange(harmonics) * kappa * h)
+        particular = 1.0 / (low_out / rho + diag_out + up_out * rho)
+        self.rear_factor = 1 - low_out * (1 / rho - 1 / behind) * particular
+        self.lower = lower
+        self.ratio, self.pivot = _factor(lower, diagonal, upper)
+
+    def slip_response(self, slip_harmonics: np.ndarray) -> np.ndarray:
+        """W_n of the track's response to the slip's force k·u_p, from its harmonics P_n."""
+        rhs = -self.stiffness * slip_harmonics
+        rhs[:, 0] *= self.rear_factor
+        return _solve(self.lower, self.ratio, self.pivot, rhs)
+
+
+def _samples(harmonics: np.ndarray, shift: np.ndarray, lines: int) -> np.ndarray:
+    """u on (node, line) from its time harmonics W_n (n, node): u = Σ W_n e^{in(ψ − κξ)}."""
+    spectrum = np.zeros((harmonics.shape[1], lines // 2 + 1), dtype=complex)
+    spectrum[:, :harmonics.shape[0]] = (harmonics * shift).T
+    return np.fft.irfft(spectrum * lines, n=lines, axis=1)
+
+
+def _harmonics(samples: np.ndarray, shift: np.ndarray, harmonics: int) -> np.ndarray:
+    """The time harmonics P_n (n, node) of line samples (node, line) (inverse of _samples; the
+    Nyquist harmonic dropped)."""
+    spectrum = np.fft.rfft(samples, axis=1)[:, :harmonics] / samples.shape[1]
+    return spectrum.T * np.conj(shift)
+
+
+def _extremes(harmonics: np.ndarray, lines: int) -> tuple[np.ndarray, np.ndarray]:
+    """max and min over the period at each point of Σ W_n e^{inωt}, on _REFINE·lines phases."""
+    refined = _REFINE * lines
+    spectrum = np.zeros((harmonics.shape[1], refined // 2 + 1), dtype=complex)
+    spectrum[:, :harmonics.shape[0]] = harmonics.T
+    values = np.fft.irfft(spectrum * refined, n=refined, axis=1)
+    return values.max(axis=1), values.min(axis=1)
+
+
+def _interpolate(points: np.ndarray, xi: np.ndarray, harmonics: np.ndarray) -> np.ndarray:
+    """Harmonics (n, node) linearly interpolated to *points* [m]."""
+    return np.array([np.interp(points, xi, part.real) + 1j * np.interp(points, xi, part.imag)
+                     for part in harmonics])
+
+
+def _kinks(case: Cases, load: LoadDistribution) -> np.ndarray:
+    """ξ [m] where u or N has a kink: the train's ends and any axles."""
+    half = float(case.half_length[0])
+    points = [-half, half, *np.asarray(getattr(getattr(load, "base", load), "positions", ()),
+                                       dtype=float)]
+    return np.array(points)
+
+
+def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
+                   resolution: PeriodicResolution = PeriodicResolution(),
+                   tolerance: float = 1e-9, max_iterations: int = 500, initial=None
+                   ) -> PeriodicState:
+    """The periodic steady state of one case on the bilinear track (module docstring).
+
+    Parameters
+    ----------
+    case : Cases
+        One case (v > 0 below v_cr, ω > 0, c > 0 outside the train); its k, k_L are the
+        elastic slopes of *unloaded*, *loaded*.
+    load : LoadDistribution
+        Any closed-form load (over the train, on its axles, in phase or each at its own phase).
+    unloaded, loaded : Bilinear
+        The resistance outside and under the train.
+    tolerance : float
+        The fixed point stops when no slip changes by more than tolerance × max|u|.
+    """
+    half = float(case.half_length[0])
+    kappa = float(case.imperfection_wavenumber[0])
+    if not (float(case.omega[0]) > 0 and float(case.foundation_damping[0]) > 0):
+        raise ValueError("the periodic state needs ω > 0 and damping c > 0 outside the train")
+    problem = periodic_problem(case, resolution)
+    if problem is not None:
+        raise ValueError(problem)
+    h, nodes = resolution.grid(half, 2 * math.pi / kappa)
+    xi = -half - resolution.behind + h * np.arange(nodes)
+    substeps = resolution.substeps
+    marched = xi[0] + h / substeps * np.arange((nodes - 1) * substeps + 1)
+
+    def under_train(points, spacing):  # 1 under the train, 0 outside, ½ on its ends
+        edge = np.abs(np.abs(points) - half) < spacing / 2
+        return np.where(edge, 0.5, (np.abs(points) < half) * 1.0)
+
+    lines, count = resolution.lines, resolution.lines // 2
+    track = _Track(case, xi, under_train(xi, h), count)
+    march_under = under_train(marched, h / substeps)
+    march_stiffness = unloaded.stiffness + march_under * (loaded.stiffness - unloaded.stiffness)
+    plastic = unloaded.plastic_resistance + march_under * (loaded.plastic_resistance
+                                                           - unloaded.plastic_resistance)
+    shift = np.exp(-1j * np.arange(count)[:, None] * kappa * xi[None, :])
+    march_shift = np.exp(-1j * np.arange(count)[:, None] * kappa * marched[None, :])
+    evaluate = segmented_evaluator(case, load)
+    (static, dynamic), (static_slope, dynamic_slope) = evaluate(xi[None, :], (0, 1))
+    linear = np.zeros((count, nodes), dtype=complex)
+    linear[0], linear[1] = static[0], dynamic[0] / 2
+    (march_static, march_dynamic), = evaluate(marched[None, :], (0,))
+    march_linear = np.zeros((count, marched.size), dtype=complex)
+    march_linear[0], march_linear[1] = march_static[0], march_dynamic[0] / 2
+    weight = np.arange(substeps) / substeps
+
+    def on_march_points(harmonics):
+        """u's harmonics where the lines are marched: the closed form's exactly, the slip's
+        response linearly between the nodes."""
+        part = harmonics - linear
+        between = (part[:, :-1, None] * (1 - weight) + part[:, 1:, None] * weight).reshape(
+            count, -1)
+        return march_linear + np.concatenate([between, part[:, -1:]], axis=1)
+
+    def march(harmonics):
+        out = np.empty((marched.size, lines))
+        reach = _march_lines(_samples(on_march_points(harmonics), march_shift, lines),
+                             march_stiffness, plastic, out)
+        return out[::substeps], reach
+
+    def displacement(slip):
+        return linear + track.slip_response(_harmonics(slip, shift, count))
+
+    def mapped(slip):
+        return march(displacement(slip))
+
+    if initial is None:
+        slip = np.zeros((nodes, lines))
+    else:  # one march over the displacement of a coarser solution of the same case
+        start = np.zeros((count, nodes), dtype=complex)
+        start[:initial.harmonics.shape[0]] = _interpolate(xi, initial.xi, initial.harmonics)
+        slip, _ = march(start)
+    mixing = Anderson(slip.size, _ANDERSON_DEPTH)
+    status, taken, residual, best = STATUS_NOT_CONVERGED, 0, math.inf, (math.inf, slip)
+    scale = max(float(np.max(np.abs(static))) + float(np.max(np.abs(dynamic))), 1e-300)
+    for taken in range(1, max_iterations + 1):  # noqa: B007 - the count is reported
+        new, reach = mapped(slip)
+        difference = new - slip
+        residual = float(np.max(np.abs(difference))) / scale
+        if residual <= tolerance:
+            slip, status = new, STATUS_OK
+            break
+        if not residual < _RESTART * best[0]:  # the mixing diverges: start it again from the
+            mixing = Anderson(slip.size, _ANDERSON_DEPTH)  # best iterate, a plain step first
+            slip = best[1]
+            continue
+        if residual < best[0]:
+            best = (residual, new)
+        slip = mixing.step(new.ravel(), difference.ravel()).reshape(nodes, lines)
+    harmonics = displacement(slip)
+    slip_part = harmonics - linear
+    slip_slope = np.gradient(slip_part, h, axis=1, edge_order=2)
+    slope = slip_slope.copy()
+    slope[0] += static_slope[0]
+    slope[1] += dynamic_slope[0] / 2
+    # Either side of each kink: the closed form exactly, the slip's response interpolated.
+    kinks = np.concatenate([_kinks(case, load) - _SIDE, _kinks(case, load) + _SIDE])
+    (k_static, k_dynamic), (k_static_slope, k_dynamic_slope) = evaluate(kinks[None, :], (0, 1))
+    at_kinks = _interpolate(kinks, xi, slip_part)
+    slope_kinks = _interpolate(kinks, xi, slip_slope)
+    at_kinks[0] += k_static[0]
+    at_kinks[1] += k_dynamic[0] / 2
+    slope_kinks[0] += k_static_slope[0]
+    slope_kinks[1] += k_dynamic_slope[0] / 2
+    points = np.concatenate([xi, kinks])
+    high, low = _extremes(np.concatenate([harmonics, at_kinks], axis=1), lines)
+    force_high, force_low = (float(case.axial_stiffness[0]) * part for part in
+                             _extremes(np.concatenate([slope, slope_kinks], axis=1), lines))
+    envelope = np.maximum(high, -low)
+    force = np.maximum(force_high, -force_low)
+    rear_slip = slip[0]
+    rearmost, foremost = reach
+    return PeriodicState(
+        u_total_max=float(envelope.max()), u_dyn_amp_max=float(0.5 * (high - low).max()),
+        xi_at_max=float(points[np.argmax(envelope)]), N_total_max=float(force.max()),
+        N_tension_max=max(float(force_high.max()), 0.0),
+        N_compression_max=max(float(-force_low.min()), 0.0),
+        xi_at_N_max=float(points[np.argmax(force)]),
+        residual_creep=float(rear_slip.mean()),
+        creep_range=float(rear_slip.max() - rear_slip.min()),
+        slip_reach=((float(marched[rearmost]), float(marched[foremost])) if rearmost >= 0
+                    else (math.nan, math.nan)), xi=xi, harmonics=harmonics,
+        iterations=taken, residual=residual, status=status)
+
+
+#: Material lines (phases) per period: harmonics 0 … 7 (the march's samples per period, not
+#: the lines, set the accuracy: at the Fig. 2 peak case 16 and 32 lines agree to 0.1 %).
+LINES = 16
+#: Steps of a material line's march per grid cell: its history is sampled *phases* times per
+#: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
+#: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
+#: 4 steps each are within 0.3 % of 64 with 1).
+SUBSTEPS = 4
+#: The chain of resolutions starts at this many samples per period.
+_FIRST_PHASES = 16
+#: Largest margin ahead of or behind the train the grid may grow to [m].
+MAX_MARGIN = 1600.0
+
+
+def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
+                   phases: int, margin: float = 50.0):
+    """The periodic state of one case at *phases* samples per load period of each material
+    line's history (on phases/:data:`SUBSTEPS` grid points per L_s; :data:`LINES` lines) and
+    at half as many (for the estimate): (reason or None, fine, coarse).
+
+    Solved up a chain of resolutions from 16 samples, each level starting from the one below
+    (one march over its displacement), and on a grid reaching *margin* [m] ahead of and
+    behind the train at first: where a material point slips in the outer half of either
+    margin, that margin doubles (up to :data:`MAX_MARGIN`) and the level is solved again.
+    The reason is why no state was found ('not_converged', 'slip_reach', or a cap's
+    message, checked before anything is allocated), with fine and coarse None.
+    """
+    half = float(case.half_length[0])
+    ahead = behind = margin
+    levels, state = [], None
+    for level in range(int(math.log2(phases // _FIRST_PHASES)) + 1):
+        count = _FIRST_PHASES * 2**level
+        while True:
+            resolution = PeriodicResolution(count // SUBSTEPS, LINES, ahead=ahead,
+                                            behind=behind, substeps=SUBSTEPS)
+            problem = periodic_problem(case, resolution)
+            if problem is not None:
+                return problem, None, None
+            state = periodic_state(case, load, unloaded, loaded, resolution, initial=state)
+            if state.status != STATUS_OK:
+                return "not_converged", None, None
+            rear, front = state.slip_reach
+            grow_behind = rear < -half - behind / 2
+            grow_ahead = front > half + ahead / 2
+            if not (grow_behind or grow_ahead):
+                break
+            if max(ahead, behind) >= MAX_MARGIN:
+                return "slip_reach", None, None
+            behind, ahead = (2 * behind if grow_behind else behind,
+                             2 * ahead if grow_ahead else ahead)
+        levels.append(state)
+    return None, levels[-1], levels[-2]
