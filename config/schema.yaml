@@ -267,16 +267,17 @@ properties:
     type: object
     default: {}
     additionalProperties: false
-    description: "the time-domain passages of the Fig. 2 peak cases on the bilinear track (rule fig2_bilinear)"
+    description: "the Fig. 2 peak cases on the bilinear track: their periodic state and the passages in the time domain approaching it (rule fig2_bilinear)"
     properties:
       travel_m:
         type: array
         minItems: 1
         maxItems: 8
         items: {type: number, exclusiveMinimum: 0, maximum: 5000}
-        default: [200.0, 600.0]
+        default: [200.0, 600.0, 1600.0]
         description: "how far the train runs [m]; the slip builds up with it"
-      dx_m: {type: number, exclusiveMinimum: 0.05, maximum: 5, default: 0.5, description: "grid spacing [m]"}
+      dx_m: {type: number, exclusiveMinimum: 0.05, maximum: 5, default: 1.0, description: "grid spacing of the passages [m]"}
+      phases: {enum: [32, 64, 128, 256, 512], default: 64, description: "the periodic state's samples per load period"}
   irregularity:
     type: object
     default: {}

@@ -124,7 +124,8 @@ def test_rail_force_peaks_at_the_train_ends_as_the_closed_form():
 
 def test_command_line_bilinear_constant_load(capsys):
     """`--foundation bilinear --dtheta 0`: r_max = k·u₀ each side, the library's steady state
-    under SI keys with the residual creep; with the varying load, the time domain."""
+    under SI keys with the residual creep; with the varying load, its periodic state (the
+    default) or the time domain (--nonlinear-method time_domain)."""
     import json
 
     from longtrack.cli import main
@@ -137,15 +138,21 @@ def test_command_line_bilinear_constant_load(capsys):
     assert result["r_max_N_m"] == pytest.approx(20e3)
     assert result["residual_creep_m"] == pytest.approx(state.residual_creep, rel=1e-9)
     assert result["beyond_elastic_limit"] is True and result["status"] == "ok"
-    # A varying load goes to the time domain: elastic at the paper's case (1.8 mm < 2 mm), so
-    # the linear closed form's peak, and no slip left behind.  (The travel must exceed the
-    # train's length + 300 m, as in a study.)
-    assert main(["solve", "--foundation", "bilinear", "--travel", "500", "--json"]) == 0
+    # A varying load: elastic at the paper's case (1.8 mm < 2 mm), so the linear closed form's
+    # peak, and no slip left behind, by the periodic state and by a passage.  (The travel
+    # must exceed the train's length + 300 m, as in a study.)
+    assert main(["solve", "--foundation", "bilinear", "--nonlinear-method", "time_domain",
+                 "--travel", "500", "--json"]) == 0
     timed = json.loads(capsys.readouterr().out)
+    assert main(["solve", "--foundation", "bilinear", "--json"]) == 0
+    periodic = json.loads(capsys.readouterr().out)
     assert main(["solve", "--json"]) == 0
     linear = json.loads(capsys.readouterr().out)
-    assert timed["method"] == "time domain" and timed["residual_creep_m"] == 0.0
+    assert timed["method"] == "time_domain" and timed["residual_creep_m"] == 0.0
     assert timed["u_total_max_m"] == pytest.approx(linear["u_total_max_m"], rel=5e-3)
+    assert periodic["method"] == "periodic" and periodic["phases"] == 64
+    assert periodic["travel_m"] is None and periodic["residual_creep_m"] == 0.0
+    assert periodic["u_total_max_m"] == pytest.approx(linear["u_total_max_m"], rel=1e-6)
     assert main(["solve", "--foundation", "bilinear", "--load", "distributed_phased"]) == 2
     assert ("--load distributed_phased: solver 'nonlinear' takes the load uniform, axles, "
             "axles_phased, not 'distributed_phased'") in capsys.readouterr().err

@@ -225,7 +225,8 @@ def test_statuses_no_input_here_reaches_still_reach_the_command_line(status, mon
 def test_the_command_line_refuses_a_travel_a_study_refuses(capsys):
     """A passage shorter than the train plus the 300 m where the creep is read came back 'ok'
     (and 56 % low) on the command line while a study refused it; the same rule refuses both."""
-    assert main(["solve", "--foundation", "bilinear", "--travel", "100"]) == 2
+    assert main(["solve", "--foundation", "bilinear", "--nonlinear-method", "time_domain",
+                 "--travel", "100"]) == 2
     error = capsys.readouterr().err
     assert ("--travel 100 m must be more than the train's length + 300 m = 485 m"
             in error) and len(error.splitlines()) == 1

@@ -24,7 +24,11 @@ hold its change over the travel's second half (``travel_change``, #18), and the 
 1000 m where it ran 500 (its creep had not settled) with a third grid for its grid estimate,
 extracted again; the RMS table gained its rows under the wheel–track law and the columns
 load_law, axle_force_rms and axle_force_error_estimate, and the studies the columns load_law and
-contact_loss, its paper-law rows bit for bit the old ones (#19).  The numbers
+contact_loss, its paper-law rows bit for bit the old ones (#19).  The bilinear study's rows were
+extracted again when its varying load moved from the passage to the periodic state in the moving
+frame (#20: new numbers on purpose, and the column fixed_point_residual); the Fig. 2 passages
+gained the periodic state's columns (the passages' own values bit for bit), and the linear twin
+only new case ids (the nonlinear method and its phases are in them).  The numbers
 themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.

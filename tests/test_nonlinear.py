@@ -29,7 +29,7 @@ from longtrack.studies.settings import study_settings
 
 SCHEMA = ROOT / "config" / "schema.yaml"
 TRACK = lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0)
-FAST = SolverOptions(travel=500.0, grid_spacing=1.0)
+FAST = SolverOptions(travel=500.0, grid_spacing=1.0, nonlinear_method="time_domain")
 
 
 def paper_case(speed_kmh=60.0, length=0.75, **changes) -> Cases:
@@ -114,7 +114,7 @@ def test_the_rail_force_estimate_bounds_its_error_where_two_grids_agree_by_chanc
     beyond its own bound); the third grid (0.75 m) exposes it: the estimate bounds the error,
     and under that bound the row is not 'ok'."""
     case = paper_case(60.0, 0.75, elastic_limit=1.0)
-    options = SolverOptions(travel=500.0, grid_spacing=0.5)
+    options = SolverOptions(travel=500.0, grid_spacing=0.5, nonlinear_method="time_domain")
     out = summarise_cases(case, "nonlinear", options=options)
     closed = summarise_closed(case, UniformLoad())
     error = abs(out["N_total_max"][0] / closed["N_total_max"][0] - 1)
@@ -223,7 +223,8 @@ def bilinear_config(**study) -> dict:
     config["studies"] = {"slip": {
         "speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033], "Ls_m": [0.75, 1.08],
         "mass": ["rails_and_sleepers"], "solver": "nonlinear", "foundation": "bilinear",
-        "time_domain": {"travel_m": 500.0, "dx_m": 1.0}, **study}}
+        "time_domain": {"travel_m": 500.0, "dx_m": 1.0}, "nonlinear": {"method": "time_domain"},
+        **study}}
     config["report"] = {}
     config.pop("irregularity", None)
     return prepare_config(config, SCHEMA)
@@ -244,14 +245,15 @@ def test_a_bilinear_study_has_its_columns_units_and_numbers_whatever_the_chunks(
                                       [part[column].iloc[0] for part in parts], column)
     assert whole["k_loaded"].iloc[0] == 9e6
     direct = summarise_cases(paper_case(60.0, 0.75, loaded_stiffness=9e6), "nonlinear",
-                             options=SolverOptions(travel=500.0, grid_spacing=1.0))
+                             options=FAST)
     assert whole["grid_change"].iloc[0] == direct["grid_change"][0]
     assert whole["travel_change"].iloc[0] == direct["travel_change"][0]
 
 
 def test_the_case_id_holds_the_nonlinear_solvers_options():
     """A case's id changes with every option that changes its numbers (travel, grid spacing,
-    error bound), not with how the study is cut into chunks."""
+    error bound, the method and the periodic state's phases), not with how the study is cut
+    into chunks."""
     from longtrack.studies.grid import study_cases
 
     def ids(**study):
@@ -261,10 +263,11 @@ def test_the_case_id_holds_the_nonlinear_solvers_options():
     assert len(set(base)) == 2
     changed = [ids(time_domain={"travel_m": 600.0, "dx_m": 1.0}),
                ids(time_domain={"travel_m": 500.0, "dx_m": 0.5}),
-               ids(error_bound=0.01)]
+               ids(error_bound=0.01), ids(nonlinear={"method": "periodic"}),
+               ids(nonlinear={"method": "periodic", "phases": 128})]
     for other in changed:
         assert not set(other) & set(base)
-    assert len({other for other in changed}) == 3
+    assert len({other for other in changed}) == 5
     assert ids(chunk_size=1) == base
 
 
@@ -296,7 +299,7 @@ def test_a_passage_is_bounded_in_memory_before_it_allocates():
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert peak < 1e6  # bytes
-    options = lt.SolverOptions(travel=700.0, grid_spacing=1e-5)
+    options = lt.SolverOptions(travel=700.0, grid_spacing=1e-5, nonlinear_method="time_domain")
     assert list(summarise_cases(case, "nonlinear", options=options)["status"]) == ["unresolved"]
 
 
@@ -307,7 +310,7 @@ def test_a_load_period_the_passage_cannot_hold_is_not_ok():
     elastic = dataclasses.replace(lt.PAPER_IMPERFECTION, length=500.0)
     case = Cases.from_model(TRACK, lt.PAPER_TRAIN, 60 / 3.6, elastic)
     case = dataclasses.replace(case, elastic_limit=np.ones(1))  # the elastic limit: 1 m
-    options = SolverOptions(travel=600.0, grid_spacing=1.0)
+    options = SolverOptions(travel=600.0, grid_spacing=1.0, nonlinear_method="time_domain")
     out = summarise_cases(case, "nonlinear", options=options)
     assert list(out["status"]) == ["not_periodic"] and np.isnan(out["u_total_max"][0])
     shorter = Cases.from_model(TRACK, lt.PAPER_TRAIN, 60 / 3.6,

@@ -70,8 +70,9 @@ rule cancellation:
         "../../scripts/cancellation.py"
 
 
-# The Fig. 2 peak cases (lightest damping, each mass variant) on the bilinear track, in the
-# time domain, after each travel of config fig2_bilinear.travel_m.
+# The Fig. 2 peak cases (lightest damping, each mass variant) on the bilinear track: the
+# periodic state, and the passage in the time domain after each travel of
+# config fig2_bilinear.travel_m.
 rule fig2_bilinear:
     input:
         summary=lambda wildcards: PATHS["summary"].format(study=ROLES["fig2"]),
@@ -82,6 +83,7 @@ rule fig2_bilinear:
         config=lambda wildcards: study_params(config, ROLES["fig2"]),
         travel_m=config["fig2_bilinear"]["travel_m"],
         dx_m=config["fig2_bilinear"]["dx_m"],
+        phases=config["fig2_bilinear"]["phases"],
     conda:
         "../envs/longtrack.yaml"
     log:

@@ -19,6 +19,7 @@ from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.core.registry import Registry
 from longtrack.loads.axles import EMU250_LAYOUT
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
+from longtrack.report.bilinear_plots import figure_passage_approach
 from longtrack.report.plots import (
     discretisation_text,
     figure_cancellation,
@@ -208,6 +209,17 @@ def _draw_rms(tables, params, law):
     return figure_rms(table, law), caption
 
 
+def _draw_passage_approach(tables, params):
+    table = tables["passages"]
+    caption = ("The Fig. 2 peak cases (lightest damping) on the bilinear track, r_max = k·u₀: "
+               "max|u| of the passage of the train in the time domain after each travel "
+               f"({', '.join(f'{value:g}' for value in sorted(table['travel'].unique()))} m, "
+               f"from rest, grid {params['dx_m']:g} m) approaching the periodic state in the "
+               "moving frame (solid line; dashed: ± its error estimate); dotted: the linear "
+               "track's peak.")
+    return figure_passage_approach(table), caption
+
+
 def _law_params(config: Mapping) -> dict:
     imperfection = config["imperfection"]
     axles = config["vehicle"].get("axles") or train_axles(
@@ -285,6 +297,9 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
                                               "wheel_track": FigureInput("fig2_wheel_track")}),
     "significance_map": FigureSpec(_draw_significance_map,
                                    {"summary": FigureInput("map_wheel_track")}, _law_params),
+    "passage_approach": FigureSpec(
+        _draw_passage_approach, {"passages": FigureInput("fig2", "fig2_bilinear")},
+        lambda config: dict(config["fig2_bilinear"])),
     "rms": FigureSpec(partial(_draw_rms, law="contact_spring"),
                       {"rms": FigureInput("rms", "kind")}),
     "rms_wheel_track": FigureSpec(partial(_draw_rms, law="wheel_track"),

@@ -137,12 +137,19 @@ def code_load_cases_bilinear(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def fig2_bilinear_table(table: pd.DataFrame) -> pd.DataFrame:
-    """The Fig. 2 peak cases on the bilinear track for the report, in mm and kN (the creep '—'
-    until the train has passed the whole record window)."""
+    """The Fig. 2 peak cases on the bilinear track for the report, in mm and kN: each passage
+    (the creep '—' until the train has passed the whole record window), then the periodic
+    state it approaches (travel '∞')."""
+    periodic = table.drop_duplicates("mass_variant").assign(
+        travel=np.inf, u_total_max=lambda frame: frame["u_total_max_periodic"],
+        N_total_max=lambda frame: frame["N_total_max_periodic"],
+        residual_creep=lambda frame: frame["residual_creep_periodic"])
+    table = pd.concat([table, periodic]).sort_values(["mass_variant", "travel"], kind="stable")
     return pd.DataFrame({
         "mass variant": table["mass_variant"], "c [N·s/m²]": table["c"].map("{:.0f}".format),
         "L_s [m]": table["Ls"], "r_max [kN/m]": table["r_max"] / 1e3,
-        "travel [m]": table["travel"],
+        "travel [m]": table["travel"].map(lambda value: "∞ (periodic state)"
+                                          if np.isinf(value) else f"{value:g}"),
         "linear: max|u| [mm]": table["u_total_max_linear"] * 1e3,
         "bilinear: max|u| [mm]": table["u_total_max"] * 1e3,
         "bilinear: max|N| [kN]": table["N_total_max"] / 1e3,

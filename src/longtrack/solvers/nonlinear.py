@@ -42,6 +42,7 @@ from longtrack.core.solution import SUMMARY_FIELDS
 from longtrack.core.statuses import (
     STATUS_AT_REST,
     STATUS_ERROR_ABOVE_BOUND,
+    STATUS_NO_DECAY,
     STATUS_NO_PERIODIC_STATE,
     STATUS_NOT_CONVERGED,
     STATUS_NOT_PERIODIC,
@@ -193,13 +194,17 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     static = [_steady_summary(state) for state in states]
     step = states[0].xi[1] - states[0].xi[0]
     residual = max(state.residual for state in states)
+    sampled = None
     varying = bool(varies(case)[0])
+    passage = varying and options.nonlinear_method == "time_domain"
     if not varying:
         fine, coarse, period_change, travel_change, reflection = (static[0], static[1], 0.0,
                                                                   0.0, 0.0)
         middle = fine  # the steady state converges smoothly: two grids tell
         creep_error = 0.0  # the steady state's creep is that of its own grid
     elif options.nonlinear_method == "periodic":
+        if not float(case.foundation_damping[0]) > 0:  # no decaying waves for its ends
+            return STATUS_NO_DECAY, {}
         unloaded, loaded = _resistances(case)
         reason, periodic, rough = solve_periodic(case, load, unloaded, loaded, options.phases)
         if reason is not None:
@@ -213,6 +218,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
         creep_error = _change(fine["residual_creep"], fine["residual_creep"],
                               coarse["residual_creep"])
         dx = float(periodic.xi[1] - periodic.xi[0])
+        sampled = (periodic.sampling, periodic.force_sampling)
     elif options.nonlinear_method == "time_domain":
         # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
         # the passage's second half, or it cannot show the passage settled.
@@ -243,9 +249,13 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:
         grid_u = max(grid_u, _sampling(case, fine, step, dx if varying else step))
+    if sampled is not None:  # the periodic state's maxima between its nodes and phases
+        grid_u = max(grid_u, sampled[0])
     grid_force = max(_change(fine[name], middle[name], coarse[name])
                      for name in ("N_static_max", "N_total_max", "N_tension_max",
                                   "N_compression_max"))
+    if sampled is not None:
+        grid_force = max(grid_force, sampled[1])
     unsettled = max(period_change, travel_change)
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
               "travel_change": travel_change, "reflection_estimate": reflection,
@@ -255,8 +265,8 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     if not (values["error_estimate"] <= options.error_bound
             and values["force_error_estimate"] <= options.error_bound
             and creep_error <= options.error_bound):
-        status = (STATUS_NOT_PERIODIC if max(unsettled, creep_error) > options.error_bound
-                  else STATUS_ERROR_ABOVE_BOUND)
+        status = (STATUS_NOT_PERIODIC if passage and max(unsettled, creep_error)
+                  > options.error_bound else STATUS_ERROR_ABOVE_BOUND)
         return status, {name: values[name] for name in NONLINEAR_ESTIMATES
                         if name != "residual_creep"}
     return STATUS_OK, values
@@ -297,7 +307,8 @@ class NonlinearSolver(Solver):
                    "(varying load)")
     options = ("nonlinear_method", "phases", "travel", "grid_spacing", "error_bound")
     statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_NOT_CONVERGED,
-                STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_PERIODIC, STATUS_NO_PERIODIC_STATE)
+                STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_PERIODIC, STATUS_NO_PERIODIC_STATE,
+                STATUS_NO_DECAY)
     foundations = ("bilinear",)
     loads = LOADS_IN_TIME
     estimates = NONLINEAR_ESTIMATES

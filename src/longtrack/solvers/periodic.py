@@ -35,13 +35,22 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from longtrack.core.cases import Cases
-from longtrack.core.resistance import Bilinear, return_mapping
+from longtrack.core.resistance import Bilinear
 from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.anderson import Anderson
+from longtrack.solvers.periodic_track import (
+    REFINE,
+    Track,
+    extremes,
+    harmonics_of,
+    interpolate,
+    march_lines,
+    peak_sampling,
+    samples,
+)
 from longtrack.solvers.segmented import segmented_evaluator
 
 __all__ = ["PeriodicResolution", "PeriodicState", "periodic_state", "periodic_problem",
@@ -53,8 +62,6 @@ MAX_PERIODIC_BYTES = 2**31
 _ANDERSON_DEPTH = 8
 #: Growth of the fixed point's residual over its best at which the mixing starts again.
 _RESTART = 100.0
-#: Phases per line phase on which the maxima over the period are taken.
-_REFINE = 8
 #: How far either side of a kink (train end, axle) its one-sided values are read [m].
 _SIDE = 1e-7
 
@@ -108,7 +115,7 @@ class PeriodicResolution:
         """Bytes a solve on *nodes* grid points takes at most (fields, history, harmonics)."""
         harmonics = self.lines // 2
         fields = nodes * self.lines * (2 * _ANDERSON_DEPTH + 8 + 3 * self.substeps)
-        return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * _REFINE * self.lines
+        return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * REFINE * self.lines
 
 
 def periodic_problem(case: Cases, resolution: PeriodicResolution) -> str | None:
@@ -145,6 +152,9 @@ class PeriodicState:
     slip_reach : tuple of float
         ξ [m] of the rearmost and foremost grid point where a material point slipped (NaN,
         NaN if none did).
+    sampling, force_sampling : float
+        How far max|u|, max|N| sampled on the grid and phases can lie below the true maxima,
+        relative (:func:`~longtrack.solvers.periodic_track.peak_sampling`).
     xi : ndarray
         The grid [m].
     harmonics : ndarray (harmonic, node)
@@ -166,145 +176,13 @@ class PeriodicState:
     residual_creep: float
     creep_range: float
     slip_reach: tuple[float, float]
+    sampling: float
+    force_sampling: float
     xi: np.ndarray
     harmonics: np.ndarray
     iterations: int
     residual: float
     status: str
-
-
-#: The bilinear law compiled for the march.
-_return_mapping = njit(cache=True)(return_mapping)
-
-
-@njit(cache=True)
-def _march_lines(displacement, stiffness, plastic, slip):  # pragma: no cover - compiled
-    """u_p on every (node, line) from u there, each line marched from the last node (ahead,
-    no slip) to the first; returns the lowest and highest node where a line slipped (−1, −1
-    if none)."""
-    nodes, lines = displacement.shape
-    carried = np.zeros(lines)
-    rearmost, foremost = -1, -1
-    for i in range(nodes - 1, -1, -1):
-        for q in range(lines):
-            _, new = _return_mapping(displacement[i, q], carried[q], stiffness[i], plastic[i])
-            if new != carried[q]:
-                rearmost = i
-                if foremost < 0:
-                    foremost = i
-            carried[q] = new
-            slip[i, q] = new
-    return rearmost, foremost
-
-
-def _transparent_root(lower, diagonal, upper, inside: bool):
-    """The root z of lower + diagonal·z + upper·z² = 0 inside (|z| < 1) or outside the unit
-    circle, per harmonic: W_j = z^j decays ahead (inside) or behind (outside)."""
-    root = np.sqrt(diagonal * diagonal - 4 * upper * lower)
-    first, second = (-diagonal + root) / (2 * upper), (-diagonal - root) / (2 * upper)
-    smaller = np.abs(first) < np.abs(second)
-    return np.where(smaller == inside, first, second)
-
-
-@njit(cache=True)
-def _factor(lower, diagonal, upper):  # pragma: no cover - compiled
-    """LU factors of tridiagonal systems (one per row of the arrays; Thomas, no pivoting: the
-    second-difference term 2D/h² dominates every diagonal)."""
-    ratio = np.empty_like(diagonal)
-    pivot = np.empty_like(diagonal)
-    for n in range(diagonal.shape[0]):
-        pivot[n, 0] = diagonal[n, 0]
-        for i in range(1, diagonal.shape[1]):
-            ratio[n, i - 1] = upper[n, i - 1] / pivot[n, i - 1]
-            pivot[n, i] = diagonal[n, i] - lower[n, i] * ratio[n, i - 1]
-    return ratio, pivot
-
-
-@njit(cache=True)
-def _solve(lower, ratio, pivot, rhs):  # pragma: no cover - compiled
-    """Solve the factored tridiagonal systems for *rhs* (overwritten with the solution)."""
-    count, nodes = rhs.shape
-    for n in range(count):
-        rhs[n, 0] = rhs[n, 0] / pivot[n, 0]
-        for i in range(1, nodes):
-            rhs[n, i] = (rhs[n, i] - lower[n, i] * rhs[n, i - 1]) / pivot[n, i]
-        for i in range(nodes - 2, -1, -1):
-            rhs[n, i] -= ratio[n, i] * rhs[n, i + 1]
-    return rhs
-
-
-class _Track:
-    """The elastic track's harmonic operators on the ξ grid (module docstring)."""
-
-    def __init__(self, case: Cases, xi: np.ndarray, under: np.ndarray, harmonics: int):
-        h = xi[1] - xi[0]
-        ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
-        speed, omega = float(case.speed[0]), float(case.omega[0])
-        effective = ea - mass * speed**2
-        outside = (float(case.foundation_stiffness[0]), float(case.foundation_damping[0]))
-        inside = (float(case.loaded_stiffness[0]), float(case.loaded_damping[0]))
-        self.stiffness = outside[0] + under * (inside[0] - outside[0])
-        damping = outside[1] + under * (inside[1] - outside[1])
-        kappa = float(case.imperfection_wavenumber[0])
-        frequency = np.arange(harmonics)[:, None] * omega
-
-        def stencil(k, c):
-            first = c * speed + 2j * mass * speed * frequency
-            zeroth = k - mass * frequency**2 + 1j * frequency * c
-            return (effective / h**2 - first / (2 * h), -2 * effective / h**2 - zeroth,
-                    effective / h**2 + first / (2 * h))
-
-        lower, diagonal, upper = (np.ascontiguousarray(np.broadcast_to(part, (harmonics,
-                                                                              xi.size)))
-                                  for part in stencil(self.stiffness, damping))
-        diagonal = diagonal.copy()
-        low_out, diag_out, up_out = (part[:, 0] for part in stencil(*outside))
-        ahead = _transparent_root(low_out, diag_out, up_out, inside=True)
-        behind = _transparent_root(low_out, diag_out, up_out, inside=False)
-        diagonal[:, -1] += upper[:, -1] * ahead
-        diagonal[:, 0] += lower[:, 0] / behind
-        # Behind node 0 the slip pattern P_n(ξ₀)·e^{inκ(ξ − ξ₀)} the track keeps drives the
-        # discrete particular solution G ρ^j (ρ = e^{inκh}); the ghost node carries it.
-        rho = np.exp(1j * np.arange(harmonics) * kappa * h)
-        particular = 1.0 / (low_out / rho + diag_out + up_out * rho)
-        self.rear_factor = 1 - low_out * (1 / rho - 1 / behind) * particular
-        self.lower = lower
-        self.ratio, self.pivot = _factor(lower, diagonal, upper)
-
-    def slip_response(self, slip_harmonics: np.ndarray) -> np.ndarray:
-        """W_n of the track's response to the slip's force k·u_p, from its harmonics P_n."""
-        rhs = -self.stiffness * slip_harmonics
-        rhs[:, 0] *= self.rear_factor
-        return _solve(self.lower, self.ratio, self.pivot, rhs)
-
-
-def _samples(harmonics: np.ndarray, shift: np.ndarray, lines: int) -> np.ndarray:
-    """u on (node, line) from its time harmonics W_n (n, node): u = Σ W_n e^{in(ψ − κξ)}."""
-    spectrum = np.zeros((harmonics.shape[1], lines // 2 + 1), dtype=complex)
-    spectrum[:, :harmonics.shape[0]] = (harmonics * shift).T
-    return np.fft.irfft(spectrum * lines, n=lines, axis=1)
-
-
-def _harmonics(samples: np.ndarray, shift: np.ndarray, harmonics: int) -> np.ndarray:
-    """The time harmonics P_n (n, node) of line samples (node, line) (inverse of _samples; the
-    Nyquist harmonic dropped)."""
-    spectrum = np.fft.rfft(samples, axis=1)[:, :harmonics] / samples.shape[1]
-    return spectrum.T * np.conj(shift)
-
-
-def _extremes(harmonics: np.ndarray, lines: int) -> tuple[np.ndarray, np.ndarray]:
-    """max and min over the period at each point of Σ W_n e^{inωt}, on _REFINE·lines phases."""
-    refined = _REFINE * lines
-    spectrum = np.zeros((harmonics.shape[1], refined // 2 + 1), dtype=complex)
-    spectrum[:, :harmonics.shape[0]] = harmonics.T
-    values = np.fft.irfft(spectrum * refined, n=refined, axis=1)
-    return values.max(axis=1), values.min(axis=1)
-
-
-def _interpolate(points: np.ndarray, xi: np.ndarray, harmonics: np.ndarray) -> np.ndarray:
-    """Harmonics (n, node) linearly interpolated to *points* [m]."""
-    return np.array([np.interp(points, xi, part.real) + 1j * np.interp(points, xi, part.imag)
-                     for part in harmonics])
 
 
 def _kinks(case: Cases, load: LoadDistribution) -> np.ndarray:
@@ -350,7 +228,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         return np.where(edge, 0.5, (np.abs(points) < half) * 1.0)
 
     lines, count = resolution.lines, resolution.lines // 2
-    track = _Track(case, xi, under_train(xi, h), count)
+    track = Track(case, xi, under_train(xi, h), count)
     march_under = under_train(marched, h / substeps)
     march_stiffness = unloaded.stiffness + march_under * (loaded.stiffness - unloaded.stiffness)
     plastic = unloaded.plastic_resistance + march_under * (loaded.plastic_resistance
@@ -376,12 +254,12 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
 
     def march(harmonics):
         out = np.empty((marched.size, lines))
-        reach = _march_lines(_samples(on_march_points(harmonics), march_shift, lines),
+        reach = march_lines(samples(on_march_points(harmonics), march_shift, lines),
                              march_stiffness, plastic, out)
         return out[::substeps], reach
 
     def displacement(slip):
-        return linear + track.slip_response(_harmonics(slip, shift, count))
+        return linear + track.slip_response(harmonics_of(slip, shift, count))
 
     def mapped(slip):
         return march(displacement(slip))
@@ -390,7 +268,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         slip = np.zeros((nodes, lines))
     else:  # one march over the displacement of a coarser solution of the same case
         start = np.zeros((count, nodes), dtype=complex)
-        start[:initial.harmonics.shape[0]] = _interpolate(xi, initial.xi, initial.harmonics)
+        start[:initial.harmonics.shape[0]] = interpolate(xi, initial.xi, initial.harmonics)
         slip, _ = march(start)
     mixing = Anderson(slip.size, _ANDERSON_DEPTH)
     status, taken, residual, best = STATUS_NOT_CONVERGED, 0, math.inf, (math.inf, slip)
@@ -418,16 +296,19 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     # Either side of each kink: the closed form exactly, the slip's response interpolated.
     kinks = np.concatenate([_kinks(case, load) - _SIDE, _kinks(case, load) + _SIDE])
     (k_static, k_dynamic), (k_static_slope, k_dynamic_slope) = evaluate(kinks[None, :], (0, 1))
-    at_kinks = _interpolate(kinks, xi, slip_part)
-    slope_kinks = _interpolate(kinks, xi, slip_slope)
+    at_kinks = interpolate(kinks, xi, slip_part)
+    slope_kinks = interpolate(kinks, xi, slip_slope)
     at_kinks[0] += k_static[0]
     at_kinks[1] += k_dynamic[0] / 2
     slope_kinks[0] += k_static_slope[0]
     slope_kinks[1] += k_dynamic_slope[0] / 2
     points = np.concatenate([xi, kinks])
-    high, low = _extremes(np.concatenate([harmonics, at_kinks], axis=1), lines)
-    force_high, force_low = (float(case.axial_stiffness[0]) * part for part in
-                             _extremes(np.concatenate([slope, slope_kinks], axis=1), lines))
+    (high, high_error), (low, low_error) = extremes(
+        np.concatenate([harmonics, at_kinks], axis=1), lines)
+    ea = float(case.axial_stiffness[0])
+    (force_high, force_high_error), (force_low, force_low_error) = (
+        (ea * value, ea * error) for value, error in
+        extremes(np.concatenate([slope, slope_kinks], axis=1), lines))
     envelope = np.maximum(high, -low)
     force = np.maximum(force_high, -force_low)
     rear_slip = slip[0]
@@ -442,6 +323,9 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         creep_range=float(rear_slip.max() - rear_slip.min()),
         slip_reach=((float(marched[rearmost]), float(marched[foremost])) if rearmost >= 0
                     else (math.nan, math.nan)), xi=xi, harmonics=harmonics,
+        sampling=peak_sampling(envelope, np.where(high >= -low, high_error, low_error), nodes),
+        force_sampling=peak_sampling(force, np.where(force_high >= -force_low, force_high_error,
+                                                 force_low_error), nodes),
         iterations=taken, residual=residual, status=status)
 
 

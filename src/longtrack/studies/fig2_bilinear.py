@@ -1,24 +1,35 @@
-"""The Fig. 2 peak cases on the bilinear track in the time domain: a table for the report."""
+"""The Fig. 2 peak cases on the bilinear track: their periodic state, and the passage of the
+train in the time domain approaching it, for the report."""
 
 from __future__ import annotations
 
+import dataclasses
+
+import numpy as np
 import pandas as pd
 
+from longtrack.api import summarise_cases
 from longtrack.core.resistance import Bilinear
+from longtrack.solvers.base import SolverOptions
 from longtrack.solvers.timedomain import integrate_passage
 from longtrack.studies.grid import cases_from_frame
 
 __all__ = ["fig2_on_bilinear"]
 
 
-def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5):
+def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
+                     phases: int = SolverOptions.phases):
     """The Fig. 2 peak case of the lightest damping, per mass variant of *summary* (a Fig. 2
-    study table), run on the bilinear track (r_max = k·u₀, the study's k) over each of *travels*
-    [m]: the peak max|u| with plasticity against the linear closed form's, and the creep.
+    study table), on the bilinear track (r_max = k·u₀, the study's k): its periodic state
+    (*phases* samples per period) and the passage of the train over each of *travels* [m]
+    (grid *dx* [m]): the peak max|u| with plasticity against the linear closed form's, and the
+    creep.
 
     Returns a DataFrame: mass_variant, m [kg/m], c, Ls [m], travel [m], r_max [N/m],
     elastic_limit [m], u_total_max_linear, u_total_max [m], N_total_max [N], residual_creep
-    [m], steps."""
+    [m], steps (of the passage), and the periodic state's u_total_max_periodic [m],
+    N_total_max_periodic [N], residual_creep_periodic [m], periodic_error_estimate (the
+    largest of its estimates) and periodic_status."""
 
     ok = summary[summary["status"] == "ok"]
     light = ok[ok["c"] == ok["c"].min()]
@@ -26,8 +37,17 @@ def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5):
     for variant, group in light.groupby("mass_variant", sort=False):
         peak = group.loc[[group["u_total_max"].idxmax()]]
         case = cases_from_frame(peak)
+        case = dataclasses.replace(case, elastic_limit=np.full(1, elastic_limit))
         resistance = Bilinear(float(case.foundation_stiffness[0]) * elastic_limit,
                               elastic_limit)
+        state = summarise_cases(case, "nonlinear", options=SolverOptions(phases=phases))
+        periodic = {"u_total_max_periodic": float(state["u_total_max"][0]),
+                    "N_total_max_periodic": float(state["N_total_max"][0]),
+                    "residual_creep_periodic": float(state["residual_creep"][0]),
+                    "periodic_error_estimate": float(max(
+                        state[name][0] for name in ("error_estimate", "force_error_estimate",
+                                                    "creep_error_estimate"))),
+                    "periodic_status": str(state["status"][0])}
         for travel in travels:
             result = integrate_passage(case, travel=float(travel), unloaded=resistance, dx=dx)
             rows.append({"mass_variant": variant, "m": float(peak["m"].iloc[0]),
@@ -37,6 +57,7 @@ def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5):
                          "u_total_max_linear": float(peak["u_total_max"].iloc[0]),
                          "u_total_max": result.u_total_max,
                          "N_total_max": result.N_total_max,
-                         "residual_creep": result.residual_creep, "steps": result.steps})
+                         "residual_creep": result.residual_creep, "steps": result.steps,
+                         **periodic})
     return pd.DataFrame(rows)
 

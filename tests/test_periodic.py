@@ -1,0 +1,234 @@
+"""The bilinear track's periodic state in the moving frame (longtrack.solvers.periodic): the
+elastic limit against the closed form, the constant load against the moving-frame steady state,
+slipping cases against the time-domain passage, the estimates against the true error, the
+transparent ends, the statuses and the caps."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+from accuracy import stated
+
+import longtrack as lt
+import longtrack.solvers.periodic as periodic
+from longtrack.api import summarise_cases
+from longtrack.core.cases import Cases
+from longtrack.core.resistance import Bilinear
+from longtrack.loads.models import LOADS
+from longtrack.solvers.anderson import Anderson
+from longtrack.solvers.base import SolverOptions
+from longtrack.solvers.bilinear import bilinear_steady_state
+from longtrack.solvers.closed import summarise_closed
+from longtrack.solvers.periodic_track import Track
+from longtrack.solvers.timedomain import integrate_passage
+
+#: Each maximum of a row and the estimate that covers it.
+ESTIMATED = (("u_total_max", "error_estimate"), ("u_dyn_amp_max", "error_estimate"),
+             ("N_total_max", "force_error_estimate"), ("N_tension_max", "force_error_estimate"),
+             ("N_compression_max", "force_error_estimate"),
+             ("residual_creep", "creep_error_estimate"))
+
+
+def ballast_case(length=0.48, damping=9033.0, stiffness=1e7, loaded=3e7, elastic_limit=0.002,
+                 mass=653.3, **changes) -> Cases:
+    """The bilinear study's track (UIC 774-3 ballast, 20/60 kN/m over 2 mm) at 60 km/h."""
+    track = lt.Track(2.1e11, 0.015374, mass, stiffness, damping)
+    case = Cases.from_model(track, lt.PAPER_TRAIN, 60 / 3.6,
+                            lt.Imperfection(length, 10e-6, 1.2e9, 0.2))
+    ones = np.ones(1)
+    return dataclasses.replace(case, loaded_stiffness=loaded * ones,
+                               elastic_limit=elastic_limit * ones, **changes)
+
+
+def fig2_peak_case() -> Cases:
+    """The paper's Fig. 2 peak (c = 9033 N·s/m², rails and sleepers, L_s = 1.08 m) on the bilinear
+    track of its own k: r_max = 12 kN/m over 2 mm (the report's Fig. 2 on the bilinear track)."""
+    return ballast_case(length=1.08, stiffness=6e6, loaded=6e6)
+
+
+def resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
+    limit = float(case.elastic_limit[0])
+    return (Bilinear(float(case.foundation_stiffness[0]) * limit, limit),
+            Bilinear(float(case.loaded_stiffness[0]) * limit, limit))
+
+
+def row(case, model="uniform", **options) -> dict:
+    out = summarise_cases(case, "nonlinear", load=LOADS[model].build(185.0, None),
+                          options=SolverOptions(**options))
+    return {name: values[0] for name, values in out.items()}
+
+
+@pytest.mark.parametrize("model", ["uniform", "axles", "axles_phased"])
+@pytest.mark.parametrize(("length", "loaded"), [(0.48, 3e7), (5.0, 1e7)])
+def test_elastic_limit_is_the_closed_form_within_its_estimates(model, length, loaded):
+    """u₀ = 1 m: nothing slips, so the periodic state is the linear closed form of the
+    loaded/unloaded track (an independent method: exponentials matched at the train's ends,
+    point-load Green's functions for the axles).  Every maximum within the row's own estimate
+    and max|u| within 1e-4, max|N| within 1e-3 (measured: ≤ 2.4e-8, ≤ 1.1e-8; the maxima over
+    a period are parabola vertices on 256 phases, at every node and either side of every
+    kink)."""
+    case = ballast_case(length, loaded=loaded, elastic_limit=1.0)
+    out = row(case, model)
+    closed = summarise_closed(case, LOADS[model].build(185.0, None))
+    assert out["status"] == "ok"
+    for name, estimate in ESTIMATED[:-1]:
+        error = abs(out[name] / closed[name][0] - 1)
+        assert error <= out[estimate], (name, error, out[estimate])
+    assert out["u_total_max"] == pytest.approx(closed["u_total_max"][0], rel=stated(1e-4))
+    assert out["N_total_max"] == pytest.approx(closed["N_total_max"][0], rel=stated(1e-3))
+    assert out["residual_creep"] == 0.0
+
+
+@pytest.mark.parametrize("model", ["uniform", "axles"])
+def test_constant_load_is_the_moving_frame_steady_state_creep_included(model):
+    """Δθ = 0: every material line carries the same slip, and the periodic state is the
+    constant load's steady state of longtrack.solvers.bilinear (one fixed point on a 1-D grid,
+    differences for the whole response, where the periodic state has the closed form for the
+    load's part).  A braking load of 20 kN/m on the Fig. 2 track slipping at 12 kN/m: the rail
+    creeps 54 mm.  max|u|, max|N| and the creep within 1e-4 of the steady state on a 6.25 cm
+    grid (measured: 1e-6, 2.6e-6, 1e-6; the steady state's own change from 12.5 to 6.25 cm:
+    2e-4 under the axles)."""
+    case = ballast_case(4.0, stiffness=6e6, loaded=6e6, theta0=np.array([20e3]),
+                        dtheta=np.zeros(1))
+    unloaded, loaded = resistances(case)
+    load = LOADS[model].build(185.0, None)
+    reason, state, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64)
+    steady = bilinear_steady_state(
+        axial_stiffness=float(case.axial_stiffness[0]), mass=653.3, speed=60 / 3.6,
+        damping=9033.0, half_length=92.5, load=20e3, unloaded=unloaded, loaded=loaded,
+        step=0.0625, axles=None if model == "uniform" else tuple(load.positions))
+    assert reason is None and steady.status == "ok"
+    assert steady.residual_creep > 0.05  # it slips
+    assert state.u_dyn_amp_max == 0.0
+    assert state.u_total_max == pytest.approx(np.abs(steady.displacement).max(), rel=1e-4)
+    assert state.N_total_max == pytest.approx(np.abs(steady.rail_force).max(), rel=1e-4)
+    assert state.residual_creep == pytest.approx(steady.residual_creep, rel=1e-4)
+    assert state.creep_range == pytest.approx(0.0, abs=1e-12)
+
+
+def test_the_slips_response_has_transparent_ends():
+    """The elastic track's response to the slip's force, harmonic by harmonic, on grids that
+    reach 50 m and 400 m beyond the forcing (the same nodes where they overlap): equal to
+    1e-9 of its size.  A reflecting end would send back the lightly damped waves above the
+    cut-off (ω = 97 rad/s at L_s = 1.08 m, decay over hundreds of metres)."""
+    case = fig2_peak_case()
+    h = 1.08 / 16
+    responses = []
+    for margin in (round(50 / h) * h, round(400 / h) * h):
+        nodes = int(round((185 + 2 * margin) / h)) + 1
+        xi = -92.5 - margin + h * np.arange(nodes)
+        track = Track(case, xi, (np.abs(xi) < 92.5) * 1.0, 8)
+        force = np.zeros((8, nodes), dtype=complex)
+        for n, centre in enumerate(np.linspace(-60, 60, 8)):
+            force[n] = np.exp(-((xi - centre) / 5) ** 2)
+        response = track.slip_response(force)
+        inside = np.abs(xi) <= 92.5 + 20
+        responses.append(response[:, inside])
+    scale = np.abs(responses[1]).max()
+    assert responses[0].shape == responses[1].shape
+    assert np.abs(responses[0] - responses[1]).max() <= 1e-9 * scale
+
+
+def _passage(case, model, travel, dx=0.5):
+    unloaded, loaded = resistances(case)
+    return integrate_passage(case, travel=travel, load=LOADS[model].build(185.0, None),
+                             unloaded=unloaded, loaded=loaded, dx=dx)
+
+
+@pytest.mark.parametrize(("model", "amplitude"), [("uniform", 10e-6), ("axles_phased", 200e-6)])
+def test_slipping_cases_are_the_passage_they_settle_to(model, amplitude):
+    """Against the time-domain passage (an independent method: explicit differences in the
+    fixed frame, each node's own slip), where it settles within its travel: the bilinear
+    study's peak row (c = 9033 N·s/m², L_s = 0.48 m: the rail creeps 5 mm) over the train, and
+    the axles at their own phases under an imperfection twenty times as deep (s₀ = 0.2 mm: the
+    rail creeps 2.8 mm).  max|u|, max|N| and the creep within 1 % (measured: 0.45 %, 0.62 %,
+    0.51 % over the train; 0.22 %, 0.065 %, 0.054 % on the phased axles)."""
+    case = ballast_case(0.48)
+    case = dataclasses.replace(case, dtheta=case.dtheta * amplitude / 10e-6)
+    out = row(case, model)
+    passage = _passage(case, model, 1000.0)
+    assert out["status"] == "ok" and out["residual_creep"] > 1e-3
+    assert passage.travel_change < 1e-2 and passage.period_change < 1e-3
+    for name, value in (("u_total_max", passage.u_total_max),
+                        ("N_total_max", passage.N_total_max),
+                        ("residual_creep", passage.residual_creep)):
+        assert out[name] == pytest.approx(value, rel=stated(1e-2)), name
+
+
+@pytest.mark.parametrize("case", [ballast_case(0.48), fig2_peak_case()], ids=["study", "fig2"])
+@pytest.mark.parametrize("phases", [32, 64])
+def test_every_estimate_bounds_the_error_of_its_number(case, phases):
+    """Each maximum and the creep at 32 and 64 samples per period against 256 (whose own
+    estimate is 10× smaller): within the row's estimate of it.  A coarse row must not say
+    'ok' with a wrong number."""
+    reference = row(case, phases=256)
+    out = row(case, phases=phases)
+    assert reference["status"] == "ok"
+    for name, estimate in ESTIMATED:
+        error = abs(out[name] / reference[name] - 1)
+        if out["status"] == "ok":
+            assert error <= out[estimate], (name, error, out[estimate])
+
+
+def test_the_fig2_peak_passage_approaches_the_periodic_state():
+    """The light-damping Fig. 2 peak case, whose passage has no steady state within 600 m:
+    after 200, 600, 1600 and 3200 m its max|u| grows towards the periodic state's (at 256
+    samples per period), each nearer than the one before (measured, 1 m grid: 24.04, 33.43,
+    36.24 and 36.306 mm against 36.30)."""
+    case = fig2_peak_case()
+    target = row(case, phases=256)["u_total_max"]
+    values = [_passage(case, "uniform", travel, dx=1.0).u_total_max
+              for travel in (200.0, 600.0, 1600.0, 3200.0)]
+    distances = np.abs(np.array(values) - target)
+    assert np.all(np.diff(values) > 0)
+    assert np.all(np.diff(distances) < 0)
+
+
+def test_the_grid_grows_where_the_slip_reaches_and_the_answer_does_not_depend_on_it():
+    """At the Fig. 2 peak case the rail slips 76 m ahead of the train: from 50 m the margin
+    ahead doubles to 200 m, and the state is the one from a 400 m margin to rounding of the
+    fixed point."""
+    case = fig2_peak_case()
+    unloaded, loaded = resistances(case)
+    load = LOADS["uniform"].build(185.0, None)
+    _, grown, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64)
+    _, wide, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64, margin=400.0)
+    assert grown.xi[-1] - 92.5 == pytest.approx(200.0, abs=0.1)
+    assert grown.slip_reach[1] > 92.5 + 50
+    for name in ("u_total_max", "N_total_max", "residual_creep"):
+        assert getattr(grown, name) == pytest.approx(getattr(wide, name), rel=1e-2), name
+
+
+def test_statuses_where_no_periodic_state_is_found(monkeypatch):
+    """The caps are checked before anything is allocated ('unresolved'); a fixed point that
+    does not settle, or slip that reaches beyond the largest margin, is 'no_periodic_state'."""
+    case = fig2_peak_case()
+    monkeypatch.setattr(periodic, "MAX_PERIODIC_BYTES", 10**6)
+    assert row(case)["status"] == "unresolved"
+    monkeypatch.undo()
+    monkeypatch.setattr(periodic, "MAX_MARGIN", 100.0)
+    assert row(case)["status"] == "no_periodic_state"
+    monkeypatch.undo()
+    solve = periodic.periodic_state
+    monkeypatch.setattr(periodic, "periodic_state",
+                        lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
+    out = row(case)
+    assert out["status"] == "no_periodic_state" and np.isnan(out["u_total_max"])
+
+
+def test_anderson_mixing_solves_a_slow_linear_fixed_point():
+    """x = A x + b with A's eigenvalues spread over 0 … 0.99: Picard needs 1307 steps to
+    1e-8, the mixing (depth 8) 154 (asserted: under 200), to the solution of (I − A) x = b."""
+    rng = np.random.default_rng(3)
+    basis, _ = np.linalg.qr(rng.normal(size=(200, 200)))
+    matrix = basis @ np.diag(np.linspace(0, 0.99, 200)) @ basis.T
+    rhs = rng.normal(size=200)
+    exact = np.linalg.solve(np.eye(200) - matrix, rhs)
+    mixing, x = Anderson(200, 8), np.zeros(200)
+    for steps in range(1, 201):  # noqa: B007 - the count is asserted
+        mapped = matrix @ x + rhs
+        if np.abs(mapped - x).max() <= 1e-8 * np.abs(exact).max():
+            break
+        x = mixing.step(mapped, mapped - x)
+    assert steps < 200
+    assert np.abs(x - exact).max() <= 1e-6 * np.abs(exact).max()
