@@ -27,8 +27,34 @@ studies:
     solver: nonlinear
     foundation: bilinear
     loaded_track: {k_kN_m2: 30000}
+    nonlinear: {method: time_domain}   # as measured before the periodic state (#18)
     time_domain: {travel_m: 500, dx_m: 0.5}
     chunk_size: 5
+    default: false
+  bilinear_100_periodic:   # the same 100 cases by the periodic state (the default since #20)
+    speed_kmh: [60]
+    k_kN_m2: [10000]
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 50}
+    mass: [rails_and_sleepers]
+    solver: nonlinear
+    foundation: bilinear
+    loaded_track: {k_kN_m2: 30000}
+    chunk_size: 5
+    default: false
+  # 10^4 cases on the code's bilinear track by the periodic state: 5 speeds x 2 k x 4 c x
+  # 125 L_s x 2 loads (benchmarks/bench_bilinear.py --grid)
+  bilinear_1e4:
+    speed_kmh: [40, 60, 80, 100, 120]
+    k_kN_m2: [6000, 10000]
+    c_Ns_m2: [9033, 20000, 40000, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 125}
+    mass: [rails_and_sleepers]
+    load: [uniform, axles_phased]
+    solver: nonlinear
+    foundation: bilinear
+    loaded_track: {k_kN_m2: 30000}
+    chunk_size: 250
     default: false
   loaded_unloaded_100:
     speed_kmh: [60]

@@ -63,10 +63,10 @@ def row(case, model="uniform", **options) -> dict:
 def test_elastic_limit_is_the_closed_form_within_its_estimates(model, length, loaded):
     """u₀ = 1 m: nothing slips, so the periodic state is the linear closed form of the
     loaded/unloaded track (an independent method: exponentials matched at the train's ends,
-    point-load Green's functions for the axles).  Every maximum within the row's own estimate
-    and max|u| within 1e-4, max|N| within 1e-3 (measured: ≤ 2.4e-8, ≤ 1.1e-8; the maxima over
-    a period are parabola vertices on 256 phases, at every node and either side of every
-    kink)."""
+    point-load Green's functions for the axles).  Every maximum within the row's own estimate,
+    max|u| within 3e-8 and max|N| within 1.5e-8 (measured: ≤ 2.4e-8, ≤ 1.1e-8; the issue asked
+    1e-4 and 1e-3; the maxima over a period are parabola vertices on 256 phases, at every node
+    and either side of every kink)."""
     case = ballast_case(length, loaded=loaded, elastic_limit=1.0)
     out = row(case, model)
     closed = summarise_closed(case, LOADS[model].build(185.0, None))
@@ -74,8 +74,10 @@ def test_elastic_limit_is_the_closed_form_within_its_estimates(model, length, lo
     for name, estimate in ESTIMATED[:-1]:
         error = abs(out[name] / closed[name][0] - 1)
         assert error <= out[estimate], (name, error, out[estimate])
-    assert out["u_total_max"] == pytest.approx(closed["u_total_max"][0], rel=stated(1e-4))
-    assert out["N_total_max"] == pytest.approx(closed["N_total_max"][0], rel=stated(1e-3))
+    assert out["u_total_max"] == pytest.approx(closed["u_total_max"][0], rel=stated(3e-8),
+                                               abs=0)
+    assert out["N_total_max"] == pytest.approx(closed["N_total_max"][0], rel=stated(1.5e-8),
+                                               abs=0)
     assert out["residual_creep"] == 0.0
 
 
@@ -85,7 +87,7 @@ def test_constant_load_is_the_moving_frame_steady_state_creep_included(model):
     constant load's steady state of longtrack.solvers.bilinear (one fixed point on a 1-D grid,
     differences for the whole response, where the periodic state has the closed form for the
     load's part).  A braking load of 20 kN/m on the Fig. 2 track slipping at 12 kN/m: the rail
-    creeps 54 mm.  max|u|, max|N| and the creep within 1e-4 of the steady state on a 6.25 cm
+    creeps 54 mm.  max|u|, max|N| and the creep within 3e-6 of the steady state on a 6.25 cm
     grid (measured: 1e-6, 2.6e-6, 1e-6; the steady state's own change from 12.5 to 6.25 cm:
     2e-4 under the axles)."""
     case = ballast_case(4.0, stiffness=6e6, loaded=6e6, theta0=np.array([20e3]),
@@ -100,9 +102,10 @@ def test_constant_load_is_the_moving_frame_steady_state_creep_included(model):
     assert reason is None and steady.status == "ok"
     assert steady.residual_creep > 0.05  # it slips
     assert state.u_dyn_amp_max == 0.0
-    assert state.u_total_max == pytest.approx(np.abs(steady.displacement).max(), rel=1e-4)
-    assert state.N_total_max == pytest.approx(np.abs(steady.rail_force).max(), rel=1e-4)
-    assert state.residual_creep == pytest.approx(steady.residual_creep, rel=1e-4)
+    figure = stated(3e-6)
+    assert state.u_total_max == pytest.approx(np.abs(steady.displacement).max(), rel=figure)
+    assert state.N_total_max == pytest.approx(np.abs(steady.rail_force).max(), rel=figure)
+    assert state.residual_creep == pytest.approx(steady.residual_creep, rel=figure)
     assert state.creep_range == pytest.approx(0.0, abs=1e-12)
 
 
@@ -156,29 +159,33 @@ def test_slipping_cases_are_the_passage_they_settle_to(model, amplitude):
 
 
 @pytest.mark.parametrize("case", [ballast_case(0.48), fig2_peak_case()], ids=["study", "fig2"])
-@pytest.mark.parametrize("phases", [32, 64])
-def test_every_estimate_bounds_the_error_of_its_number(case, phases):
+def test_every_estimate_bounds_the_error_of_its_number(case):
     """Each maximum and the creep at 32 and 64 samples per period against 256 (whose own
     estimate is 10× smaller): within the row's estimate of it.  A coarse row must not say
-    'ok' with a wrong number."""
+    'ok' with a wrong number (at 32 the study's peak row estimates 14 % and is
+    'error_above_bound')."""
     reference = row(case, phases=256)
-    out = row(case, phases=phases)
     assert reference["status"] == "ok"
-    for name, estimate in ESTIMATED:
-        error = abs(out[name] / reference[name] - 1)
-        if out["status"] == "ok":
-            assert error <= out[estimate], (name, error, out[estimate])
+    for phases in (32, 64):
+        out = row(case, phases=phases)
+        assert out["status"] == "ok" or phases == 32  # the study's peak row: 14 % at 32
+        for name, estimate in ESTIMATED * (out["status"] == "ok"):
+            error = abs(out[name] / reference[name] - 1)
+            assert error <= out[estimate], (phases, name, error, out[estimate])
 
 
 def test_the_fig2_peak_passage_approaches_the_periodic_state():
     """The light-damping Fig. 2 peak case, whose passage has no steady state within 600 m:
-    after 200, 600, 1600 and 3200 m its max|u| grows towards the periodic state's (at 256
-    samples per period), each nearer than the one before (measured, 1 m grid: 24.04, 33.43,
-    36.24 and 36.306 mm against 36.30)."""
+    after 200, 600, 1600 and 3200 m (two passages, of 600 and 3200 m, each recording half-way
+    too) its max|u| grows towards the periodic state's (at 256 samples per period), each
+    nearer than the one before (measured, 1 m grid: 300 m … 3200 m: 29.0, 33.4, 36.2 and
+    36.31 mm against 36.30)."""
     case = fig2_peak_case()
     target = row(case, phases=256)["u_total_max"]
-    values = [_passage(case, "uniform", travel, dx=1.0).u_total_max
-              for travel in (200.0, 600.0, 1600.0, 3200.0)]
+    values = []
+    for travel in (600.0, 3200.0):
+        passage = _passage(case, "uniform", travel, dx=1.0)
+        values += [passage.earlier_u_max, passage.u_total_max]
     distances = np.abs(np.array(values) - target)
     assert np.all(np.diff(values) > 0)
     assert np.all(np.diff(distances) < 0)

@@ -256,7 +256,7 @@ def test_html_report_parses_and_names_every_figure(small_run):
                               ("fig1", "fig2", "peak_bounds", "convergence", "dynamic_factor",
                                "map_displacement", "map_force", "loads", "phased", "cancellation",
                                "rms", "rms_wheel_track", "wheel_track_load", "fig2_laws",
-                               "significance_map")]
+                               "significance_map", "passage_approach")]
     assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
     for section in SECTIONS:
         assert any(section in heading for heading in parser.headings), section
@@ -337,10 +337,11 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     text = (tmp_path / "results" / "report" / "report.html").read_text()
     parser = _Images()
     parser.feed(text)
-    # the only figures whose roles are all bound: Fig. 2, the cancellation map (it reads
-    # the track of the study bound to fig2) and the RMS figures (the default irregularity study)
+    # the only figures whose roles are all bound: Fig. 2, the cancellation map and the Fig. 2
+    # cases on the bilinear track (they read the study bound to fig2) and the RMS figures (the
+    # default irregularity study)
     assert parser.figures == ["figure-fig2", "figure-cancellation", "figure-rms",
-                              "figure-rms_wheel_track"]
+                              "figure-rms_wheel_track", "figure-passage_approach"]
     assert "Fig. 2 peak at L_s = 0.75 m" in text
     assert "effect of imperfections on the longitudinal response is significant" in text
     assert "paper_figure_two" in text  # in the study table

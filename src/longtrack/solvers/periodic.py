@@ -23,10 +23,13 @@ slip pattern the track keeps (u_p frozen at its material points, P_n ∝ e^{inκ
 on the slip (march ← displacement ← slip), Anderson-accelerated as in
 :mod:`longtrack.solvers.bilinear`, gives the periodic state in one solve.
 
-Resolution: the grid has *samples_per_period* points per L_s along ξ (each material line's
-history sampled that often per load period) and at most ``max_step``; *lines* phases
-(harmonics up to lines/2 − 1).  The maxima over the period are taken on 8× as many phases,
-at every node and at the train's ends and axles (where u and N have kinks).
+Resolution: the grid has *samples_per_period* points per L_s along ξ and at most ``max_step``;
+each material line is marched in *substeps* steps a cell (its history sampled
+samples_per_period·substeps times a load period, the slip's response interpolated linearly
+between the nodes, the closed form's exact); *lines* phases (harmonics up to lines/2 − 1).  The
+maxima over the period are parabola vertices on REFINE·lines phases, at every node and either
+side of the train's ends and axles (where u and N have kinks).  :func:`solve_periodic` climbs a
+chain of resolutions and grows the grid's reach where the slip needs it.
 """
 
 from __future__ import annotations
