@@ -263,7 +263,8 @@ def elastic_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
 
 def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The significance conclusion once more on the code's bilinear track: the peak of the
-    loaded/unloaded cases with and without slip (the ``bilinear`` study, time domain)."""
+    loaded/unloaded cases with and without slip (the ``bilinear`` study: the nonlinear
+    solver's periodic state, or its passages)."""
     from longtrack.report.resistance import bilinear_peak_records
 
     table = bilinear_peak_records(roles)
@@ -288,8 +289,8 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                  "bilinear track",
         "inputs": f"the bilinear study, {len(bilinear)} cases ({ok_rows} ok), load "
                   f"{worst['load']}, L_s {worst['Ls_min']:.2f}–{worst['Ls_max']:.2f} m, "
-                  f"c = {worst['c']:.0f} N·s/m²; time domain, against the same cases on the "
-                  "linear track",
+                  f"c = {worst['c']:.0f} N·s/m²; against the same cases on the linear "
+                  "track",
         "ours": f"peak max|u| {worst['bilinear_peak'] * 1e3:.3g} mm against the linear "
                 f"{worst['linear_peak'] * 1e3:.3g} mm (×{worst['ratio']:.3g});"
                 f" residual creep up to {worst['residual_creep'] * 1e3:.3g} mm; by load, "

@@ -57,8 +57,7 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     (``linear_peak``: the experiment ``linear_twin``, the closed form with the study's k_L
     under the train, over the same ok rows: a row the passage could not resolve is left out of
     both), ``ratio`` of the two, rows beyond u₀ in each (the linear ones of all rows), the
-    largest residual creep [m], and how close to periodic and how accurate the passages
-    were."""
+    largest residual creep [m], and the largest error estimate of u, N and the creep."""
     twin = roles["linear_twin"].set_index("case_id")
     rows = []
     for (model, variant, damping), group in roles["bilinear"].groupby(["load", "mass_variant",
@@ -81,10 +80,8 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
             "ok_rows": len(bilinear),
             "bilinear_beyond": int(bilinear["beyond_elastic_limit"].sum()),
             "residual_creep": float(bilinear["residual_creep"].max()),
-            "period_change": float(bilinear["period_change"].max()),
-            "travel_change": float(bilinear["travel_change"].max()),
-            "error_estimate": float(bilinear[["error_estimate",
-                                              "force_error_estimate"]].to_numpy().max()),
+            "error_estimate": float(bilinear[["error_estimate", "force_error_estimate",
+                                              "creep_error_estimate"]].to_numpy().max()),
         })
     return pd.DataFrame(rows)
 
@@ -100,9 +97,7 @@ def bilinear_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
         "bilinear / linear": row.ratio,
         "bilinear: rows beyond u₀": f"{row.bilinear_beyond} of {row.ok_rows} ok",
         "largest residual creep [mm]": row.residual_creep * 1e3,
-        "largest period change": row.period_change,
-        "largest travel change": row.travel_change,
-        "largest error estimate": row.error_estimate,
+        "largest error estimate (u, N, creep)": row.error_estimate,
     } for row in bilinear_peak_records(roles).itertuples()])
 
 
