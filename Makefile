@@ -40,6 +40,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_rms.py
 	$(BIN)/python benchmarks/bench_timedomain.py
 	$(BIN)/python benchmarks/bench_load_law.py
+	$(BIN)/python benchmarks/bench_periodic.py
 
 bench-pipeline: $(STAMP)
 	$(BIN)/python benchmarks/bench_pipeline.py

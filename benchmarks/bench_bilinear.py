@@ -1,16 +1,16 @@
 """The code's bilinear track through Snakemake on 2 cores, end to end, in one run: a 100-case
 study by the periodic state (the nonlinear solver's default since #20) and by passages in the
 time domain over 500 m on three grids (before), against the same 100 cases on the linear
-loaded/unloaded track (closed form); with ``--grid``, a 10⁴-case bilinear grid by the periodic
-state, its time and the largest process's memory.
+loaded/unloaded track (closed form); with ``--grid`` instead, a 10⁴-case bilinear grid by the
+periodic state, its time and the largest process's memory.
 
     python benchmarks/bench_bilinear.py          (about 10 minutes)
-    python benchmarks/bench_bilinear.py --grid   (and the 10⁴ cases: about an hour more)
+    python benchmarks/bench_bilinear.py --grid   (the 10⁴ cases: about 15 minutes)
 
 Studies `bilinear_100`, `bilinear_100_periodic`, `loaded_unloaded_100` (20 chunks each) and
 `bilinear_1e4` (40) of benchmarks/large_studies.yaml.  Goals: the periodic study ≥ 10× faster
 than the passages; the 10⁴ grid ≤ 2 h.  Prints the figures and writes
-benchmarks/results/bilinear_study.json.
+benchmarks/results/bilinear_study.json (bilinear_grid.json for the grid).
 """
 
 from __future__ import annotations
@@ -36,8 +36,15 @@ def _run(study: str, chunks: int) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--grid", action="store_true", help="also the 10^4-case grid")
+    parser.add_argument("--grid", action="store_true", help="the 10^4-case grid instead")
     args = parser.parse_args()
+    if args.grid:
+        grid = _run("bilinear_1e4", 40)
+        grid["met"] = grid["seconds"] <= GOAL_GRID_S
+        print(f"10^4 grid: {grid['seconds'] / 60:.1f} min; goal ≤ {GOAL_GRID_S / 3600:.0f} h: "
+              f"{'met' if grid['met'] else 'NOT met'}")
+        print(f"wrote {write_results('bilinear_grid', grid)}")
+        return
     figures = {study: _run(study, 20) for study in ("loaded_unloaded_100",
                                                     "bilinear_100_periodic", "bilinear_100")}
     ratio = figures["bilinear_100"]["seconds"] / figures["bilinear_100_periodic"]["seconds"]
@@ -47,11 +54,6 @@ def main() -> None:
                     "met": ratio >= GOAL_RATIO})
     print(f"passages / periodic state: {ratio:.1f}×; goal ≥ {GOAL_RATIO:.0f}×: "
           f"{'met' if figures['met'] else 'NOT met'}")
-    if args.grid:
-        grid = figures["bilinear_1e4"] = _run("bilinear_1e4", 40)
-        grid["met"] = grid["seconds"] <= GOAL_GRID_S
-        print(f"10^4 grid: {grid['seconds'] / 60:.1f} min; goal ≤ {GOAL_GRID_S / 3600:.0f} h: "
-              f"{'met' if grid['met'] else 'NOT met'}")
     print(f"wrote {write_results('bilinear_study', figures)}")
 
 

@@ -134,3 +134,23 @@ def test_the_pdf_opens_with_the_summary_and_its_contents_give_the_right_pages(sm
     for kind in ("Figure", "Table"):
         numbers = [int(n) for n in re.findall(rf"^\s*{kind} (\d+)\. ", text, re.M)]
         assert numbers == list(range(1, len(numbers) + 1)) and len(numbers) >= 3, kind
+
+
+def test_every_text_of_the_pdf_is_legible_at_a4(small_run):
+    """Each run of text in the PDF, the figures' own labels, ticks and legends included (their
+    SVG text stays text), is set at 5.5 pt or more once scaled onto the A4 page: the font size
+    times the scale of its text and transformation matrices (measured: body 9–10.5 pt, the
+    smallest the figures' legends at 5.6 pt).  A figure drawn too wide, scaled down to the text
+    width, fails it."""
+    sizes = []
+    for number, page in enumerate(PdfReader(small_run / "results" / "report" / "report.pdf")
+                                  .pages, start=1):
+        def visit(text, cm, tm, font, size, number=number):
+            if text.strip():
+                a, b = tm[0] * cm[0] + tm[1] * cm[2], tm[0] * cm[1] + tm[1] * cm[3]
+                c, d = tm[2] * cm[0] + tm[3] * cm[2], tm[2] * cm[1] + tm[3] * cm[3]
+                sizes.append((size * abs(a * d - b * c) ** 0.5, number, text.strip()[:40]))
+        page.extract_text(visitor_text=visit)
+    assert len(sizes) > 500
+    small = sorted(entry for entry in sizes if entry[0] < 5.5)
+    assert small == [], f"{len(small)} runs of text under 5.5 pt, first: {small[:5]}"

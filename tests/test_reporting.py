@@ -105,7 +105,7 @@ def test_bilinear_claim_compares_each_load_with_the_linear_track():
     frame = frame.assign(u_total_max=factor * linear, status="ok", residual_creep=0.0,
                          beyond_elastic_limit=False, period_change=0.0, travel_change=0.0,
                          error_estimate=0.0,
-                         force_error_estimate=0.0)
+                         force_error_estimate=0.0, creep_error_estimate=0.0)
     twin = EXPERIMENTS["linear_twin"].build({**CONFIG, "roles": {"bilinear": "bilinear"}},
                                             {"bilinear": frame})
     tables = {"bilinear": frame, "linear_twin": twin}
