@@ -28,7 +28,8 @@ contact_loss, its paper-law rows bit for bit the old ones (#19).  The bilinear s
 extracted again when its varying load moved from the passage to the periodic state in the moving
 frame (#20: new numbers on purpose, and the column fixed_point_residual); the Fig. 2 passages
 gained the periodic state's columns (the passages' own values bit for bit), and the linear twin
-only new case ids (the nonlinear method and its phases are in them).  The numbers
+only new case ids (the nonlinear method and its phases are in them); the experiment
+bilinear_passages was added.  The numbers
 themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.
@@ -107,7 +108,7 @@ def _fig2_bilinear() -> pd.DataFrame:
 
 def _experiment(name: str):
     """An experiment of EXPERIMENTS on the default config, its roles' tables solved here (the
-    bilinear study's by its cases alone: the linear twin reads nothing else of it)."""
+    bilinear study's by its cases alone for the linear twin, which reads nothing else of it)."""
     def build() -> pd.DataFrame:
         from longtrack.studies.experiments import EXPERIMENTS
         from longtrack.studies.grid import study_cases
@@ -115,8 +116,8 @@ def _experiment(name: str):
         tables = {}
         for role in (*EXPERIMENTS[name].roles, *EXPERIMENTS[name].optional_roles):
             settings = study_settings(CONFIG, roles[role])
-            tables[role] = (study_cases(settings) if role == "bilinear" else
-                            solve_range(settings, 0, study_size(settings), roles[role]))
+            tables[role] = (study_cases(settings) if role == "bilinear" and name == "linear_twin"
+                            else solve_range(settings, 0, study_size(settings), roles[role]))
         return EXPERIMENTS[name].build({**CONFIG, "roles": roles}, tables)
     return build
 
@@ -124,8 +125,9 @@ def _experiment(name: str):
 #: The report's tables beyond the parameter studies, each as a small version of itself, and
 #: its experiments.
 TABLES = {"rms": _rms, "cancellation": _cancellation, "fig2_bilinear": _fig2_bilinear,
-          **{name: _experiment(name) for name in ("code_load_cases", "code_load_cases_bilinear",
-                                                  "response_extent", "linear_twin")}}
+          **{name: _experiment(name) for name in (
+              "code_load_cases", "code_load_cases_bilinear", "bilinear_passages",
+              "response_extent", "linear_twin")}}
 
 
 def _encode(value) -> str:

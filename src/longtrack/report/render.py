@@ -33,6 +33,7 @@ from longtrack.report.analysis import (
 from longtrack.report.claims import claims
 from longtrack.report.random_profiles import by_load_law, rms_summary
 from longtrack.report.resistance import (
+    bilinear_passages_table,
     bilinear_peaks,
     code_load_cases,
     code_load_cases_bilinear,
@@ -119,6 +120,8 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                        if "code_load_cases" in experiments else None),
         "code_cases_bilinear": (code_load_cases_bilinear(experiments["code_load_cases_bilinear"])
                                 if "code_load_cases_bilinear" in experiments else None),
+        "bilinear_passages": (bilinear_passages_table(experiments["bilinear_passages"])
+                              if "bilinear_passages" in experiments else None),
         "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None
                           else None),
         "rms_summary": rms_summary(laws["rms"]) if "rms" in laws else None,

@@ -8,7 +8,8 @@ import numpy as np
 import pandas as pd
 
 __all__ = ["elastic_range", "loaded_unloaded_peaks", "bilinear_peaks", "bilinear_peak_records",
-           "code_load_cases", "code_load_cases_bilinear", "fig2_bilinear_table"]
+           "code_load_cases", "code_load_cases_bilinear", "fig2_bilinear_table",
+           "bilinear_passages_table"]
 
 
 def elastic_range(summaries: dict[str, pd.DataFrame]) -> pd.DataFrame:
@@ -129,6 +130,26 @@ def code_load_cases_bilinear(table: pd.DataFrame) -> pd.DataFrame:
         "residual creep [mm]": table["residual_creep"] * 1e3,
         "status": table["status"],
     })
+
+
+def bilinear_passages_table(table: pd.DataFrame) -> pd.DataFrame:
+    """The experiment ``bilinear_passages`` for the report: one column per row of the study
+    (its periodic state, then the passage beside it), in mm and kN."""
+    columns = {}
+    for row in table.itertuples():
+        label = f"{row.load}, L_s = {row.Ls:g} m, c = {row.c:.0f}"
+        columns[label] = {
+            "periodic: max|u| [mm]": f"{row.u_total_max_periodic * 1e3:.4g}",
+            "passage: max|u| [mm]": f"{row.u_total_max_passage * 1e3:.4g}",
+            "periodic: max|N| [kN]": f"{row.N_total_max_periodic / 1e3:.4g}",
+            "passage: max|N| [kN]": f"{row.N_total_max_passage / 1e3:.4g}",
+            "periodic: residual creep [mm]": f"{row.residual_creep_periodic * 1e3:.4g}",
+            "passage: residual creep [mm]": f"{row.residual_creep_passage * 1e3:.4g}",
+            "periodic: largest estimate": f"{row.error_estimate_periodic:.2g}",
+            "passage: largest estimate": f"{row.error_estimate_passage:.2g}",
+            "passage: status": row.status_passage,
+            "passage: travel [m], grid [m]": f"{row.travel_passage:g}, {row.dx_passage:g}"}
+    return pd.DataFrame(columns).rename_axis("quantity").reset_index()
 
 
 def fig2_bilinear_table(table: pd.DataFrame) -> pd.DataFrame:

@@ -34,6 +34,7 @@ from longtrack.core.wheel_track import (
     wheel_receptance,
 )
 from longtrack.loads.shapes import UniformLoad
+from longtrack.solvers.base import SolverOptions
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
 from longtrack.studies.grid import cases_from_frame, solve_row
@@ -177,6 +178,42 @@ def linear_twin(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.DataF
     return pd.concat(out, ignore_index=True)
 
 
+#: The passage beside the periodic state (``bilinear_passages``): travel and grid [m].
+PASSAGE_TRAVEL_M, PASSAGE_DX_M = 1000.0, 1.0
+
+
+def bilinear_passages(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+    """The largest ok row of each load of the study bound to ``bilinear`` among those where the
+    track slips (residual creep > 0: where a passage builds up to its state over hundreds of
+    load periods; its periodic state, the nonlinear solver's default) beside a passage of the
+    train in the time domain over :data:`PASSAGE_TRAVEL_M` on a :data:`PASSAGE_DX_M` grid (and
+    1.5, 2 times it): case_id, load, Ls [m], c [N·s/m²], then u_total_max [m], N_total_max
+    [N], residual_creep [m] and error_estimate [–] (the largest of the row's estimates) of
+    each, ``_periodic`` and ``_passage``, the passage's status, travel [m] and dx [m]."""
+    settings = study_settings(config, config["roles"]["bilinear"])
+    frame = tables["bilinear"]
+    ok = frame[(frame["status"] == "ok") & (frame["residual_creep"] > 0)]
+    options = SolverOptions(nonlinear_method="time_domain", travel=PASSAGE_TRAVEL_M,
+                            grid_spacing=PASSAGE_DX_M, error_bound=settings["error_bound"])
+    rows = []
+    for model, group in ok.groupby("load", sort=False):
+        row = group.loc[group["u_total_max"].idxmax()]
+        passage = summarise_cases(cases_from_frame(group.loc[[row.name]]), "nonlinear",
+                                  load=study_load(settings, model), options=options)
+        estimates = ("error_estimate", "force_error_estimate", "creep_error_estimate")
+        rows.append({"case_id": row["case_id"], "load": model, "Ls": row["Ls"], "c": row["c"],
+                     **{f"{name}_periodic": float(row[name]) for name in (
+                         "u_total_max", "N_total_max", "residual_creep")},
+                     "error_estimate_periodic": float(max(row[name] for name in estimates)),
+                     **{f"{name}_passage": float(passage[name][0]) for name in (
+                         "u_total_max", "N_total_max", "residual_creep")},
+                     "error_estimate_passage": float(max(passage[name][0]
+                                                         for name in estimates)),
+                     "status_passage": str(passage["status"][0]),
+                     "travel_passage": PASSAGE_TRAVEL_M, "dx_passage": PASSAGE_DX_M})
+    return pd.DataFrame(rows)
+
+
 def wheel_track_receptances(config: Mapping, tables: Mapping[str, pd.DataFrame]
                             ) -> pd.DataFrame:
     """The wheel–track law over frequency, 1 Hz – 1 kHz (300 points, logarithmic): the force
@@ -233,6 +270,13 @@ EXPERIMENTS: Registry[Experiment] = Registry("experiment", {
                                   roles=("fig1",), optional_roles=("fig2",), sections=()),
     "linear_twin": Experiment(linear_twin, {"case_id": "-", "u_total_max": "m", "status": "-"},
                               roles=("bilinear",)),
+    "bilinear_passages": Experiment(bilinear_passages, {
+        "case_id": "-", "load": "-", "Ls": "m", "c": "N*s/m^2",
+        "u_total_max_periodic": "m", "N_total_max_periodic": "N", "residual_creep_periodic": "m",
+        "error_estimate_periodic": "relative", "u_total_max_passage": "m",
+        "N_total_max_passage": "N", "residual_creep_passage": "m",
+        "error_estimate_passage": "relative", "status_passage": "-", "travel_passage": "m",
+        "dx_passage": "m"}, roles=("bilinear",)),
     "wheel_track_receptances": Experiment(wheel_track_receptances, {
         "frequency": "Hz", "force_per_amplitude": "N/m", "receptance_wheel": "m/N",
         "receptance_contact": "m/N", "receptance_rail": "m/N"},
