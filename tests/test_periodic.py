@@ -176,19 +176,43 @@ def test_every_estimate_bounds_the_error_of_its_number(case):
 
 def test_the_fig2_peak_passage_approaches_the_periodic_state():
     """The light-damping Fig. 2 peak case, whose passage has no steady state within 600 m:
-    after 200, 600, 1600 and 3200 m (two passages, of 600 and 3200 m, each recording half-way
-    too) its max|u| grows towards the periodic state's (at 256 samples per period), each
-    nearer than the one before (measured, 1 m grid: 300 m … 3200 m: 29.0, 33.4, 36.2 and
-    36.31 mm against 36.30)."""
+    after 200, 400, 600, 1200, 1600 and 3200 m (passages of 400, 1200 and 3200 m, each
+    recording half-way too) its max|u| grows towards the periodic state's (at 256 samples per
+    period), each nearer than the one before (measured, 1 m grid: 24.0 mm after 200 m, 33.4
+    after 600, 36.24 after 1600, 36.306 after 3200 against 36.30)."""
     case = fig2_peak_case()
     target = row(case, phases=256)["u_total_max"]
     values = []
-    for travel in (600.0, 3200.0):
+    for travel in (400.0, 1200.0, 3200.0):
         passage = _passage(case, "uniform", travel, dx=1.0)
         values += [passage.earlier_u_max, passage.u_total_max]
     distances = np.abs(np.array(values) - target)
     assert np.all(np.diff(values) > 0)
     assert np.all(np.diff(distances) < 0)
+
+
+def test_a_periodic_study_has_the_same_numbers_whatever_the_chunks():
+    """The bilinear study's slipping peak row and three others, solved as one chunk and one
+    row at a time: every column equal, bit for bit."""
+    import yaml
+    from test_workflow import ROOT
+
+    from longtrack.studies.grid import solve_range
+    from longtrack.studies.kinds import prepare_config
+    from longtrack.studies.settings import study_settings
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["studies"] = {"slip": {**config["studies"]["bilinear"], "Ls_m": [0.46, 0.48],
+                                  "c_Ns_m2": [9033]}}
+    config["report"] = {}
+    config.pop("irregularity", None)
+    settings = study_settings(prepare_config(config, ROOT / "config" / "schema.yaml"), "slip")
+    whole = solve_range(settings, 0, 4, "slip")
+    parts = [solve_range(settings, index, index + 1, "slip") for index in range(4)]
+    assert (whole["status"] == "ok").all() and whole["residual_creep"].max() > 1e-3
+    for column in whole.columns:
+        np.testing.assert_array_equal(whole[column].to_numpy(),
+                                      [part[column].iloc[0] for part in parts], column)
 
 
 def test_the_grid_grows_where_the_slip_reaches_and_the_answer_does_not_depend_on_it():
