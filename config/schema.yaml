@@ -274,7 +274,7 @@ properties:
         minItems: 1
         maxItems: 8
         items: {type: number, exclusiveMinimum: 0, maximum: 5000}
-        default: [200.0, 600.0, 1600.0]
+        default: [200.0, 600.0, 1200.0]
         description: "how far the train runs [m]; the slip builds up with it"
       dx_m: {type: number, exclusiveMinimum: 0.05, maximum: 5, default: 1.0, description: "grid spacing of the passages [m]"}
       phases: {enum: [32, 64, 128, 256, 512], default: 64, description: "the periodic state's samples per load period"}

@@ -79,6 +79,7 @@ rule fig2_bilinear:
         library=library("fig2_bilinear.py"),
     output:
         table=PATHS["fig2_bilinear"],
+    priority: 10  # the longest job of the report (its passages): started as soon as it can
     params:
         config=lambda wildcards: study_params(config, ROLES["fig2"]),
         travel_m=config["fig2_bilinear"]["travel_m"],
