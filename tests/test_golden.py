@@ -29,7 +29,11 @@ extracted again when its varying load moved from the passage to the periodic sta
 frame (#20: new numbers on purpose, and the column fixed_point_residual); the Fig. 2 passages
 gained the periodic state's columns (the passages' own values bit for bit), and the linear twin
 only new case ids (the nonlinear method and its phases are in them); the experiment
-bilinear_passages was added.  The numbers
+bilinear_passages was added.  Rounding only, extracted again (``python tests/test_golden.py
+fig2_paper_method``): the paper-method rows when the series' direct sum took its exponentials in
+runs of √(2n+1) modes (maxima ≤ 1e-14 relative; the estimates, differences of maxima, ≤ 1.2e-5
+of themselves) and the passages when their march divided once a node instead of five times
+(≤ 5e-13).  The numbers
 themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.
@@ -147,15 +151,25 @@ def test_the_reports_other_tables_are_bit_identical(name):
         assert not different, f"{name} row {index}: {different}"
 
 
-if __name__ == "__main__":  # extract the tables section again (a change that moves numbers)
+if __name__ == "__main__":
+    # Extract again the tables section, the bilinear study's two rows and the rows of every
+    # study named on the command line (at their indices), after a change that moves numbers.
+    import sys
+
     path = Path(__file__).parent / "golden" / "default_studies.json"
     golden = json.loads(path.read_text())
-    settings = study_settings(CONFIG, "bilinear")
-    golden["studies"]["bilinear"] = [  # an elastic case and the slipping peak case
-        {"index": index, "values": {column: _encode(value) for column, value in
-                                    solve_range(settings, index, index + 1, "bilinear")
-                                    .iloc[0].to_dict().items()}}
-        for index in (1, 6)]
+    indices = {"bilinear": (1, 6)}  # an elastic case and the slipping peak case
+    indices |= {name: tuple(entry["index"] for entry in golden["studies"][name])
+                for name in sys.argv[1:]}
+    for name, rows in indices.items():
+        settings = study_settings(CONFIG, name)
+        kept = {entry["index"]: entry["values"] for entry in golden["studies"].get(name, [])}
+        golden["studies"][name] = []
+        for index in rows:
+            row = solve_range(settings, index, index + 1, name).iloc[0]
+            columns = kept[index] if name != "bilinear" and index in kept else row.index
+            golden["studies"][name].append(
+                {"index": index, "values": {column: _encode(row[column]) for column in columns}})
     golden["tables"] = {name: [{column: _encode(value) for column, value in row.items()}
                                for row in build().to_dict("records")]
                         for name, build in TABLES.items()}

@@ -172,3 +172,23 @@ def test_the_papers_discretisation_is_off_by_up_to_3_percent_along_fig2():
         worst[period] = np.max(np.abs(paper["u_total_max"] / closed - 1))
     assert 0.025 <= worst[780.0] <= stated(0.035)  # "up to 3 %" (2.5–3.5 %)
     assert worst[3000.0] <= 1e-5
+
+
+@pytest.mark.parametrize("modes", [37, 1000])
+def test_the_direct_sum_at_points_equals_the_fft_on_its_grid(modes):
+    """SpectralSeries.evaluate (the series summed at any ξ, its modes taken in runs) against
+    the inverse FFT (SpectralSeries.on_grid) at the FFT's own points, for u₀, U and their
+    first two derivatives: the same series by two methods, equal to rounding.  The mode counts
+    leave the last run part-filled (2n+1 = 75 and 2001 modes in runs of 9 and 45)."""
+    from longtrack.solvers.series import SpectralSeries
+
+    speeds = np.array([30.0, 120.0, 250.0]) / 3.6
+    cases = lt.Cases.from_model(dataclasses.replace(TRACK, foundation_damping=30000.0), TRAIN,
+                                speeds, IMPERFECTION)
+    series = SpectralSeries.build(cases, lt.AxleLoads(), lt.Discretisation(780.0, modes))
+    grid = np.broadcast_to(series.grid, (len(cases), series.grid.size))
+    for (u0_fft, u_fft), (u0_sum, u_sum) in zip(series.on_grid((0, 1, 2)),
+                                                  series.evaluate(grid, (0, 1, 2)), strict=True):
+        for fft, direct in ((u0_fft, u0_sum), (u_fft, u_sum)):
+            scale = np.max(np.abs(fft), axis=1, keepdims=True)
+            assert np.all(np.abs(direct - fft) <= 1e-11 * scale)

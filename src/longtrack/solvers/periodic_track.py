@@ -10,17 +10,13 @@ import numpy as np
 from numba import njit
 
 from longtrack.core.cases import Cases
-from longtrack.core.resistance import return_mapping
+from longtrack.solvers.compiled_law import compiled_return_mapping
 
 __all__ = ["march_lines", "Track", "samples", "harmonics_of", "extremes", "interpolate", "REFINE",
            "peak_sampling"]
 
 #: Phases per line on which the maxima over the period are taken.
 REFINE = 16
-
-
-#: The bilinear law compiled for the march.
-_return_mapping = njit(cache=True)(return_mapping)
 
 
 @njit(cache=True)
@@ -33,7 +29,8 @@ def march_lines(displacement, stiffness, plastic, slip):  # pragma: no cover - c
     rearmost, foremost = -1, -1
     for i in range(nodes - 1, -1, -1):
         for q in range(lines):
-            _, new = _return_mapping(displacement[i, q], carried[q], stiffness[i], plastic[i])
+            _, new = compiled_return_mapping(displacement[i, q], carried[q], stiffness[i],
+                                             plastic[i])
             if new != carried[q]:
                 rearmost = i
                 if foremost < 0:

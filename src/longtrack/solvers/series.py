@@ -4,8 +4,9 @@ tolerance."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -91,6 +92,7 @@ class SpectralSeries:
     static: np.ndarray   # (n_cases, 2n+1)
     dynamic: np.ndarray  # (n_cases, 2n+1)
     exact: Callable | None = None  # evaluator of the singular part, or None
+    _run_cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
     def build(cls, cases: Cases, load: LoadDistribution, discretisation: Discretisation,
@@ -148,20 +150,45 @@ class SpectralSeries:
         grid = np.broadcast_to(self.grid, (self.static.shape[0], size))
         return self._with_exact(grid, orders, out)
 
+    def _runs(self, order: int):
+        """Ω_{bB} (b = 0 … outer−1), Ω_j − Ω_0 (j = 0 … B−1) and the coefficients (iΩ_p)^q·Û_p
+        of u₀ and U of order q as (n_cases, outer, B) arrays, [b, j] = mode bB + j (zero past
+        the last mode); kept per order."""
+        if order not in self._run_cache:
+            omega_p = wavenumbers(self.discretisation)
+            inner = math.isqrt(omega_p.size - 1) + 1
+            outer = -(-omega_p.size // inner)
+
+            def runs(coefficients):
+                padded = np.zeros((coefficients.shape[0], outer * inner), dtype=complex)
+                padded[:, :omega_p.size] = coefficients * (1j * omega_p) ** order
+                return padded.reshape(-1, outer, inner)
+
+            self._run_cache[order] = (omega_p[::inner], omega_p[:inner] - omega_p[0],
+                                      runs(self.static), runs(self.dynamic))
+        return self._run_cache[order]
+
     def evaluate(self, xi, orders) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(d^q u₀/dξ^q, d^q U/dξ^q) at ξ [m] of shape (n_cases, p)] by direct summation,
-        in blocks of points bounded in memory."""
-        omega_p = wavenumbers(self.discretisation)
+        in blocks of points bounded in memory.
+
+        The modes are taken in runs of B ≈ √(2n+1): Ω_{bB+j} = Ω_{bB} + (Ω_j − Ω_0), so that
+        e^{iξΩ_p} = e^{iξΩ_{bB}}·e^{iξ(Ω_j − Ω_0)} takes 2√(2n+1) exponentials per point instead
+        of 2n+1, and the sum over j is a matrix product.
+        """
         xi = np.asarray(xi, dtype=float)
-        width = max(1, MAX_BATCH_ELEMENTS // (xi.shape[0] * omega_p.size))
+        runs = [self._runs(order) for order in orders]
+        coarse, fine = runs[0][:2]
+        width = max(1, MAX_BATCH_ELEMENTS // (xi.shape[0] * (fine.size + 2 * coarse.size)))
         out = [(np.empty(xi.shape), np.empty(xi.shape, dtype=complex)) for _ in orders]
         for start in range(0, xi.shape[1], width):
             block = slice(start, start + width)
-            phases = np.exp(1j * xi[:, block, None] * omega_p)  # (n, p, modes)
-            for (static, dynamic), order in zip(out, orders, strict=True):
-                factor = (1j * omega_p) ** order
-                static[:, block] = np.einsum("npm,nm->np", phases, self.static * factor).real
-                dynamic[:, block] = np.einsum("npm,nm->np", phases, self.dynamic * factor)
+            points = xi[:, block, None]
+            starts = np.exp(1j * points * coarse).transpose(0, 2, 1)  # (n, outer, p)
+            steps = np.exp(1j * points * fine).transpose(0, 2, 1)     # (n, B, p)
+            for (static, dynamic), (*_, static_runs, dynamic_runs) in zip(out, runs, strict=True):
+                static[:, block] = np.sum(starts * (static_runs @ steps), axis=1).real
+                dynamic[:, block] = np.sum(starts * (dynamic_runs @ steps), axis=1)
         return self._with_exact(xi, orders, out)
 
 

@@ -27,10 +27,11 @@ import numpy as np
 from numba import njit
 
 from longtrack.core.cases import Cases
-from longtrack.core.resistance import Bilinear, return_mapping
+from longtrack.core.resistance import Bilinear
 from longtrack.loads.axles import AxleLoads
 from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
+from longtrack.solvers.compiled_law import compiled_return_mapping
 
 __all__ = ["CREEP_WINDOW", "RECORD_PERIODS", "TimeDomainResult", "integrate_passage",
            "passage_grid", "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES",
@@ -66,8 +67,6 @@ def time_domain_axles(load: LoadDistribution, case: Cases):
     return positions, phases, float(base._weight(half))
 
 
-#: The bilinear law of :mod:`longtrack.core.resistance`, compiled for the march.
-_return_mapping = njit(cache=True)(return_mapping)
 
 
 @njit(cache=True)
@@ -86,6 +85,10 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
     slip = np.zeros(nodes)
     point_load = np.zeros(nodes)
     axles = axle_offsets.size
+    # Loop constants: one division per node and step (by the node's own left-hand side).
+    inertia = mass / (dt * dt)
+    damping_rate = 1.0 / (2.0 * dt)
+    curvature = axial_stiffness / (dx * dx)
     for step in range(steps):
         t = step * dt
         centre = speed * t
@@ -109,17 +112,16 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
             k = stiffness + (loaded_stiffness - stiffness) * covered
             limit = plastic + (loaded_plastic - plastic) * covered
             c = damping + (loaded_damping - damping) * covered
-            resistance, slip[i] = _return_mapping(u[i], slip[i], k, limit)
+            resistance, slip[i] = compiled_return_mapping(u[i], slip[i], k, limit)
             if axles:
                 load = point_load[i]
                 point_load[i] = 0.0
             else:
                 load = weight * (theta0 + varying) * covered
-            laplacian = (u[i + 1] - 2.0 * u[i] + u[i - 1]) / (dx * dx)
-            left = mass / (dt * dt) + c / (2.0 * dt)
-            u_new[i] = (load + axial_stiffness * laplacian - resistance
-                        + mass * (2.0 * u[i] - u_old[i]) / (dt * dt)
-                        + c * u_old[i] / (2.0 * dt)) / left
+            viscous = c * damping_rate
+            u_new[i] = (load + curvature * (u[i + 1] - 2.0 * u[i] + u[i - 1]) - resistance
+                        + inertia * (2.0 * u[i] - u_old[i])
+                        + viscous * u_old[i]) / (inertia + viscous)
         u_new[0] = 0.0
         u_new[nodes - 1] = 0.0
         u_old, u, u_new = u, u_new, u_old
@@ -395,5 +397,3 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
                             steps=steps, dt=dt, earlier_u_max=float(earlier),
                             creep_nearer=(float(final_slip[int(round(0.5 * window / dx))])
                                           if passed else math.nan))
-
-
