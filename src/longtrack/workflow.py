@@ -12,6 +12,7 @@ each table lives, which studies and figures a config asks for, what reruns a job
 from __future__ import annotations
 
 import ast
+import functools
 import json
 from collections.abc import Mapping
 from pathlib import Path
@@ -107,9 +108,27 @@ def drawable_figures(roles: Mapping[str, str]) -> list[str]:
     return [name for name in FIGURES if figure_inputs(name, roles) is not None]
 
 
+#: Solvers whose chunks take seconds a case, not microseconds: started before the others.
+SLOW_SOLVERS = ("nonlinear", "spectral")
+
+
+def study_priority(study: str, settings: Mapping, roles: Mapping[str, str]) -> int:
+    """The scheduling priority of a study's chunks and merge: 10 for the study the Fig. 2
+    passages on the bilinear track wait for (role fig2, the report's longest job) and for the
+    studies of a slow solver, so that no long job is left to start last; 0 for the rest."""
+    return 10 if study == roles.get("fig2") or settings["solver"] in SLOW_SOLVERS else 0
+
+
 def _imports(path: Path) -> set[str]:
     """The longtrack modules a file imports anywhere in it (also inside functions)."""
-    tree = ast.parse(path.read_text(), filename=str(path))
+    return _parsed_imports(str(path), path.stat().st_mtime_ns)
+
+
+@functools.cache
+def _parsed_imports(path: str, modified: int) -> frozenset[str]:
+    """:func:`_imports` of the file as it was when last *modified* [ns] (parsed once: every
+    rule's library inputs walk the same modules)."""
+    tree = ast.parse(Path(path).read_text(), filename=path)
     found = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
@@ -121,7 +140,7 @@ def _imports(path: Path) -> set[str]:
             # `from longtrack.core import cases` names a module
             found |= {f"{node.module}.{alias.name}" for alias in node.names
                       if _module_file(f"{node.module}.{alias.name}") is not None}
-    return found
+    return frozenset(found)
 
 
 def _module_file(name: str) -> Path | None:

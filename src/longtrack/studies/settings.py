@@ -6,7 +6,6 @@ from __future__ import annotations
 import copy
 import math
 
-from longtrack.api import SOLVERS
 from longtrack.core.load_laws import DEFAULT_LOAD_LAW
 from longtrack.core.parameters import axis_parameters
 from longtrack.loads.models import LOADS
@@ -147,6 +146,9 @@ def study_load(settings: dict, model: str, train_length: float | None = None
 
 def case_method(settings: dict) -> dict:
     """What, besides the parameters, decides a case's numbers (for its id)."""
+    # Imported here: a job that only reads settings (a figure) need not load the solvers.
+    from longtrack.api import SOLVERS
+
     solver = SOLVERS[settings["solver"]]
     return {"solver": solver.name, "options": solver_options(settings).describe(solver.options),
             "axle_positions_m": settings.get("axle_positions_m"),
