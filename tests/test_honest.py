@@ -23,7 +23,13 @@ from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import profiles_table, solve_range, study_columns
 from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings
-from longtrack.studies.tables import chunk_problem, merge_study, write_chunk, write_parquet
+from longtrack.studies.tables import (
+    chunk_problem,
+    merge_study,
+    write_chunk,
+    write_parquet,
+    write_study,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "config" / "schema.yaml"
@@ -203,6 +209,30 @@ def test_merge_recomputes_a_copied_truncated_or_stale_chunk(tmp_path):
     again = pd.read_parquet(tmp_path / "again.parquet")
     numeric = [c for c in good.columns if c not in ("solver", "status", "mass_variant")]
     assert np.array_equal(good[numeric].to_numpy(), again[numeric].to_numpy())
+
+
+def test_a_study_of_one_chunk_is_written_as_merging_its_chunk_would(tmp_path):
+    """Rule solve_study's summary equals rule solve_chunk's chunk merged by merge_chunks: every
+    value bit for bit, the same metadata but the solve time; a study of several chunks is
+    refused (it is solved in chunks and merged)."""
+    settings = study_settings(_config(s={**ONE, "chunk_size": 6}), "s")
+    write_study(settings, "s", "fingerprint", tmp_path / "direct.parquet")
+    write_chunk(settings, 0, "s", "fingerprint", tmp_path / "0.parquet")
+    merge_study(settings, "s", "fingerprint", [tmp_path / "0.parquet"], tmp_path / "merged.parquet")
+    direct, merged = (pq.read_table(tmp_path / name) for name in ("direct.parquet",
+                                                                 "merged.parquet"))
+    assert direct.num_rows == 6 and direct.to_pandas().equals(merged.to_pandas())
+    assert direct.schema.remove_metadata() == merged.schema.remove_metadata()
+    assert [field.metadata for field in direct.schema] == [field.metadata
+                                                          for field in merged.schema]
+    metadata = [{key: value for key, value in table.schema.metadata.items()
+                 if key != b"longtrack.solve_seconds"} for table in (direct, merged)]
+    assert metadata[0] == metadata[1]
+    assert json.loads(metadata[0][b"longtrack.chunks"]) == 1
+    several = study_settings(_config(s={**ONE, "chunk_size": 2}), "s")
+    with pytest.raises(ConfigError, match="studies.s: 3 chunks"):
+        write_study(several, "s", "fingerprint", tmp_path / "refused.parquet")
+    assert not (tmp_path / "refused.parquet").exists()
 
 
 def test_merge_streams_row_groups_and_keeps_the_units(tmp_path, monkeypatch):

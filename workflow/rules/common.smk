@@ -26,6 +26,7 @@ from longtrack.workflow import (
     report_roles,
     script_modules,
     study_params,
+    study_priority,
 )
 
 # The paper's model values the config leaves out come from the library (longtrack.core.model), then
@@ -37,6 +38,10 @@ STUDIES = list(config["studies"])
 DEFAULT_STUDIES = default_studies(config)
 SETTINGS = {name: study_settings(config, name) for name in STUDIES}
 CHUNKS = {name: chunk_count(settings) for name, settings in SETTINGS.items()}
+# A study of one chunk is solved straight into its summary (rule solve_study); the others in
+# chunks that rule merge_chunks joins.  "(?!)" matches no study.
+ONE_CHUNK = "|".join(name for name in STUDIES if CHUNKS[name] == 1) or "(?!)"
+MANY_CHUNKS = "|".join(name for name in STUDIES if CHUNKS[name] > 1) or "(?!)"
 PROFILE_STUDIES = [name for name in DEFAULT_STUDIES if SETTINGS[name]["profiles"]]
 # Role -> study: the report's parts ask for studies by role (config key `report`).
 ROLES = bind_roles(config)

@@ -1,6 +1,7 @@
 # The report's experiments (longtrack.studies.experiments.EXPERIMENTS): what the report needs
 # beyond the parameter studies, each a table, so that the report job only reads.
 rule experiment:
+    priority: 5  # the report waits for them; the passage beside the bilinear study takes seconds
     input:
         unpack(lambda wildcards: experiment_inputs(wildcards.experiment, ROLES)),
         library=library("experiment.py"),

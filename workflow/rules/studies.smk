@@ -1,4 +1,6 @@
+# A study of several chunks: each chunk in a job of its own, then merged.
 rule solve_chunk:
+    priority: lambda wildcards: study_priority(wildcards.study, SETTINGS[wildcards.study], ROLES)
     input:
         library=library("solve_chunk.py"),
     output:
@@ -9,6 +11,8 @@ rule solve_chunk:
         "../envs/longtrack.yaml"
     log:
         "results/{study}/logs/chunk_{chunk}.log",
+    wildcard_constraints:
+        study=MANY_CHUNKS,
     resources:
         mem_mb=1000,
         runtime=30,
@@ -17,7 +21,31 @@ rule solve_chunk:
         "../../scripts/solve_chunk.py"
 
 
+# A study of one chunk: solved and written as its summary in one job (no chunk file, no merge).
+rule solve_study:
+    priority: lambda wildcards: study_priority(wildcards.study, SETTINGS[wildcards.study], ROLES)
+    input:
+        library=library("solve_study.py"),
+    output:
+        summary=PATHS["summary"],
+    params:
+        config=lambda wildcards: study_params(config, wildcards.study),
+    conda:
+        "../envs/longtrack.yaml"
+    log:
+        "results/{study}/logs/study.log",
+    wildcard_constraints:
+        study=ONE_CHUNK,
+    resources:
+        mem_mb=1000,
+        runtime=30,
+        cpus_per_task=1,
+    script:
+        "../../scripts/solve_study.py"
+
+
 rule merge_chunks:
+    priority: lambda wildcards: study_priority(wildcards.study, SETTINGS[wildcards.study], ROLES)
     input:
         chunks=lambda wildcards: expand(
             PATHS["chunk"],
@@ -33,6 +61,8 @@ rule merge_chunks:
         "../envs/longtrack.yaml"
     log:
         "results/{study}/logs/merge.log",
+    wildcard_constraints:
+        study=MANY_CHUNKS,
     resources:
         mem_mb=2000,
         runtime=15,

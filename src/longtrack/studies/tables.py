@@ -20,7 +20,7 @@ from longtrack.studies.grid import solve_chunk, study_cases, study_units
 from longtrack.studies.settings import chunk_count, study_size
 
 __all__ = ["ROW_GROUP_ROWS", "write_parquet", "config_fingerprint", "chunk_range", "write_chunk",
-           "chunk_problem", "merge_study", "summary_problem"]
+           "write_study", "chunk_problem", "merge_study", "summary_problem"]
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -101,6 +101,21 @@ def write_chunk(settings: dict, index: int, name: str, fingerprint: str, path) -
     write_parquet(rows, path, study_units(settings),
                   {"study": name, "config_sha256": fingerprint, "chunk": index, "start": first,
                    "stop": stop, "solve_seconds": time.perf_counter() - start})
+    return len(rows)
+
+
+def write_study(settings: dict, name: str, fingerprint: str, path) -> int:
+    """Solve study *name*, a study of one chunk, and write its summary to *path* directly:
+    the table and metadata (study, config fingerprint, chunks, cases, solve time [s]) that
+    :func:`merge_study` makes of its one chunk, without the chunk file and the job between."""
+    if chunk_count(settings) != 1:
+        raise ConfigError(f"studies.{name}: {chunk_count(settings)} chunks; only a study of "
+                          "one chunk is solved straight into its summary")
+    start = time.perf_counter()
+    rows = solve_chunk(settings, 0, name)
+    write_parquet(rows, path, study_units(settings),
+                  {"study": name, "config_sha256": fingerprint, "chunks": 1,
+                   "cases": study_size(settings), "solve_seconds": time.perf_counter() - start})
     return len(rows)
 
 
