@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 CORES  ?= 2
 
-.PHONY: report test env bench bench-pipeline bench-bilinear clean lint accuracy-tightened
+.PHONY: report test env bench bench-pipeline bench-bilinear bench-report clean lint accuracy-tightened
 
 env: $(STAMP)
 
@@ -47,6 +47,9 @@ bench-pipeline: $(STAMP)
 
 bench-bilinear: $(STAMP)
 	$(BIN)/python benchmarks/bench_bilinear.py
+
+bench-report: $(STAMP)
+	$(BIN)/python benchmarks/bench_report.py
 
 clean:
 	rm -rf results .snakemake
