@@ -7,6 +7,7 @@ import re
 import shutil
 import subprocess
 
+import pandas as pd
 from pypdf import PdfReader
 from real_parts import needs
 
@@ -124,6 +125,10 @@ def test_the_pdf_opens_with_the_summary_and_its_contents_give_the_right_pages(sm
     pages = subprocess.run([PDFTOTEXT, "-layout", pdf, "-"], check=True, capture_output=True,
                            text=True, timeout=120).stdout.split("\f")
     assert "Summary" in pages[0] and "Table 1. Results in brief" in pages[0]
+    # the whole table on page 1: a verdict ends a line there for every claim
+    claims = pd.read_csv(small_run / "results" / "report" / "data" / "claims.csv")
+    verdicts = re.findall(r"\b(agree|disagree|undetermined)\s*$", pages[0], re.M)
+    assert len(verdicts) == len(claims) >= 5
     text = "\f".join(pages)
     entries = re.findall(r"^(\d+)\. ([^.\n]+?) \.{3,} (\d+)$", text, re.M)
     assert len(entries) >= 10
