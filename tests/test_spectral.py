@@ -192,3 +192,29 @@ def test_the_direct_sum_at_points_equals_the_fft_on_its_grid(modes):
         for fft, direct in ((u0_fft, u0_sum), (u_fft, u_sum)):
             scale = np.max(np.abs(fft), axis=1, keepdims=True)
             assert np.all(np.abs(direct - fft) <= 1e-11 * scale)
+
+
+def test_a_points_value_does_not_depend_on_the_points_beside_it():
+    """SpectralSeries.evaluate gives each point the same bits whether it is evaluated alone, with
+    any number of others or in any order, and whatever the other cases of the batch: the
+    maxima search evaluates as many candidates per case as the batch's case with the most, so
+    anything else would make a study's numbers depend on its chunks."""
+    from longtrack.solvers.series import SpectralSeries
+
+    speeds = np.array([30.0, 120.0, 250.0]) / 3.6
+    cases = lt.Cases.from_model(dataclasses.replace(TRACK, foundation_damping=30000.0), TRAIN,
+                                speeds, IMPERFECTION)
+    series = SpectralSeries.build(cases, lt.AxleLoads(), lt.Discretisation(780.0, 1000))
+    alone = SpectralSeries.build(cases.subset(np.array([1])), lt.AxleLoads(),
+                                 lt.Discretisation(780.0, 1000))
+    rng = np.random.default_rng(1)
+    xi = rng.uniform(-100.0, 100.0, (3, 40))
+    reference = series.evaluate(xi, (0, 1, 2))
+    order = rng.permutation(40)
+    for points, got in ((slice(0, 7), series.evaluate(xi[:, :7], (0, 1, 2))),
+                        (order, series.evaluate(xi[:, order], (0, 1, 2)))):
+        for (u0, u), (u0_got, u_got) in zip(reference, got, strict=True):
+            assert np.array_equal(u0[:, points], u0_got) and np.array_equal(u[:, points], u_got)
+    for (u0, u), (u0_got, u_got) in zip(reference, alone.evaluate(xi[1:2], (0, 1, 2)),
+                                        strict=True):
+        assert np.array_equal(u0[1], u0_got[0]) and np.array_equal(u[1], u_got[0])

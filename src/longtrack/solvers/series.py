@@ -30,6 +30,11 @@ MAX_MODES = 2**17
 MAX_BATCH_ELEMENTS = 2**22  # complex values per batch of cases (memory bound)
 
 
+#: Points summed per matrix product in SpectralSeries.evaluate (a fixed shape, so that a
+#: point's rounding does not depend on how many are evaluated together).
+_POINTS_PER_PRODUCT = 16
+
+
 class NoDecayError(CaseStatusError):
     """The response does not decay away from the train (c = 0 above cut-off): no period is long
     enough for a periodic method; use the closed form (limiting absorption)."""
@@ -179,16 +184,23 @@ class SpectralSeries:
         xi = np.asarray(xi, dtype=float)
         runs = [self._runs(order) for order in orders]
         coarse, fine = runs[0][:2]
-        width = max(1, MAX_BATCH_ELEMENTS // (xi.shape[0] * (fine.size + 2 * coarse.size)))
-        out = [(np.empty(xi.shape), np.empty(xi.shape, dtype=complex)) for _ in orders]
-        for start in range(0, xi.shape[1], width):
-            block = slice(start, start + width)
-            points = xi[:, block, None]
-            starts = np.exp(1j * points * coarse).transpose(0, 2, 1)  # (n, outer, p)
-            steps = np.exp(1j * points * fine).transpose(0, 2, 1)     # (n, B, p)
+        points = xi.shape[1]
+        # Blocks of exactly _POINTS_PER_PRODUCT points (the last padded with its last point):
+        # the matrix product's rounding may depend on its shape, so a point's value must not
+        # depend on how many others are evaluated with it (chunking, candidate counts).
+        padded = -(-points // _POINTS_PER_PRODUCT) * _POINTS_PER_PRODUCT
+        xi_padded = np.concatenate([xi, np.repeat(xi[:, -1:], padded - points, axis=1)], axis=1)
+        out = [(np.empty((xi.shape[0], padded)), np.empty((xi.shape[0], padded), dtype=complex))
+               for _ in orders]
+        for start in range(0, padded, _POINTS_PER_PRODUCT):
+            block = slice(start, start + _POINTS_PER_PRODUCT)
+            at = xi_padded[:, block, None]
+            starts = np.exp(1j * at * coarse).transpose(0, 2, 1)  # (n, outer, p)
+            steps = np.exp(1j * at * fine).transpose(0, 2, 1)     # (n, B, p)
             for (static, dynamic), (*_, static_runs, dynamic_runs) in zip(out, runs, strict=True):
                 static[:, block] = np.sum(starts * (static_runs @ steps), axis=1).real
                 dynamic[:, block] = np.sum(starts * (dynamic_runs @ steps), axis=1)
+        out = [(static[:, :points], dynamic[:, :points]) for static, dynamic in out]
         return self._with_exact(xi, orders, out)
 
 
