@@ -215,3 +215,41 @@ def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
                                          method="bounded", options={"xatol": 1e-9}).fun
                         for x in xi[np.argsort(sampled)[-40:]])
         assert summary[name][0] == pytest.approx(reference, rel=stated(1e-7), abs=0), name
+
+
+@pytest.mark.parametrize("wheelbase_over_Ls, pivots_over_Ls", [(8.0, 20.0), (8.0, 21.0),
+                                                               (7.0, 20.0)])
+def test_a_peak_just_behind_an_axle_is_found(wheelbase_over_Ls, pivots_over_Ls):
+    """The 28 axles of the assumed EMU-250 at their own phases (60 km/h, L_s = 0.75 m, c = 9033
+    N·s/m², bogie geometry of three cells of the report's cancellation map): max|U| peaks
+    between grid points a few tenths of a metre behind an axle.  The search holds each axle's
+    ξ and the float just below it; whichever of the two, equal to rounding, is the grid's
+    local maximum, Newton from it climbs only its own side, so both are refined (without the
+    twin these cells came out 2.3e-5 to 1.5e-4 low, with a search estimate of 0).  Against an
+    independent search (a grid of 200,001 points, its 40 best samples refined by SciPy's
+    bounded Brent search) the value is never lower than the reference's, to rounding."""
+    from scipy.optimize import minimize_scalar
+
+    from longtrack.loads.axles import axle_layout
+    from longtrack.loads.phased import PhasedLoad
+
+    length = 0.75
+    load = PhasedLoad(lt.AxleLoads(tuple(axle_layout(185.0, 7, pivots_over_Ls * length,
+                                                     wheelbase_over_Ls * length))))
+    cases = lt.Cases.from_model(lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0), lt.PAPER_TRAIN,
+                                60 / 3.6, lt.Imperfection(length, 10e-6, 1.2e9, 0.2))
+    found = lt.summarise_cases(cases, load=load)["u_dyn_amp_max"][0]
+    evaluate = closed_evaluator(cases, characteristic_roots(cases, np.zeros(1)),
+                                characteristic_roots(cases, cases.omega), load)
+
+    def minus(x):
+        ((_, b),) = evaluate(np.array([[x]]), (0,))
+        return -abs(b[0, 0])
+
+    xi = np.linspace(-92.5, 92.5, 200_001)
+    ((_, sampled),) = evaluate(xi[None, :], (0,))
+    spacing = xi[1] - xi[0]
+    reference = max(-minimize_scalar(minus, bounds=(x - spacing, x + spacing), method="bounded",
+                                     options={"xatol": 1e-9}).fun
+                    for x in xi[np.argsort(np.abs(sampled[0]))[-40:]])
+    assert found >= reference * (1 - 1e-12)

@@ -116,6 +116,23 @@ def _near_maxima(f: np.ndarray) -> int:
                       initial=0))
 
 
+def _with_kink_twins(grid: np.ndarray, starts: np.ndarray) -> np.ndarray:
+    """*starts* (n, count) and each one's twin across a kink (n, 2·count): where a grid point
+    has a neighbour a rounding away (a point load's ξ and the float just below it, the pair
+    :meth:`~longtrack.loads.shapes.LoadDistribution.search_points` holds), the function has two
+    one-sided branches and only a start on each side can climb its own.  The two samples are
+    equal to rounding, so which of them is the grid's local maximum is chance; without its
+    twin a peak just behind an axle was missed by up to 1.5e-4 of the maximum."""
+    last = grid.shape[1] - 1
+    at = np.take_along_axis(grid, starts, axis=1)
+    tolerance = 4 * np.spacing(np.abs(at))
+    left, right = np.maximum(starts - 1, 0), np.minimum(starts + 1, last)
+    twin = np.where(at - np.take_along_axis(grid, left, axis=1) <= tolerance, left,
+                    np.where(np.take_along_axis(grid, right, axis=1) - at <= tolerance, right,
+                             starts))
+    return np.concatenate([starts, twin], axis=1)
+
+
 def _refine(evaluate, grid, f, starts, order, static, dynamic, signed):
     """Newton refinement of the grid maxima at *starts* (n, count), :data:`_CANDIDATES_PER_PASS`
     columns at a time: each candidate's best value, its ξ and its last change (n, count)."""
@@ -173,8 +190,8 @@ def maximise(
         signed = np.asarray(signed, dtype=float)[:, None]
     f = _value(*grid_values, static, dynamic, signed)
     count = max(_CANDIDATES, _near_maxima(f))
-    value, location, change = _refine(evaluate, grid, f, _candidates(f, count), order, static,
-                                      dynamic, signed)
+    starts = _with_kink_twins(grid, _candidates(f, count))
+    value, location, change = _refine(evaluate, grid, f, starts, order, static, dynamic, signed)
     pick = np.argmax(value, axis=1)[:, None]
     return Maximum(value=np.take_along_axis(value, pick, axis=1)[:, 0],
                    location=np.take_along_axis(location, pick, axis=1)[:, 0],
