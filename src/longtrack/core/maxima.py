@@ -117,7 +117,8 @@ def _near_maxima(f: np.ndarray) -> int:
 
 
 def _with_kink_twins(grid: np.ndarray, starts: np.ndarray) -> np.ndarray:
-    """*starts* (n, count) and each one's twin across a kink (n, 2·count): where a grid point
+    """*starts* (n, count) and each one's twin across a kink (n, 2·count; *starts* alone if none
+    has one): where a grid point
     has a neighbour a rounding away (a point load's ξ and the float just below it, the pair
     :meth:`~longtrack.loads.shapes.LoadDistribution.search_points` holds), the function has two
     one-sided branches and only a start on each side can climb its own.  The two samples are
@@ -127,9 +128,13 @@ def _with_kink_twins(grid: np.ndarray, starts: np.ndarray) -> np.ndarray:
     at = np.take_along_axis(grid, starts, axis=1)
     tolerance = 4 * np.spacing(np.abs(at))
     left, right = np.maximum(starts - 1, 0), np.minimum(starts + 1, last)
-    twin = np.where(at - np.take_along_axis(grid, left, axis=1) <= tolerance, left,
-                    np.where(np.take_along_axis(grid, right, axis=1) - at <= tolerance, right,
-                             starts))
+    below = at - np.take_along_axis(grid, left, axis=1)
+    above = np.take_along_axis(grid, right, axis=1) - at
+    # (a point held twice, gap 0, is one point: nothing to climb on the other side)
+    twin = np.where((below > 0) & (below <= tolerance), left,
+                    np.where((above > 0) & (above <= tolerance), right, starts))
+    if np.array_equal(twin, starts):  # no kink among the starts (a load without point loads)
+        return starts
     return np.concatenate([starts, twin], axis=1)
 
 
