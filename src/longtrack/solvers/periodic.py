@@ -67,6 +67,20 @@ _ANDERSON_DEPTH = 8
 _RESTART = 100.0
 #: How far either side of a kink (train end, axle) its one-sided values are read [m].
 _SIDE = 1e-7
+#: Material lines (phases) per period: harmonics 0 … 7 (the march's samples per period, not
+#: the lines, set the accuracy: at the Fig. 2 peak case 16 and 32 lines agree to 0.1 %).
+LINES = 16
+#: Steps of a material line's march per grid cell: its history is sampled *phases* times per
+#: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
+#: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
+#: 4 steps each are within 0.3 % of 64 with 1).
+SUBSTEPS = 4
+#: The chain of resolutions starts at this many samples per period.
+_FIRST_PHASES = 16
+#: Largest margin ahead of or behind the train the grid may grow to [m].
+MAX_MARGIN = 1600.0
+#: The margin ahead of and behind the train the grid starts from [m].
+FIRST_MARGIN = 50.0
 
 
 @dataclass(frozen=True)
@@ -85,14 +99,19 @@ class PeriodicResolution:
     ahead, behind : float
         How far the grid reaches ahead of and behind the train [m]; no material point may slip
         within the outer half of either (the ends assume none does beyond them).
+    substeps : int
+        March steps of a material line per grid cell, ≥ 1.
+
+    The defaults are the finest level of :func:`solve_periodic` at the default 64 phases, on
+    its first grid.
     """
 
-    samples_per_period: int = 32
-    lines: int = 32
+    samples_per_period: int = 64 // SUBSTEPS  # the default phases (64) over the substeps
+    lines: int = LINES
     max_step: float = 0.25
-    ahead: float = 100.0
-    behind: float = 300.0
-    substeps: int = 1
+    ahead: float = FIRST_MARGIN
+    behind: float = FIRST_MARGIN
+    substeps: int = SUBSTEPS
 
     def __post_init__(self) -> None:
         if int(self.samples_per_period) != self.samples_per_period or self.samples_per_period < 4:
@@ -297,7 +316,8 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     slope[0] += static_slope[0]
     slope[1] += dynamic_slope[0] / 2
     # Either side of each kink: the closed form exactly, the slip's response interpolated.
-    kinks = np.concatenate([_kinks(case, load) - _SIDE, _kinks(case, load) + _SIDE])
+    kinks = _kinks(case, load)
+    kinks = np.concatenate([kinks - _SIDE, kinks + _SIDE])
     (k_static, k_dynamic), (k_static_slope, k_dynamic_slope) = evaluate(kinks[None, :], (0, 1))
     at_kinks = interpolate(kinks, xi, slip_part)
     slope_kinks = interpolate(kinks, xi, slip_slope)
@@ -332,22 +352,10 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         iterations=taken, residual=residual, status=status)
 
 
-#: Material lines (phases) per period: harmonics 0 … 7 (the march's samples per period, not
-#: the lines, set the accuracy: at the Fig. 2 peak case 16 and 32 lines agree to 0.1 %).
-LINES = 16
-#: Steps of a material line's march per grid cell: its history is sampled *phases* times per
-#: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
-#: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
-#: 4 steps each are within 0.3 % of 64 with 1).
-SUBSTEPS = 4
-#: The chain of resolutions starts at this many samples per period.
-_FIRST_PHASES = 16
-#: Largest margin ahead of or behind the train the grid may grow to [m].
-MAX_MARGIN = 1600.0
 
 
 def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
-                   phases: int, margin: float = 50.0):
+                   phases: int, margin: float = FIRST_MARGIN):
     """The periodic state of one case at *phases* samples per load period of each material
     line's history (on phases/:data:`SUBSTEPS` grid points per L_s; :data:`LINES` lines) and
     at half as many (for the estimate): (reason or None, fine, coarse).
