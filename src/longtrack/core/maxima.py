@@ -118,10 +118,10 @@ def _near_maxima(f: np.ndarray) -> int:
 
 def _with_kink_twins(grid: np.ndarray, starts: np.ndarray) -> np.ndarray:
     """*starts* (n, count) and each one's twin across a kink (n, 2·count; *starts* alone if none
-    has one): where a grid point
-    has a neighbour a rounding away (a point load's ξ and the float just below it, the pair
-    :meth:`~longtrack.loads.shapes.LoadDistribution.search_points` holds), the function has two
-    one-sided branches and only a start on each side can climb its own.  The two samples are
+    has one).  Where a grid point has a neighbour a rounding away (a point load's ξ and the
+    float just below it, the pair :meth:`~longtrack.loads.shapes.LoadDistribution.search_points`
+    holds), the function has two one-sided branches and only a start on each side can climb
+    its own.  The two samples are
     equal to rounding, so which of them is the grid's local maximum is chance; without its
     twin a peak just behind an axle was missed by up to 1.5e-4 of the maximum."""
     last = grid.shape[1] - 1

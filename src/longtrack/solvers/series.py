@@ -155,27 +155,32 @@ class SpectralSeries:
         grid = np.broadcast_to(self.grid, (self.static.shape[0], size))
         return self._with_exact(grid, orders, out)
 
-    def _runs(self, order: int):
-        """Ω_{bB} (b = 0 … outer−1), Ω_j − Ω_0 (j = 0 … B−1) and the coefficients (iΩ_p)^q·Û_p
-        of u₀ and U of order q as (n_cases, outer, B) arrays, [b, j] = mode bB + j (zero past
-        the last mode); kept per order."""
+    def _run_wavenumbers(self) -> tuple[np.ndarray, np.ndarray]:
+        """Ω_{bB} (b = 0 … outer−1) and Ω_j − Ω_0 (j = 0 … B−1) [rad/m], B = ⌊√(2n)⌋ + 1: the
+        runs of modes :meth:`evaluate` sums."""
+        omega_p = wavenumbers(self.discretisation)
+        inner = math.isqrt(omega_p.size - 1) + 1
+        return omega_p[::inner], omega_p[:inner] - omega_p[0]
+
+    def _runs(self, order: int) -> tuple[np.ndarray, np.ndarray]:
+        """The coefficients (iΩ_p)^q·Û_p of u₀ and U of order q as (n_cases, outer, B) arrays,
+        [b, j] = mode bB + j (zero past the last mode); kept per order."""
         if order not in self._run_cache:
             omega_p = wavenumbers(self.discretisation)
-            inner = math.isqrt(omega_p.size - 1) + 1
-            outer = -(-omega_p.size // inner)
+            coarse, fine = self._run_wavenumbers()
 
             def runs(coefficients):
-                padded = np.zeros((coefficients.shape[0], outer * inner), dtype=complex)
+                padded = np.zeros((coefficients.shape[0], coarse.size * fine.size),
+                                  dtype=complex)
                 padded[:, :omega_p.size] = coefficients * (1j * omega_p) ** order
-                return padded.reshape(-1, outer, inner)
+                return padded.reshape(-1, coarse.size, fine.size)
 
-            self._run_cache[order] = (omega_p[::inner], omega_p[:inner] - omega_p[0],
-                                      runs(self.static), runs(self.dynamic))
+            self._run_cache[order] = (runs(self.static), runs(self.dynamic))
         return self._run_cache[order]
 
     def evaluate(self, xi, orders) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(d^q u₀/dξ^q, d^q U/dξ^q) at ξ [m] of shape (n_cases, p)] by direct summation,
-        in blocks of points bounded in memory.
+        :data:`_POINTS_PER_PRODUCT` points at a time (memory: cases × √(2n+1) × those points).
 
         The modes are taken in runs of B ≈ √(2n+1): Ω_{bB+j} = Ω_{bB} + (Ω_j − Ω_0), so that
         e^{iξΩ_p} = e^{iξΩ_{bB}}·e^{iξ(Ω_j − Ω_0)} takes 2√(2n+1) exponentials per point instead
@@ -183,7 +188,7 @@ class SpectralSeries:
         """
         xi = np.asarray(xi, dtype=float)
         runs = [self._runs(order) for order in orders]
-        coarse, fine = runs[0][:2]
+        coarse, fine = self._run_wavenumbers()
         points = xi.shape[1]
         # Blocks of exactly _POINTS_PER_PRODUCT points (the last padded with its last point):
         # the matrix product's rounding may depend on its shape, so a point's value must not
@@ -197,7 +202,7 @@ class SpectralSeries:
             at = xi_padded[:, block, None]
             starts = np.exp(1j * at * coarse).transpose(0, 2, 1)  # (n, outer, p)
             steps = np.exp(1j * at * fine).transpose(0, 2, 1)     # (n, B, p)
-            for (static, dynamic), (*_, static_runs, dynamic_runs) in zip(out, runs, strict=True):
+            for (static, dynamic), (static_runs, dynamic_runs) in zip(out, runs, strict=True):
                 static[:, block] = np.sum(starts * (static_runs @ steps), axis=1).real
                 dynamic[:, block] = np.sum(starts * (dynamic_runs @ steps), axis=1)
         out = [(static[:, :points], dynamic[:, :points]) for static, dynamic in out]

@@ -67,8 +67,6 @@ def time_domain_axles(load: LoadDistribution, case: Cases):
     return positions, phases, float(base._weight(half))
 
 
-
-
 @njit(cache=True)
 def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
            stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,

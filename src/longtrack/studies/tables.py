@@ -92,16 +92,23 @@ def chunk_range(settings: dict, index: int) -> tuple[int, int]:
     return index * size, min((index + 1) * size, study_size(settings))
 
 
+def _solve_into(settings: dict, index: int, name: str, path, metadata: dict) -> int:
+    """Solve chunk *index* of study *name* and write it to *path* with *metadata* and its solve
+    time [s]; returns the number of rows."""
+    start = time.perf_counter()
+    rows = solve_chunk(settings, index, name)
+    write_parquet(rows, path, study_units(settings),
+                  {**metadata, "solve_seconds": time.perf_counter() - start})
+    return len(rows)
+
+
 def write_chunk(settings: dict, index: int, name: str, fingerprint: str, path) -> int:
     """Solve chunk *index* of study *name* and write it with its identity (study, config
     fingerprint, index, case range) in the Parquet metadata; returns the number of rows."""
-    start = time.perf_counter()
-    rows = solve_chunk(settings, index, name)
     first, stop = chunk_range(settings, index)
-    write_parquet(rows, path, study_units(settings),
-                  {"study": name, "config_sha256": fingerprint, "chunk": index, "start": first,
-                   "stop": stop, "solve_seconds": time.perf_counter() - start})
-    return len(rows)
+    return _solve_into(settings, index, name, path,
+                       {"study": name, "config_sha256": fingerprint, "chunk": index,
+                        "start": first, "stop": stop})
 
 
 def write_study(settings: dict, name: str, fingerprint: str, path) -> int:
@@ -111,12 +118,9 @@ def write_study(settings: dict, name: str, fingerprint: str, path) -> int:
     if chunk_count(settings) != 1:
         raise ConfigError(f"studies.{name}: {chunk_count(settings)} chunks; only a study of "
                           "one chunk is solved straight into its summary")
-    start = time.perf_counter()
-    rows = solve_chunk(settings, 0, name)
-    write_parquet(rows, path, study_units(settings),
-                  {"study": name, "config_sha256": fingerprint, "chunks": 1,
-                   "cases": study_size(settings), "solve_seconds": time.perf_counter() - start})
-    return len(rows)
+    return _solve_into(settings, 0, name, path,
+                       {"study": name, "config_sha256": fingerprint, "chunks": 1,
+                        "cases": study_size(settings)})
 
 
 def _metadata(path) -> dict:
