@@ -32,7 +32,7 @@ from common import best_of, write_results  # noqa: E402
 import longtrack as lt  # noqa: E402
 from longtrack.api import summarise_cases  # noqa: E402
 from longtrack.core.cases import Cases  # noqa: E402
-from longtrack.solvers.base import SolverOptions  # noqa: E402
+from longtrack.solvers.options import NonlinearOptions  # noqa: E402
 from longtrack.studies.grid import solve_range  # noqa: E402
 from longtrack.studies.kinds import prepare_config  # noqa: E402
 from longtrack.studies.settings import study_settings, study_size  # noqa: E402
@@ -64,7 +64,7 @@ def main() -> None:
     case = _fig2_case()
     periodic_s, row = best_of(3, lambda: summarise_cases(case, "nonlinear"))
     start = time.perf_counter()
-    passage = summarise_cases(case, "nonlinear", options=SolverOptions(
+    passage = summarise_cases(case, "nonlinear", options=NonlinearOptions(
         nonlinear_method="time_domain", travel=600.0, grid_spacing=0.5))
     passage_s = time.perf_counter() - start
     figures = {"fig2_case": {

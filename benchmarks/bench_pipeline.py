@@ -28,7 +28,7 @@ import yaml
 from common import write_results
 
 import longtrack as lt
-from longtrack.solvers.base import SolverOptions
+from longtrack.solvers.options import SpectralOptions
 from longtrack.studies.grid import cases_from_frame, solve_row, study_cases
 from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import chunk_count, study_settings, study_size
@@ -103,7 +103,7 @@ def run_in_process(settings) -> float:
 
 #: A plain Fourier series (the paper's method, no closed-form part) long and fine enough for
 #: every case of the grid: the independent check of the closed form.
-PLAIN_SERIES = SolverOptions(discretisation=lt.Discretisation(8000.0, 2**15))
+PLAIN_SERIES = SpectralOptions(discretisation=lt.Discretisation(8000.0, 2**15))
 
 
 def accuracy(summary: pd.DataFrame, rows: int = 200, spectral_rows: int = 12) -> dict:

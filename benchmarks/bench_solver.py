@@ -20,7 +20,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core
 import numpy as np  # noqa: E402
 from common import best_of, paper_range_cases, write_results  # noqa: E402
 
-from longtrack import AxleLoads, Discretisation, SolverOptions, summarise_cases  # noqa: E402
+from longtrack import AxleLoads, Discretisation, PaperOptions, summarise_cases  # noqa: E402
 from longtrack.core.statuses import STATUS_OK  # noqa: E402
 from longtrack.loads.phased import PhasedLoad  # noqa: E402
 
@@ -56,7 +56,7 @@ def main() -> None:
     for i in range(args.paper_cases):
         case = spectral_cases.subset([i])
         elapsed, row = best_of(1, lambda c=case: summarise_cases(
-            c, "paper", options=SolverOptions(discretisation=disc, error_bound=math.inf)))
+            c, "paper", options=PaperOptions(discretisation=disc, error_bound=math.inf)))
         paper_times.append(elapsed)
         # The paper method takes eq. (10) (undamped) for u₀: compare the varying part.
         paper_errors.append(abs(row["u_dyn_amp_max"][0] / reference["u_dyn_amp_max"][i] - 1))

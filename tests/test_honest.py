@@ -105,7 +105,7 @@ def test_a_fixed_discretisation_is_ok_only_within_its_error_bound():
     paper = lt.summarise_cases(cases, "paper")  # the paper's own λ = 780 m, n = 1000
     assert list(paper["status"]) == ["ok"]
     assert 0 < paper["error_estimate"][0] < 0.1 and 0 < paper["force_error_estimate"][0] < 0.1
-    strict = lt.summarise_cases(cases, "paper", options=lt.SolverOptions(error_bound=1e-3))
+    strict = lt.summarise_cases(cases, "paper", options=lt.PaperOptions(error_bound=1e-3))
     assert list(strict["status"]) == ["error_above_bound"]
 
 

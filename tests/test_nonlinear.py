@@ -18,9 +18,9 @@ from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
 from longtrack.loads.models import LOADS
 from longtrack.loads.shapes import UniformLoad
-from longtrack.solvers.base import SolverOptions
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
+from longtrack.solvers.options import NonlinearOptions
 from longtrack.solvers.segmented import segmented_evaluator
 from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import solve_range, study_units
@@ -29,7 +29,7 @@ from longtrack.studies.settings import study_settings
 
 SCHEMA = ROOT / "config" / "schema.yaml"
 TRACK = lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0)
-FAST = SolverOptions(travel=500.0, grid_spacing=1.0, nonlinear_method="time_domain")
+FAST = NonlinearOptions(travel=500.0, grid_spacing=1.0, nonlinear_method="time_domain")
 
 
 def paper_case(speed_kmh=60.0, length=0.75, **changes) -> Cases:
@@ -114,7 +114,7 @@ def test_the_rail_force_estimate_bounds_its_error_where_two_grids_agree_by_chanc
     beyond its own bound); the third grid (0.75 m) exposes it: the estimate bounds the error,
     and under that bound the row is not 'ok'."""
     case = paper_case(60.0, 0.75, elastic_limit=1.0)
-    options = SolverOptions(travel=500.0, grid_spacing=0.5, nonlinear_method="time_domain")
+    options = NonlinearOptions(travel=500.0, grid_spacing=0.5, nonlinear_method="time_domain")
     out = summarise_cases(case, "nonlinear", options=options)
     closed = summarise_closed(case, UniformLoad())
     error = abs(out["N_total_max"][0] / closed["N_total_max"][0] - 1)
@@ -299,7 +299,7 @@ def test_a_passage_is_bounded_in_memory_before_it_allocates():
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert peak < 1e6  # bytes
-    options = lt.SolverOptions(travel=700.0, grid_spacing=1e-5, nonlinear_method="time_domain")
+    options = lt.NonlinearOptions(travel=700.0, grid_spacing=1e-5, nonlinear_method="time_domain")
     assert list(summarise_cases(case, "nonlinear", options=options)["status"]) == ["unresolved"]
 
 
@@ -310,7 +310,7 @@ def test_a_load_period_the_passage_cannot_hold_is_not_ok():
     elastic = dataclasses.replace(lt.PAPER_IMPERFECTION, length=500.0)
     case = Cases.from_model(TRACK, lt.PAPER_TRAIN, 60 / 3.6, elastic)
     case = dataclasses.replace(case, elastic_limit=np.ones(1))  # the elastic limit: 1 m
-    options = SolverOptions(travel=600.0, grid_spacing=1.0, nonlinear_method="time_domain")
+    options = NonlinearOptions(travel=600.0, grid_spacing=1.0, nonlinear_method="time_domain")
     out = summarise_cases(case, "nonlinear", options=options)
     assert list(out["status"]) == ["not_periodic"] and np.isnan(out["u_total_max"][0])
     shorter = Cases.from_model(TRACK, lt.PAPER_TRAIN, 60 / 3.6,

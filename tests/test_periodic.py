@@ -16,9 +16,9 @@ from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
 from longtrack.loads.models import LOADS
 from longtrack.solvers.anderson import Anderson
-from longtrack.solvers.base import SolverOptions
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
+from longtrack.solvers.options import NonlinearOptions
 from longtrack.solvers.periodic_track import Track
 from longtrack.solvers.timedomain import integrate_passage
 
@@ -54,7 +54,7 @@ def resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
 
 def row(case, model="uniform", **options) -> dict:
     out = summarise_cases(case, "nonlinear", load=LOADS[model].build(185.0, None),
-                          options=SolverOptions(**options))
+                          options=NonlinearOptions(**options))
     return {name: values[0] for name, values in out.items()}
 
 

@@ -24,7 +24,7 @@ from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import study_cases, study_units
 from longtrack.studies.kinds import prepare_config
 from longtrack.studies.roles import ROLES, bind_roles
-from longtrack.studies.settings import study_settings
+from longtrack.studies.settings import solver_options, study_settings
 from longtrack.studies.tables import merge_study, write_chunk
 from longtrack.workflow import drawable_figures, figure_inputs, script_modules
 
@@ -173,6 +173,45 @@ def test_case_id_follows_every_option_that_changes_numbers():
     for variant in variants:
         assert not np.any(np.isin(variant, reference))
     assert len({tuple(v) for v in variants}) == len(variants)
+
+
+def test_each_solver_takes_its_own_options_and_refuses_others_naming_its_own():
+    cases = lt.Cases.from_model(lt.PAPER_TRACK, lt.PAPER_TRAIN, 60 / 3.6, lt.PAPER_IMPERFECTION)
+    refused = [
+        ({"solver": "closed", "tolerance": 1e-6},
+         r"^the closed solver has no option tolerance; its options: none$"),
+        ({"solver": "spectral", "phases": 128}, r"^the spectral solver has no option phases; "
+         r"its options: tolerance, discretisation, error_bound$"),
+        ({"solver": "paper", "options": lt.SpectralOptions()},
+         r"^the paper solver takes PaperOptions, not SpectralOptions$"),
+        ({"solver": "spectral", "options": lt.SpectralOptions(), "tolerance": 1e-6},
+         r"not both$"),
+    ]
+    for call, message in refused:
+        with pytest.raises(TypeError, match=message):
+            lt.summarise_cases(cases, **call)
+    by_name = lt.summarise_cases(cases, "spectral", tolerance=1e-6)
+    given = lt.summarise_cases(cases, "spectral", options=lt.SpectralOptions(tolerance=1e-6))
+    assert by_name["u_total_max"][0] == given["u_total_max"][0]
+    assert by_name["period"][0] > lt.summarise_cases(cases, "spectral")["period"][0]  # taken
+    with pytest.raises(ValueError, match=r"^phases must be one of 32, 64, 128, 256, 512, got 100$"):
+        lt.NonlinearOptions(phases=100)
+    with pytest.raises(ValueError, match=r"^discretisation must be a Discretisation"):
+        lt.PaperOptions(discretisation=None)
+    assert lt.PaperOptions().discretisation == lt.PAPER_DISCRETISATION
+
+
+def test_a_study_gets_its_solvers_own_options_from_the_config():
+    config = prepare_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
+                            SCHEMA)
+    for study in config["studies"]:
+        settings = study_settings(config, study)
+        options = solver_options(settings)
+        assert type(options) is lt.SOLVERS[settings["solver"]].Options
+        if "phases" in options.names():
+            assert options.phases == settings["nonlinear"]["phases"]
+        if "tolerance" in options.names():
+            assert options.tolerance == settings["tolerance"]
 
 
 def test_a_role_bound_to_a_missing_study_is_a_config_error():

@@ -136,7 +136,7 @@ def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
     """The bilinear study through Snakemake (four chunks): each row equals the nonlinear
     solver's for that case, bit for bit; the creep column is in metres; the report shows the
     comparison with the loaded/unloaded rows and the claim."""
-    from longtrack.solvers.base import SolverOptions
+    from longtrack.solvers.options import NonlinearOptions
     path = small_run / "results" / "bilinear" / "summary.parquet"
     table = pd.read_parquet(path)
     assert len(table) == 4 and set(table["solver"]) == {"nonlinear"}
@@ -148,7 +148,7 @@ def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
     case = Cases(**{**{name: getattr(case, name) for name in case.__dataclass_fields__},
                     "loaded_stiffness": 3e7})
     expected = lt.summarise_cases(case, "nonlinear",
-                                  options=SolverOptions(travel=500.0, grid_spacing=1.0))
+                                  options=NonlinearOptions(travel=500.0, grid_spacing=1.0))
     assert row["status"] == expected["status"][0]
     for column in ("u_total_max", "N_total_max", "residual_creep", "period_change"):
         assert row[column] == expected[column][0], column

@@ -25,6 +25,7 @@ _HOMES = {
     "longtrack.loads.shapes": ("SampledLoad", "UniformLoad"),
     "longtrack.solvers.base": ("PAPER_DISCRETISATION", "Discretisation", "Solver",
                                "SolverOptions"),
+    "longtrack.solvers.options": ("NonlinearOptions", "PaperOptions", "SpectralOptions"),
     "longtrack.solvers.series": ("NoDecayError",),
 }
 _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}

@@ -23,7 +23,7 @@ from longtrack.core.statuses import (
     CaseStatusError,
 )
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
-from longtrack.solvers.base import Discretisation, Solver, SolverOptions
+from longtrack.solvers.base import Solver, SolverOptions
 from longtrack.solvers.closed import ClosedSolver
 from longtrack.solvers.nonlinear import NonlinearSolver
 from longtrack.solvers.paper import PaperSolver
@@ -43,18 +43,19 @@ class ResonanceError(CaseStatusError):
 
 
 def summarise_cases(cases: Cases, solver: str = "closed", *, load: LoadDistribution | None = None,
-                    tolerance: float = 1e-4, discretisation: Discretisation | None = None,
-                    options: SolverOptions | None = None) -> dict:
+                    options: SolverOptions | None = None, **option_values) -> dict:
     """Summary scalars for many cases (see :data:`~longtrack.core.solution.SUMMARY_FIELDS`).
 
-    *solver* names an entry of :data:`~longtrack.api.SOLVERS`; *options* (or *tolerance*
-    and *discretisation*) are its :class:`~longtrack.solvers.base.SolverOptions`.  Cases that
-    have no
+    *solver* names an entry of :data:`~longtrack.api.SOLVERS`; its options are *options*, an
+    instance of its own :attr:`~longtrack.solvers.base.Solver.Options` (``SpectralOptions``,
+    ``PaperOptions``, ``NonlinearOptions``), or given by name (``tolerance=1e-6``,
+    ``phases=128``); a name the solver does not take is a TypeError.  Cases that have no
     steady state get a ``status`` other than 'ok' and NaN numbers.
     """
-    options = options or SolverOptions(tolerance=tolerance, discretisation=discretisation)
-    _check_foundation(cases, SOLVERS[solver])
-    return SOLVERS[solver].summarise(cases, load or UniformLoad(), options)
+    method = SOLVERS[solver]
+    options = method.options_given(options, **option_values)
+    _check_foundation(cases, method)
+    return method.summarise(cases, load or UniformLoad(), options)
 
 
 def _check_foundation(cases: Cases, method) -> None:
@@ -81,9 +82,8 @@ def solve(
     solver: str = "closed",
     load: LoadDistribution | None = None,
     xi=None,
-    tolerance: float = 1e-4,
-    discretisation: Discretisation | None = None,
-    p1: str = "corrected",
+    options: SolverOptions | None = None,
+    **option_values,
 ) -> Solution:
     """Steady response of one case, with profiles on ξ [m] and the summary scalars.
 
@@ -96,8 +96,12 @@ def solve(
         v [m/s], below v_cr; a scalar (many cases go through :func:`summarise_cases`).
     solver : str
         A name of :data:`~longtrack.api.SOLVERS`: 'closed' (exact), 'spectral'
-        (automatic λ and n for *tolerance*, or a fixed *discretisation*) or 'paper' (the
+        (automatic λ and n for a *tolerance*, or a fixed *discretisation*) or 'paper' (the
         paper's 4×4 systems, default λ = 780 m, n = 1000; *p1* 'corrected' or 'printed').
+    options, **option_values
+        The solver's options: an instance of its
+        :attr:`~longtrack.solvers.base.Solver.Options`, or its options by name
+        (``tolerance=1e-6``, ``discretisation=lt.Discretisation(780.0, 1000)``, ``p1=...``).
     load : LoadDistribution
         Shape of the load over the train (default uniform, as in the paper).
     xi : array_like, optional
@@ -119,17 +123,16 @@ def solve(
                              f"{np.shape(value)}; use summarise_cases for many cases")
     cases = Cases.from_model(track, train, speed, imperfection, omega=omega, dtheta=dtheta,
                              theta0=theta0)
-    options = SolverOptions(tolerance=tolerance, discretisation=discretisation, p1=p1)
-    return solve_case(cases, solver=solver, load=load, xi=xi, options=options)
+    return solve_case(cases, solver=solver, load=load, xi=xi, options=options, **option_values)
 
 
 def solve_case(cases: Cases, *, solver: str = "closed", load: LoadDistribution | None = None,
-               xi=None, options: SolverOptions | None = None) -> Solution:
+               xi=None, options: SolverOptions | None = None, **option_values) -> Solution:
     """:func:`solve` for one case given as a :class:`~longtrack.core.cases.Cases` of length 1."""
     if len(cases) != 1:
         raise ValueError(f"solve_case takes one case, got {len(cases)}; use summarise_cases")
     method = SOLVERS[solver]
-    options = options or SolverOptions()
+    options = method.options_given(options, **option_values)
     _check_foundation(cases, method)
     _raise_for_status(cases.status()[0], cases, options)
     result = method.single(cases, load or UniformLoad(), xi, options)
@@ -170,11 +173,14 @@ def _raise_for_status(status: str, cases: Cases, options: SolverOptions) -> None
                          "decay: no period is long enough",
         STATUS_PERIOD_TOO_SHORT: f"the period must exceed the train length "
                                  f"({2 * cases.half_length[0]} m)",
-        STATUS_TOLERANCE_NOT_MET: f"the spectral solver cannot meet the tolerance "
-                                  f"{options.tolerance} within its largest number of modes",
-        STATUS_ERROR_ABOVE_BOUND: f"the error estimate of the fixed discretisation exceeds the "
-                                  f"bound {options.error_bound} (or is not finite)",
     }
+    # These two read options that only the solvers giving them have.
+    if status == STATUS_TOLERANCE_NOT_MET:
+        facts[status] = (f"the spectral solver cannot meet the tolerance {options.tolerance} "
+                         "within its largest number of modes")
+    if status == STATUS_ERROR_ABOVE_BOUND:
+        facts[status] = (f"the error estimate of the fixed discretisation exceeds the bound "
+                         f"{options.error_bound} (or is not finite)")
     message = (f"{facts[status]}; {STATUS_ADVICE[status]}" if status in facts else None)
     error = {STATUS_SUPERCRITICAL: SupercriticalSpeedError, STATUS_RESONANT: ResonanceError,
              }.get(status, CaseStatusError)

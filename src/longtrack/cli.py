@@ -51,13 +51,9 @@ from longtrack.core.wheel_track import (
 from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
 from longtrack.loads.models import LOADS, axle_load_names
-from longtrack.solvers.base import (
-    NONLINEAR_METHODS,
-    PAPER_DISCRETISATION,
-    PERIODIC_PHASES,
-    SolverOptions,
-)
+from longtrack.solvers.base import PAPER_DISCRETISATION
 from longtrack.solvers.nonlinear import travel_problem, varies
+from longtrack.solvers.options import NONLINEAR_METHODS, PERIODIC_PHASES, NonlinearOptions
 from longtrack.studies.config import paper_config
 from longtrack.studies.irregularity import axle_force_rms, band_load_per_profile
 from longtrack.studies.settings import train_axles
@@ -235,18 +231,18 @@ def build_parser() -> argparse.ArgumentParser:
              + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
                "loaded one's (default: the same); bilinear: the constant load as a steady "
                "state, a varying one at its periodic state (--nonlinear-method)")
-    add("--nonlinear-method", choices=NONLINEAR_METHODS, default=SolverOptions.nonlinear_method,
+    add("--nonlinear-method", choices=NONLINEAR_METHODS, default=NonlinearOptions.nonlinear_method,
         help="--foundation bilinear with a varying load: periodic: its periodic state in the "
              "moving frame; time_domain: a passage over --travel, the independent reference "
-             f"({SolverOptions.nonlinear_method})")
-    add("--phases", type=int, choices=PERIODIC_PHASES, default=SolverOptions.phases,
+             f"({NonlinearOptions.nonlinear_method})")
+    add("--phases", type=int, choices=PERIODIC_PHASES, default=NonlinearOptions.phases,
         help="the periodic state's samples per load period of a material point's history (the "
-             f"estimate compares it with half as many) ({SolverOptions.phases})")
-    add("--travel", type=_number(0.0, inclusive=False), default=SolverOptions.travel,
+             f"estimate compares it with half as many) ({NonlinearOptions.phases})")
+    add("--travel", type=_number(0.0, inclusive=False), default=NonlinearOptions.travel,
         help="--nonlinear-method time_domain: how far the train runs [m] "
-             f"({SolverOptions.travel:g})")
-    add("--dx", type=_number(0.0, inclusive=False), default=SolverOptions.grid_spacing,
-        help=f"its grid spacing [m] ({SolverOptions.grid_spacing:g})")
+             f"({NonlinearOptions.travel:g})")
+    add("--dx", type=_number(0.0, inclusive=False), default=NonlinearOptions.grid_spacing,
+        help=f"its grid spacing [m] ({NonlinearOptions.grid_spacing:g})")
     add("--solver", choices=SOLVERS.names(), default=None,
         help="method: " + "; ".join(f"{name}: {solver.description}"
                                     for name, solver in SOLVERS.items())
@@ -343,7 +339,7 @@ def _solve(args) -> int:
             args.solver = "closed" if "closed" in able else able[0]
         if not args.tol < MAX_TOLERANCE:
             raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
-        if args.paper_mode and "discretisation" not in SOLVERS[args.solver].options:
+        if args.paper_mode and "discretisation" not in SOLVERS[args.solver].Options.names():
             raise ValueError(f"--paper-mode fixes the period and modes of a Fourier method; "
                              f"the {args.solver} solver has none (use --solver spectral or "
                              "paper)")
@@ -382,10 +378,10 @@ def _solve(args) -> int:
             if problem is not None:
                 raise ValueError(f"--travel {problem}")
             return _nonlinear(args, cases, load)
-        solution = solve_case(
-            cases, solver=args.solver, load=load,
-            options=SolverOptions(tolerance=args.tol, discretisation=PAPER_DISCRETISATION
-                                  if args.paper_mode else None))
+        given = {"tolerance": args.tol,
+                 **({"discretisation": PAPER_DISCRETISATION} if args.paper_mode else {})}
+        solution = solve_case(cases, solver=args.solver, load=load,
+                              options=SOLVERS[args.solver].options_from(given))
     except CaseStatusError as error:
         if args.json:
             _print_json({"solver": args.solver, "load": args.load,
@@ -520,8 +516,8 @@ def _rms(args) -> int:
 def _nonlinear(args, cases, load) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
     moving-frame steady state, a varying load's periodic state or passage over --travel."""
-    options = SolverOptions(travel=args.travel, grid_spacing=args.dx,
-                            nonlinear_method=args.nonlinear_method, phases=args.phases)
+    options = NonlinearOptions(travel=args.travel, grid_spacing=args.dx,
+                               nonlinear_method=args.nonlinear_method, phases=args.phases)
     summary = summarise_cases(cases, "nonlinear", load=load, options=options)
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])

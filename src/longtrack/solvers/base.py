@@ -9,7 +9,7 @@ choices from the registry.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -23,15 +23,9 @@ if TYPE_CHECKING:
     from longtrack.core.cases import Cases
     from longtrack.loads.shapes import LoadDistribution
 
-__all__ = ["SolverOptions", "SingleCase", "Solver", "evaluate_profiles", "P1_FORMS",
-           "NONLINEAR_METHODS", "PERIODIC_PHASES"]
+__all__ = ["SolverOptions", "check_error_bound", "check_length", "check_choice",
+           "check_discretisation", "SingleCase", "Solver", "evaluate_profiles"]
 
-#: The two forms of P₁ in eq. (19): the one derived from eq. (15), and the one printed.
-P1_FORMS = ("corrected", "printed")
-#: How the nonlinear solver solves the varying load on the bilinear track.
-NONLINEAR_METHODS = ("periodic", "time_domain")
-#: The periodic state's resolutions: samples per load period of a material point's history.
-PERIODIC_PHASES = (32, 64, 128, 256, 512)
 _PROFILE_BLOCK = 256  # ξ points per block of direct evaluation (bounds memory)
 
 
@@ -68,77 +62,58 @@ class Discretisation:
 PAPER_DISCRETISATION = Discretisation(period=PAPER_PERIOD_M, modes=PAPER_MODES)
 
 
+def check_error_bound(value) -> float:
+    """The option ``error_bound`` [–]: the largest error estimate a case may have and still be
+    'ok', a number > 0 (``math.inf``: no bound, but a non-finite estimate is still not 'ok')."""
+    bound = float(value)
+    if not bound > 0:
+        raise ValueError(f"error_bound must be a number > 0, got {value!r}")
+    return bound
+
+
+def check_length(name: str, value) -> float:
+    """A length option *name* [m]: a finite number > 0."""
+    length = float(value)
+    if not (math.isfinite(length) and length > 0):
+        raise ValueError(f"{name} must be a finite number > 0 m, got {value!r}")
+    return length
+
+
+def check_choice(name: str, value, choices: tuple):
+    """An option *name* that is one of *choices*."""
+    if value not in choices:
+        raise ValueError(f"{name} must be one of {', '.join(map(str, choices))}, got {value!r}")
+    return value
+
+
+def check_discretisation(value, optional: bool) -> Discretisation | None:
+    """The option ``discretisation``: a :class:`Discretisation`, or None where *optional*."""
+    if not (isinstance(value, Discretisation) or (optional and value is None)):
+        raise ValueError(f"discretisation must be a Discretisation(period, modes)"
+                         f"{' or None' if optional else ''}, got {value!r}")
+    return value
+
+
 @dataclass(frozen=True)
 class SolverOptions:
-    """Method options; each solver reads only those named in its :attr:`Solver.options`.
+    """Base of the solvers' options.
 
-    Parameters
-    ----------
-    tolerance : float
-        Relative tolerance [–] of the automatic spectral discretisation, 0 < tol < 1.
-    discretisation : Discretisation, optional
-        Fixed period λ [m] and number of modes n (the paper's method: λ = 780 m, n = 1000);
-        None: chosen for *tolerance* (spectral) or the paper's (paper solver).
-    p1 : {'corrected', 'printed'}
-        P₁ of eq. (19) for the paper solver: derived from eq. (15), or as printed.
-    error_bound : float
-        Largest error estimate [–] a fixed discretisation may have and its case still be
-        'ok' (default 10 %; ``math.inf`` for studies of the error itself); a non-finite
-        estimate is never 'ok'.
-    travel : float
-        How far the train runs over the track in the time domain [m] (nonlinear solver).
-    grid_spacing : float
-        Grid spacing dx of the time domain [m] (nonlinear solver).
-    nonlinear_method : {'periodic', 'time_domain'}
-        How the nonlinear solver finds the varying load's response on the bilinear track: its
-        periodic steady state in the moving frame, or a passage in the time domain over
-        *travel* (the independent reference).
-    phases : int
-        The periodic state's resolution: samples per load period of each material point's
-        history (on a grid of phases/4 points per imperfection length), a power of two from
-        32 to 512 (its estimate compares it with half as many).
+    Each solver's :attr:`Solver.Options` is a frozen subclass whose fields are the method
+    options that change its numbers; they enter the case ids of its studies.  This base has
+    none: a solver without options (the closed form, a toy) takes it as it is.
     """
 
-    tolerance: float = 1e-4
-    discretisation: Discretisation | None = None
-    p1: str = "corrected"
-    error_bound: float = 0.1
-    travel: float = 600.0
-    grid_spacing: float = 0.5
-    nonlinear_method: str = "periodic"
-    phases: int = 64
+    @classmethod
+    def names(cls) -> tuple[str, ...]:
+        """The option names, in field order."""
+        return tuple(option.name for option in fields(cls))
 
-    def __post_init__(self) -> None:
-        if self.nonlinear_method not in NONLINEAR_METHODS:
-            raise ValueError(f"nonlinear_method must be one of {', '.join(NONLINEAR_METHODS)}, "
-                             f"got {self.nonlinear_method!r}")
-        if self.phases not in PERIODIC_PHASES:
-            raise ValueError(f"phases must be one of {', '.join(map(str, PERIODIC_PHASES))}, "
-                             f"got {self.phases!r}")
-        object.__setattr__(self, "phases", int(self.phases))
-        for name in ("travel", "grid_spacing"):
-            value = float(getattr(self, name))
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0 m, got "
-                                 f"{getattr(self, name)!r}")
-            object.__setattr__(self, name, value)
-        tolerance = float(self.tolerance)
-        if not (math.isfinite(tolerance) and 0 < tolerance < 1):
-            raise ValueError(f"tolerance must be a number in (0, 1), got {self.tolerance!r}")
-        object.__setattr__(self, "tolerance", tolerance)
-        bound = float(self.error_bound)
-        if not bound > 0:  # math.inf: no bound, but a non-finite estimate is still not 'ok'
-            raise ValueError(f"error_bound must be a number > 0, got {self.error_bound!r}")
-        object.__setattr__(self, "error_bound", bound)
-        if self.p1 not in P1_FORMS:
-            raise ValueError(f"p1 must be one of {', '.join(P1_FORMS)}, got {self.p1!r}")
-
-    def describe(self, names) -> dict:
-        """The options *names* as plain JSON values (for case ids and provenance)."""
+    def describe(self) -> dict:
+        """Every option as a plain JSON value (for case ids and provenance)."""
         out = {}
-        for name in names:
+        for name in self.names():
             value = getattr(self, name)
-            if name == "discretisation" and value is not None:
+            if isinstance(value, Discretisation):
                 value = {"period_m": value.period, "modes": value.modes}
             out[name] = value
         return out
@@ -179,9 +154,9 @@ class Solver:
         Registry key.
     description : str
         One line for the command line and the README.
-    options : tuple of str
-        The :class:`SolverOptions` fields that change this solver's numbers (they enter the
-        case id of a study).
+    Options : type
+        Its options: a frozen :class:`SolverOptions` subclass whose fields change this solver's
+        numbers (they enter the case id of a study); the base's (none) by default.
     statuses : tuple of str
         Every status its summaries may carry besides 'ok' (any other is a bug, refused by
         :meth:`summarise`).
@@ -200,7 +175,7 @@ class Solver:
 
     name = ""
     description = ""
-    options: tuple[str, ...] = ()
+    Options: type[SolverOptions] = SolverOptions
     statuses: tuple[str, ...] = ()
     foundations: tuple[str, ...] = ("uniform",)
     loads: tuple[str, ...] | None = None
@@ -225,6 +200,32 @@ class Solver:
                             f"{load!r}; use closed or spectral")
         return None
 
+    def options_from(self, values) -> SolverOptions:
+        """This solver's :attr:`Options` from *values*, a mapping that may hold any solver's
+        option values (a study's settings, the command line's): it takes those it names and
+        leaves the rest to their defaults."""
+        return self.Options(**{name: values[name] for name in self.Options.names()
+                               if name in values})
+
+    def options_given(self, options: SolverOptions | None = None, **values) -> SolverOptions:
+        """The options of a call: *options* (an instance of :attr:`Options`) or option *values*
+        by name, not both; a name this solver does not take is a TypeError naming those it
+        does."""
+        if options is not None:
+            if values:
+                raise TypeError(f"give the {self.name} solver's options either as options= or "
+                                f"by name ({', '.join(values)}), not both")
+            if not isinstance(options, self.Options):
+                raise TypeError(f"the {self.name} solver takes {self.Options.__name__}, not "
+                                f"{type(options).__name__}")
+            return options
+        unknown = sorted(set(values) - set(self.Options.names()))
+        if unknown:
+            takes = ", ".join(self.Options.names()) or "none"
+            raise TypeError(f"the {self.name} solver has no option {', '.join(unknown)}; its "
+                            f"options: {takes}")
+        return self.Options(**values)
+
     def estimate_units(self) -> dict[str, str]:
         """Estimate column → unit, in column order."""
         return {name: self.units.get(name, "relative") for name in self.estimates}
@@ -233,7 +234,7 @@ class Solver:
         """Summary scalars of every case (one row per case): the solver's own
         (:meth:`solve_batch`), then what every solver's summary has alike: NaN numbers where the
         status is not 'ok', and each case's ω₀ = √(k/m) [rad/s] and v_cr = √(EA/m) [m/s]."""
-        out = self.solve_batch(cases, load, options)
+        out = self.solve_batch(cases, load, self.options_given(options))
         undeclared = set(map(str, out["status"])) - {STATUS_OK, *self.statuses}
         if undeclared:
             raise RuntimeError(f"solver {self.name!r} gave the status(es) "

@@ -204,7 +204,6 @@ class ClosedSolver(Solver):
 
     name = "closed"
     description = "exact Green's function of eq. (12); vectorised over cases"
-    options = ()
     statuses = ("supercritical", "resonant", STATUS_UNRESOLVED)
     estimates = ESTIMATES
     foundations = ("uniform", "loaded_unloaded")

@@ -50,8 +50,9 @@ from longtrack.core.statuses import (
     STATUS_UNRESOLVED,
 )
 from longtrack.loads.shapes import LoadDistribution
-from longtrack.solvers.base import SingleCase, Solver, SolverOptions
+from longtrack.solvers.base import SingleCase, Solver
 from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady_points
+from longtrack.solvers.options import NonlinearOptions
 from longtrack.solvers.periodic import solve_periodic
 from longtrack.solvers.timedomain import (
     CREEP_WINDOW,
@@ -183,7 +184,7 @@ def travel_problem(travel: float, train_length: float) -> str | None:
     return (f"{travel:g} m must be more than the train's length + {CREEP_WINDOW:g} m = "
             f"{needed:g} m (the residual creep is read {CREEP_WINDOW:g} m behind the train)")
 
-def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
+def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
     if steady_points(float(case.half_length[0]), _STEADY_STEP) > MAX_POINTS:
@@ -272,7 +273,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: SolverOptions
     return STATUS_OK, values
 
 
-def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: SolverOptions) -> dict:
+def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: NonlinearOptions) -> dict:
     """Summary scalars of every case on the bilinear track (see the module docstring).
 
     Returns the :data:`~longtrack.core.solution.SUMMARY_FIELDS` (NaN where the status is not
@@ -305,7 +306,7 @@ class NonlinearSolver(Solver):
     description = ("the bilinear track: moving-frame steady state (constant load), its "
                    "periodic state in the moving frame or a passage in the time domain "
                    "(varying load)")
-    options = ("nonlinear_method", "phases", "travel", "grid_spacing", "error_bound")
+    Options = NonlinearOptions
     statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_NOT_CONVERGED,
                 STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_PERIODIC, STATUS_NO_PERIODIC_STATE,
                 STATUS_NO_DECAY)
@@ -314,10 +315,10 @@ class NonlinearSolver(Solver):
     estimates = NONLINEAR_ESTIMATES
     units = {"residual_creep": "m"}
 
-    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
+    def solve_batch(self, cases: Cases, load: LoadDistribution, options: NonlinearOptions
                     ) -> dict:
         return summarise_nonlinear(cases, load, options)
 
-    def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions
+    def single(self, cases: Cases, load: LoadDistribution, xi, options: NonlinearOptions
                ) -> SingleCase:
         raise ValueError("the nonlinear solver gives summaries only (no profiles)")

@@ -31,15 +31,13 @@ from longtrack.core.statuses import (
 )
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import (
-    P1_FORMS,
-    PAPER_DISCRETISATION,
     Discretisation,
     SingleCase,
     Solver,
-    SolverOptions,
     evaluate_profiles,
 )
 from longtrack.solvers.closed import closed_evaluator
+from longtrack.solvers.options import P1_FORMS, PaperOptions
 from longtrack.solvers.spectral import DISCRETISATION_UNITS, ESTIMATES, summarise_spectral
 
 __all__ = ["mode_coefficients", "PaperSeries", "PaperSolver", "PAPER_MAX_MODES"]
@@ -53,7 +51,7 @@ _BLOCK_VALUES = 2**21  # angles per block of points
 def mode_coefficients(case: Cases, wavenumber: np.ndarray, p1: str = "corrected"):
     """P₁ … P₅ of eq. (19) for one case at wavenumbers Ω_i [rad/m]; see the module docstring."""
     if p1 not in P1_FORMS:
-        raise ValueError(f"p1 must be one of {P1_FORMS}, got {p1!r}")
+        raise ValueError(f"p1 must be one of {', '.join(P1_FORMS)}, got {p1!r}")
     ea = float(case.axial_stiffness[0])
     m = float(case.mass_per_length[0])
     v = float(case.speed[0])
@@ -163,19 +161,19 @@ class PaperSolver(Solver):
 
     name = "paper"
     description = "eqs. (17)-(19) literally, one 4x4 system per mode (the reference; slow)"
-    options = ("discretisation", "p1", "error_bound")
+    Options = PaperOptions
     in_phase_only = True
     statuses = ("supercritical", "resonant", STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
                 STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     units = DISCRETISATION_UNITS
 
-    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
+    def solve_batch(self, cases: Cases, load: LoadDistribution, options: PaperOptions
                     ) -> dict:
         rows = [self._summary(cases.subset([i]), load, options)[0] for i in range(len(cases))]
         return {key: np.array([row[key] for row in rows]) for key in rows[0]}
 
-    def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions
+    def single(self, cases: Cases, load: LoadDistribution, xi, options: PaperOptions
                ) -> SingleCase:
         row, series = self._summary(cases, load, options)
         summary = {key: np.atleast_1d(value) for key, value in row.items()}
@@ -188,7 +186,7 @@ class PaperSolver(Solver):
                           {"period": disc.period, "modes": disc.modes, "p1": options.p1})
 
     @staticmethod
-    def _summary(case: Cases, load: LoadDistribution, options: SolverOptions):
+    def _summary(case: Cases, load: LoadDistribution, options: PaperOptions):
         """(summary row of one case, its series or None when the status is not 'ok').  The
         status and the estimates are those of the same truncated series computed spectrally:
         'no_decay' (undamped above cut-off, no period is long enough), 'period_too_short',
@@ -196,7 +194,7 @@ class PaperSolver(Solver):
         if not load.in_phase:
             raise ValueError("the paper's real Fourier series (eqs. 16-17) takes a varying load "
                              "in phase along the train; use the closed or spectral solver")
-        disc = options.discretisation or PAPER_DISCRETISATION
+        disc = options.discretisation
         spectral = summarise_spectral(case, load, discretisation=disc,
                                       error_bound=options.error_bound)
         status = str(spectral["status"][0])

@@ -36,9 +36,9 @@ from longtrack.solvers.base import (
     Discretisation,
     SingleCase,
     Solver,
-    SolverOptions,
     evaluate_profiles,
 )
+from longtrack.solvers.options import SpectralOptions
 from longtrack.solvers.series import (
     MAX_BATCH_ELEMENTS,
     NoDecayError,
@@ -212,19 +212,19 @@ class SpectralSolver(Solver):
     name = "spectral"
     description = ("Fourier series of eqs. (16)-(18) by FFT; automatic period and modes, "
                    "or fixed ones")
-    options = ("tolerance", "discretisation", "error_bound")
+    Options = SpectralOptions
     statuses = ("supercritical", "resonant", STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
                 STATUS_TOLERANCE_NOT_MET, STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     units = DISCRETISATION_UNITS
 
-    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
+    def solve_batch(self, cases: Cases, load: LoadDistribution, options: SpectralOptions
                     ) -> dict:
         return summarise_spectral(cases, load, tolerance=options.tolerance,
                                   discretisation=options.discretisation,
                                   error_bound=options.error_bound)
 
-    def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions
+    def single(self, cases: Cases, load: LoadDistribution, xi, options: SpectralOptions
                ) -> SingleCase:
         summary = self.summarise(cases, load, options)
         if summary["status"][0] != "ok":

@@ -176,7 +176,7 @@ def check_study(config: dict, name: str) -> None:
             able = solvers_taking(load, settings["foundation"])
             raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
                               + (f"; use solver: {' or '.join(able)}" if able else ""))
-    if "travel" in solver.options:
+    if "travel" in solver.Options.names():
         if settings["nonlinear"]["method"] == "time_domain":
             _check_travel(settings, name)
     else:

@@ -17,7 +17,8 @@ from longtrack.core.model import (
     PAPER_TRAIN,
 )
 from longtrack.core.resistance import DEFAULT_ELASTIC_LIMIT
-from longtrack.solvers.base import PAPER_DISCRETISATION, SolverOptions
+from longtrack.solvers.base import PAPER_DISCRETISATION
+from longtrack.solvers.options import NonlinearOptions
 
 __all__ = ["ConfigError", "paper_config", "complete_config", "RESERVED_NAMES", "MAX_NAME_LENGTH",
            "MAX_AXIS_VALUES",
@@ -43,10 +44,10 @@ def paper_config() -> dict:
                          "mu_v": PAPER_IMPERFECTION.load_factor},
         "solver": {"paper_mode": {"period_m": PAPER_DISCRETISATION.period,
                                   "modes": PAPER_DISCRETISATION.modes},
-                   "time_domain": {"travel_m": SolverOptions.travel,
-                                   "dx_m": SolverOptions.grid_spacing},
-                   "nonlinear": {"method": SolverOptions.nonlinear_method,
-                                 "phases": SolverOptions.phases}},
+                   "time_domain": {"travel_m": NonlinearOptions.travel,
+                                   "dx_m": NonlinearOptions.grid_spacing},
+                   "nonlinear": {"method": NonlinearOptions.nonlinear_method,
+                                 "phases": NonlinearOptions.phases}},
         "resistance": {"elastic_limit_m": DEFAULT_ELASTIC_LIMIT},
         **vehicle_config(),
     }

@@ -11,7 +11,7 @@ import pandas as pd
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
 from longtrack.core.paper_statements import PAPER_PEAK_LS
-from longtrack.solvers.base import PAPER_DISCRETISATION, Discretisation, SolverOptions
+from longtrack.solvers.base import PAPER_DISCRETISATION, Discretisation
 from longtrack.studies.grid import at_imperfection_length, cases_from_frame, study_cases
 
 __all__ = ["discretisation_errors", "fig2_cases", "SWEEP_PERIODS_M", "SWEEP_MODES"]
@@ -37,8 +37,8 @@ def discretisation_errors(cases: Cases, labels: list[str], periods, modes) -> pd
     rows = []
     for sweep, disc in plans:
         # No error bound: the point is to see how large the error of a poor choice is.
-        result = summarise_cases(cases, "spectral", options=SolverOptions(
-            discretisation=disc, error_bound=math.inf))
+        result = summarise_cases(cases, "spectral", discretisation=disc,
+                                 error_bound=math.inf)
         for i, label in enumerate(labels):
             rows.append({"label": label, "sweep": sweep, "period": disc.period,
                          "modes": disc.modes,

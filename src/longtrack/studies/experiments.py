@@ -34,9 +34,9 @@ from longtrack.core.wheel_track import (
     wheel_receptance,
 )
 from longtrack.loads.shapes import UniformLoad
-from longtrack.solvers.base import SolverOptions
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
+from longtrack.solvers.options import NonlinearOptions
 from longtrack.studies.grid import cases_from_frame, solve_row
 from longtrack.studies.settings import study_load, study_settings
 
@@ -193,8 +193,8 @@ def bilinear_passages(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd
     settings = study_settings(config, config["roles"]["bilinear"])
     frame = tables["bilinear"]
     ok = frame[(frame["status"] == "ok") & (frame["residual_creep"] > 0)]
-    options = SolverOptions(nonlinear_method="time_domain", travel=PASSAGE_TRAVEL_M,
-                            grid_spacing=PASSAGE_DX_M, error_bound=settings["error_bound"])
+    options = NonlinearOptions(nonlinear_method="time_domain", travel=PASSAGE_TRAVEL_M,
+                               grid_spacing=PASSAGE_DX_M, error_bound=settings["error_bound"])
     rows = []
     for model, group in ok.groupby("load", sort=False):
         row = group.loc[group["u_total_max"].idxmax()]

@@ -10,7 +10,7 @@ import pandas as pd
 
 from longtrack.api import summarise_cases
 from longtrack.core.resistance import Bilinear
-from longtrack.solvers.base import SolverOptions
+from longtrack.solvers.options import NonlinearOptions
 from longtrack.solvers.timedomain import integrate_passage
 from longtrack.studies.grid import cases_from_frame
 
@@ -18,7 +18,7 @@ __all__ = ["fig2_on_bilinear"]
 
 
 def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
-                     phases: int = SolverOptions.phases):
+                     phases: int = NonlinearOptions.phases):
     """The Fig. 2 peak case of the lightest damping, per mass variant of *summary* (a Fig. 2
     study table), on the bilinear track (r_max = k·u₀, the study's k): its periodic state
     (*phases* samples per period) and the passage of the train over each of *travels* [m]
@@ -40,7 +40,7 @@ def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
         case = dataclasses.replace(case, elastic_limit=np.full(1, elastic_limit))
         resistance = Bilinear(float(case.foundation_stiffness[0]) * elastic_limit,
                               elastic_limit)
-        state = summarise_cases(case, "nonlinear", options=SolverOptions(phases=phases))
+        state = summarise_cases(case, "nonlinear", phases=phases)
         periodic = {"u_total_max_periodic": float(state["u_total_max"][0]),
                     "N_total_max_periodic": float(state["N_total_max"][0]),
                     "residual_creep_periodic": float(state["residual_creep"][0]),

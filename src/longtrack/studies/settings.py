@@ -101,13 +101,17 @@ def _discretisation(settings) -> Discretisation | None:
 
 
 def solver_options(settings: dict) -> SolverOptions:
-    """The study's :class:`~longtrack.solvers.base.SolverOptions`."""
-    return SolverOptions(tolerance=settings["tolerance"], discretisation=_discretisation(settings),
-                         error_bound=settings["error_bound"],
-                         travel=settings["time_domain"]["travel_m"],
-                         grid_spacing=settings["time_domain"]["dx_m"],
-                         nonlinear_method=settings["nonlinear"]["method"],
-                         phases=settings["nonlinear"]["phases"])
+    """The options of the study's solver (its :attr:`~longtrack.solvers.base.Solver.Options`,
+    from the config's ``solver:`` section with the study's overrides)."""
+    # Imported here: a job that only reads settings (a figure) need not load the solvers.
+    from longtrack.api import SOLVERS
+
+    return SOLVERS[settings["solver"]].options_from({
+        "tolerance": settings["tolerance"], "discretisation": _discretisation(settings),
+        "error_bound": settings["error_bound"], "travel": settings["time_domain"]["travel_m"],
+        "grid_spacing": settings["time_domain"]["dx_m"],
+        "nonlinear_method": settings["nonlinear"]["method"],
+        "phases": settings["nonlinear"]["phases"]})
 
 
 def fill_train_axles(settings: dict, laws, where: str) -> None:
@@ -146,11 +150,7 @@ def study_load(settings: dict, model: str, train_length: float | None = None
 
 def case_method(settings: dict) -> dict:
     """What, besides the parameters, decides a case's numbers (for its id)."""
-    # Imported here: a job that only reads settings (a figure) need not load the solvers.
-    from longtrack.api import SOLVERS
-
-    solver = SOLVERS[settings["solver"]]
-    return {"solver": solver.name, "options": solver_options(settings).describe(solver.options),
+    return {"solver": settings["solver"], "options": solver_options(settings).describe(),
             "axle_positions_m": settings.get("axle_positions_m"),
             "foundation": settings["foundation"]}
 

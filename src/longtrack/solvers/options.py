@@ -1,0 +1,126 @@
+"""Each solver's options, a frozen :class:`~longtrack.solvers.base.SolverOptions` subclass
+per solver (its :attr:`~longtrack.solvers.base.Solver.Options`): the fields that change its
+numbers, checked on construction, each entering the case ids of its studies.
+
+They live apart from the solvers so that the config's defaults and the command line's choices
+read them without loading the solvers (SciPy, numba).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from longtrack.solvers.base import (
+    PAPER_DISCRETISATION,
+    Discretisation,
+    SolverOptions,
+    check_choice,
+    check_discretisation,
+    check_error_bound,
+    check_length,
+)
+
+__all__ = ["SpectralOptions", "PaperOptions", "NonlinearOptions", "P1_FORMS",
+           "NONLINEAR_METHODS", "PERIODIC_PHASES"]
+
+#: The two forms of P₁ in eq. (19): the one derived from eq. (15), and the one printed.
+P1_FORMS = ("corrected", "printed")
+
+#: How the nonlinear solver solves the varying load on the bilinear track.
+NONLINEAR_METHODS = ("periodic", "time_domain")
+#: The periodic state's resolutions: samples per load period of a material point's history.
+PERIODIC_PHASES = (32, 64, 128, 256, 512)
+
+
+@dataclass(frozen=True)
+class SpectralOptions(SolverOptions):
+    """The spectral solver's options.
+
+    Parameters
+    ----------
+    tolerance : float
+        Relative tolerance [–] of the automatic discretisation, 0 < tol < 1.
+    discretisation : Discretisation, optional
+        Fixed period λ [m] and number of modes n (the paper's method: λ = 780 m, n = 1000);
+        None (default): chosen for *tolerance*.
+    error_bound : float
+        Largest error estimate [–] a fixed discretisation may have and its case still be
+        'ok' (default 10 %; ``math.inf`` for studies of the error itself); a non-finite
+        estimate is never 'ok'.
+    """
+
+    tolerance: float = 1e-4
+    discretisation: Discretisation | None = None
+    error_bound: float = 0.1
+
+    def __post_init__(self) -> None:
+        tolerance = float(self.tolerance)
+        if not (math.isfinite(tolerance) and 0 < tolerance < 1):
+            raise ValueError(f"tolerance must be a number in (0, 1), got {self.tolerance!r}")
+        object.__setattr__(self, "tolerance", tolerance)
+        check_discretisation(self.discretisation, optional=True)
+        object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
+
+
+@dataclass(frozen=True)
+class PaperOptions(SolverOptions):
+    """The paper solver's options.
+
+    Parameters
+    ----------
+    discretisation : Discretisation
+        Period λ [m] and number of modes n (default the paper's λ = 780 m, n = 1000).
+    p1 : {'corrected', 'printed'}
+        P₁ of eq. (19): derived from eq. (15), or as printed.
+    error_bound : float
+        Largest error estimate [–] the discretisation may have and its case still be 'ok'
+        (default 10 %; ``math.inf`` for studies of the error itself); a non-finite estimate is
+        never 'ok'.
+    """
+
+    discretisation: Discretisation = PAPER_DISCRETISATION
+    p1: str = "corrected"
+    error_bound: float = 0.1
+
+    def __post_init__(self) -> None:
+        check_discretisation(self.discretisation, optional=False)
+        check_choice("p1", self.p1, P1_FORMS)
+        object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
+
+
+@dataclass(frozen=True)
+class NonlinearOptions(SolverOptions):
+    """The nonlinear solver's options.
+
+    Parameters
+    ----------
+    nonlinear_method : {'periodic', 'time_domain'}
+        How it finds the varying load's response on the bilinear track: its periodic steady
+        state in the moving frame, or a passage in the time domain over *travel* (the
+        independent reference).
+    phases : int
+        The periodic state's resolution: samples per load period of each material point's
+        history (on a grid of phases/4 points per imperfection length), a power of two from 32
+        to 512 (its estimate compares it with half as many).
+    travel : float
+        How far the train runs over the track in the time domain [m].
+    grid_spacing : float
+        Grid spacing dx of the time domain [m].
+    error_bound : float
+        Largest error estimate [–] a case may have and still be 'ok' (default 10 %).
+    """
+
+    nonlinear_method: str = "periodic"
+    phases: int = 64
+    travel: float = 600.0
+    grid_spacing: float = 0.5
+    error_bound: float = 0.1
+
+    def __post_init__(self) -> None:
+        check_choice("nonlinear_method", self.nonlinear_method, NONLINEAR_METHODS)
+        object.__setattr__(self, "phases", int(check_choice("phases", self.phases,
+                                                            PERIODIC_PHASES)))
+        for name in ("travel", "grid_spacing"):
+            object.__setattr__(self, name, check_length(name, getattr(self, name)))
+        object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
