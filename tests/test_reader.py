@@ -119,8 +119,9 @@ def test_no_html_table_is_wider_than_its_container_at_a4_width(small_run, tmp_pa
 
 @needs(PDFTOTEXT is not None, "pdftotext (Debian's poppler-utils)")
 def test_the_pdf_opens_with_the_summary_and_its_contents_give_the_right_pages(small_run):
-    """Page 1 is the summary (the results-in-brief table); each line of the contents names a
-    section and the page its heading is on; figures and tables are numbered 1, 2, 3, …"""
+    """Page 1 is the summary (the results-in-brief table and the paper's Fig. 2, its axes'
+    labels and its note); each line of the contents names a section and the page its heading is
+    on; figures and tables are numbered 1, 2, 3, …"""
     pdf = str(small_run / "results" / "report" / "report.pdf")
     pages = subprocess.run([PDFTOTEXT, "-layout", pdf, "-"], check=True, capture_output=True,
                            text=True, timeout=120).stdout.split("\f")
@@ -129,6 +130,7 @@ def test_the_pdf_opens_with_the_summary_and_its_contents_give_the_right_pages(sm
     claims = pd.read_csv(small_run / "results" / "report" / "data" / "claims.csv")
     verdicts = re.findall(r"\b(agree|disagree|undetermined)\s*$", pages[0], re.M)
     assert len(verdicts) == len(claims) >= 5
+    assert "imperfection length L_s [m]" in pages[0] and "Fig. 2 reproduced" in pages[0]
     text = "\f".join(pages)
     entries = re.findall(r"^(\d+)\. ([^.\n]+?) \.{3,} (\d+)$", text, re.M)
     assert len(entries) >= 10

@@ -1,5 +1,6 @@
 """The Snakemake workflow: dry run, lint, a small config end to end, the report's contents."""
 
+import html
 import html.parser
 import re
 import shutil
@@ -246,6 +247,22 @@ def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_sect
     assert linked == written and "claims" in linked and len(linked) >= 8
     claims_csv = pd.read_csv(folder / "claims.csv")
     assert list(claims_csv["verdict"]) == verdicts.findall(claims)
+
+
+def test_each_brief_result_is_short_and_taken_from_its_claims_full_numbers(small_run):
+    """The summary's "longtrack finds" is a claim's brief: at most 60 characters, and every
+    number in it is one its full finding or inputs state (so the brief cannot say what the
+    claims section does not)."""
+    claims = pd.read_csv(small_run / "results" / "report" / "data" / "claims.csv")
+    number = re.compile(r"\d+(?:\.\d+)?")
+    for claim in claims.itertuples():
+        assert len(claim.brief) <= 60, claim.brief
+        stated = set(number.findall(f"{claim.ours} {claim.inputs}"))
+        assert set(number.findall(claim.brief)) <= stated, (claim.brief, claim.ours)
+    text = (small_run / "results" / "report" / "report.html").read_text()
+    summary = text.split('<section id="summary"', 1)[1].split("</section>", 1)[0]
+    shown = re.findall(r"<tr><td>[^<]*</td><td>([^<]*)</td>", summary)
+    assert [html.unescape(brief) for brief in shown] == list(claims["brief"])
 
 
 def test_html_report_parses_and_names_every_figure(small_run):

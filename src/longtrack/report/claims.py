@@ -68,6 +68,8 @@ def critical_speed_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         "inputs": f"EA = {ea:.4g} N, " + ("both mass variants" if count == 2
                                           else f"{count} mass variants"),
         "ours": speeds,
+        "brief": " and ".join(f"{r.v_cr * KMH_PER_M_S:.0f}" for r in table.itertuples())
+                 + " km/h",
         "verdict": "agree" if inside else "disagree",
         "why": "v_cr = √(EA/m) with the paper's own EA and m lies above the stated range; the "
                f"range needs m = {masses[0]:.0f}–{masses[1]:.0f} kg/m",
@@ -92,6 +94,7 @@ def dynamic_factor_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                   f"{study['speed_kmh'].max():.0f} km/h",
         "ours": f"displacement +{worst_u * 100:.3f} %, rail force +{worst_n * 100:.3f} % "
                 f"at {limit:.0f} km/h",
+        "brief": f"u +{worst_u * 100:.3f} %, N +{worst_n * 100:.3f} %",
         "verdict": "agree" if max(worst_u, worst_n) < NEGLIGIBLE else "disagree",
         "why": f"D = EA − m v² changes by m v²/EA ≈ {softening * 100:.2f} % at {limit:.0f} km/h",
     }
@@ -116,6 +119,7 @@ def response_extent_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         "inputs": inputs + ", 1 % of the peak",
         "ours": f"constant part {static:.0f} m; total: "
                 + "; ".join(f"{name}: {value:.0f} m" for name, value in extents.items()),
+        "brief": f"constant part {static:.0f} m, total up to {max(extents.values()):.0f} m",
         "verdict": ("agree" if max(static, *extents.values()) <= (1 + ABOUT) * limit
                     else "disagree"),
         "why": f"the constant part decays over 1/β ≈ {decay_length:.0f} m; above cut-off the "
@@ -140,6 +144,7 @@ def fig2_peak_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                  f"c ≈ {', '.join(f'{x:.0f}' for x in r.crossings)} N·s/m²"
                  for r in crossings.itertuples() if r.crossings])
     verdict = "agree" if near.any() else "undetermined" if possible else "disagree"
+    found = peaks["peak_Ls"].dropna()
     tracks = fig2.drop_duplicates("mass_variant")
     resonance = 2 * np.pi * tracks["v_m_s"] / cutoff_frequency(tracks["k"], tracks["m"])
     why = ("the peak sits near the resonance L_s ≈ 2πv/ω₀ ("
@@ -159,6 +164,8 @@ def fig2_peak_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         "claim": f"Fig. 2 peak at L_s = {PAPER_PEAK_LS} m (v = 60 km/h, k = 6000 kN/m²)",
         "inputs": inputs,
         "ours": listing,
+        "brief": (f"peaks at L_s = {_listing(found, form='{:.3f}')} m" if len(found)
+                  else f"no peak inside {low:g}–{high:g} m"),
         "verdict": verdict,
         "why": why,
     }
@@ -174,6 +181,7 @@ def significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         "claim": "effect of imperfections on the longitudinal response is significant",
         "inputs": f"Fig. 2 cases, s₀ = {amplitude * 1e6:g} µm",
         "ours": f"peak max|u| up to {significant:.2f}× the constant-load max|u₀|",
+        "brief": f"max|u| up to {significant:.2f}× max|u₀|",
         "verdict": "agree" if significant > 1 + SIGNIFICANT else "disagree",
         "why": "near resonance the varying part is as large as the constant part or larger",
     }
@@ -197,6 +205,7 @@ def phased_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> d
         "ours": f"peak max|U| {float(phased.min()):.3g}–{float(phased.max()):.3g} mm "
                 f"(in phase, uniform: {float(in_phase.min()):.3g}–{float(in_phase.max()):.3g} "
                 f"mm); peak max|u| up to {worst:.2f}× the constant part",
+        "brief": f"max|u| up to {worst:.2f}× max|u₀|",
         "verdict": "agree" if worst > 1 + SIGNIFICANT else "disagree",
         "why": "a fixed imperfection is met by the axles one after another: their varying "
                "loads add with phases κ ξ_j and partly cancel (a load spread over the train "
@@ -229,6 +238,8 @@ def random_profile_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                 f"{summary['peak_factor']:g}σ displacement in the "
                 f"{'short-wave band' if short else 'first band'} {low * 1e3:.3g}–{high * 1e3:.3g}"
                 f" mm against the constant part's {constant * 1e3:.3g} mm",
+        "brief": f"{summary['peak_factor']:g}σ u {low * 1e3:.3g}–{high * 1e3:.3g} mm, max|u₀| "
+                 f"{constant * 1e3:.3g} mm",
         "verdict": "agree" if low > SIGNIFICANT * constant else "disagree",
         "why": "with the paper's contact-stiffness law a profile of ordinary quality gives "
                "varying loads many times the braking load: the conclusion holds, but the law "
@@ -252,6 +263,8 @@ def elastic_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         "inputs": f"the Fig. 2 cases, {len(ok)} rows; u₀ = {limit * 1e3:g} mm (UIC 774-3)",
         "ours": f"{len(beyond)} of {len(ok)} rows beyond u₀; peak max|u| {largest * 1e3:.3g} mm "
                 f"= {largest / limit:.2g}× u₀",
+        "brief": f"{len(beyond)} of {len(ok)} rows beyond u₀ = {limit * 1e3:g} mm, up to "
+                 f"{largest / limit:.2g}×",
         "verdict": "disagree" if len(beyond) else "agree",
         "why": "the code's ballast slips beyond 2 mm (plastic plateau 20/60 kN/m): where the "
                "Fig. 2 peaks exceed it, the linear answer is outside the model's range, and the "
@@ -272,7 +285,8 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
         return {"claim": "the effect of imperfections is significant (section 6), on the "
                          "code's bilinear track",
                 "inputs": "no ok rows in the bilinear study",
-                "ours": "—", "verdict": "undetermined", "why": "nothing to compare"}
+                "ours": "—", "brief": "—", "verdict": "undetermined",
+                "why": "nothing to compare"}
     departure = table["ratio"].sub(1).abs()
     worst = table.loc[departure.idxmax()]
     bilinear = roles["bilinear"]
@@ -295,6 +309,8 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
                 f"{worst['linear_peak'] * 1e3:.3g} mm (×{worst['ratio']:.3g});"
                 f" residual creep up to {worst['residual_creep'] * 1e3:.3g} mm; by load, "
                 f"the largest change: {per_load}",
+        "brief": f"peak ×{worst['ratio']:.3g} ({worst['bilinear_peak'] * 1e3:.3g} mm against "
+                 f"{worst['linear_peak'] * 1e3:.3g} mm)",
         "verdict": "disagree" if changed else "agree",
         "why": "beyond u₀ the ballast slips at every cycle of the varying load: the peak is "
                "no longer the linear one, and the slip stays in the track behind the train"

@@ -116,7 +116,7 @@ def figure_fig2(summary: pd.DataFrame, paper_method: pd.DataFrame | None = None,
     peak marked; the paper's reported peak (0.75 m) drawn; the paper method's result (fixed
     *paper_mode* period_m, modes) dashed, if given."""
     plt = _pyplot()
-    figure, axes = plt.subplots(figsize=(7.0, 4.2), constrained_layout=True)
+    figure, axes = plt.subplots(figsize=(7.0, 3.5), constrained_layout=True)
     for (variant, damping), group in summary.groupby(["mass_variant", "c"], sort=True):
         index = sorted(summary["c"].unique()).index(damping)
         colour = COLOURS.get((variant, index % 2), None)
@@ -147,6 +147,8 @@ def figure_fig2(summary: pd.DataFrame, paper_method: pd.DataFrame | None = None,
         title += f"; dashed: paper's Fourier method, {discretisation_text(paper_mode)}"
     axes.set_title(title)
     axes.set_xlim(summary["Ls"].min(), summary["Ls"].max())
+    low, high = axes.get_ylim()
+    axes.set_ylim(low, high + 0.06 * (high - low))  # room for the highest peak's label
     axes.grid(alpha=0.3)
     axes.legend(loc="upper left")
     return figure

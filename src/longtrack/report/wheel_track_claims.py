@@ -63,6 +63,8 @@ def wheel_track_significance_claim(config: dict, roles: dict[str, pd.DataFrame])
         "inputs": f"the Fig. 2 cases, s₀ = {amplitude * 1e6:g} µm, wheel–track law (typical "
                   "vehicle and track)",
         "ours": ours,
+        "brief": f"max|U|/max|u₀| {ratios.min():.2g}–{ratios.max():.2g} (paper's law "
+                 f"{paper_ratio.min():.2g}–{paper_ratio.max():.2g})",
         "verdict": "agree" if worst > 1 + SIGNIFICANT else "disagree",
         "why": "at 14–56 Hz a wheel follows a 10 µm imperfection almost freely: the force it "
                "makes is set by its unsprung mass (M_w·ω²·s₀, hundreds of newtons), not the "
@@ -80,6 +82,7 @@ def wheel_track_random_profile_claim(config: dict, roles: dict[str, pd.DataFrame
     constant = float(roles["fig2"]["u_static_max"].max())
     lost = int((table["status"] == "contact_loss").sum())
     above = int((table["u_peak"] > SIGNIFICANT * constant).sum())
+    peaks = [values["u_peak"] for values in summary["by_band"].values()]
     by_band = "; ".join(f"{band} {values['u_peak'][0] * 1e3:.2g}–{values['u_peak'][1] * 1e3:.2g}"
                         " mm" for band, values in summary["by_band"].items())
     return {
@@ -89,6 +92,9 @@ def wheel_track_random_profile_claim(config: dict, roles: dict[str, pd.DataFrame
                   f"{', '.join(table['band'].unique())}, {summary['speeds_kmh'][0]:.0f}–"
                   f"{summary['speeds_kmh'][1]:.0f} km/h, wheel–track law (typical vehicle and "
                   "track)",
+        "brief": f"{summary['peak_factor']:g}σ u {min(low for low, _ in peaks) * 1e3:.2g}–"
+                 f"{max(high for _, high in peaks) * 1e3:.2g} mm, max|u₀| "
+                 f"{constant * 1e3:.3g} mm",
         "ours": f"{summary['peak_factor']:g}σ displacement {by_band} against the constant "
                 f"part's {constant * 1e3:.3g} mm, above {SIGNIFICANT:.0%} of it in {above} of "
                 f"{len(table)} rows; the wheel loses contact (3σ axle force above the static "
