@@ -92,13 +92,13 @@ def wheel_track_random_profile_claim(config: dict, roles: dict[str, pd.DataFrame
                   f"{', '.join(table['band'].unique())}, {summary['speeds_kmh'][0]:.0f}–"
                   f"{summary['speeds_kmh'][1]:.0f} km/h, wheel–track law (typical vehicle and "
                   "track)",
-        "brief": f"{summary['peak_factor']:g}σ u {min(low for low, _ in peaks) * 1e3:.2g}–"
-                 f"{max(high for _, high in peaks) * 1e3:.2g} mm, max|u₀| "
-                 f"{constant * 1e3:.3g} mm",
         "ours": f"{summary['peak_factor']:g}σ displacement {by_band} against the constant "
                 f"part's {constant * 1e3:.3g} mm, above {SIGNIFICANT:.0%} of it in {above} of "
                 f"{len(table)} rows; the wheel loses contact (3σ axle force above the static "
                 f"axle load) in {lost}",
+        "brief": f"{summary['peak_factor']:g}σ u {min(low for low, _ in peaks) * 1e3:.2g}–"
+                 f"{max(high for _, high in peaks) * 1e3:.2g} mm, max|u₀| "
+                 f"{constant * 1e3:.3g} mm",
         "verdict": ("agree" if float(table["u_peak"].median()) > SIGNIFICANT * constant
                     else "disagree"),
         "why": "the suspension filters the long waves and the wheel's inertia sets the force "

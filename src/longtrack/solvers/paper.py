@@ -34,6 +34,7 @@ from longtrack.solvers.base import (
     Discretisation,
     SingleCase,
     Solver,
+    check_choice,
     evaluate_profiles,
 )
 from longtrack.solvers.closed import closed_evaluator
@@ -50,8 +51,7 @@ _BLOCK_VALUES = 2**21  # angles per block of points
 
 def mode_coefficients(case: Cases, wavenumber: np.ndarray, p1: str = "corrected"):
     """P₁ … P₅ of eq. (19) for one case at wavenumbers Ω_i [rad/m]; see the module docstring."""
-    if p1 not in P1_FORMS:
-        raise ValueError(f"p1 must be one of {', '.join(P1_FORMS)}, got {p1!r}")
+    check_choice("p1", p1, P1_FORMS)
     ea = float(case.axial_stiffness[0])
     m = float(case.mass_per_length[0])
     v = float(case.speed[0])
