@@ -57,7 +57,7 @@ from longtrack.solvers.periodic_track import (
 from longtrack.solvers.segmented import segmented_evaluator
 
 __all__ = ["PeriodicResolution", "PeriodicState", "periodic_state", "periodic_problem",
-           "MAX_PERIODIC_BYTES"]
+           "MAX_PERIODIC_BYTES", "FIXED_POINT_TOLERANCE"]
 
 #: Most memory one periodic solve may take [bytes] (known before anything is allocated).
 MAX_PERIODIC_BYTES = 2**31
@@ -81,6 +81,8 @@ _FIRST_PHASES = 16
 MAX_MARGIN = 1600.0
 #: The margin ahead of and behind the train the grid starts from [m].
 FIRST_MARGIN = 50.0
+#: The fixed point on the slip stops when no slip changes by more than this × max|u|.
+FIXED_POINT_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -217,7 +219,8 @@ def _kinks(case: Cases, load: LoadDistribution) -> np.ndarray:
 
 def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
                    resolution: PeriodicResolution = PeriodicResolution(),
-                   tolerance: float = 1e-9, max_iterations: int = 500, initial=None
+                   tolerance: float = FIXED_POINT_TOLERANCE, max_iterations: int = 500,
+                   initial=None
                    ) -> PeriodicState:
     """The periodic steady state of one case on the bilinear track (module docstring).
 

@@ -134,13 +134,33 @@ def code_load_cases_bilinear(config: Mapping, tables: Mapping[str, pd.DataFrame]
 
 def response_extent(row, fraction: float = 0.01, part: str = "total") -> float:
     """Distance [m] beyond the train's ends within which the response exceeds *fraction* of its
-    peak (the larger of the two sides), from the closed form out to 5 km."""
+    peak (the larger of the two sides), from the closed form out to 5 km: the outermost points
+    of a 0.1 m grid above the level bracket each side's crossing, which is then interpolated on
+    1001 points across its bracket (to ~10⁻⁹ m), so that the extent is a smooth function of the
+    case, not a grid point."""
+    def magnitude(xi):
+        solution = solve_row(row, xi=xi)
+        return (np.abs(solution.u_static) if part == "static"
+                else np.abs(solution.u_static) + np.abs(solution.u_dynamic))
+
     xi = np.linspace(-5000.0, 5000.0, 100001)
-    solution = solve_row(row, xi=xi)
-    magnitude = (np.abs(solution.u_static) if part == "static"
-                 else np.abs(solution.u_static) + np.abs(solution.u_dynamic))
-    above = np.flatnonzero(magnitude >= fraction * magnitude.max())
-    return float(max(xi[above[-1]], -xi[above[0]]) - row["train_length"] / 2)
+    peak = solve_row(row, xi=xi[:1])
+    level = fraction * (peak.u_static_max if part == "static" else peak.u_total_max)
+    above = np.flatnonzero(magnitude(xi) >= level)
+    outermost = (above[-1], above[0])
+    fine = np.concatenate([np.linspace(xi[index], xi[index] + side * (xi[1] - xi[0]), 1001)
+                           for index, side in zip(outermost, (1, -1), strict=True)])
+    ahead, behind = (_falling_crossing(points, values, level) for points, values in
+                     zip(np.split(fine, 2), np.split(magnitude(fine), 2), strict=True))
+    return float(max(ahead, -behind) - row["train_length"] / 2)
+
+
+def _falling_crossing(points: np.ndarray, values: np.ndarray, level: float) -> float:
+    """Where *values*, falling along *points* (away from the train), cross *level*."""
+    if np.any(np.diff(values) > 0):
+        raise RuntimeError("the response does not fall monotonically across the bracket of its "
+                           f"{level:g} m level; refine the extent's grid")
+    return float(np.interp(-level, -values, points))
 
 
 def response_extents(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
