@@ -16,7 +16,7 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")
 params, inputs = snakemake.params, snakemake.input  # noqa: F821
 config = json.loads(params.config)
-tables, seconds = {}, {}
+tables, seconds, machines = {}, {}, set()
 for study, path in zip(params.studies, inputs.summaries, strict=True):
     problem = summary_problem(path, config_fingerprint(study_params(config, study)))
     if problem is not None:
@@ -25,6 +25,7 @@ for study, path in zip(params.studies, inputs.summaries, strict=True):
     tables[study] = pd.read_parquet(path)
     metadata = pq.read_schema(path).metadata
     seconds[study] = float(json.loads(metadata.get(b"longtrack.solve_seconds", b"0")))
+    machines.update(json.loads(metadata.get(b"longtrack.machines", b"[]")))
 kind_tables = {}
 for role, path, study_json in zip(params.kind_roles, inputs.kind_tables, params.kind_config,
                                   strict=True):
@@ -54,6 +55,7 @@ render_report(
     roles={role: tables[study] for role, study in params.roles.items()},
     kind_tables=kind_tables, time_domain=time_domain, experiments=experiments,
     seconds={study: seconds[study] for study in params.listed}, figures=figures,
+    solved_on=sorted(machines),
     template=Path(inputs.template), css=Path(inputs.css),
     html_path=Path(snakemake.output.html), pdf_path=Path(snakemake.output.pdf),  # noqa: F821
     config_path=Path(snakemake.output.config),  # noqa: F821

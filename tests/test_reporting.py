@@ -156,3 +156,24 @@ def test_the_cases_without_a_result_are_at_most_25_rows():
                           "k": 6e6, "c": 0.0, "Ls": 1.0, "m": 120.0})
     listed = failed_cases({"one": frame, "two": frame})
     assert len(listed) == 25 and list(listed["study"]).count("one") == 20
+
+
+def test_the_provenance_names_the_machine_and_the_studies_their_solvers_machines(small_run):
+    """The report names the CPU, NumPy's SIMD level, the BLAS kernel and Numba's target it was
+    rendered with, and every study's table the machines its chunks were solved on, this one."""
+    import json
+
+    import pyarrow.parquet as pq
+
+    from longtrack.core.machine import cpu_model, machine_facts, simd_level
+
+    html = (small_run / "results" / "report" / "report.html").read_text()
+    facts = machine_facts()
+    for label, fact in (("CPU (rendered on)", "cpu"), ("NumPy SIMD level", "numpy_simd"),
+                        ("BLAS", "blas"), ("Numba target CPU", "numba_cpu")):
+        assert f"<th>{label}</th><td>{facts[fact]}</td>" in html, label
+    machine = f"{cpu_model()}, NumPy SIMD {simd_level()}"
+    for summary in (small_run / "results").glob("*/summary.parquet"):
+        recorded = json.loads(pq.read_schema(summary).metadata[b"longtrack.machines"])
+        assert recorded == [machine], summary
+    assert f"<th>studies solved on</th><td>{machine}</td>" in html

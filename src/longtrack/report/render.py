@@ -1,6 +1,7 @@
 """The report rendered: Jinja2 template to HTML, WeasyPrint to PDF, with the provenance (config
-hash, git commit, package versions).  The content comes from :mod:`longtrack.report.analysis` and
-:mod:`longtrack.report.claims`, by role (:mod:`longtrack.studies.roles`)."""
+hash, git commit, package versions, the machine).  The content comes from
+:mod:`longtrack.report.analysis` and :mod:`longtrack.report.claims`, by role
+(:mod:`longtrack.studies.roles`)."""
 
 from __future__ import annotations
 
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import pandas as pd
 
+from longtrack.core.machine import machine_facts
 from longtrack.core.statuses import STATUSES
 from longtrack.report.analysis import (
     critical_speed_table,
@@ -46,7 +48,13 @@ from longtrack.studies.config import paper_config
 __all__ = ["render_report", "report_context", "provenance", "PACKAGES"]
 
 PACKAGES = ("longtrack", "numpy", "scipy", "pandas", "pyarrow", "snakemake", "jinja2",
-            "matplotlib", "weasyprint", "pyyaml", "jsonschema")
+            "matplotlib", "weasyprint", "pyyaml", "jsonschema", "numba", "threadpoolctl")
+
+
+#: The machine's facts in the provenance table, in order: fact → its label.
+MACHINE_LABELS = (("cpu", "CPU (rendered on)"), ("cores", "cores"),
+                  ("architecture", "architecture"), ("numpy_simd", "NumPy SIMD level"),
+                  ("blas", "BLAS"), ("numba_cpu", "Numba target CPU"), ("os", "operating system"))
 
 
 def _git(*args) -> str:
@@ -58,7 +66,8 @@ def _git(*args) -> str:
 
 
 def provenance(config: dict) -> dict:
-    """Config hash, git commit (and whether the tree had changes), package versions."""
+    """Config hash, git commit (and whether the tree had changes), package versions, and the
+    machine the report was built on (CPU, NumPy's SIMD level, BLAS kernel, Numba's target)."""
     canonical = json.dumps(config, sort_keys=True).encode()
     versions = {}
     for package in PACKAGES:
@@ -69,7 +78,7 @@ def provenance(config: dict) -> dict:
     commit = _git("rev-parse", "HEAD") or "unknown (not a git checkout)"
     dirty = bool(_git("status", "--porcelain", "--untracked-files=no"))
     return {"config_sha256": hashlib.sha256(canonical).hexdigest(), "git_commit": commit,
-            "git_dirty": dirty, "packages": versions}
+            "git_dirty": dirty, "packages": versions, "machine": machine_facts()}
 
 
 def _data_uri(path: Path) -> str:
@@ -225,7 +234,8 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                   data_path: Path | None = None, figure_data: dict[str, Path] | None = None,
                   kind_tables: dict[str, pd.DataFrame] | None = None,
                   time_domain: pd.DataFrame | None = None,
-                  experiments: dict[str, pd.DataFrame] | None = None) -> None:
+                  experiments: dict[str, pd.DataFrame] | None = None,
+                  solved_on: list[str] | None = None) -> None:
     """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint, the
     config as used to *config_path* (YAML) and every named table as CSV in the folder
     *data_path* (with each figure's data, *figure_data*: name → its CSV, as
@@ -244,6 +254,8 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
         "config": config,
         "config_changes": config_changes(config),
         "provenance": provenance(config),
+        "machine_labels": MACHINE_LABELS,
+        "solved_on": solved_on or [],
         "built": built,
         "figures": {name: {"name": name, "src": _data_uri(path), "caption": caption}
                     for name, (path, caption) in figures.items()},

@@ -15,12 +15,13 @@ import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
+from longtrack.core.machine import cpu_model, simd_level
 from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import solve_chunk, study_cases, study_units
 from longtrack.studies.settings import chunk_count, study_size
 
 __all__ = ["ROW_GROUP_ROWS", "write_parquet", "config_fingerprint", "chunk_range", "write_chunk",
-           "write_study", "chunk_problem", "merge_study", "summary_problem"]
+           "write_study", "chunk_problem", "merge_study", "summary_problem", "solved_on"]
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -98,8 +99,15 @@ def _solve_into(settings: dict, index: int, name: str, path, metadata: dict) -> 
     start = time.perf_counter()
     rows = solve_chunk(settings, index, name)
     write_parquet(rows, path, study_units(settings),
-                  {**metadata, "solve_seconds": time.perf_counter() - start})
+                  {**metadata, "solve_seconds": time.perf_counter() - start,
+                   "machines": [solved_on()]})
     return len(rows)
+
+
+def solved_on() -> str:
+    """The machine a chunk is solved on, as the metadata names it: its CPU and NumPy's SIMD
+    level (what chooses how the numbers round)."""
+    return f"{cpu_model()}, NumPy SIMD {simd_level()}"
 
 
 def write_chunk(settings: dict, index: int, name: str, fingerprint: str, path) -> int:
@@ -156,22 +164,26 @@ def merge_study(settings: dict, name: str, fingerprint: str, paths, output, log=
 
     Every chunk is verified first (:func:`chunk_problem`); one that is stale, foreign or
     truncated is solved again in place, and *log* (a callable) is told which and why.  Returns
-    the summary's metadata (study, config fingerprint, chunks, cases, solve time [s]).
+    the summary's metadata (study, config fingerprint, chunks, cases, solve time [s], the
+    machines its chunks were solved on).
     """
     paths = [Path(path) for path in paths]
     if len(paths) != chunk_count(settings):
         raise ConfigError(f"studies.{name}: {len(paths)} chunk files for "
                           f"{chunk_count(settings)} chunks")
-    seconds = 0.0
+    seconds, machines = 0.0, set()
     for index, path in enumerate(paths):
         problem = chunk_problem(settings, index, name, fingerprint, path)
         if problem is not None:
             if log is not None:
                 log(f"study {name}: chunk {index} ({path}) is {problem}: solving it again")
             write_chunk(settings, index, name, fingerprint, path)
-        seconds += float(_metadata(path).get("solve_seconds", 0.0))
+        chunk = _metadata(path)
+        seconds += float(chunk.get("solve_seconds", 0.0))
+        machines.update(chunk.get("machines", []))
     metadata = {"study": name, "config_sha256": fingerprint, "chunks": len(paths),
-                "cases": study_size(settings), "solve_seconds": seconds}
+                "cases": study_size(settings), "solve_seconds": seconds,
+                "machines": sorted(machines)}
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
     schema = _schema_with_units(pq.read_schema(paths[0]).remove_metadata(),
