@@ -55,7 +55,6 @@ from longtrack.solvers.base import PAPER_DISCRETISATION
 from longtrack.solvers.nonlinear import travel_problem, varies
 from longtrack.solvers.options import NONLINEAR_METHODS, PERIODIC_PHASES, NonlinearOptions
 from longtrack.studies.config import paper_config
-from longtrack.studies.irregularity import axle_force_rms, band_load_per_profile
 from longtrack.studies.settings import train_axles
 
 __all__ = ["main", "build_parser"]
@@ -438,6 +437,11 @@ def _solve(args) -> int:
 
 
 def _rms(args) -> int:
+    from longtrack.studies.irregularity import (  # pandas: loaded only where a table is made
+        axle_force_rms,
+        band_load_per_profile,
+    )
+
     try:
         if not 0 < args.tol < MAX_TOLERANCE:
             raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")

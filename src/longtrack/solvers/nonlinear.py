@@ -51,17 +51,15 @@ from longtrack.core.statuses import (
 )
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import SingleCase, Solver
-from longtrack.solvers.bilinear import MAX_POINTS, bilinear_steady_state, steady_points
-from longtrack.solvers.options import NonlinearOptions
-from longtrack.solvers.periodic import solve_periodic
-from longtrack.solvers.timedomain import (
+from longtrack.solvers.options import (
     CREEP_WINDOW,
     LOADS_IN_TIME,
     RECORD_PERIODS,
-    integrate_passage,
-    passage_problem,
-    time_domain_axles,
+    NonlinearOptions,
 )
+
+# The heavy parts (Numba's marches, SciPy's banded solver) are imported where they are called,
+# so that importing this module (the command line, the config check) loads neither.
 
 __all__ = ["travel_problem", "reflection_estimate", "NonlinearSolver", "summarise_nonlinear",
            "NONLINEAR_ESTIMATES", "varies"]
@@ -94,6 +92,9 @@ def _resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
 
 def _steady(case: Cases, load: LoadDistribution, step: float):
     """The constant load's moving-frame steady state on a grid of *step* [m]."""
+    from longtrack.solvers.bilinear import bilinear_steady_state
+    from longtrack.solvers.timedomain import time_domain_axles
+
     unloaded, loaded = _resistances(case)
     positions, _, _ = time_domain_axles(load, case)
     return bilinear_steady_state(
@@ -187,6 +188,10 @@ def travel_problem(travel: float, train_length: float) -> str | None:
 def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
+    from longtrack.solvers.bilinear import MAX_POINTS, steady_points
+    from longtrack.solvers.periodic import solve_periodic
+    from longtrack.solvers.timedomain import integrate_passage, passage_problem, time_domain_axles
+
     if steady_points(float(case.half_length[0]), _STEADY_STEP) > MAX_POINTS:
         return STATUS_UNRESOLVED, {}
     states = [_steady(case, load, step) for step in (_STEADY_STEP, 2 * _STEADY_STEP)]
@@ -281,6 +286,8 @@ def summarise_nonlinear(cases: Cases, load: LoadDistribution, options: Nonlinear
     ``status``.  Each case is logged (``logging``, INFO: a job's log file) with its
     status and time, since one takes seconds.
     """
+    from longtrack.solvers.timedomain import time_domain_axles
+
     if len(cases):
         time_domain_axles(load, cases.subset([0]))  # a load the passage cannot take: an error
     out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, *NONLINEAR_ESTIMATES)}

@@ -29,6 +29,14 @@ P1_FORMS = ("corrected", "printed")
 
 #: How the nonlinear solver solves the varying load on the bilinear track.
 NONLINEAR_METHODS = ("periodic", "time_domain")
+#: How far behind the train the passage reads the residual creep [m] (its record window).
+CREEP_WINDOW = 300.0
+#: Load periods a passage records at its end.
+RECORD_PERIODS = 2
+#: The load models (:data:`longtrack.loads.LOADS`) the passage takes: each axle's force is
+#: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
+#: point of the train meets at its own phase varies like cos κx, which it would.
+LOADS_IN_TIME = ("uniform", "axles", "axles_phased")
 #: The periodic state's resolutions: samples per load period of a material point's history.
 PERIODIC_PHASES = (32, 64, 128, 256, 512)
 

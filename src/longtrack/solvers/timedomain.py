@@ -32,23 +32,16 @@ from longtrack.loads.axles import AxleLoads
 from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.compiled_law import compiled_return_mapping
+from longtrack.solvers.options import CREEP_WINDOW, LOADS_IN_TIME, RECORD_PERIODS
 
 __all__ = ["CREEP_WINDOW", "RECORD_PERIODS", "TimeDomainResult", "integrate_passage",
            "passage_grid", "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES",
            "LOADS_IN_TIME", "time_domain_axles"]
 
-#: How far behind the train the passage reads the residual creep [m] (its record window).
-CREEP_WINDOW = 300.0
-#: Load periods a passage records at its end.
-RECORD_PERIODS = 2
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
 #: Most memory one integration may take [bytes]: its node arrays and its record.
 MAX_PASSAGE_BYTES = 2**31
-#: The load models (:data:`longtrack.loads.LOADS`) the integration takes: each axle's force is
-#: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
-#: point of the train meets at its own phase varies like cos κx, which it would.
-LOADS_IN_TIME = ("uniform", "axles", "axles_phased")
 
 
 def time_domain_axles(load: LoadDistribution, case: Cases):
