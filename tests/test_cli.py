@@ -230,3 +230,16 @@ def test_the_command_line_refuses_a_travel_a_study_refuses(capsys):
     error = capsys.readouterr().err
     assert ("--travel 100 m must be more than the train's length + 300 m = 485 m"
             in error) and len(error.splitlines()) == 1
+
+
+def test_a_closed_form_solve_loads_neither_numba_scipy_nor_pandas():
+    """One closed-form case from the command line pays only for what it uses: the nonlinear
+    solver's marches (Numba), SciPy and pandas are not imported (they cost a second of CPU)."""
+    script = ("import sys, io, contextlib; from longtrack.cli import main\n"
+              "with contextlib.redirect_stdout(io.StringIO()):\n"
+              "    code = main(['solve', '--solver', 'closed', '--json'])\n"
+              "print(code, *sorted({name.split('.')[0] for name in sys.modules} & "
+              "{'numba', 'scipy', 'pandas', 'pyarrow', 'llvmlite'}))")
+    done = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True,
+                          text=True)
+    assert done.stdout.split() == ["0"]
