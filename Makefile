@@ -41,6 +41,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_timedomain.py
 	$(BIN)/python benchmarks/bench_load_law.py
 	$(BIN)/python benchmarks/bench_periodic.py
+	$(BIN)/python benchmarks/bench_cli.py
 
 bench-pipeline: $(STAMP)
 	$(BIN)/python benchmarks/bench_pipeline.py
@@ -48,8 +49,9 @@ bench-pipeline: $(STAMP)
 bench-bilinear: $(STAMP)
 	$(BIN)/python benchmarks/bench_bilinear.py
 
+# BASELINE=REV also runs commit REV's make report first, back to back (CPU and wall ratios).
 bench-report: $(STAMP)
-	$(BIN)/python benchmarks/bench_report.py
+	$(BIN)/python benchmarks/bench_report.py $(if $(BASELINE),--baseline $(BASELINE))
 
 clean:
 	rm -rf results .snakemake
