@@ -222,7 +222,8 @@ def prepare(cases: Cases, load=None) -> Prepared:
     prepared = Prepared(status=status, ok=subcritical[keep], cases=sub.subset(keep),
                         static=static.subset(keep), dynamic=dynamic.subset(keep))
     if load is not None:
-        for half_length in np.unique(prepared.cases.half_length):
+        # Each train length once, in order (not np.unique: it loads numpy.ma, 40 ms a command).
+        for half_length in dict.fromkeys(prepared.cases.half_length.tolist()):
             load.validate(half_length)
     return prepared
 

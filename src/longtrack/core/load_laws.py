@@ -168,7 +168,7 @@ def varying_load(laws, omega, settings) -> tuple[np.ndarray, np.ndarray]:
     laws = np.broadcast_to(np.asarray(laws).astype(str), omega.shape)
     dtheta = np.empty(omega.shape)
     lost = np.zeros(omega.shape, dtype=bool)
-    for name in dict.fromkeys(laws.ravel().tolist()):  # the laws used, without np.unique's imports
+    for name in dict.fromkeys(laws.ravel().tolist()):  # not np.unique: it loads numpy.ma
         rows = laws == name
         dtheta[rows], lost[rows] = LOAD_LAWS[name].varying_load(omega[rows], settings)
     return dtheta, lost

@@ -133,7 +133,7 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
                                                                inner.dynamic, load))
         points[np.flatnonzero(segmented)[resonant]] = -1
     prepared.status[ok[points == 0]] = STATUS_UNRESOLVED
-    for size in np.unique(points[points > 0]):
+    for size in sorted(set(points[points > 0].tolist())):  # not np.unique: it loads numpy.ma
         for flag in (False, True):
             for group in _blocks(np.flatnonzero((points == size) & (segmented == flag)),
                                  int(size)):
