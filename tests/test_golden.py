@@ -73,8 +73,11 @@ runs of √(2n+1) modes (maxima ≤ 1e-14 relative; the estimates, differences o
 of themselves) and the passages when their march divided once a node instead of five times
 (≤ 5e-13).  The experiment response_extent was extracted again when its extent became the
 crossing of the 1 % level interpolated between grid points, not the last 0.1 m grid point above
-it (#30: it moved by ≤ 0.05 m, and now moves with the physics).  The numbers themselves are
-backed by the independent checks of the other tests (closed form against
+it (#30: it moved by ≤ 0.05 m, and now moves with the physics).  The periodic state's rows and
+columns were extracted again when each level of its chain of resolutions below the finest took
+half the lines of the one above (#31): their estimates moved on purpose (the peak row's creep
+estimate 2.29 % → 2.90 %), their values by the fixed point's stopping noise only (≤ 6.6·10⁻⁹,
+within the 10⁻⁸ of the rule above).  The numbers themselves are backed by the independent checks of the other tests (closed form against
 eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
 file only guards against drift.
 """

@@ -263,3 +263,27 @@ def test_anderson_mixing_solves_a_slow_linear_fixed_point():
         x = mixing.step(mapped, mapped - x)
     assert steps < 200
     assert np.abs(x - exact).max() <= 1e-6 * np.abs(exact).max()
+
+
+@pytest.mark.parametrize("length", [3.0, 5.0, 20.0])
+def test_a_long_imperfection_is_within_its_estimate_of_finer_lines_or_refused(length,
+                                                                              monkeypatch):
+    """#31: every level of the chain of resolutions held 16 material lines, and once L_s/16
+    passed the grid's 0.25 m cap the two levels the estimate compares were one grid: at
+    L_s = 20 m (k = 10 MN/m², Δθ = 20 kN/m) the row was 'ok' with an estimate of 3·10⁻⁶ and
+    max|u| 22.3 mm against 24.5 mm on 32 lines (24.9 mm by a settled passage).  Each level below
+    the finest now takes half the lines above it: a row is within its estimates of the state
+    on twice the lines, or it is not 'ok'."""
+    case = ballast_case(length=length, loaded=1e7, dtheta=np.full(1, 20000.0))
+    found = row(case)
+    if found["status"] != "ok":
+        assert found["status"] == "error_above_bound"
+        assert max(found["error_estimate"], found["creep_error_estimate"]) > 0.1
+        return
+    monkeypatch.setattr(periodic, "LINES", 2 * periodic.LINES)
+    reason, finer, _ = periodic.solve_periodic(case, LOADS["uniform"].build(185.0, None),
+                                               *resistances(case), NonlinearOptions().phases)
+    assert reason is None
+    for value, estimate in ESTIMATED:
+        assert abs(found[value] - getattr(finer, value)) <= (
+            found[estimate] * getattr(finer, value)), value

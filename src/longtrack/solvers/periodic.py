@@ -67,9 +67,16 @@ _ANDERSON_DEPTH = 8
 _RESTART = 100.0
 #: How far either side of a kink (train end, axle) its one-sided values are read [m].
 _SIDE = 1e-7
-#: Material lines (phases) per period: harmonics 0 … 7 (the march's samples per period, not
-#: the lines, set the accuracy: at the Fig. 2 peak case 16 and 32 lines agree to 0.1 %).
+#: Material lines (phases) per period at the finest level: harmonics 0 … 7.  The lines set the
+#: accuracy too: at the Fig. 2 peak 16 and 32 lines differ by 0.55 %, at L_s = 20 m (k = 10 MN/m²,
+#: Δθ = 20 kN/m) by 9 %, so each level below the finest takes half the lines of the one above
+#: (as it takes half its samples per period) and the estimate, the difference of the two finest
+#: levels, sees them (#31; before, every level took 16 lines, and where the grid's step was
+#: capped two levels were one resolution and the estimate 0).
 LINES = 16
+#: The fewest lines a level of the chain of resolutions takes (each level below the finest
+#: takes half the lines of the one above it, as it takes half its samples per period).
+_FEWEST_LINES = 4
 #: Steps of a material line's march per grid cell: its history is sampled *phases* times per
 #: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
 #: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
@@ -361,11 +368,13 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
                    phases: int, margin: float = FIRST_MARGIN):
     """The periodic state of one case at *phases* samples per load period of each material
     line's history (on phases/:data:`SUBSTEPS` grid points per L_s; :data:`LINES` lines) and
-    at half as many (for the estimate): (reason or None, fine, coarse).
+    at half as many samples and half the lines (for the estimate): (reason or None, fine,
+    coarse).
 
-    Solved up a chain of resolutions from 16 samples, each level starting from the one below
-    (one march over its displacement), and on a grid reaching *margin* [m] ahead of and
-    behind the train at first: where a material point slips in the outer half of either
+    Solved up a chain of resolutions from 16 samples (each level twice the samples and the
+    lines of the one below, at least 4 lines, the finest :data:`LINES`), each level starting
+    from the one below (one march over its displacement), and on a grid reaching *margin* [m]
+    ahead of and behind the train at first: where a material point slips in the outer half of either
     margin, that margin doubles (up to :data:`MAX_MARGIN`) and the level is solved again.
     The reason is why no state was found ('not_converged', 'slip_reach', or a cap's
     message, checked before anything is allocated), with fine and coarse None.
@@ -373,10 +382,12 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     half = float(case.half_length[0])
     ahead = behind = margin
     levels, state = [], None
-    for level in range(int(math.log2(phases // _FIRST_PHASES)) + 1):
+    top = int(math.log2(phases // _FIRST_PHASES))
+    for level in range(top + 1):
         count = _FIRST_PHASES * 2**level
+        lines = max(_FEWEST_LINES, LINES >> (top - level))
         while True:
-            resolution = PeriodicResolution(count // SUBSTEPS, LINES, ahead=ahead,
+            resolution = PeriodicResolution(count // SUBSTEPS, lines, ahead=ahead,
                                             behind=behind, substeps=SUBSTEPS)
             problem = periodic_problem(case, resolution)
             if problem is not None:
