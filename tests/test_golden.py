@@ -77,9 +77,9 @@ it (#30: it moved by ≤ 0.05 m, and now moves with the physics).  The periodic 
 columns were extracted again when each level of its chain of resolutions below the finest took
 half the lines of the one above (#31): their estimates moved on purpose (the peak row's creep
 estimate 2.29 % → 2.90 %), their values by the fixed point's stopping noise only (≤ 6.6·10⁻⁹,
-within the 10⁻⁸ of the rule above).  The numbers themselves are backed by the independent checks of the other tests (closed form against
-eq. (10), the plain Fourier series and the paper's 4×4 systems, time-domain integration); this
-file only guards against drift.
+within the 10⁻⁸ of the rule above).  The numbers themselves are backed by the independent
+checks of the other tests (closed form against eq. (10), the plain Fourier series and the
+paper's 4×4 systems, time-domain integration); this file only guards against drift.
 """
 
 import contextlib
