@@ -243,3 +243,43 @@ def test_a_closed_form_solve_loads_neither_numba_scipy_nor_pandas():
     done = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True,
                           text=True)
     assert done.stdout.split() == ["0"]
+
+
+@pytest.mark.parametrize("argv, named", [
+    (["--foundation", "bilinear", "--travel", "120"], "--travel goes with --nonlinear-method "
+     "time_domain; the periodic method takes --phases"),
+    (["--foundation", "bilinear", "--dx", "0.25"], "--dx goes with --nonlinear-method "
+     "time_domain"),
+    (["--foundation", "bilinear", "--nonlinear-method", "time_domain", "--phases", "32"],
+     "--phases goes with --nonlinear-method periodic; the time_domain method takes --travel, "
+     "--dx"),
+    (["--travel", "120"], "--travel goes with the nonlinear solver (--foundation bilinear); "
+     "the closed solver takes none of"),
+    (["--phases", "128"], "--phases goes with the nonlinear solver"),
+    (["--nonlinear-method", "time_domain"], "--nonlinear-method goes with the nonlinear solver"),
+])
+def test_a_flag_the_chosen_method_does_not_take_is_refused_naming_what_it_takes(
+        argv, named, capsys):
+    """#31: `--foundation bilinear --travel 120` ran the periodic state and printed ok with
+    travel_m null; --phases, --travel and --nonlinear-method without the bilinear track exit 0."""
+    assert main(["solve", *argv]) == 2
+    error = capsys.readouterr().err
+    assert named in error and len(error.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("argv, named", [
+    (["--travel", "1e308"], "travel must lie in [0, 1e+06] m, got 1e+308"),
+    (["--dx", "1e-320"], "grid_spacing must lie in [0.001, 100] m"),
+])
+def test_a_passage_out_of_every_range_is_refused_in_one_line(argv, named, capsys):
+    """#31: --travel 1e308 overflowed the passage's step count (a traceback, exit 1)."""
+    assert main(["solve", "--foundation", "bilinear", "--nonlinear-method", "time_domain",
+                 *argv]) == 2
+    error = capsys.readouterr().err
+    assert named in error and len(error.strip().splitlines()) == 1
+
+
+def test_an_ok_linear_case_says_its_status_in_json(capsys):
+    """#31: every JSON has its status (the linear one had none where the bilinear one had)."""
+    assert main(["solve", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["status"] == "ok"

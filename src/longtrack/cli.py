@@ -230,17 +230,17 @@ def build_parser() -> argparse.ArgumentParser:
              + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
                "loaded one's (default: the same); bilinear: the constant load as a steady "
                "state, a varying one at its periodic state (--nonlinear-method)")
-    add("--nonlinear-method", choices=NONLINEAR_METHODS, default=NonlinearOptions.nonlinear_method,
+    add("--nonlinear-method", choices=NONLINEAR_METHODS, default=None,
         help="--foundation bilinear with a varying load: periodic: its periodic state in the "
              "moving frame; time_domain: a passage over --travel, the independent reference "
              f"({NonlinearOptions.nonlinear_method})")
-    add("--phases", type=int, choices=PERIODIC_PHASES, default=NonlinearOptions.phases,
+    add("--phases", type=int, choices=PERIODIC_PHASES, default=None,
         help="the periodic state's samples per load period of a material point's history (the "
              f"estimate compares it with half as many) ({NonlinearOptions.phases})")
-    add("--travel", type=_number(0.0, inclusive=False), default=NonlinearOptions.travel,
+    add("--travel", type=_number(0.0, inclusive=False), default=None,
         help="--nonlinear-method time_domain: how far the train runs [m] "
              f"({NonlinearOptions.travel:g})")
-    add("--dx", type=_number(0.0, inclusive=False), default=NonlinearOptions.grid_spacing,
+    add("--dx", type=_number(0.0, inclusive=False), default=None,
         help=f"its grid spacing [m] ({NonlinearOptions.grid_spacing:g})")
     add("--solver", choices=SOLVERS.names(), default=None,
         help="method: " + "; ".join(f"{name}: {solver.description}"
@@ -370,6 +370,7 @@ def _solve(args) -> int:
         load.validate(float(cases.half_length[0]))
         if columns["contact_loss"][0]:
             raise CaseStatusError(STATUS_CONTACT_LOSS)
+        _method_options(args)
         if args.solver == "nonlinear":
             problem = (travel_problem(args.travel, float(cases.half_length[0]) * 2)
                        if varies(cases)[0] and args.nonlinear_method == "time_domain"
@@ -405,7 +406,8 @@ def _solve(args) -> int:
               "beyond_elastic_limit": bool(solution.u_total_max > elastic_limit),
               "rail_stress_max_Pa": solution.N_total_max / area,
               "stress_utilisation": float(stress_utilisation(
-                  solution.N_compression_max, solution.N_tension_max, area))}
+                  solution.N_compression_max, solution.N_tension_max, area)),
+              "status": STATUS_OK}
     if args.json:
         _print_json(result)
         return 0
@@ -515,6 +517,35 @@ def _rms(args) -> int:
     ]
     _print_table(rows)
     return 0
+
+
+#: The nonlinear solver's method flags, and the option each fills; each method's own flags.
+_METHOD_FLAGS = {"--nonlinear-method": "nonlinear_method", "--phases": "phases",
+                 "--travel": "travel", "--dx": "grid_spacing"}
+_FLAGS_OF_METHOD = {"periodic": ("--phases",), "time_domain": ("--travel", "--dx")}
+
+
+def _method_options(args) -> None:
+    """Refuse a method flag the chosen solver or method does not take (it would be dropped
+    silently), then fill the rest with the nonlinear solver's defaults."""
+    given = [flag for flag in _METHOD_FLAGS if getattr(args, _dest(flag)) is not None]
+    if given and args.solver != "nonlinear":
+        raise ValueError(f"{given[0]} goes with the nonlinear solver (--foundation bilinear); "
+                         f"the {args.solver} solver takes none of {', '.join(_METHOD_FLAGS)}")
+    method = args.nonlinear_method or NonlinearOptions.nonlinear_method
+    other = [flag for flag in given if flag not in ("--nonlinear-method",
+                                                    *_FLAGS_OF_METHOD[method])]
+    if other:
+        takes = next(name for name, flags in _FLAGS_OF_METHOD.items() if other[0] in flags)
+        raise ValueError(f"{other[0]} goes with --nonlinear-method {takes}; the {method} method "
+                         f"takes {', '.join(_FLAGS_OF_METHOD[method])}")
+    for flag, option in _METHOD_FLAGS.items():
+        if getattr(args, _dest(flag)) is None:
+            setattr(args, _dest(flag), getattr(NonlinearOptions, option))
+
+
+def _dest(flag: str) -> str:
+    return flag.removeprefix("--").replace("-", "_")
 
 
 def _nonlinear(args, cases, load) -> int:

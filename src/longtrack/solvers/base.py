@@ -71,11 +71,14 @@ def check_error_bound(value) -> float:
     return bound
 
 
-def check_length(name: str, value) -> float:
-    """A length option *name* [m]: a finite number > 0."""
+def check_length(name: str, value, smallest: float = 0.0, largest: float = math.inf) -> float:
+    """A length option *name* [m]: a finite number > 0, and within [*smallest*, *largest*]
+    where those are given."""
     length = float(value)
     if not (math.isfinite(length) and length > 0):
         raise ValueError(f"{name} must be a finite number > 0 m, got {value!r}")
+    if not smallest <= length <= largest:
+        raise ValueError(f"{name} must lie in [{smallest:g}, {largest:g}] m, got {value!r}")
     return length
 
 

@@ -37,6 +37,10 @@ RECORD_PERIODS = 2
 #: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
 #: point of the train meets at its own phase varies like cos κx, which it would.
 LOADS_IN_TIME = ("uniform", "axles", "axles_phased")
+#: The passage's travel and grid spacing dx [m]: a millimetre to 100 m a cell, and at most
+#: 1000 km of travel (beyond, the work caps refuse it anyway, but a number out of range, 1e308 m,
+#: would overflow the counts that bound its work).
+_PASSAGE_LENGTHS = {"travel": (0.0, 1e6), "grid_spacing": (1e-3, 100.0)}
 #: The periodic state's resolutions: samples per load period of a material point's history.
 PERIODIC_PHASES = (32, 64, 128, 256, 512)
 
@@ -129,6 +133,7 @@ class NonlinearOptions(SolverOptions):
         check_choice("nonlinear_method", self.nonlinear_method, NONLINEAR_METHODS)
         object.__setattr__(self, "phases", int(check_choice("phases", self.phases,
                                                             PERIODIC_PHASES)))
-        for name in ("travel", "grid_spacing"):
-            object.__setattr__(self, name, check_length(name, getattr(self, name)))
+        for name, (smallest, largest) in _PASSAGE_LENGTHS.items():
+            object.__setattr__(self, name, check_length(name, getattr(self, name), smallest,
+                                                        largest))
         object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
