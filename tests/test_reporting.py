@@ -177,3 +177,18 @@ def test_the_provenance_names_the_machine_and_the_studies_their_solvers_machines
         recorded = json.loads(pq.read_schema(summary).metadata[b"longtrack.machines"])
         assert recorded == [machine], summary
     assert f"<th>studies solved on</th><td>{machine}</td>" in html
+
+
+def test_a_figure_s_data_keeps_its_case_ids_exact_where_another_input_has_none(tmp_path):
+    """#31: data/figure-wheel_track_load.csv wrote case_id as 1.9278913999523436e+18 (a float
+    where an input without the column left gaps): none of its ids matched a summary's."""
+    from longtrack.report.figures import figure_data
+
+    ids = np.array([12278913999523436123, 2**63 + 7], dtype=np.uint64)
+    tables = {"summary": pd.DataFrame({"case_id": ids, "u_total_max": [1e-3, 2e-3]}),
+              "experiment": pd.DataFrame({"frequency": [1.0, 2.0], "steps": [3, 4]})}
+    path = tmp_path / "figure.csv"
+    figure_data(tables).to_csv(path, index=False)
+    read = pd.read_csv(path, dtype={"case_id": "UInt64", "steps": "Int64"})
+    assert read["case_id"].iloc[:2].tolist() == ids.tolist()
+    assert read["steps"].iloc[2:].tolist() == [3, 4]

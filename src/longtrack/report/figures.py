@@ -309,8 +309,14 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
 
 def figure_data(tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
     """The numbers a figure is drawn from: its input tables stacked, each row with the key of
-    the input it comes from (column ``input``), SI columns as in the tables."""
-    return pd.concat([table.assign(input=key)[["input", *table.columns]]
+    the input it comes from (column ``input``), SI columns as in the tables.  Integer columns
+    stay integers where a table without them leaves gaps (nullable): a 64-bit case id made a
+    float loses its last digits and matches no summary's."""
+    def nullable(table: pd.DataFrame) -> pd.DataFrame:
+        return table.astype({column: "UInt64" if dtype.kind == "u" else "Int64"
+                             for column, dtype in table.dtypes.items() if dtype.kind in "iu"})
+
+    return pd.concat([nullable(table).assign(input=key)[["input", *table.columns]]
                       for key, table in tables.items()], ignore_index=True)
 
 
