@@ -16,7 +16,7 @@ __all__ = ["cpu_model", "machine_facts", "simd_level"]
 
 
 def cpu_model() -> str:
-    """The processor's model name with its family and model numbers ('AMD EPYC (family 25,
+    """The processor's model name with its family and model numbers ('AMD EPYC (cpu family 25,
     model 17)': a virtual machine may show no more of the name), or the architecture where
     unknown."""
     try:
