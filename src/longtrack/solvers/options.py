@@ -37,10 +37,11 @@ RECORD_PERIODS = 2
 #: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
 #: point of the train meets at its own phase varies like cos κx, which it would.
 LOADS_IN_TIME = ("uniform", "axles", "axles_phased")
-#: The passage's travel and grid spacing dx [m]: a millimetre to 100 m a cell, and at most
-#: 1000 km of travel (beyond, the work caps refuse it anyway, but a number out of range, 1e308 m,
-#: would overflow the counts that bound its work).
-_PASSAGE_LENGTHS = {"travel": (0.0, 1e6), "grid_spacing": (1e-3, 100.0)}
+#: The passage's travel and grid spacing dx [m]: a micrometre to 100 m a cell, and at most
+#: 1000 km of travel (within these the work and memory caps refuse what is too fine, before
+#: anything is allocated; beyond them, 1e308 m or 1e-320 m, the counts that bound the work
+#: would overflow).
+_PASSAGE_LENGTHS = {"travel": (0.0, 1e6), "grid_spacing": (1e-6, 100.0)}
 #: The periodic state's resolutions: samples per load period of a material point's history.
 PERIODIC_PHASES = (32, 64, 128, 256, 512)
 
