@@ -67,16 +67,11 @@ _ANDERSON_DEPTH = 8
 _RESTART = 100.0
 #: How far either side of a kink (train end, axle) its one-sided values are read [m].
 _SIDE = 1e-7
-#: Material lines (phases) per period at the finest level: harmonics 0 … 7.  The lines set the
-#: accuracy too: at the Fig. 2 peak 16 and 32 lines differ by 0.55 %, at L_s = 20 m (k = 10 MN/m²,
-#: Δθ = 20 kN/m) by 9 %, so each level below the finest takes half the lines of the one above
-#: (as it takes half its samples per period) and the estimate, the difference of the two finest
-#: levels, sees them (#31; before, every level took 16 lines, and where the grid's step was
-#: capped two levels were one resolution and the estimate 0).
-LINES = 16
-#: The fewest lines a level of the chain of resolutions takes (each level below the finest
-#: takes half the lines of the one above it, as it takes half its samples per period).
-_FEWEST_LINES = 4
+#: Material lines (phases) per period at the finest level: harmonics 0 … 7.  They set the
+#: accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak, 9 % at L_s = 20 m), so
+#: each level below takes half the lines above it, at least _FEWEST_LINES, and the estimate sees
+#: them (#31: with 16 lines at every level and the step capped, it compared one grid twice).
+LINES, _FEWEST_LINES = 16, 4
 #: Steps of a material line's march per grid cell: its history is sampled *phases* times per
 #: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
 #: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
@@ -362,20 +357,17 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         iterations=taken, residual=residual, status=status)
 
 
-
-
 def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
                    phases: int, margin: float = FIRST_MARGIN):
     """The periodic state of one case at *phases* samples per load period of each material
-    line's history (on phases/:data:`SUBSTEPS` grid points per L_s; :data:`LINES` lines) and
-    at half as many samples and half the lines (for the estimate): (reason or None, fine,
-    coarse).
+    line's history (phases/:data:`SUBSTEPS` grid points per L_s; :data:`LINES` lines) and at
+    half the samples and lines (for the estimate): (reason or None, fine, coarse).
 
     Solved up a chain of resolutions from 16 samples (each level twice the samples and the
-    lines of the one below, at least 4 lines, the finest :data:`LINES`), each level starting
-    from the one below (one march over its displacement), and on a grid reaching *margin* [m]
-    ahead of and behind the train at first: where a material point slips in the outer half of either
-    margin, that margin doubles (up to :data:`MAX_MARGIN`) and the level is solved again.
+    lines of the one below, the finest :data:`LINES`), each starting from the one below (one
+    march over its displacement), on a grid reaching *margin* [m] ahead of and behind the train
+    at first: where a material point slips in the outer half of either margin, that margin
+    doubles (up to :data:`MAX_MARGIN`) and the level is solved again.
     The reason is why no state was found ('not_converged', 'slip_reach', or a cap's
     message, checked before anything is allocated), with fine and coarse None.
     """
