@@ -3,6 +3,7 @@ told, not only what the CPU is."""
 
 import json
 import os
+import platform
 import subprocess
 import sys
 
@@ -39,5 +40,7 @@ def test_the_cpu_is_named_as_the_kernel_lists_it():
             names = {line.split(":", 1)[1].strip() for line in cpuinfo
                      if line.lower().startswith("model name")}
     except OSError:
-        pytest.skip("no /proc/cpuinfo here")
+        names = set()
+    # Where the kernel names no model (no /proc/cpuinfo, or an ARM one), the platform's name.
+    names = names or {platform.processor() or platform.machine() or "unknown"}
     assert cpu_model().split(" (")[0] in names
