@@ -165,14 +165,15 @@ def test_the_provenance_names_the_machine_and_the_studies_their_solvers_machines
 
     import pyarrow.parquet as pq
 
-    from longtrack.core.machine import cpu_model, machine_facts, simd_level
+    from longtrack.core.machine import machine_facts
+    from longtrack.studies.tables import solved_on
 
     html = (small_run / "results" / "report" / "report.html").read_text()
     facts = machine_facts()
     for label, fact in (("CPU (rendered on)", "cpu"), ("NumPy SIMD level", "numpy_simd"),
                         ("BLAS", "blas"), ("Numba target CPU", "numba_cpu")):
         assert f"<th>{label}</th><td>{facts[fact]}</td>" in html, label
-    machine = f"{cpu_model()}, NumPy SIMD {simd_level()}"
+    machine = solved_on()
     for summary in (small_run / "results").glob("*/summary.parquet"):
         recorded = json.loads(pq.read_schema(summary).metadata[b"longtrack.machines"])
         assert recorded == [machine], summary

@@ -11,7 +11,7 @@ response near it recorded over its last two load periods; the rest of this docst
 about the passage.  The resistance is r_max = k·u₀ outside the train and
 k_L·u₀ under it (the case's ``elastic_limit`` u₀).  The load is spread over the train or on
 its axles, in phase or each axle at its own phase
-(:data:`~longtrack.solvers.timedomain.LOADS_IN_TIME`).
+(:data:`~longtrack.solvers.options.LOADS_IN_TIME`).
 
 Every number is computed on three grids (dx, 1.5·dx, 2·dx): twice the fine grid's
 first-order error as either coarser grid tells it is the ``grid_change`` estimate (a bound:

@@ -34,9 +34,8 @@ from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.compiled_law import compiled_return_mapping
 from longtrack.solvers.options import CREEP_WINDOW, LOADS_IN_TIME, RECORD_PERIODS
 
-__all__ = ["CREEP_WINDOW", "RECORD_PERIODS", "TimeDomainResult", "integrate_passage",
-           "passage_grid", "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES",
-           "LOADS_IN_TIME", "time_domain_axles"]
+__all__ = ["TimeDomainResult", "integrate_passage", "passage_grid", "passage_problem",
+           "MAX_UPDATES", "MAX_PASSAGE_BYTES", "time_domain_axles"]
 
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
