@@ -178,43 +178,90 @@ def test_the_maximum_is_the_global_one_among_near_equal_peaks(monkeypatch):
     assert blind.value[0] < exact * (1 - 5e-6)
 
 
-@pytest.mark.parametrize("seed", range(4))
-def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
-    """Eight axles at their own phases, random layout, speed and L_s: u_total_max,
-    u_dyn_amp_max and N_total_max within 1e-7 of an independent search (a grid of 200,001
-    points, its 40 best samples each refined by SciPy's bounded Brent search)."""
+def _dense_maximum(evaluate, order, value, half_length, axles):
+    """An independent global maximum of value(a⁽ᵠ⁾, B⁽ᵠ⁾) over the train: 200,001 points over
+    ±(l_t + 2 m) with every axle's ξ and the floats either side of it (the kinks where a point
+    load's force jumps), the 40 best samples each refined by SciPy's bounded Brent search
+    within its neighbours."""
     from scipy.optimize import minimize_scalar
 
+    axles = np.asarray(axles)
+    xi = np.sort(np.concatenate([np.linspace(-half_length - 2, half_length + 2, 200_001),
+                                 axles, np.nextafter(axles, -np.inf),
+                                 np.nextafter(axles, np.inf)]))
+    ((a, b),) = evaluate(xi[None, :], (order,))
+    sampled = value(a[0], b[0])
+
+    def minus(x):
+        ((a, b),) = evaluate(np.array([[x]]), (order,))
+        return -float(value(a[0, 0], b[0, 0]))
+
+    best = float(np.max(sampled))
+    for i in np.argsort(sampled)[-40:]:
+        lower, upper = xi[max(i - 1, 0)], xi[min(i + 1, xi.size - 1)]
+        found = minimize_scalar(minus, bounds=(lower, upper), method="bounded",
+                                options={"xatol": 1e-10})
+        best = max(best, -float(found.fun))
+    return best
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
+    """8 to 40 axles at their own phases, irregularly spaced over a random part of the train,
+    30–350 km/h, L_s 0.1–5 m (log-uniform), k 1–100 MN/m², c 0–30 kN·s/m², m 120–700 kg/m:
+    u_total_max, u_dyn_amp_max and N_total_max within 1e-7 of an independent dense search
+    (:func:`_dense_maximum`), and never below it by more than rounding."""
     from longtrack.core.cases import prepare
     from longtrack.loads.models import LOADS
     from longtrack.solvers.closed import _evaluator
 
     rng = np.random.default_rng(seed)
-    positions = tuple(np.sort(rng.uniform(-90, 90, 8)))
+    spread = rng.uniform(30.0, 92.0)
+    positions = tuple(np.sort(rng.uniform(-spread, spread, int(rng.integers(8, 41)))))
     load = LOADS["axles_phased"].build(185.0, positions)
-    cases = lt.Cases.from_model(lt.Track(2.1e11, 0.015374, 120.0, 6e6, 9033.0), lt.PAPER_TRAIN,
-                                np.array([rng.uniform(60, 250) / 3.6]),
-                                lt.Imperfection(rng.uniform(0.3, 1.2), 10e-6, 1.2e9, 0.2))
+    track = lt.Track(2.1e11, 0.015374, rng.uniform(120.0, 700.0),
+                     float(np.exp(rng.uniform(np.log(1e6), np.log(1e8)))), rng.uniform(0, 3e4))
+    imperfection = lt.Imperfection(float(np.exp(rng.uniform(np.log(0.1), np.log(5.0)))),
+                                   10e-6, 1.2e9, 0.2)
+    cases = lt.Cases.from_model(track, lt.PAPER_TRAIN, np.array([rng.uniform(30, 350) / 3.6]),
+                                imperfection)
     summary = lt.summarise_cases(cases, load=load)
+    assert summary["status"][0] == "ok"
     prepared = prepare(cases)
     evaluate = _evaluator(prepared.cases, prepared.static, prepared.dynamic, load)
     axial = float(cases.axial_stiffness[0])
-    parts = {"u_total_max": (0, lambda a, b: abs(a.real) + abs(b)),
-             "u_dyn_amp_max": (0, lambda a, b: abs(b)),
-             "N_total_max": (1, lambda a, b: axial * (abs(a.real) + abs(b)))}
-    xi = np.linspace(-92.5, 92.5, 200_001)
-    spacing = xi[1] - xi[0]
+    parts = {"u_total_max": (0, lambda a, b: np.abs(a.real) + np.abs(b)),
+             "u_dyn_amp_max": (0, lambda a, b: np.abs(b)),
+             "N_total_max": (1, lambda a, b: axial * (np.abs(a.real) + np.abs(b)))}
     for name, (order, value) in parts.items():
-        def minus(x, order=order, value=value):
-            ((a, b),) = evaluate(np.array([[x]]), (order,))
-            return -float(value(a[0, 0], b[0, 0]))
-
-        ((a, b),) = evaluate(xi[None, :], (order,))
-        sampled = value(a[0], b[0])
-        reference = max(-minimize_scalar(minus, bounds=(x - spacing, x + spacing),
-                                         method="bounded", options={"xatol": 1e-9}).fun
-                        for x in xi[np.argsort(sampled)[-40:]])
+        reference = _dense_maximum(evaluate, order, value, float(cases.half_length[0]),
+                                   positions)
         assert summary[name][0] == pytest.approx(reference, rel=stated(1e-7), abs=0), name
+        assert summary[name][0] >= reference * (1 - 1e-12), name
+
+
+def test_the_crest_a_tester_found_missed_under_eight_phased_axles_is_found():
+    """The layout of issue #31 (8 axles at −80, −77.3, −60.1, −57.4, 10, 12.7, 70.2, 72.9 m;
+    143 km/h, k = 4.5 MN/m², c = 21 kN·s/m², m = 653.33 kg/m, L_s = 0.52 m, θ₀ = 4840 N/m,
+    Δθ = 4800 N/m): max|U| was 3.003276e-4 m at ξ = −60.1 m, 2.8e-4 below a dense search's
+    crest, with an estimate of 0.035 and status ok.  Now within 1e-7 of :func:`_dense_maximum`
+    and never below it."""
+    from longtrack.loads.phased import PhasedLoad
+
+    positions = (-80.0, -77.3, -60.1, -57.4, 10.0, 12.7, 70.2, 72.9)
+    load = PhasedLoad(lt.AxleLoads(positions))
+    speed, length = 143 / 3.6, 0.52
+    cases = Cases(speed=speed, youngs_modulus=2.1e11, rail_area=0.015374,
+                  mass_per_length=653.33, foundation_stiffness=4.5e6,
+                  foundation_damping=21e3, half_length=92.5, theta0=4840.0, dtheta=4800.0,
+                  omega=2 * np.pi * speed / length, imperfection_wavenumber=2 * np.pi / length)
+    found = lt.summarise_cases(cases, load=load)
+    evaluate = closed_evaluator(cases, characteristic_roots(cases, np.zeros(1)),
+                                characteristic_roots(cases, cases.omega), load)
+    reference = _dense_maximum(evaluate, 0, lambda a, b: np.abs(b), 92.5, positions)
+    assert found["status"][0] == "ok"
+    assert found["u_dyn_amp_max"][0] == pytest.approx(reference, rel=stated(1e-7), abs=0)
+    assert found["u_dyn_amp_max"][0] >= reference * (1 - 1e-12)
 
 
 @pytest.mark.parametrize("wheelbase_over_Ls, pivots_over_Ls", [(8.0, 20.0), (8.0, 21.0),
@@ -227,29 +274,18 @@ def test_a_peak_just_behind_an_axle_is_found(wheelbase_over_Ls, pivots_over_Ls):
     local maximum, Newton from it climbs only its own side, so both are refined (without the
     twin these cells came out 2.3e-5 to 1.5e-4 low, with a search estimate of 0).  Against an
     independent search (a grid of 200,001 points, its 40 best samples refined by SciPy's
-    bounded Brent search) the value is never lower than the reference's, to rounding."""
-    from scipy.optimize import minimize_scalar
-
+    bounded Brent search, :func:`_dense_maximum`) the value is never lower than the
+    reference's, to rounding."""
     from longtrack.loads.axles import axle_layout
     from longtrack.loads.phased import PhasedLoad
 
     length = 0.75
-    load = PhasedLoad(lt.AxleLoads(tuple(axle_layout(185.0, 7, pivots_over_Ls * length,
-                                                     wheelbase_over_Ls * length))))
+    positions = tuple(axle_layout(185.0, 7, pivots_over_Ls * length, wheelbase_over_Ls * length))
+    load = PhasedLoad(lt.AxleLoads(positions))
     cases = lt.Cases.from_model(lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0), lt.PAPER_TRAIN,
                                 60 / 3.6, lt.Imperfection(length, 10e-6, 1.2e9, 0.2))
     found = lt.summarise_cases(cases, load=load)["u_dyn_amp_max"][0]
     evaluate = closed_evaluator(cases, characteristic_roots(cases, np.zeros(1)),
                                 characteristic_roots(cases, cases.omega), load)
-
-    def minus(x):
-        ((_, b),) = evaluate(np.array([[x]]), (0,))
-        return -abs(b[0, 0])
-
-    xi = np.linspace(-92.5, 92.5, 200_001)
-    ((_, sampled),) = evaluate(xi[None, :], (0,))
-    spacing = xi[1] - xi[0]
-    reference = max(-minimize_scalar(minus, bounds=(x - spacing, x + spacing), method="bounded",
-                                     options={"xatol": 1e-9}).fun
-                    for x in xi[np.argsort(np.abs(sampled[0]))[-40:]])
+    reference = _dense_maximum(evaluate, 0, lambda a, b: np.abs(b), 92.5, positions)
     assert found >= reference * (1 - 1e-12)
