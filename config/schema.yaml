@@ -46,7 +46,6 @@ $defs:
       secondary_damping_Ns_m: {$ref: "#/$defs/nonnegative", description: "secondary suspension c_2 per wheel [N·s/m]"}
       body_mass_kg: {$ref: "#/$defs/positive", description: "car body share M_c per wheel [kg]"}
       contact_stiffness_N_m: {$ref: "#/$defs/positive", description: "linearised Hertz contact stiffness k_H [N/m]"}
-      axles: {type: integer, minimum: 1, description: "axles of the train N_axles (default: those of the study's axle layout)"}
   track_vertical:
     type: object
     additionalProperties: false

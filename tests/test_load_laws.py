@@ -99,7 +99,8 @@ def test_contact_loss_is_a_status_with_no_numbers(capsys):
      r"track_vertical\.pad_damping_Ns_m and track_vertical\.ballast_damping_Ns_m are both 0"),
     ({"load_law": "wheel_track", "load": "axles", "axle_positions_m": [-50, 0, 50],
       "vehicle": {"axles": 28}},
-     r"studies\.mine\.vehicle\.axles: 28, but axle_positions_m has 3 axles"),
+     r"studies\.mine\.vehicle: Additional properties are not allowed \('axles' was "
+     r"unexpected\)"),
 ])
 def test_a_bad_load_law_setting_names_its_key(study, message):
     with pytest.raises(ConfigError, match=message):
@@ -130,7 +131,8 @@ def test_the_wheel_force_command_reports_the_receptances_and_the_force(capsys):
     assert printed["axle_force_amplitude_N"] == 2 * printed["wheel_force_amplitude_N"]
     assert printed["dtheta_N_m"] == pytest.approx(
         0.2 * printed["axle_force_amplitude_N"] * 28 / 185, rel=1e-15)
-    assert printed["static_axle_load_N"] == pytest.approx(24220 * 185 / 28, rel=1e-15)
+    # the vehicle's own: 2 wheels × (800 + 700 + 6650) kg × 9.80665 m/s²
+    assert printed["static_axle_load_N"] == pytest.approx(2 * 8150 * 9.80665, rel=1e-15)
     assert printed["contact_loss"] is False
     heavier = dataclasses.replace(DEFAULT_VEHICLE, unsprung_mass=1600.0)
     assert main(["wheel-force", "--speed-kmh", "60", "--Ls", "0.75", "--unsprung-mass", "1600",
@@ -138,6 +140,33 @@ def test_the_wheel_force_command_reports_the_receptances_and_the_force(capsys):
     assert json.loads(capsys.readouterr().out)["wheel_force_amplitude_N"] == pytest.approx(
         abs(wheel_force(10e-6, 2 * np.pi * 60 / 3.6 / 0.75, heavier, DEFAULT_VERTICAL_TRACK)),
         rel=1e-15)
+
+
+@pytest.mark.parametrize(("masses_kg", "s0", "lost"), [
+    ((100, 100, 100), 2e-4, True),      # 2|F| = 7.07 kN on a 2·300·g = 5.88 kN axle
+    ((2000, 2000, 20000), 1e-3, False),  # 2|F| = 399 kN on a 470.7 kN axle
+])
+@pytest.mark.parametrize("train_length", [185, 400])
+def test_contact_loss_is_judged_against_the_vehicles_own_axle_load(capsys, masses_kg, s0, lost,
+                                                                   train_length):
+    """Contact is lost where the axle's varying force 2|F| reaches the axle's own weight
+    2(M_w + M_b + M_c)·g, whatever the train's q₀ or length (they once decided it: the light
+    vehicle kept contact under a force above its weight, the heavy one lost it under less)."""
+    unsprung, bogie, body = masses_kg
+    code = main(["wheel-force", "--unsprung-mass", str(unsprung), "--bogie-mass", str(bogie),
+                 "--body-mass", str(body), "--s0", str(s0), "--speed-kmh", "160", "--Ls", "0.75",
+                 "--train-length", str(train_length), "--json"])
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["static_axle_load_N"] == pytest.approx(2 * sum(masses_kg) * 9.80665,
+                                                          rel=1e-15)
+    assert (printed["axle_force_amplitude_N"] >= printed["static_axle_load_N"]) == lost
+    assert printed["contact_loss"] is lost and code == (21 if lost else 0)
+    solved = main(["solve", "--load-law", "wheel_track", "--unsprung-mass", str(unsprung),
+                   "--bogie-mass", str(bogie), "--body-mass", str(body), "--s0", str(s0),
+                   "--speed-kmh", "160", "--Ls", "0.75", "--train-length", str(train_length),
+                   "--json"])
+    assert json.loads(capsys.readouterr().out)["status"] == ("contact_loss" if lost else "ok")
+    assert solved == (21 if lost else 0)
 
 
 def test_wheel_track_options_go_with_their_law(capsys):
@@ -150,7 +179,7 @@ def test_wheel_track_options_go_with_their_law(capsys):
 def test_the_default_sections_are_the_library_defaults():
     config = _config()
     defaults = vehicle_config()
-    assert {k: v for k, v in config["vehicle"].items() if k != "axles"} == defaults["vehicle"]
+    assert config["vehicle"] == defaults["vehicle"]
     assert config["track_vertical"] == defaults["track_vertical"]
 
 
@@ -159,7 +188,8 @@ def test_the_reports_amplitudes_are_where_the_solver_crosses_them():
     row at 10 µm by linearity, are where the solver run at those amplitudes crosses them."""
     from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 
-    law = {"mu_v": 0.2, "axles": 28, "train_length_m": 185.0, "q0_N_m": 24220.0}
+    law = {"mu_v": 0.2, "axles": 28, "train_length_m": 185.0,
+           "static_axle_load_N": 2 * 8150 * 9.80665}
     row = solve_range(study_settings(_config(load_law="wheel_track", speed_kmh=[160],
                                              Ls_m=[0.75]), "mine"), 0, 1, "mine")
     needed = float(significance_amplitude(row, 10e-6, 0.1).iloc[0])
@@ -188,16 +218,15 @@ def _rms_settings(**study):
 
 def test_random_profiles_under_a_rigid_wheel_are_the_papers_law_per_axle():
     """With a rigid, infinitely heavy wheel on a rigid rail the wheel–track law's transfer is
-    eq. (3)'s × N_axles/(2l_t) at every wavelength: the RMS responses scale by exactly that.
-    (Such a wheel would lift off any of these profiles at the paper's axle load: a train of
-    q₀ = 10¹² N/m keeps it on; the RMS does not read q₀.)"""
+    eq. (3)'s × N_axles/(2l_t) at every wavelength: the RMS responses scale by exactly that
+    (its weight, of masses 10³⁰ kg, keeps it on the rail)."""
     from longtrack.studies.irregularity import rms_table
 
     rigid = {"vehicle": {"unsprung_mass_kg": 1e30, "bogie_mass_kg": 1e30, "body_mass_kg": 1e30},
              "track_vertical": {"rail_EI_Nm2": 1e60, "pad_stiffness_N_m": 1e30,
                                 "ballast_stiffness_N_m": 1e30}}
     table = rms_table(_rms_settings(load_law=["contact_spring", "wheel_track"],
-                                    train={"q0_N_m": 1e12}, **rigid))
+                                    **rigid))
     paper = table[table["load_law"] == "contact_spring"].reset_index(drop=True)
     wheel = table[table["load_law"] == "wheel_track"].reset_index(drop=True)
     assert (wheel["status"] == "ok").all() and (paper["status"] == "ok").all()
@@ -220,7 +249,7 @@ def test_random_profiles_lose_contact_where_three_sigma_of_the_axle_force_lifts_
 
     settings = _rms_settings(load_law="wheel_track", speed_kmh=[160, 300])
     table = rms_table(settings)
-    static = 24220.0 * 185.0 / 28
+    static = 2 * 8150 * 9.80665  # the vehicle's own axle load [N]
     for row in table.itertuples():
         lower, upper = band(row.band, settings["short_wave_band_m"]).wavenumbers
         def integrand(log_wavenumber, row=row):

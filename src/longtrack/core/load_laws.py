@@ -6,13 +6,13 @@
   unchanged.
 * ``wheel_track``: the force a real wheel on a real track makes (:mod:`.wheel_track`): per axle
   2|F| with F = s₀/(α_W + α_C + α_R) at ω = 2πv/L_s; into the longitudinal model each axle's
-  μ_v·2|F|, spread over the train, Δθ = μ_v·2|F|·N_axles/(2l_t).  Where 2|F| reaches the static
-  axle load q₀·2l_t/N_axles the wheel would lift off and the linear contact law no longer
-  holds: the case is ``contact_loss``.
+  μ_v·2|F|, spread over the train, Δθ = μ_v·2|F|·N_axles/(2l_t).  Where 2|F| reaches the
+  vehicle's own static axle load 2(M_w + M_b + M_c)·g the wheel would lift off and the linear
+  contact law no longer holds: the case is ``contact_loss``.
 
 The config's sections ``vehicle:`` and ``track_vertical:`` hold the wheel–track law's values,
 each key with its unit (:data:`VEHICLE_KEYS`, :data:`TRACK_VERTICAL_KEYS`); the studies fill in
-``vehicle.axles`` (N_axles) from their axle layout.
+``vehicle.axles`` (N_axles) from their axle layout: one fact, never a key of its own.
 """
 
 from __future__ import annotations
@@ -113,9 +113,10 @@ class LoadLaw:
 
 
 def static_axle_load(settings: Mapping) -> float:
-    """q₀·2l_t/N_axles [N], the static load of one axle."""
-    train = settings["train"]
-    return train["q0_N_m"] * train["length_m"] / float(settings["vehicle"]["axles"])
+    """2·(M_w + M_b + M_c)·g [N], the static load of one axle of the vehicle whose wheel makes
+    the force (:attr:`~longtrack.core.wheel_track.Vehicle.static_wheel_load`): the load its
+    varying force is checked against, whatever the train's q₀ or length."""
+    return 2.0 * vehicle_from_config(settings["vehicle"]).static_wheel_load
 
 
 def _contact_spring(omega, settings):
@@ -155,7 +156,8 @@ LOAD_LAWS: Registry[LoadLaw] = Registry("load law", {
         _contact_spring_per_amplitude, None, ("imperfection",)),
     "wheel_track": LoadLaw(
         "the wheel chain on the rail and its support (receptances at ω = 2πv/L_s): each axle's "
-        "μ_v·2|F| spread over the train; contact_loss where 2|F| reaches the static axle load",
+        "μ_v·2|F| spread over the train; contact_loss where 2|F| reaches the vehicle's static axle "
+        "load",
         _wheel_track, _wheel_track_per_amplitude, _wheel_track_axle_force,
         ("imperfection", "train", "vehicle", "track_vertical")),
 })

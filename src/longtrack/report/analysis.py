@@ -283,8 +283,8 @@ def significance_amplitude(summary: pd.DataFrame, amplitude: float, significant:
 
 
 def contact_loss_amplitude(summary: pd.DataFrame, amplitude: float, params) -> pd.Series:
-    """s₀ [m] at which the axle force 2|F| reaches the static axle load q₀·2l_t/N_axles (2|F|
-    from the rows' Δθ = μ_v·2|F|·N_axles/(2l_t), linear in s₀)."""
+    """s₀ [m] at which the axle force 2|F| reaches the vehicle's static axle load
+    (``static_axle_load_N``, :func:`~longtrack.core.load_laws.static_axle_load`; 2|F| from the
+    rows' Δθ = μ_v·2|F|·N_axles/(2l_t), linear in s₀)."""
     axle_force = summary["dtheta"] * params["train_length_m"] / (params["mu_v"] * params["axles"])
-    static = params["q0_N_m"] * params["train_length_m"] / params["axles"]
-    return amplitude * static / axle_force
+    return amplitude * params["static_axle_load_N"] / axle_force

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from longtrack.core.load_laws import static_axle_load
 from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.core.registry import Registry
 from longtrack.loads.axles import EMU250_LAYOUT
@@ -222,11 +223,10 @@ def _draw_passage_approach(tables, params):
 
 def _law_params(config: Mapping) -> dict:
     imperfection = config["imperfection"]
-    axles = config["vehicle"].get("axles") or train_axles(
-        {"axle_positions_m": None, "train": config["train"]})
+    axles = train_axles({"axle_positions_m": None, "train": config["train"]})
     return {"amplitude_m": imperfection["amplitude_m"], "mu_v": imperfection["mu_v"],
             "train_length_m": config["train"]["length_m"], "axles": axles,
-            "q0_N_m": config["train"]["q0_N_m"], "significant": SIGNIFICANT}
+            "static_axle_load_N": static_axle_load(config), "significant": SIGNIFICANT}
 
 
 @dataclass(frozen=True)

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from longtrack.core.load_laws import static_axle_load
 from longtrack.report.analysis import (
     contact_loss_amplitude,
     fig2_peak_records,
@@ -45,7 +46,7 @@ def wheel_track_significance_claim(config: dict, roles: dict[str, pd.DataFrame])
         settings = study_settings(config, bind_roles(config)["map_wheel_track"])
         law = {"mu_v": settings["imperfection"]["mu_v"], "axles": settings["vehicle"]["axles"],
                "train_length_m": settings["train"]["length_m"],
-               "q0_N_m": settings["train"]["q0_N_m"]}
+               "static_axle_load_N": static_axle_load(settings)}
         s0 = settings["imperfection"]["amplitude_m"]
         needed = significance_amplitude(grid, s0, SIGNIFICANT)
         first_lost = int((contact_loss_amplitude(grid, s0, law) < needed).sum())

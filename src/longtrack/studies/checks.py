@@ -97,7 +97,7 @@ def _check_axle_positions(settings: dict, where: str) -> None:
 
 def _check_load_laws(settings: dict, where: str) -> None:
     """The study's load laws are registered; under the wheel–track law its ``vehicle:`` and
-    ``track_vertical:`` make a wheel and a track, and ``vehicle.axles`` is the layout's."""
+    ``track_vertical:`` make a wheel and a track."""
     laws = list(map(str, settings["axes"]["load_law"]))
     for law in laws:
         try:
@@ -111,11 +111,6 @@ def _check_load_laws(settings: dict, where: str) -> None:
         track_from_config(settings["track_vertical"])
     except ValueError as error:
         raise ConfigError(f"{where} (or the top level): {error}") from None
-    positions = settings["axle_positions_m"]
-    if positions is not None and settings["vehicle"]["axles"] != len(positions):
-        raise ConfigError(f"{where}.vehicle.axles: {settings['vehicle']['axles']}, but "
-                          f"axle_positions_m has {len(positions)} axles; leave vehicle.axles "
-                          "out to take the layout's")
 
 
 def _check_travel(settings: dict, name: str) -> None:

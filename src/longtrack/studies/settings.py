@@ -115,16 +115,16 @@ def solver_options(settings: dict) -> SolverOptions:
 
 
 def fill_train_axles(settings: dict, laws, where: str) -> None:
-    """Set ``vehicle.axles`` (N_axles, :func:`train_axles`) in *settings*, in place, where one
-    of the *laws* is the wheel–track law and the config leaves it out; a train its layout does
-    not fit is a ConfigError naming *where*."""
-    if "wheel_track" not in laws or settings["vehicle"].get("axles") is not None:
+    """Set ``vehicle.axles`` (N_axles, :func:`train_axles`: the layout's, one fact) in
+    *settings*, in place, where one of the *laws* is the wheel–track law; a train its layout
+    does not fit is a ConfigError naming *where*."""
+    if "wheel_track" not in laws:
         return
     try:
         settings["vehicle"]["axles"] = train_axles(settings)
     except ValueError as error:
         raise ConfigError(f"{where}.load_law: wheel_track spreads each axle's force over the "
-                          f"train, but {error} (or vehicle.axles)") from None
+                          f"train, but {error}") from None
 
 
 def train_axles(settings: dict) -> int:
