@@ -283,3 +283,44 @@ def test_an_ok_linear_case_says_its_status_in_json(capsys):
     """#31: every JSON has its status (the linear one had none where the bilinear one had)."""
     assert main(["solve", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["status"] == "ok"
+
+
+@pytest.mark.parametrize("argv, named", [
+    (["wheel-force", "--Ls", "1e-300"], "--Ls 1e-300"),
+    (["wheel-force", "--speed-kmh", "1e300"], "--speed-kmh 1e300"),
+    (["wheel-force", "--body-mass", "1e300"], "--body-mass 1e300"),
+    (["wheel-force", "--sleeper-mass", "1e308"], "--sleeper-mass 1e308"),
+    (["wheel-force", "--speed-kmh", "0", "--json"], "--speed-kmh 0"),
+    (["solve", "--theta0", "1e308"], "--theta0 1e308"),
+    (["solve", "--foundation", "bilinear", "--k", "1e-300"], "--k 1e-300"),
+    (["solve", "--load-law", "wheel_track", "--s0", "1e308"], "--s0 1e308"),
+    (["solve", "--load-law", "wheel_track", "--mu-v", "1e308", "--json"], "--mu-v 1e308"),
+    (["solve", "--load-law", "wheel_track", "--Ls=1e-200"], "--Ls 1e-200"),
+    (["solve", "--E", "1e308", "--json"], "--E 1e308"),
+    (["rms", "--speed-kmh", "1e300"], "--speed-kmh 1e300"),
+])
+def test_an_input_beyond_floating_point_is_refused_in_one_line_naming_it(argv, named, capsys):
+    """Inputs a tester tried that once answered with nulls, infinities or a Δθ named for
+    another option, behind up to 19 RuntimeWarnings, exit 0: now one line naming the option
+    as given, nothing on standard output, no warning reaching the user, exit 2."""
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code = main(argv)
+    printed = capsys.readouterr()
+    assert code == 2 and printed.out == ""
+    assert printed.err.count("\n") == 1 and named in printed.err
+    assert "beyond what the model computes in floating point" in printed.err
+    assert not [item for item in caught if issubclass(item.category, RuntimeWarning)]
+
+
+def test_braking_beyond_floating_point_on_the_bilinear_track_is_a_status_not_a_lapack_error(
+        capfd):
+    """θ₀ = 10³⁰⁸ on the bilinear track overflowed into SciPy's least squares (a LAPACK line on
+    the terminal and 'SVD did not converge'): now the fixed point stops at the first
+    non-finite iterate, status not_converged, in one line."""
+    code = main(["solve", "--foundation", "bilinear", "--theta0", "1e308"])
+    printed = capfd.readouterr()
+    assert code == 20 and printed.err.count("\n") == 1
+    assert "status 'not_converged'" in printed.err and "DLASCL" not in printed.err

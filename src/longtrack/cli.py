@@ -7,9 +7,12 @@ Options take engineering units where named so (``--speed-kmh``); everything else
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import math
 import sys
+import warnings
 from functools import partial
 
 import numpy as np
@@ -686,15 +689,53 @@ def _wheel_force(args) -> int:
     return STATUS_EXIT_CODES[STATUS_CONTACT_LOSS] if result["contact_loss"] else 0
 
 
+def _numbers_given(argv: list[str]) -> list[str]:
+    """The numeric options on the command line, as given (``--Ls 1e-300``)."""
+    given = []
+    for index, token in enumerate(argv):
+        flag, equals, value = token.partition("=")
+        if not equals and index + 1 < len(argv):
+            value = argv[index + 1]
+        try:
+            float(value.split(",")[0])
+        except ValueError:
+            continue
+        if flag.startswith("--") and flag != "--json":
+            given.append(f"{flag} {value}")
+    return given
+
+
+def _computed(command: str, run, argv: list[str]) -> int:
+    """Run *run*() with its output held back: where floating point overflowed, divided by
+    zero or lost its value on the way (a RuntimeWarning), nothing it printed is shown and the
+    command is refused in one line naming the numeric options given, instead of answering with
+    nulls or infinities behind a page of warnings."""
+    out, err = io.StringIO(), io.StringIO()
+    with (warnings.catch_warnings(record=True) as caught, contextlib.redirect_stdout(out),
+          contextlib.redirect_stderr(err)):
+        warnings.simplefilter("always", RuntimeWarning)
+        code = run()
+    numeric = [item for item in caught if issubclass(item.category, RuntimeWarning)]
+    for item in caught:
+        if item not in numeric:
+            warnings.warn_explicit(item.message, item.category, item.filename, item.lineno)
+    if numeric:
+        given = _numbers_given(argv)
+        print(f"longtrack {command}: error: {', '.join(given) or 'the defaults'}: beyond what "
+              f"the model computes in floating point ({numeric[0].message}); give values "
+              "of physical size", file=sys.stderr)
+        return 2
+    sys.stdout.write(out.getvalue())
+    sys.stderr.write(err.getvalue())
+    return code
+
+
 def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser().parse_args(argv)
-    if args.command == "solve":
-        return _solve(args)
-    if args.command == "rms":
-        return _rms(args)
-    if args.command == "wheel-force":
-        return _wheel_force(args)
-    return _critical_speed()
+    commands = {"solve": partial(_solve, args), "rms": partial(_rms, args),
+                "wheel-force": partial(_wheel_force, args)}
+    return _computed(args.command, commands.get(args.command, _critical_speed), argv)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -98,8 +98,8 @@ class Cases:
                 allowed = "> 0" if f.name in _POSITIVE else ">= 0" if f.name in _NONNEGATIVE \
                     else "finite"
                 raise ValueError(
-                    f"{f.name} must be finite and {allowed}; case {int(np.argmax(bad))} has "
-                    f"{array[np.argmax(bad)]!r}"
+                    f"{f.name} must be finite{'' if allowed == 'finite' else ' and ' + allowed}"
+                    f"; case {int(np.argmax(bad))} has {float(array[np.argmax(bad)])!r}"
                 )
             object.__setattr__(self, f.name, array)
 

@@ -215,6 +215,8 @@ def bilinear_steady_state(*, axial_stiffness: float, mass: float, speed: float,
     status, taken = STATUS_NOT_CONVERGED, 0
     for taken in range(1, max_iterations + 1):  # noqa: B007 - the count is reported
         mapped = picard(u)
+        if not np.isfinite(mapped).all():  # beyond floating point: no state, never a NaN
+            break
         difference = mapped - u
         resistance, _, _ = march_return_mapping(mapped, stiffness, plastic)
         error = operator(mapped) - resistance + q
