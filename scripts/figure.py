@@ -6,18 +6,20 @@ from pathlib import Path
 import pandas as pd
 
 from longtrack.report.figures import draw, figure_data
+from longtrack.studies.tables import table_units
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")
 name = snakemake.wildcards.figure  # noqa: F821
-tables = {key: pd.read_parquet(path) for key, path in snakemake.input.items()  # noqa: F821
-          if key != "library"}
+paths = {key: path for key, path in snakemake.input.items() if key != "library"}  # noqa: F821
+tables = {key: pd.read_parquet(path) for key, path in paths.items()}
 output = snakemake.output  # noqa: F821
 caption = draw(name, tables, snakemake.params.figure, output.svg, output.png)  # noqa: F821
 temporary = Path(output.caption).with_name(f".{Path(output.caption).name}.tmp")
 temporary.write_text(caption + "\n", encoding="utf-8")
 temporary.replace(output.caption)
 temporary = Path(output.data).with_name(f".{Path(output.data).name}.tmp")
-figure_data(tables).to_csv(temporary, index=False)
+figure_data(tables, {key: table_units(path) for key, path in paths.items()}).to_csv(
+    temporary, index=False)
 temporary.replace(output.data)
 logging.info("figure %s written", name)

@@ -42,13 +42,15 @@ def test_naming_the_papers_law_changes_nothing():
 
 
 def test_wheel_track_dtheta_is_each_axles_force_spread_over_the_train():
-    """Δθ = μ_v·2|F|·N_axles/(2l_t), |F| = s₀/|α_W + α_C + α_R| at ω = 2πv/L_s, for the 28
+    """Δθ = μ_v·2|F|·N_axles/(2l_t), |F| = s₀/|α_W + α_C + α_R| at ω = 2πv/L_s (the wheel
+    rolling at v), for the 28
     axles of the assumed EMU-250 over 185 m; the rows' ids differ from the paper law's."""
     config = _config(load_law=["contact_spring", "wheel_track"])
     frame = study_cases(study_settings(config, "mine"))
     wheel = frame[frame["load_law"] == "wheel_track"]
     omega = 2 * np.pi * wheel["v_m_s"].to_numpy() / wheel["Ls"].to_numpy()
-    force = np.abs(wheel_force(10e-6, omega, DEFAULT_VEHICLE, DEFAULT_VERTICAL_TRACK))
+    force = np.abs(wheel_force(10e-6, omega, DEFAULT_VEHICLE, DEFAULT_VERTICAL_TRACK,
+                               speed=wheel["v_m_s"].to_numpy()))
     assert wheel["dtheta"].to_numpy() == pytest.approx(0.2 * 2 * force * 28 / 185.0, rel=1e-15)
     assert frame["case_id"].nunique() == len(frame)
 
@@ -138,7 +140,8 @@ def test_the_wheel_force_command_reports_the_receptances_and_the_force(capsys):
     assert main(["wheel-force", "--speed-kmh", "60", "--Ls", "0.75", "--unsprung-mass", "1600",
                  "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["wheel_force_amplitude_N"] == pytest.approx(
-        abs(wheel_force(10e-6, 2 * np.pi * 60 / 3.6 / 0.75, heavier, DEFAULT_VERTICAL_TRACK)),
+        abs(wheel_force(10e-6, 2 * np.pi * 60 / 3.6 / 0.75, heavier, DEFAULT_VERTICAL_TRACK,
+                        speed=60 / 3.6)),
         rel=1e-15)
 
 
@@ -255,7 +258,7 @@ def test_random_profiles_lose_contact_where_three_sigma_of_the_axle_force_lifts_
         def integrand(log_wavenumber, row=row):
             wavenumber = np.exp(log_wavenumber)
             force = 2 * abs(wheel_force(1.0, wavenumber * row.v_m_s, DEFAULT_VEHICLE,
-                                        DEFAULT_VERTICAL_TRACK))
+                                        DEFAULT_VERTICAL_TRACK, speed=row.v_m_s))
             return SPECTRA[row.spectrum].density(wavenumber) * force ** 2 * wavenumber
         reference = np.sqrt(integrate.quad(integrand, np.log(lower), np.log(upper),
                                            epsabs=0, epsrel=1e-10, limit=500)[0])

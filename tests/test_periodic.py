@@ -11,6 +11,7 @@ from accuracy import stated
 
 import longtrack as lt
 import longtrack.solvers.periodic as periodic
+import longtrack.solvers.periodic_grid as periodic_grid
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
@@ -234,7 +235,7 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch):
     """The caps are checked before anything is allocated ('unresolved'); a fixed point that
     does not settle, or slip that reaches beyond the largest margin, is 'no_periodic_state'."""
     case = fig2_peak_case()
-    monkeypatch.setattr(periodic, "MAX_PERIODIC_BYTES", 10**6)
+    monkeypatch.setattr(periodic_grid, "MAX_PERIODIC_BYTES", 10**6)
     assert row(case)["status"] == "unresolved"
     monkeypatch.undo()
     monkeypatch.setattr(periodic, "MAX_MARGIN", 100.0)
@@ -287,3 +288,46 @@ def test_a_long_imperfection_is_within_its_estimate_of_finer_lines_or_refused(le
     for value, estimate in ESTIMATED:
         assert abs(found[value] - getattr(finer, value)) <= (
             found[estimate] * getattr(finer, value)), value
+
+
+def test_a_singular_harmonic_system_is_a_status_with_its_pivot_never_a_nan(monkeypatch):
+    """The periodic state factors its harmonic systems without pivoting; a zero pivot (a
+    harmonic at a resonance of the discrete track) divided through to NaN numbers.  With one
+    pivot zeroed the row is 'resonant', its smallest_pivot 0, no numbers; unpatched, the
+    Fig. 2 peak's smallest relative pivot is 1.1e-3, far above the 1e-10 limit."""
+    import longtrack.solvers.periodic_track as periodic_track
+
+    case = fig2_peak_case()
+    plain = row(case)
+    assert plain["status"] == "ok"
+    assert plain["smallest_pivot"] == pytest.approx(1.1e-3, rel=0.05)
+    factor = periodic_track._factor
+
+    def singular(lower, diagonal, upper):
+        ratio, pivot = factor(lower, diagonal, upper)
+        pivot[1, pivot.shape[1] // 2] = 0.0
+        return ratio, pivot
+
+    monkeypatch.setattr(periodic_track, "_factor", singular)
+    refused = row(case)
+    assert refused["status"] == "resonant" and refused["smallest_pivot"] == 0.0
+    assert np.isnan(refused["u_total_max"]) and np.isnan(refused["N_total_max"])
+
+
+def test_the_fixed_point_iterations_are_a_column():
+    """fixed_point_iterations is the most iterations any fixed point of the row took: the two
+    steady states of the constant part and the periodic state's two finest levels (solved
+    here on their own)."""
+    case = fig2_peak_case()
+    unloaded, loaded = resistances(case)
+    load = LOADS["uniform"].build(185.0, None)
+    _, fine, coarse = periodic.solve_periodic(case, load, unloaded, loaded, 64)
+    steady = [bilinear_steady_state(
+        axial_stiffness=float(case.axial_stiffness[0]), mass=float(case.mass_per_length[0]),
+        speed=float(case.speed[0]), damping=float(case.foundation_damping[0]),
+        loaded_damping=float(case.loaded_damping[0]), half_length=92.5,
+        load=float(case.theta0[0]), unloaded=unloaded, loaded=loaded, step=step)
+        for step in (0.25, 0.5)]
+    expected = max(fine.iterations, coarse.iterations, *(s.iterations for s in steady))
+    assert row(case)["fixed_point_iterations"] == expected
+    assert 1 < expected < 500

@@ -77,18 +77,19 @@ def test_the_limits_by_hand():
     M_w·ω²·s₀; no frequency, no force."""
     amplitude, omega = 10e-6, 2 * np.pi * 22.2
     rigid_track = dataclasses.replace(TRACK, rail_bending_stiffness=1e60, pad_stiffness=1e30,
-                                      ballast_stiffness=1e30)
+                                      ballast_stiffness=1e30)  # (standing: the limits' own)
     immovable = dataclasses.replace(VEHICLE, unsprung_mass=1e30, bogie_mass=1e30,
                                     body_mass=1e30)
-    pressed = wheel_force(amplitude, omega, immovable, rigid_track)
+    pressed = wheel_force(amplitude, omega, immovable, rigid_track, speed=0.0)
     assert abs(pressed) == pytest.approx(amplitude * VEHICLE.contact_stiffness, rel=1e-12,
                                          abs=0)
     free = dataclasses.replace(VEHICLE, primary_stiffness=1e-30, primary_damping=0.0,
                                contact_stiffness=1e30)
-    inertia = wheel_force(amplitude, omega, free, rigid_track)
+    inertia = wheel_force(amplitude, omega, free, rigid_track, speed=0.0)
     assert abs(inertia) == pytest.approx(VEHICLE.unsprung_mass * omega ** 2 * amplitude,
                                          rel=1e-12, abs=0)
-    assert wheel_force(amplitude, 0.0, VEHICLE, TRACK) == 0.0
+    assert wheel_force(amplitude, 0.0, VEHICLE, TRACK, speed=0.0) == 0.0
+    assert wheel_force(amplitude, 0.0, VEHICLE, TRACK, speed=30.0) == 0.0
 
 
 def test_the_force_peaks_where_the_real_parts_of_the_receptances_cancel():
@@ -105,8 +106,10 @@ def test_the_force_peaks_where_the_real_parts_of_the_receptances_cancel():
 
         bounds = (2 * np.pi * 40, 2 * np.pi * 90)
         zero = optimize.brentq(real_part, *bounds, xtol=1e-13)
-        peak = optimize.minimize_scalar(lambda w, v=vehicle, t=track: -abs(wheel_force(1, w, v, t)),
-                                        bounds=bounds, method="bounded",
+        def minus_force(w, v=vehicle, t=track):
+            return -abs(wheel_force(1, w, v, t, speed=0.0))
+
+        peak = optimize.minimize_scalar(minus_force, bounds=bounds, method="bounded",
                                         options={"xatol": 1e-10}).x
         offsets[scale] = abs(peak / zero - 1)
         assert 59 < zero / (2 * np.pi) < 62  # the P2 resonance of this wheel on this track
@@ -125,33 +128,75 @@ def test_bad_vehicle_or_track_values_name_their_key():
     assert isinstance(VEHICLE, Vehicle) and isinstance(TRACK, VerticalTrack)
 
 
-# (speed [km/h], L_s [m]): 14 Hz, the P2 resonance (60.1 Hz), 44 Hz
-ROLLING = [(40.0, 0.8), (60.0, 0.2772), (80.0, 0.5)]
+# (speed [km/h], L_s [m]): 14 Hz, the P2 resonance (60.1 Hz), 44 Hz, 111 Hz
+ROLLING = [(40.0, 0.8), (60.0, 0.2772), (80.0, 0.5), (200.0, 0.5)]
 
 
 @pytest.mark.parametrize(("speed_kmh", "length"), ROLLING)
 def test_a_wheel_rolling_in_the_time_domain_meets_the_receptance_force(speed_kmh, length):
-    """The wheel chain rolling over a finite rail (finite differences, Newmark): standing under
-    the passing irregularity it is the receptance model's force to 0.2 % (the method's own
-    error, second order in dx and dt); rolling at the speeds of Fig. 2 to 1 % (the speed
-    effect the receptance model neglects is inside that: 0.33 % at the resonance at 60 km/h)."""
+    """The wheel chain rolling over a finite rail (finite differences, Newmark, an independent
+    method): standing under the passing irregularity it is the standing receptance's force,
+    rolling at v the moving load's (:func:`moving_rail_receptance`), each to 0.2 % (the
+    method's own error, second order in dx and dt).  At 200 km/h over L_s = 0.5 m the wheel's
+    travel adds 5.7 % to the force, which the standing receptance the law once used missed."""
     speed = speed_kmh / 3.6
     omega = 2 * np.pi * speed / length
-    expected = abs(wheel_force(10e-6, omega, VEHICLE, TRACK))
     standing = rolling_force_amplitude(VEHICLE, TRACK, omega, 0.0)
     rolling = rolling_force_amplitude(VEHICLE, TRACK, omega, speed)
-    assert standing == pytest.approx(expected, rel=stated(2e-3), abs=0)  # measured ≤ 1.33e-3
-    assert rolling == pytest.approx(expected, rel=stated(1e-2), abs=0)  # measured ≤ 3.3e-3
+    assert standing == pytest.approx(abs(wheel_force(10e-6, omega, VEHICLE, TRACK, speed=0.0)),
+                                     rel=stated(2e-3), abs=0)  # measured ≤ 1.33e-3
+    assert rolling == pytest.approx(abs(wheel_force(10e-6, omega, VEHICLE, TRACK, speed=speed)),
+                                    rel=stated(2e-3), abs=0)  # measured ≤ 2.9e-4
+    if speed_kmh == 200.0:
+        assert rolling / standing - 1 >= stated_at_least(0.05)  # measured 5.7 %
 
 
-def test_at_200_kmh_the_wheel_s_travel_changes_the_force_by_several_percent():
-    """What the receptance model neglects, measured: at 200 km/h over L_s = 0.5 m (111 Hz) the
-    rolling wheel's force is 5.8 % above the standing one's, which is the receptance force to
-    0.2 %."""
-    speed = 200 / 3.6
-    omega = 2 * np.pi * speed / 0.5
-    expected = abs(wheel_force(10e-6, omega, VEHICLE, TRACK))
-    standing = rolling_force_amplitude(VEHICLE, TRACK, omega, 0.0)
-    rolling = rolling_force_amplitude(VEHICLE, TRACK, omega, speed)
-    assert standing == pytest.approx(expected, rel=stated(2e-3), abs=0)  # measured 6.7e-4
-    assert rolling / standing - 1 >= stated_at_least(0.05)  # measured 5.8 %
+def _quadrature_moving_receptance(omega, speed, track):
+    """(1/2π)∫dk/(EI·k⁴ + s(Ω) − m_r·Ω²), Ω = ω − kv, by SciPy's adaptive quadrature on k =
+    K·tan θ, split where Ω = 0 (k = ω/v): not the library's fixed-panel rule."""
+    bending = track.rail_bending_stiffness
+    scale = (abs(support_stiffness(omega, track)) / bending) ** 0.25
+
+    def integrand(theta):
+        k = scale * np.tan(theta)
+        frequency = omega - k * speed
+        return scale / np.cos(theta) ** 2 / (bending * k ** 4 - track.rail_mass * frequency ** 2
+                                             + support_stiffness(frequency, track))
+
+    total = 0j
+    for part, unit in ((np.real, 1.0), (np.imag, 1j)):
+        total += unit * integrate.quad(lambda t, part=part: part(integrand(t)), -np.pi / 2,
+                                       np.pi / 2, points=[np.arctan(omega / speed / scale)],
+                                       epsabs=0, epsrel=1e-12, limit=2000)[0]
+    return total / (2 * np.pi)
+
+
+@pytest.mark.parametrize(("speed_kmh", "length"), [(10.0, 0.05), (60.0, 0.2772), (200.0, 0.5),
+                                                   (300.0, 0.75), (300.0, 20.0), (400.0, 0.05)])
+def test_the_moving_receptance_is_the_quadrature_of_its_integral(speed_kmh, length):
+    """10–400 km/h, L_s 0.05–20 m, against adaptive quadrature (≤ 1e-9; measured ≤ 5.5e-12);
+    at a creeping speed (1 mm/s) the standing receptance's closed form (≤ 1e-9)."""
+    from longtrack.core.wheel_track import moving_rail_receptance
+
+    speed = speed_kmh / 3.6
+    omega = 2 * np.pi * speed / length
+    reference = _quadrature_moving_receptance(omega, speed, TRACK)
+    found = moving_rail_receptance(omega, speed, TRACK)
+    assert abs(found / reference - 1) <= stated(1e-9)
+    creeping = moving_rail_receptance(omega, 1e-3, TRACK)
+    assert abs(creeping / rail_receptance(omega, TRACK) - 1) <= stated(1e-9)
+
+
+def test_a_case_s_moving_receptance_does_not_depend_on_the_cases_beside_it():
+    """Each case's panels are doubled until its own sums settle and each row is summed on its
+    own: 200 cases solved together are bit for bit each solved alone (a study's row is the
+    command line's single case)."""
+    from longtrack.core.wheel_track import moving_rail_receptance
+
+    rng = np.random.default_rng(3)
+    speed = rng.uniform(10, 400, 200) / 3.6
+    omega = 2 * np.pi * speed / np.exp(rng.uniform(np.log(0.05), np.log(20.0), 200))
+    together = moving_rail_receptance(omega, speed, TRACK)
+    alone = np.array([moving_rail_receptance(w, v, TRACK) for w, v in zip(omega, speed,
+                                                                          strict=True)])
+    assert np.array_equal(together, alone)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import pyarrow.parquet as pq
 import pytest
 import yaml
@@ -247,6 +248,28 @@ def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_sect
     assert linked == written and "claims" in linked and len(linked) >= 8
     claims_csv = pd.read_csv(folder / "claims.csv")
     assert list(claims_csv["verdict"]) == verdicts.findall(claims)
+
+
+def test_every_figure_csv_names_each_number_with_its_parquet_unit(small_run):
+    """#31: the figure CSVs carried bare SI names and no units (the Parquet has them).  Each
+    float column of every ``figure-*.csv`` is ``name [unit]``, its unit the one the Parquet
+    tables give that column ('-' for a ratio); only text and integer ids go without one."""
+    from longtrack.studies.tables import table_units
+
+    units, floats, others = {}, set(), set()
+    for path in (small_run / "results").glob("*/*.parquet"):
+        units.update(table_units(path))
+        for field in pq.read_schema(path):
+            (floats if pa.types.is_floating(field.type) else others).add(field.name)
+    floats -= others  # a float wherever it appears (a count is an integer in some tables)
+    figures = sorted((small_run / "results" / "report" / "data").glob("figure-*.csv"))
+    assert len(figures) >= 5
+    for path in figures:
+        for column in pd.read_csv(path, nrows=0).columns:
+            named = re.fullmatch(r"(\S+) \[(.+)\]", column)
+            assert named or column not in floats, (path.name, column)
+            if named:
+                assert named.group(2) == units[named.group(1)], (path.name, column)
 
 
 def test_each_brief_result_is_short_and_taken_from_its_claims_full_numbers(small_run):

@@ -47,6 +47,7 @@ from longtrack.core.statuses import (
 from longtrack.core.units import KMH_PER_M_S, M_S_PER_KMH
 from longtrack.core.wheel_track import (
     contact_receptance,
+    moving_rail_receptance,
     rail_receptance,
     wheel_force,
     wheel_receptance,
@@ -468,7 +469,8 @@ def _rms(args) -> int:
         law = LOAD_LAWS[args.load_law]
         spectra = [SPECTRA[args.spectrum]]
         result = rms_response(cases, load, spectra, wavelengths,
-                              partial(law.per_amplitude, settings=settings), tolerance=args.tol)
+                              partial(law.per_amplitude, speed=float(cases.speed[0]),
+                                      settings=settings), tolerance=args.tol)
         force, force_estimate, lost = axle_force_rms(
             law, settings, spectra, wavelengths, float(cases.speed[0]), tolerance=args.tol,
             peak_factor=args.peak_factor)
@@ -657,12 +659,14 @@ def _wheel_force(args) -> int:
         print(f"longtrack wheel-force: error: {error}", file=sys.stderr)
         return 2
     settings["train"]["length_m"] = args.train_length
-    omega = 2 * np.pi * args.speed_kmh * M_S_PER_KMH / args.Ls
+    speed = args.speed_kmh * M_S_PER_KMH
+    omega = 2 * np.pi * speed / args.Ls
     vehicle = vehicle_from_config(settings["vehicle"])
     track = track_from_config(settings["track_vertical"])
     amplitude = settings["imperfection"]["amplitude_m"]
-    force = abs(complex(wheel_force(amplitude, omega, vehicle, track)))
-    dtheta, lost = LOAD_LAWS["wheel_track"].varying_load(np.array([omega]), settings)
+    force = abs(complex(wheel_force(amplitude, omega, vehicle, track, speed=speed)))
+    dtheta, lost = LOAD_LAWS["wheel_track"].varying_load(np.array([omega]), np.array([speed]),
+                                                         settings)
     axle_load = static_axle_load(settings)
 
     def pair(value):
@@ -675,7 +679,8 @@ def _wheel_force(args) -> int:
               "dtheta_N_m": float(dtheta[0]), "contact_loss": bool(lost[0]),
               "receptance_wheel_m_N": pair(wheel_receptance(omega, vehicle)),
               "receptance_contact_m_N": pair(contact_receptance(vehicle)),
-              "receptance_rail_m_N": pair(rail_receptance(omega, track))}
+              "receptance_rail_m_N": pair(moving_rail_receptance(omega, speed, track)),
+              "receptance_rail_standing_m_N": pair(rail_receptance(omega, track))}
     if args.json:
         _print_json(result)
     else:

@@ -5,10 +5,10 @@
   axle, taken as a force per metre).  The paper's own studies use it: their numbers are
   unchanged.
 * ``wheel_track``: the force a real wheel on a real track makes (:mod:`.wheel_track`): per axle
-  2|F| with F = s₀/(α_W + α_C + α_R) at ω = 2πv/L_s; into the longitudinal model each axle's
-  μ_v·2|F|, spread over the train, Δθ = μ_v·2|F|·N_axles/(2l_t).  Where 2|F| reaches the
-  vehicle's own static axle load 2(M_w + M_b + M_c)·g the wheel would lift off and the linear
-  contact law no longer holds: the case is ``contact_loss``.
+  2|F| with F = s₀/(α_W + α_C + α_R) at ω = 2πv/L_s, the wheel rolling at v; into the
+  longitudinal model each axle's μ_v·2|F|, spread over the train, Δθ = μ_v·2|F|·N_axles/(2l_t).
+  Where 2|F| reaches the vehicle's own static axle load 2(M_w + M_b + M_c)·g the wheel would
+  lift off and the linear contact law no longer holds: the case is ``contact_loss``.
 
 The config's sections ``vehicle:`` and ``track_vertical:`` hold the wheel–track law's values,
 each key with its unit (:data:`VEHICLE_KEYS`, :data:`TRACK_VERTICAL_KEYS`); the studies fill in
@@ -92,23 +92,24 @@ class LoadLaw:
     description : str
         What it is, with the paper's equation.
     varying_load : callable
-        varying_load(omega, settings) → (Δθ [N/m], contact_loss [bool]) per case, from ω
-        [rad/s] and the config-shaped settings (``imperfection``, ``train``, ``vehicle``,
-        ``track_vertical``).
+        varying_load(omega, speed, settings) → (Δθ [N/m], contact_loss [bool]) per case, from
+        ω [rad/s], the train's speed v [m/s] and the config-shaped settings (``imperfection``,
+        ``train``, ``vehicle``, ``track_vertical``).
     per_amplitude : callable
-        per_amplitude(omega, settings) → Δθ per metre of imperfection amplitude [N/m per m]
-        (the law is linear in s₀; the random profiles' RMS integrates it over the band).
+        per_amplitude(omega, speed, settings) → Δθ per metre of imperfection amplitude [N/m
+        per m] (the law is linear in s₀; the random profiles' RMS integrates it over the band).
     axle_force_per_amplitude : callable or None
-        axle_force_per_amplitude(omega, settings) → 2|F|/s₀ [N/m], the axle's varying force
-        per metre of amplitude, where the law knows it (contact loss is checked against it).
+        axle_force_per_amplitude(omega, speed, settings) → 2|F|/s₀ [N/m], the axle's varying
+        force per metre of amplitude, where the law knows it (contact loss is checked
+        against it).
     sections : tuple of str
         The config sections it reads.
     """
 
     description: str
-    varying_load: Callable[[np.ndarray, Mapping], tuple[np.ndarray, np.ndarray]]
-    per_amplitude: Callable[[np.ndarray, Mapping], np.ndarray]
-    axle_force_per_amplitude: Callable[[np.ndarray, Mapping], np.ndarray] | None
+    varying_load: Callable[[np.ndarray, np.ndarray, Mapping], tuple[np.ndarray, np.ndarray]]
+    per_amplitude: Callable[[np.ndarray, np.ndarray, Mapping], np.ndarray]
+    axle_force_per_amplitude: Callable[[np.ndarray, np.ndarray, Mapping], np.ndarray] | None
     sections: tuple[str, ...]
 
 
@@ -119,34 +120,34 @@ def static_axle_load(settings: Mapping) -> float:
     return 2.0 * vehicle_from_config(settings["vehicle"]).static_wheel_load
 
 
-def _contact_spring(omega, settings):
+def _contact_spring(omega, speed, settings):
     imperfection = settings["imperfection"]
     dtheta = varying_load_amplitude(imperfection["mu_v"], imperfection["amplitude_m"],
                                     imperfection["contact_stiffness_N_m"])
     return np.broadcast_to(dtheta, np.shape(omega)), np.zeros(np.shape(omega), dtype=bool)
 
 
-def _contact_spring_per_amplitude(omega, settings):
+def _contact_spring_per_amplitude(omega, speed, settings):
     imperfection = settings["imperfection"]
     return np.broadcast_to(varying_load_amplitude(imperfection["mu_v"], 1.0,
                                                   imperfection["contact_stiffness_N_m"]),
                            np.shape(omega))
 
 
-def _wheel_track_axle_force(omega, settings):
+def _wheel_track_axle_force(omega, speed, settings):
     return 2.0 * np.abs(wheel_force(1.0, omega, vehicle_from_config(settings["vehicle"]),
-                                    track_from_config(settings["track_vertical"])))
+                                    track_from_config(settings["track_vertical"]), speed=speed))
 
 
-def _wheel_track_per_amplitude(omega, settings):
-    return (settings["imperfection"]["mu_v"] * _wheel_track_axle_force(omega, settings)
+def _wheel_track_per_amplitude(omega, speed, settings):
+    return (settings["imperfection"]["mu_v"] * _wheel_track_axle_force(omega, speed, settings)
             * float(settings["vehicle"]["axles"]) / settings["train"]["length_m"])
 
 
-def _wheel_track(omega, settings):
+def _wheel_track(omega, speed, settings):
     amplitude = settings["imperfection"]["amplitude_m"]
-    axle_force = _wheel_track_axle_force(omega, settings) * amplitude
-    return (_wheel_track_per_amplitude(omega, settings) * amplitude,
+    axle_force = _wheel_track_axle_force(omega, speed, settings) * amplitude
+    return (_wheel_track_per_amplitude(omega, speed, settings) * amplitude,
             axle_force >= static_axle_load(settings))
 
 
@@ -155,7 +156,8 @@ LOAD_LAWS: Registry[LoadLaw] = Registry("load law", {
         "eq. (3) as the paper reads it: Δθ = μ_v·2·s₀·k_c per metre of train", _contact_spring,
         _contact_spring_per_amplitude, None, ("imperfection",)),
     "wheel_track": LoadLaw(
-        "the wheel chain on the rail and its support (receptances at ω = 2πv/L_s): each axle's "
+        "the wheel chain rolling on the rail and its support (receptances at ω = 2πv/L_s, the "
+        "rail's the moving load's): each axle's "
         "μ_v·2|F| spread over the train; contact_loss where 2|F| reaches the vehicle's static axle "
         "load",
         _wheel_track, _wheel_track_per_amplitude, _wheel_track_axle_force,
@@ -163,14 +165,16 @@ LOAD_LAWS: Registry[LoadLaw] = Registry("load law", {
 })
 
 
-def varying_load(laws, omega, settings) -> tuple[np.ndarray, np.ndarray]:
-    """(Δθ [N/m], contact_loss) of every case, each under its law (names of
-    :data:`LOAD_LAWS`, one per case, or one for all)."""
-    omega = np.asarray(omega, dtype=float)
+def varying_load(laws, omega, speed, settings) -> tuple[np.ndarray, np.ndarray]:
+    """(Δθ [N/m], contact_loss) of every case at ω [rad/s] and speed v [m/s], each under its
+    law (names of :data:`LOAD_LAWS`, one per case, or one for all)."""
+    omega, speed = np.broadcast_arrays(np.asarray(omega, dtype=float),
+                                       np.asarray(speed, dtype=float))
     laws = np.broadcast_to(np.asarray(laws).astype(str), omega.shape)
     dtheta = np.empty(omega.shape)
     lost = np.zeros(omega.shape, dtype=bool)
     for name in dict.fromkeys(laws.ravel().tolist()):  # not np.unique: it loads numpy.ma
         rows = laws == name
-        dtheta[rows], lost[rows] = LOAD_LAWS[name].varying_load(omega[rows], settings)
+        dtheta[rows], lost[rows] = LOAD_LAWS[name].varying_load(omega[rows], speed[rows],
+                                                                settings)
     return dtheta, lost

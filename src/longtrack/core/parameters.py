@@ -105,7 +105,8 @@ def _theta0(columns, settings):
 def _varying_load(columns, settings):
     """(Δθ, contact_loss) of the cases under their load laws (:data:`LOAD_LAWS`)."""
     laws = columns.get("load_law", settings.get("load_law") or DEFAULT_LOAD_LAW)
-    return varying_load(laws, load_frequency(columns["v_m_s"], columns["Ls"]), settings)
+    return varying_load(laws, load_frequency(columns["v_m_s"], columns["Ls"]), columns["v_m_s"],
+                        settings)
 
 
 def _loaded(key: str, column: str, to_si: float):

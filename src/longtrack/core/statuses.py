@@ -67,7 +67,9 @@ STATUSES: dict[str, str] = {
     "resonant": "undamped and loaded exactly at the moving cut-off: the response is unbounded; "
                 "or, on the loaded/unloaded track, the stretch under the train so lightly "
                 "damped at its own cut-off that the closed form's matching cannot resolve it "
-                "(cancellation_estimate above 1e-6)",
+                "(cancellation_estimate above 1e-6); or, on the bilinear track, a time harmonic "
+                "of the periodic state at a resonance of the discrete track (a harmonic "
+                "system's smallest_pivot below 1e-10 of its diagonal)",
     "no_decay": "undamped above cut-off: the radiated waves never decay, which a periodic "
                 "method cannot represent",
     "period_too_short": "a fixed period not longer than the train",

@@ -14,12 +14,15 @@ circular frequency ω = 2πv/L_s (eq. 2), with the time factor e^{iωt}:
   s(ω) = K_p·(K_b − m_s'·ω²)/(K_p + K_b − m_s'·ω²), K_p = (k_p + iωc_p)/d,
   K_b = (k_b + iωc_b)/d, m_s' = m_s/d; α_R = i/(4EI)·Σ k_j⁻³ over the two roots with
   Im k_j > 0 of EI·k⁴ + s(ω) − m_r·ω² = 0 (the residues of (1/2π)∫dk/(EI·k⁴ + s − m_r·ω²));
+* the wheel travels along the rail at v: the rail's receptance at the contact is the moving
+  load's, α_R(ω, v) = (1/2π)∫dk/(EI·k⁴ + s(Ω) − m_r·Ω²), Ω = ω − kv (the frequency at which a
+  material point sees the component e^{ik(x − vt) + iωt}); at v = 0 the residues above;
 * the wheel–rail force per wheel F = s₀/(α_W + α_C + α_R), per axle 2F (both rails carry s₀ in
   phase, as eq. 3 has it).
 
 A rigid, infinitely heavy wheel on a rigid rail (α_W = α_R = 0) gives |F| = s₀·k_H, the contact
-spring law of eq. 3 read per wheel.  The model neglects the wheel's travel along the beam (the
-receptance is that of a standing wheel on a standing irregularity of the same frequency).
+spring law of eq. 3 read per wheel.  (The standing receptance, which neglects the travel, is
+5.7 % low at 200 km/h over L_s = 0.5 m and 13 % at 300 km/h over 0.75 m.)
 """
 
 from __future__ import annotations
@@ -33,7 +36,15 @@ from longtrack.core.model import PAPER_IMPERFECTION
 
 __all__ = ["Vehicle", "VerticalTrack", "DEFAULT_VEHICLE", "DEFAULT_VERTICAL_TRACK",
            "GRAVITY", "wheel_receptance", "contact_receptance", "support_stiffness",
-           "rail_receptance", "wheel_force"]
+           "rail_receptance", "moving_rail_receptance", "wheel_force", "RECEPTANCE_TOLERANCE"]
+
+#: Relative change of the moving receptance between two doublings of its quadrature's panels
+#: at which it stops (:func:`moving_rail_receptance`).
+RECEPTANCE_TOLERANCE = 1e-10
+#: Gauss–Legendre nodes per panel; panels at first and at most (bounds each case's work).
+_PANEL_NODES, _FIRST_PANELS, _MOST_PANELS = 16, 16, 2**13
+#: Quadrature values evaluated together (bounds memory: cases × nodes of a block).
+_BLOCK_VALUES = 2**22
 
 #: Standard gravity [m/s²]: a wheel's static load is its chain's mass × g.
 GRAVITY = 9.80665
@@ -193,12 +204,78 @@ def rail_receptance(omega, track: VerticalTrack):
     return 1j / (4.0 * bending) * upper.sum(axis=-1)
 
 
-def wheel_force(amplitude, omega, vehicle: Vehicle, track: VerticalTrack):
+def _moving_sum(omega, speed, scale, panels: int, track: VerticalTrack):
+    """(1/2π)∫ over k = K·tan θ of the moving receptance's integrand, composite Gauss–Legendre
+    in θ on *panels* equal panels of (−π/2, π/2) (the integrand ~ 1/(EI·k⁴) far out), per case
+    (*omega*, *speed*, *scale* = K of shape (n, 1)); each row summed on its own (pairwise), so
+    a case's value does not depend on the cases beside it."""
+    nodes, weights = np.polynomial.legendre.leggauss(_PANEL_NODES)
+    edges = np.linspace(-np.pi / 2, np.pi / 2, panels + 1)
+    half = (edges[1] - edges[0]) / 2
+    theta = ((edges[:-1] + edges[1:]) / 2 + half * nodes[:, None]).T.ravel()
+    wavenumber = scale * np.tan(theta)
+    frequency = omega - wavenumber * speed
+    bending = track.rail_bending_stiffness
+    integrand = scale / np.cos(theta) ** 2 / (bending * wavenumber ** 4
+                                              - track.rail_mass * frequency ** 2
+                                              + support_stiffness(frequency, track))
+    return np.sum(integrand * np.tile(weights * half, panels), axis=-1) / (2 * np.pi)
+
+
+def _moving_block(omega, speed, track: VerticalTrack) -> np.ndarray:
+    """The moving receptance of a block of cases (1-D *omega*, *speed*), each case's panels
+    doubled until its own two last sums agree (non-finite inputs: NaN at once)."""
+    scale = (np.abs(support_stiffness(omega, track)) / track.rail_bending_stiffness) ** 0.25
+    value = _moving_sum(omega[:, None], speed[:, None], scale[:, None], _FIRST_PANELS, track)
+    out = np.full(omega.shape, complex(np.nan, np.nan))
+    active = np.flatnonzero(np.isfinite(value))
+    panels = _FIRST_PANELS
+    while active.size:
+        if panels >= _MOST_PANELS:
+            worst = active[0]
+            raise ValueError(
+                f"the moving rail receptance at v = {speed[worst]:g} m/s, ω = {omega[worst]:g} "
+                f"rad/s did not settle to {RECEPTANCE_TOLERANCE:g} on {panels * _PANEL_NODES} "
+                "nodes: give the track's support some damping")
+        panels *= 2
+        finer = _moving_sum(omega[active, None], speed[active, None], scale[active, None],
+                            panels, track)
+        settled = ~(np.abs(finer - value[active]) > RECEPTANCE_TOLERANCE * np.abs(finer))
+        out[active[settled]] = finer[settled]
+        value[active] = finer
+        active = active[~settled]
+    return out
+
+
+def moving_rail_receptance(omega, speed, track: VerticalTrack):
+    """α_R [m/N] at the contact of a load moving at v [m/s] along the rail, oscillating at ω
+    [rad/s] in its own frame: (1/2π)∫dk/(EI·k⁴ + s(Ω) − m_r·Ω²), Ω = ω − kv (module docstring);
+    at v = 0 the standing :func:`rail_receptance`, in closed form.
+
+    Composite Gauss–Legendre in θ (k = K·tan θ, K⁴ = |s(ω)|/EI), each case's panels doubled
+    until its two last sums agree to :data:`RECEPTANCE_TOLERANCE` (the support is damped, so
+    the integrand is smooth); ValueError naming the case where they do not within the most
+    panels; NaN where the inputs are beyond floating point.
+    """
+    omega, speed = np.broadcast_arrays(np.asarray(omega, dtype=float),
+                                       np.asarray(speed, dtype=float))
+    out = np.asarray(rail_receptance(omega, track), dtype=complex).copy()
+    moving = np.flatnonzero(speed.ravel() != 0)
+    flat_omega, flat_speed, flat_out = omega.ravel(), speed.ravel(), out.reshape(-1)
+    per_block = max(1, _BLOCK_VALUES // (_PANEL_NODES * _MOST_PANELS))
+    for start in range(0, moving.size, per_block):
+        rows = moving[start:start + per_block]
+        flat_out[rows] = _moving_block(flat_omega[rows], flat_speed[rows], track)
+    return out if out.ndim else complex(out)
+
+
+def wheel_force(amplitude, omega, vehicle: Vehicle, track: VerticalTrack, *, speed):
     """F = s₀/(α_W + α_C + α_R) [N], the complex wheel–rail force amplitude per wheel under an
-    imperfection of amplitude s₀ [m] (per rail) met at ω [rad/s].
+    imperfection of amplitude s₀ [m] (per rail) met at ω [rad/s] by a wheel rolling at *speed*
+    v [m/s] (α_R the moving load's, :func:`moving_rail_receptance`).
 
     Written as s₀·D_w/(1 + D_w·(α_C + α_R)), which is finite where D_w = 0 (ω = 0: no force).
     """
     stiffness = _wheel_stiffness(omega, vehicle)
-    compliance = contact_receptance(vehicle) + rail_receptance(omega, track)
+    compliance = contact_receptance(vehicle) + moving_rail_receptance(omega, speed, track)
     return np.multiply(amplitude, stiffness / (1.0 + stiffness * compliance))

@@ -307,17 +307,24 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
 })
 
 
-def figure_data(tables: Mapping[str, pd.DataFrame]) -> pd.DataFrame:
+def figure_data(tables: Mapping[str, pd.DataFrame],
+                units: Mapping[str, Mapping[str, str]] | None = None) -> pd.DataFrame:
     """The numbers a figure is drawn from: its input tables stacked, each row with the key of
-    the input it comes from (column ``input``), SI columns as in the tables.  Integer columns
-    stay integers where a table without them leaves gaps (nullable): a 64-bit case id made a
-    float loses its last digits and matches no summary's."""
-    def nullable(table: pd.DataFrame) -> pd.DataFrame:
-        return table.astype({column: "UInt64" if dtype.kind == "u" else "Int64"
-                             for column, dtype in table.dtypes.items() if dtype.kind in "iu"})
+    the input it comes from (column ``input``), SI columns as in the tables, each named with
+    its unit as *units* (input key → column → unit, the Parquet's) give it: ``u_total_max [m]``,
+    a float of unit '-' (a ratio) ``wheelbase_over_Ls [-]``; text and integers (ids, counts of
+    unit '-') bare.  Integer columns stay integers where a table without them leaves gaps
+    (nullable): a 64-bit case id made a float loses its last digits and matches no summary's."""
+    def labelled(key: str, table: pd.DataFrame) -> pd.DataFrame:
+        table = table.astype({column: "UInt64" if dtype.kind == "u" else "Int64"
+                              for column, dtype in table.dtypes.items() if dtype.kind in "iu"})
+        unit = (units or {}).get(key, {})
+        names = {column: f"{column} [{unit[column]}]" if column in unit and (
+                     unit[column] != "-" or table[column].dtype.kind == "f") else column
+                 for column in table.columns}
+        return table.rename(columns=names).assign(input=key)[["input", *names.values()]]
 
-    return pd.concat([nullable(table).assign(input=key)[["input", *table.columns]]
-                      for key, table in tables.items()], ignore_index=True)
+    return pd.concat([labelled(key, table) for key, table in tables.items()], ignore_index=True)
 
 
 def draw(name: str, tables: Mapping[str, pd.DataFrame], params: Mapping, svg: str | Path,

@@ -47,6 +47,7 @@ from longtrack.core.statuses import (
     STATUS_NOT_CONVERGED,
     STATUS_NOT_PERIODIC,
     STATUS_OK,
+    STATUS_RESONANT,
     STATUS_UNRESOLVED,
 )
 from longtrack.loads.shapes import LoadDistribution
@@ -67,7 +68,8 @@ __all__ = ["travel_problem", "reflection_estimate", "NonlinearSolver", "summaris
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
                        "travel_change", "reflection_estimate", "residual_creep",
-                       "creep_error_estimate", "fixed_point_residual")
+                       "creep_error_estimate", "fixed_point_residual", "fixed_point_iterations",
+                       "smallest_pivot")
 _LOG = logging.getLogger(__name__)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
@@ -200,6 +202,8 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
     static = [_steady_summary(state) for state in states]
     step = states[0].xi[1] - states[0].xi[0]
     residual = max(state.residual for state in states)
+    iterations = max(state.iterations for state in states)
+    pivot = math.nan  # only the periodic state solves harmonic systems
     sampled = None
     varying = bool(varies(case)[0])
     passage = varying and options.nonlinear_method == "time_domain"
@@ -213,6 +217,9 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
             return STATUS_NO_DECAY, {}
         unloaded, loaded = _resistances(case)
         reason, periodic, rough = solve_periodic(case, load, unloaded, loaded, options.phases)
+        if reason == "singular":  # a harmonic at a resonance of the discrete track
+            _LOG.info("nonlinear: no periodic state: %s", periodic)
+            return STATUS_RESONANT, {"smallest_pivot": periodic.smallest_pivot}
         if reason is not None:
             _LOG.info("nonlinear: no periodic state: %s", reason)
             return (STATUS_NO_PERIODIC_STATE if reason in ("not_converged", "slip_reach")
@@ -221,6 +228,8 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                         ((periodic, static[0]), (rough, static[1])))
         middle, period_change, travel_change, reflection = fine, 0.0, 0.0, 0.0
         residual = max(residual, periodic.residual, rough.residual)
+        iterations = max(iterations, periodic.iterations, rough.iterations)
+        pivot = min(periodic.smallest_pivot, rough.smallest_pivot)
         creep_error = _change(fine["residual_creep"], fine["residual_creep"],
                               coarse["residual_creep"])
         dx = float(periodic.xi[1] - periodic.xi[0])
@@ -266,6 +275,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
               "travel_change": travel_change, "reflection_estimate": reflection,
               "creep_error_estimate": creep_error, "fixed_point_residual": residual,
+              "fixed_point_iterations": iterations, "smallest_pivot": pivot,
               "error_estimate": max(grid_u, unsettled, reflection),
               "force_error_estimate": max(grid_force, unsettled, reflection)}
     if not (values["error_estimate"] <= options.error_bound
@@ -314,13 +324,13 @@ class NonlinearSolver(Solver):
                    "periodic state in the moving frame or a passage in the time domain "
                    "(varying load)")
     Options = NonlinearOptions
-    statuses = ("supercritical", STATUS_AT_REST, STATUS_UNRESOLVED, STATUS_NOT_CONVERGED,
-                STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_PERIODIC, STATUS_NO_PERIODIC_STATE,
-                STATUS_NO_DECAY)
+    statuses = ("supercritical", STATUS_RESONANT, STATUS_AT_REST, STATUS_UNRESOLVED,
+                STATUS_NOT_CONVERGED, STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_PERIODIC,
+                STATUS_NO_PERIODIC_STATE, STATUS_NO_DECAY)
     foundations = ("bilinear",)
     loads = LOADS_IN_TIME
     estimates = NONLINEAR_ESTIMATES
-    units = {"residual_creep": "m"}
+    units = {"residual_creep": "m", "fixed_point_iterations": "count"}
 
     def solve_batch(self, cases: Cases, load: LoadDistribution, options: NonlinearOptions
                     ) -> dict:

@@ -44,8 +44,18 @@ from longtrack.core.resistance import Bilinear
 from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.anderson import Anderson
+from longtrack.solvers.periodic_grid import (
+    _FEWEST_LINES,
+    ANDERSON_DEPTH,
+    FIRST_MARGIN,
+    LINES,
+    MAX_PERIODIC_BYTES,
+    SUBSTEPS,
+    PeriodicResolution,
+    periodic_problem,
+)
 from longtrack.solvers.periodic_track import (
-    REFINE,
+    SingularHarmonics,
     Track,
     extremes,
     harmonics_of,
@@ -59,101 +69,16 @@ from longtrack.solvers.segmented import segmented_evaluator
 __all__ = ["PeriodicResolution", "PeriodicState", "periodic_state", "periodic_problem",
            "MAX_PERIODIC_BYTES", "FIXED_POINT_TOLERANCE"]
 
-#: Most memory one periodic solve may take [bytes] (known before anything is allocated).
-MAX_PERIODIC_BYTES = 2**31
-#: Iterates the Anderson mixing remembers.
-_ANDERSON_DEPTH = 8
 #: Growth of the fixed point's residual over its best at which the mixing starts again.
 _RESTART = 100.0
 #: How far either side of a kink (train end, axle) its one-sided values are read [m].
 _SIDE = 1e-7
-#: Material lines (phases) per period at the finest level: harmonics 0 … 7.  They set the
-#: accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak, 9 % at L_s = 20 m), so
-#: each level below takes half the lines above it, at least _FEWEST_LINES, and the estimate sees
-#: them (#31: with 16 lines at every level and the step capped, it compared one grid twice).
-LINES, _FEWEST_LINES = 16, 4
-#: Steps of a material line's march per grid cell: its history is sampled *phases* times per
-#: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
-#: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
-#: 4 steps each are within 0.3 % of 64 with 1).
-SUBSTEPS = 4
 #: The chain of resolutions starts at this many samples per period.
 _FIRST_PHASES = 16
 #: Largest margin ahead of or behind the train the grid may grow to [m].
 MAX_MARGIN = 1600.0
-#: The margin ahead of and behind the train the grid starts from [m].
-FIRST_MARGIN = 50.0
 #: The fixed point on the slip stops when no slip changes by more than this × max|u|.
 FIXED_POINT_TOLERANCE = 1e-9
-
-
-@dataclass(frozen=True)
-class PeriodicResolution:
-    """The resolution of a periodic solve.
-
-    Parameters
-    ----------
-    samples_per_period : int
-        Grid points per imperfection length L_s along ξ (a material point's history is sampled
-        this often per load period), ≥ 4.
-    lines : int
-        Material lines (phases) per period, even, ≥ 4: harmonics 0 … lines/2 − 1.
-    max_step : float
-        Largest ξ spacing [m].
-    ahead, behind : float
-        How far the grid reaches ahead of and behind the train [m]; no material point may slip
-        within the outer half of either (the ends assume none does beyond them).
-    substeps : int
-        March steps of a material line per grid cell, ≥ 1.
-
-    The defaults are the finest level of :func:`solve_periodic` at the default 64 phases, on
-    its first grid.
-    """
-
-    samples_per_period: int = 64 // SUBSTEPS  # the default phases (64) over the substeps
-    lines: int = LINES
-    max_step: float = 0.25
-    ahead: float = FIRST_MARGIN
-    behind: float = FIRST_MARGIN
-    substeps: int = SUBSTEPS
-
-    def __post_init__(self) -> None:
-        if int(self.samples_per_period) != self.samples_per_period or self.samples_per_period < 4:
-            raise ValueError("samples_per_period must be a whole number >= 4, got "
-                             f"{self.samples_per_period!r}")
-        if int(self.substeps) != self.substeps or self.substeps < 1:
-            raise ValueError(f"substeps must be a whole number >= 1, got {self.substeps!r}")
-        if int(self.lines) != self.lines or self.lines < 4 or self.lines % 2:
-            raise ValueError(f"lines must be an even whole number >= 4, got {self.lines!r}")
-        for name in ("max_step", "ahead", "behind"):
-            value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
-                raise ValueError(f"{name} must be a finite number > 0 m, got {value!r}")
-
-    def grid(self, half_length: float, imperfection_length: float) -> tuple[float, int]:
-        """(spacing h [m], nodes) of the ξ grid for a train of half-length l_t [m]."""
-        span = 2 * half_length + self.ahead + self.behind
-        step = min(self.max_step, imperfection_length / self.samples_per_period)
-        nodes = int(math.ceil(span / step)) + 1
-        return span / (nodes - 1), nodes
-
-    def memory(self, nodes: int) -> int:
-        """Bytes a solve on *nodes* grid points takes at most (fields, history, harmonics)."""
-        harmonics = self.lines // 2
-        fields = nodes * self.lines * (2 * _ANDERSON_DEPTH + 8 + 3 * self.substeps)
-        return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * REFINE * self.lines
-
-
-def periodic_problem(case: Cases, resolution: PeriodicResolution) -> str | None:
-    """Why *case* cannot be solved at *resolution* within :data:`MAX_PERIODIC_BYTES`, or None."""
-    kappa = float(case.imperfection_wavenumber[0])
-    _, nodes = resolution.grid(float(case.half_length[0]), 2 * math.pi / kappa)
-    memory = resolution.memory(nodes)
-    if memory > MAX_PERIODIC_BYTES:
-        return (f"the periodic solve would take {memory / 2**30:.1f} GiB on {nodes:,} nodes × "
-                f"{resolution.lines} lines, more than {MAX_PERIODIC_BYTES / 2**30:g} GiB; "
-                "lower samples_per_period or lines")
-    return None
 
 
 @dataclass(frozen=True)
@@ -186,6 +111,9 @@ class PeriodicState:
     harmonics : ndarray (harmonic, node)
         W_n of u on *xi* [m] (u = Σ W_n e^{inωt} over n = −(lines/2 − 1) … lines/2 − 1).
     iterations : int
+        Iterations of the fixed point on the slip.
+    smallest_pivot : float
+        Smallest pivot of the harmonic systems relative to their largest diagonal term [–].
     residual : float
         max |G(u_p) − u_p| of the fixed point at the end, relative to max|u| [–].
     status : str
@@ -207,6 +135,7 @@ class PeriodicState:
     xi: np.ndarray
     harmonics: np.ndarray
     iterations: int
+    smallest_pivot: float
     residual: float
     status: str
 
@@ -297,7 +226,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         start = np.zeros((count, nodes), dtype=complex)
         start[:initial.harmonics.shape[0]] = interpolate(xi, initial.xi, initial.harmonics)
         slip, _ = march(start)
-    mixing = Anderson(slip.size, _ANDERSON_DEPTH)
+    mixing = Anderson(slip.size, ANDERSON_DEPTH)
     status, taken, residual, best = STATUS_NOT_CONVERGED, 0, math.inf, (math.inf, slip)
     scale = max(float(np.max(np.abs(static))) + float(np.max(np.abs(dynamic))), 1e-300)
     for taken in range(1, max_iterations + 1):  # noqa: B007 - the count is reported
@@ -308,7 +237,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
             slip, status = new, STATUS_OK
             break
         if not residual < _RESTART * best[0]:  # the mixing diverges: start it again from the
-            mixing = Anderson(slip.size, _ANDERSON_DEPTH)  # best iterate, a plain step first
+            mixing = Anderson(slip.size, ANDERSON_DEPTH)  # best iterate, a plain step first
             slip = best[1]
             continue
         if residual < best[0]:
@@ -354,7 +283,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         sampling=peak_sampling(envelope, np.where(high >= -low, high_error, low_error), nodes),
         force_sampling=peak_sampling(force, np.where(force_high >= -force_low, force_high_error,
                                                  force_low_error), nodes),
-        iterations=taken, residual=residual, status=status)
+        iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
 
 
 def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
@@ -369,7 +298,8 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     at first: where a material point slips in the outer half of either margin, that margin
     doubles (up to :data:`MAX_MARGIN`) and the level is solved again.
     The reason is why no state was found ('not_converged', 'slip_reach', or a cap's
-    message, checked before anything is allocated), with fine and coarse None.
+    message, checked before anything is allocated), with fine and coarse None; or
+    'singular', with the :class:`SingularHarmonics` raised for fine.
     """
     half = float(case.half_length[0])
     ahead = behind = margin
@@ -384,7 +314,10 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
             problem = periodic_problem(case, resolution)
             if problem is not None:
                 return problem, None, None
-            state = periodic_state(case, load, unloaded, loaded, resolution, initial=state)
+            try:
+                state = periodic_state(case, load, unloaded, loaded, resolution, initial=state)
+            except SingularHarmonics as singular:
+                return "singular", singular, None
             if state.status != STATUS_OK:
                 return "not_converged", None, None
             rear, front = state.slip_reach

@@ -13,10 +13,25 @@ from longtrack.core.cases import Cases
 from longtrack.solvers.compiled_law import compiled_return_mapping
 
 __all__ = ["march_lines", "Track", "samples", "harmonics_of", "extremes", "interpolate", "REFINE",
-           "peak_sampling"]
+           "peak_sampling", "SingularHarmonics", "SINGULAR_PIVOT"]
 
 #: Phases per line on which the maxima over the period are taken.
 REFINE = 16
+#: Smallest pivot of a harmonic system, relative to its largest diagonal term, that the
+#: unpivoted factorisation accepts: below it round-off is amplified by more than 10¹⁰ (the
+#: answers would keep fewer than 6 digits), and at 0 the system is singular (a NaN).
+SINGULAR_PIVOT = 1e-10
+
+
+class SingularHarmonics(ArithmeticError):
+    """A time harmonic's tridiagonal system is singular to working precision: its smallest
+    pivot relative to its largest diagonal term (:attr:`smallest_pivot`) is below
+    :data:`SINGULAR_PIVOT`."""
+
+    def __init__(self, smallest_pivot: float):
+        super().__init__(f"a harmonic system of the periodic state is singular: smallest "
+                         f"relative pivot {smallest_pivot:.1e} < {SINGULAR_PIVOT:g}")
+        self.smallest_pivot = smallest_pivot
 
 
 @njit(cache=True)
@@ -113,6 +128,12 @@ class Track:
         self.rear_factor = 1 - low_out * (1 / rho - 1 / behind) * particular
         self.lower = lower
         self.ratio, self.pivot = _factor(lower, diagonal, upper)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            smallest = float(np.min(np.abs(self.pivot)) / np.max(np.abs(diagonal)))
+        #: The smallest pivot relative to the largest diagonal term (NaN-free: 0 if not finite).
+        self.smallest_pivot = smallest if np.isfinite(smallest) else 0.0
+        if not self.smallest_pivot >= SINGULAR_PIVOT:
+            raise SingularHarmonics(self.smallest_pivot)
 
     def slip_response(self, slip_harmonics: np.ndarray) -> np.ndarray:
         """W_n of the track's response to the slip's force k·u_p, from its harmonics P_n."""

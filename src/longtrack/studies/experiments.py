@@ -239,14 +239,15 @@ def wheel_track_receptances(config: Mapping, tables: Mapping[str, pd.DataFrame]
     """The wheel–track law over frequency, 1 Hz – 1 kHz (300 points, logarithmic): the force
     per unit imperfection |F|/s₀ [N/m] of one wheel and the magnitudes of its three
     receptances |α_W|, |α_C|, |α_R| [m/N], for the config's ``vehicle:`` and
-    ``track_vertical:``."""
+    ``track_vertical:``, of a standing wheel (v = 0: the receptances of the frequency alone;
+    the studies' rows take the rolling wheel's)."""
     vehicle = vehicle_from_config(config["vehicle"])
     track = track_from_config(config["track_vertical"])
     frequency = np.geomspace(1.0, 1000.0, 300)
     omega = 2 * np.pi * frequency
     return pd.DataFrame({
         "frequency": frequency,
-        "force_per_amplitude": np.abs(wheel_force(1.0, omega, vehicle, track)),
+        "force_per_amplitude": np.abs(wheel_force(1.0, omega, vehicle, track, speed=0.0)),
         "receptance_wheel": np.abs(wheel_receptance(omega, vehicle)),
         "receptance_contact": np.full(len(omega), contact_receptance(vehicle)),
         "receptance_rail": np.abs(rail_receptance(omega, track))})

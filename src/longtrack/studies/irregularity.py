@@ -100,12 +100,12 @@ def rms_table(settings: dict) -> pd.DataFrame:
                 "Ls": np.array([1.0])}, settings)
             case = cases_from_columns(columns)
             wavelengths = band(band_name, settings["short_wave_band_m"])
+            speed = float(case.speed[0])
             result = rms_response(case, load, spectra, wavelengths,
-                                  partial(law.per_amplitude, settings=settings),
+                                  partial(law.per_amplitude, speed=speed, settings=settings),
                                   tolerance=settings["tolerance"])
             common = {name: values[0] for name, values in columns.items()
                       if name not in _NOT_RMS_COLUMNS}
-            speed = float(case.speed[0])
             per_profile = band_load_per_profile(law, settings, wavelengths, speed)
             force, force_estimate, lost = axle_force_rms(
                 law, settings, spectra, wavelengths, speed, tolerance=settings["tolerance"],
@@ -138,7 +138,7 @@ def band_load_per_profile(law, settings, wavelengths, speed) -> float:
     """The largest Δθ per metre of profile amplitude [N/m per m] of *law* over the band at
     *speed* [m/s] (257 wavelengths; the constant of eq. 3 under the paper's law)."""
     probe = np.geomspace(*wavelengths.wavenumbers, 257) * speed
-    return float(np.max(law.per_amplitude(probe, settings)))
+    return float(np.max(law.per_amplitude(probe, speed, settings)))
 
 
 def axle_force_rms(law, settings, spectra, wavelengths, speed, *, tolerance, peak_factor):
@@ -149,7 +149,8 @@ def axle_force_rms(law, settings, spectra, wavelengths, speed, *, tolerance, pea
         unknown = np.full(len(spectra), np.nan)
         return unknown, unknown, np.zeros(len(spectra), dtype=bool)
     force, estimate = band_rms(spectra, wavelengths, speed,
-                               partial(law.axle_force_per_amplitude, settings=settings),
+                               partial(law.axle_force_per_amplitude, speed=speed,
+                                       settings=settings),
                                tolerance=tolerance)
     return force, estimate, peak_factor * force >= static_axle_load(settings)
 

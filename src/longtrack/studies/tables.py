@@ -41,6 +41,12 @@ def _schema_with_units(schema: pa.Schema, units: dict, metadata: dict | None) ->
     return pa.schema(fields, metadata=schema_metadata)
 
 
+def table_units(path: str | Path) -> dict[str, str]:
+    """Column → unit of a table this module wrote (each field's ``unit``; '-' where none)."""
+    return {field.name: (field.metadata or {}).get(b"unit", b"-").decode()
+            for field in pq.read_schema(path)}
+
+
 def _string_columns(schema: pa.Schema) -> list[str]:
     return [field.name for field in schema
             if pa.types.is_string(field.type) or pa.types.is_large_string(field.type)]

@@ -1,0 +1,101 @@
+"""The resolution of the bilinear track's periodic state (:mod:`longtrack.solvers.periodic`):
+its grid, material lines and march steps, and the memory a solve at a resolution takes, known
+before anything is allocated.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from longtrack.core.cases import Cases
+from longtrack.solvers.periodic_track import REFINE
+
+__all__ = ["PeriodicResolution", "periodic_problem", "MAX_PERIODIC_BYTES", "ANDERSON_DEPTH",
+           "LINES", "SUBSTEPS", "FIRST_MARGIN"]
+
+#: Most memory one periodic solve may take [bytes] (known before anything is allocated).
+MAX_PERIODIC_BYTES = 2**31
+#: Iterates the Anderson mixing remembers.
+ANDERSON_DEPTH = 8
+#: Material lines (phases) per period at the finest level: harmonics 0 … 7.  They set the
+#: accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak, 9 % at L_s = 20 m), so
+#: each level below takes half the lines above it, at least _FEWEST_LINES, and the estimate sees
+#: them (#31: with 16 lines at every level and the step capped, it compared one grid twice).
+LINES, _FEWEST_LINES = 16, 4
+#: Steps of a material line's march per grid cell: its history is sampled *phases* times per
+#: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
+#: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
+#: 4 steps each are within 0.3 % of 64 with 1).
+SUBSTEPS = 4
+#: The margin ahead of and behind the train the grid starts from [m].
+FIRST_MARGIN = 50.0
+
+
+@dataclass(frozen=True)
+class PeriodicResolution:
+    """The resolution of a periodic solve.
+
+    Parameters
+    ----------
+    samples_per_period : int
+        Grid points per imperfection length L_s along ξ (a material point's history is sampled
+        this often per load period), ≥ 4.
+    lines : int
+        Material lines (phases) per period, even, ≥ 4: harmonics 0 … lines/2 − 1.
+    max_step : float
+        Largest ξ spacing [m].
+    ahead, behind : float
+        How far the grid reaches ahead of and behind the train [m]; no material point may slip
+        within the outer half of either (the ends assume none does beyond them).
+    substeps : int
+        March steps of a material line per grid cell, ≥ 1.
+
+    The defaults are the finest level of :func:`solve_periodic` at the default 64 phases, on
+    its first grid.
+    """
+
+    samples_per_period: int = 64 // SUBSTEPS  # the default phases (64) over the substeps
+    lines: int = LINES
+    max_step: float = 0.25
+    ahead: float = FIRST_MARGIN
+    behind: float = FIRST_MARGIN
+    substeps: int = SUBSTEPS
+
+    def __post_init__(self) -> None:
+        if int(self.samples_per_period) != self.samples_per_period or self.samples_per_period < 4:
+            raise ValueError("samples_per_period must be a whole number >= 4, got "
+                             f"{self.samples_per_period!r}")
+        if int(self.substeps) != self.substeps or self.substeps < 1:
+            raise ValueError(f"substeps must be a whole number >= 1, got {self.substeps!r}")
+        if int(self.lines) != self.lines or self.lines < 4 or self.lines % 2:
+            raise ValueError(f"lines must be an even whole number >= 4, got {self.lines!r}")
+        for name in ("max_step", "ahead", "behind"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"{name} must be a finite number > 0 m, got {value!r}")
+
+    def grid(self, half_length: float, imperfection_length: float) -> tuple[float, int]:
+        """(spacing h [m], nodes) of the ξ grid for a train of half-length l_t [m]."""
+        span = 2 * half_length + self.ahead + self.behind
+        step = min(self.max_step, imperfection_length / self.samples_per_period)
+        nodes = int(math.ceil(span / step)) + 1
+        return span / (nodes - 1), nodes
+
+    def memory(self, nodes: int) -> int:
+        """Bytes a solve on *nodes* grid points takes at most (fields, history, harmonics)."""
+        harmonics = self.lines // 2
+        fields = nodes * self.lines * (2 * ANDERSON_DEPTH + 8 + 3 * self.substeps)
+        return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * REFINE * self.lines
+
+
+def periodic_problem(case: Cases, resolution: PeriodicResolution) -> str | None:
+    """Why *case* cannot be solved at *resolution* within :data:`MAX_PERIODIC_BYTES`, or None."""
+    kappa = float(case.imperfection_wavenumber[0])
+    _, nodes = resolution.grid(float(case.half_length[0]), 2 * math.pi / kappa)
+    memory = resolution.memory(nodes)
+    if memory > MAX_PERIODIC_BYTES:
+        return (f"the periodic solve would take {memory / 2**30:.1f} GiB on {nodes:,} nodes × "
+                f"{resolution.lines} lines, more than {MAX_PERIODIC_BYTES / 2**30:g} GiB; "
+                "lower samples_per_period or lines")
+    return None
