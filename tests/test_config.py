@@ -234,6 +234,35 @@ def test_a_jobs_params_hold_everything_its_settings_read():
     assert "report" not in params
 
 
+def test_an_edit_of_the_vehicle_changes_the_params_of_the_wheel_track_studies_alone():
+    """#31: editing only vehicle.unsprung_mass_kg reran all 16 studies, their params carrying
+    the vehicle and track_vertical sections whichever law they take.  Now the params (what
+    reruns a job) change for the studies and irregularity studies of the wheel–track law and
+    for no other, and a study of the paper's law builds its settings without those sections."""
+    import copy
+
+    from longtrack.studies.kinds import table_kinds
+    from longtrack.workflow import kind_params, study_params
+
+    config = checked(BASE)
+    edited = copy.deepcopy(config)
+    edited["vehicle"]["unsprung_mass_kg"] += 1.0
+
+    def laws(study):
+        named = study.get("load_law") or "contact_spring"
+        return {named} if isinstance(named, str) else set(named)
+
+    changed = {name for name in config["studies"]
+               if study_params(config, name) != study_params(edited, name)}
+    wheel = {name for name, study in config["studies"].items() if "wheel_track" in laws(study)}
+    assert changed == wheel and wheel and len(changed) < len(config["studies"])
+    for kind in table_kinds():
+        for name, study in config[kind].items():
+            moved = kind_params(config, kind, name) != kind_params(edited, kind, name)
+            assert moved == ("wheel_track" in laws(study)), (kind, name)
+    assert "vehicle" not in study_settings(config, "fig2")
+
+
 def test_axle_positions_go_with_a_load_axis_that_has_axle_loads():
     """load: [uniform, axles_phased] with axle_positions_m was refused because one of its loads
     has no axles; the positions apply to the axle loads, and the uniform rows are the uniform

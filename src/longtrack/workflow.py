@@ -22,7 +22,7 @@ from longtrack.studies.experiments import EXPERIMENTS
 from longtrack.studies.kinds import GRID, STUDY_KINDS, bind_kind_roles, table_kinds
 from longtrack.studies.paths import PATHS
 from longtrack.studies.roles import bind_roles
-from longtrack.studies.settings import STUDY_SECTIONS
+from longtrack.studies.settings import STUDY_SECTIONS, sections_read
 
 __all__ = ["table_path", "study_params", "figure_inputs", "drawable_figures",
            "script_modules", "kind_params", "PATHS", "experiment_inputs", "experiment_params",
@@ -46,10 +46,12 @@ def table_path(kind: str, study: str) -> str:
 
 def kind_params(config: Mapping, key: str, name: str) -> str:
     """Canonical JSON of what decides the numbers of study *name* of kind *key*
-    (:data:`~longtrack.studies.kinds.STUDY_KINDS`): the config sections its settings read and
-    the study itself, without its ``default`` flag."""
+    (:data:`~longtrack.studies.kinds.STUDY_KINDS`): the config sections its settings read (the
+    vehicle's only under a law that reads it, :func:`~longtrack.studies.settings.sections_read`)
+    and the study itself, without its ``default`` flag."""
     study = {item: value for item, value in config[key][name].items() if item != "default"}
-    rest = {section: config[section] for section in STUDY_KINDS[key].sections
+    rest = {section: config[section]
+            for section in sections_read(STUDY_KINDS[key].sections, config[key][name])
             if section in config}
     return json.dumps({**rest, key: {name: study}}, sort_keys=True)
 

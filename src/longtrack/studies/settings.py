@@ -6,7 +6,7 @@ from __future__ import annotations
 import copy
 import math
 
-from longtrack.core.load_laws import DEFAULT_LOAD_LAW
+from longtrack.core.load_laws import DEFAULT_LOAD_LAW, LOAD_LAWS
 from longtrack.core.parameters import axis_parameters
 from longtrack.loads.models import LOADS
 from longtrack.loads.shapes import LoadDistribution
@@ -15,7 +15,7 @@ from longtrack.studies.config import ConfigError, axis_values
 
 __all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "STUDY_SECTIONS", "base_settings", "study_settings",
            "default_studies", "study_size", "chunk_count", "solver_options", "study_load",
-           "case_method", "train_axles", "fill_train_axles"]
+           "case_method", "train_axles", "fill_train_axles", "LAW_SECTIONS", "sections_read"]
 
 #: Settings a study may override (the rest of its keys are its own).
 OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
@@ -30,11 +30,26 @@ SHARED_SECTIONS = ("track", "train", "imperfection", "mass_variants_kg_m", "resi
 #: parameter study's jobs are given these and no others, so editing another section (the
 #: report's, ``fig2_bilinear:``, ``irregularity:``) reruns none of its chunks.
 STUDY_SECTIONS = (*SHARED_SECTIONS, "solver", "chunk_size", "strict", "loaded_track")
+#: Shared sections only a load law reads (its :attr:`~longtrack.core.load_laws.LoadLaw.sections`):
+#: a study depends on them only where one of its laws reads them.
+LAW_SECTIONS = ("vehicle", "track_vertical")
+
+
+def sections_read(sections, study) -> tuple[str, ...]:
+    """Those of *sections* the config's *study* reads: :data:`LAW_SECTIONS` only where one of
+    its load laws (``load_law``, one name or several; the paper's if none) reads them, so an
+    edit of the vehicle reruns only the studies of the wheel–track law."""
+    laws = study.get("load_law") or DEFAULT_LOAD_LAW
+    laws = [laws] if isinstance(laws, str) else list(laws)
+    read = {section for law in laws if law in LOAD_LAWS for section in LOAD_LAWS[law].sections}
+    return tuple(section for section in sections if section not in LAW_SECTIONS
+                 or section in read)
 
 
 def base_settings(config: dict, study: dict) -> dict:
-    """The config's :data:`SHARED_SECTIONS` with *study*'s overrides on top, key by key."""
-    settings = {key: dict(config[key]) for key in SHARED_SECTIONS}
+    """The config's :data:`SHARED_SECTIONS` the study reads (:func:`sections_read`) with
+    *study*'s overrides on top, key by key."""
+    settings = {key: dict(config[key]) for key in sections_read(SHARED_SECTIONS, study)}
     for key in settings:
         settings[key].update(study.get(key, {}))
     return settings
