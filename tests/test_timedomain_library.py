@@ -63,3 +63,22 @@ def test_bad_input_and_bounded_work():
         integrate_passage(case, travel=1e6, dx=0.01)
     with pytest.raises(ValueError, match="speed must be > 0"):
         integrate_passage(Cases.from_model(lt.PAPER_TRACK, lt.PAPER_TRAIN, 0.0), travel=10.0)
+
+
+@pytest.mark.parametrize(("samples_per_period", "bound"), [(8.3, 1e-3), (16.3, 1e-4)])
+def test_the_residual_creep_is_the_slip_averaged_over_one_imperfection_length(
+        samples_per_period, bound):
+    """#31: the periodic state's creep was the mean of the slip over an L_s, the passage's the
+    slip at one point (±0.8 % apart at L_s = 100 m).  Both are now the mean over one L_s
+    (core.resistance.period_mean): of a + b·cos(2πx/L_s + φ) sampled at L_s/8.3 and L_s/16.3,
+    the mean a to 1e-3·b and 1e-4·b (measured 5.8e-4, 6.7e-5) at every phase φ, where the
+    first sample alone is off by up to b."""
+    from longtrack.core.resistance import period_mean
+
+    length = 1.08
+    dx = length / samples_per_period
+    x = dx * np.arange(400)
+    for phase in np.linspace(0, 2 * np.pi, 50):
+        slip = 2.0 + np.cos(2 * np.pi * x / length + phase)
+        assert period_mean(slip, dx, length) == pytest.approx(2.0, abs=stated(bound))
+    assert period_mean(np.full(5, 3.0), dx, 0.0) == 3.0  # a constant load: the point itself

@@ -20,7 +20,8 @@ import numpy as np
 
 __all__ = ["CHECK_FIELDS", "code_checks", "Bilinear", "CODE_RESISTANCE", "return_mapping",
            "DEFAULT_ELASTIC_LIMIT",
-           "RAIL_STRESS_LIMITS", "stress_utilisation", "CODE_LOAD_CASES", "CodeLoadCase"]
+           "RAIL_STRESS_LIMITS", "stress_utilisation", "CODE_LOAD_CASES", "CodeLoadCase",
+           "period_mean"]
 
 #: u₀, the elastic limit of the ballast's resistance [m] (UIC 774-3).
 DEFAULT_ELASTIC_LIMIT = 0.002
@@ -180,3 +181,18 @@ def code_checks(columns, ok) -> dict:
             np.asarray(columns["N_compression_max"]), np.asarray(columns["N_tension_max"]),
             area), np.nan),
     }
+
+
+def period_mean(values: np.ndarray, dx: float, period: float) -> float:
+    """The residual creep as both nonlinear methods define it: the mean of the slip samples
+    *values* (spacing *dx* [m]) over their first *period* [m], the imperfection length L_s
+    (the trapezoid rule on their linear interpolant, exact to O(dx²) for a smooth periodic
+    slip); the first value where the period is 0 (a constant load: nothing varies along the
+    track)."""
+    if period <= 0:
+        return float(values[0])
+    x = dx * np.arange(values.size)
+    inside = x < period
+    points = np.append(x[inside], period)
+    samples = np.append(values[inside], np.interp(period, x, values))
+    return float(np.trapezoid(samples, points) / period)

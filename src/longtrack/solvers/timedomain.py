@@ -27,7 +27,7 @@ import numpy as np
 from numba import njit
 
 from longtrack.core.cases import Cases
-from longtrack.core.resistance import Bilinear
+from longtrack.core.resistance import Bilinear, period_mean
 from longtrack.loads.axles import AxleLoads
 from longtrack.loads.phased import PhasedLoad
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
@@ -160,10 +160,12 @@ class TimeDomainResult:
     final : ndarray
         u(ξ) [m] at the end.
     residual_creep : float
-        The plastic slip u_p [m] at the rear end of the window at the end: where the rail has
-        come to rest, the displacement the passage leaves (0 on a linear track, whatever waves
-        still run there); NaN until the train has run its length and the window beyond its
-        start (the rear end still holds track it started on).
+        The plastic slip u_p [m] at the rear end of the window at the end, averaged over one
+        imperfection length L_s (it varies within L_s; the periodic state's is the same mean,
+        :func:`~longtrack.core.resistance.period_mean`): where the rail has come to rest,
+        the displacement the passage leaves (0 on a linear track, whatever waves still
+        run there); NaN until the train has run its length and the window beyond its start
+        (the rear end still holds track it started on).
     steps : int
         Time steps taken, of dt [s].
     dt : float
@@ -172,8 +174,8 @@ class TimeDomainResult:
         travel: with :attr:`travel_change`, whether the passage still moves over hundreds of
         periods (a slip building up), which two consecutive periods cannot tell.
     creep_nearer : float
-        The plastic slip u_p [m] at the end half-way along the window behind the train (NaN
-        where the residual creep is).
+        The same mean of the plastic slip u_p [m] half-way along the window behind the train
+        (NaN where the residual creep is).
     """
 
     xi: np.ndarray
@@ -381,9 +383,13 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
     # The window's rear end holds track the whole train passed over from rest only once the
     # train has run beyond its start by its length and the window.
     passed = travel > 2 * half + window
+    kappa = float(case.imperfection_wavenumber[0])
+    length = 2 * math.pi / kappa if kappa > 0 and omega > 0 else 0.0
+    nearer = int(round(0.5 * window / dx))
     return TimeDomainResult(xi=xi, u_high=u_high, u_low=u_low, force_high=force_high,
                             force_low=force_low, final=final,
-                            residual_creep=float(final_slip[0]) if passed else math.nan,
-                            steps=steps, dt=dt, earlier_u_max=float(earlier),
-                            creep_nearer=(float(final_slip[int(round(0.5 * window / dx))])
+                            residual_creep=period_mean(final_slip, dx, length) if passed
+                            else math.nan, steps=steps, dt=dt, earlier_u_max=float(earlier),
+                            creep_nearer=(period_mean(final_slip[nearer:], dx, length)
                                           if passed else math.nan))
+
