@@ -331,3 +331,23 @@ def test_the_fixed_point_iterations_are_a_column():
     expected = max(fine.iterations, coarse.iterations, *(s.iterations for s in steady))
     assert row(case)["fixed_point_iterations"] == expected
     assert 1 < expected < 500
+
+
+def test_a_fixed_point_that_diverges_is_reached_by_continuation_in_the_varying_load():
+    """#31: the Fig. 2 peak with c = 3000 N·s/m² (L_s = 1.08 m, k = 6 MN/m², 60 km/h) was
+    'no_periodic_state': its fixed point on the slip diverged at the first level.  Stepping
+    Δθ through 1/4, 1/2, 3/4 of itself, each from the last, the row is 'ok' and meets the
+    tester's independent settled passage (43.04 mm, creep 41.04 mm, its last 1000 m unchanged
+    to 1e-5) within its own estimates, and within 0.5 % (measured −0.24 %, −0.26 %)."""
+    case = ballast_case(length=1.08, stiffness=6e6, loaded=6e6, damping=3000.0)
+    found = row(case)
+    assert found["status"] == "ok"
+    for name, estimate, passage in (("u_total_max", "error_estimate", 43.04e-3),
+                                    ("residual_creep", "creep_error_estimate", 41.04e-3)):
+        assert abs(found[name] / passage - 1) <= found[estimate], name
+        assert found[name] == pytest.approx(passage, rel=stated(5e-3)), name
+    solve = periodic.periodic_state
+    unloaded, loaded = resistances(case)
+    load = LOADS["uniform"].build(185.0, None)
+    first = periodic.PeriodicResolution(4, 4, substeps=4)
+    assert solve(case, load, unloaded, loaded, first).status == "not_converged"  # without it

@@ -34,6 +34,7 @@ chain of resolutions and grows the grid's reach where the slip needs it.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -286,6 +287,26 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
 
 
+#: The varying load's fractions a level steps through where its fixed point fails from the
+#: level below: each solved from the one before (continuation in Δθ).
+CONTINUATION = (0.25, 0.5, 0.75, 1.0)
+
+
+def _continued(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
+               resolution: PeriodicResolution, initial) -> PeriodicState:
+    """The periodic state at *resolution* from *initial*; where its fixed point does not settle
+    (the Fig. 2 peak with c = 3000 N·s/m² diverged at its first level), from the state of
+    each fraction of Δθ in :data:`CONTINUATION` in turn, the last the case itself."""
+    state = periodic_state(case, load, unloaded, loaded, resolution, initial=initial)
+    for fraction in CONTINUATION if state.status != STATUS_OK else ():
+        part = dataclasses.replace(case, dtheta=case.dtheta * fraction)
+        state = periodic_state(part, load, unloaded, loaded, resolution, initial=initial)
+        if state.status != STATUS_OK:
+            break
+        initial = state
+    return state
+
+
 def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
                    phases: int, margin: float = FIRST_MARGIN):
     """The periodic state of one case at *phases* samples per load period of each material
@@ -296,7 +317,8 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     lines of the one below, the finest :data:`LINES`), each starting from the one below (one
     march over its displacement), on a grid reaching *margin* [m] ahead of and behind the train
     at first: where a material point slips in the outer half of either margin, that margin
-    doubles (up to :data:`MAX_MARGIN`) and the level is solved again.
+    doubles (up to :data:`MAX_MARGIN`) and the level is solved again; a level whose fixed
+    point fails is reached by continuation in Δθ (:func:`_continued`).
     The reason is why no state was found ('not_converged', 'slip_reach', or a cap's
     message, checked before anything is allocated), with fine and coarse None; or
     'singular', with the :class:`SingularHarmonics` raised for fine.
@@ -315,7 +337,7 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
             if problem is not None:
                 return problem, None, None
             try:
-                state = periodic_state(case, load, unloaded, loaded, resolution, initial=state)
+                state = _continued(case, load, unloaded, loaded, resolution, state)
             except SingularHarmonics as singular:
                 return "singular", singular, None
             if state.status != STATUS_OK:
