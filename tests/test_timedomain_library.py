@@ -80,5 +80,5 @@ def test_the_residual_creep_is_the_slip_averaged_over_one_imperfection_length(
     x = dx * np.arange(400)
     for phase in np.linspace(0, 2 * np.pi, 50):
         slip = 2.0 + np.cos(2 * np.pi * x / length + phase)
-        assert period_mean(slip, dx, length) == pytest.approx(2.0, abs=stated(bound))
+        assert period_mean(slip, dx, length) == pytest.approx(2.0, abs=bound)
     assert period_mean(np.full(5, 3.0), dx, 0.0) == 3.0  # a constant load: the point itself
