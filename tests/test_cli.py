@@ -168,10 +168,16 @@ REAL_STATUSES = [
 
 
 @pytest.mark.parametrize("argv, status", REAL_STATUSES, ids=[s for _, s in REAL_STATUSES])
-def test_each_status_reaches_the_command_line_as_its_status(argv, status, capsys):
+def test_each_status_reaches_the_command_line_as_its_status(argv, status, capsys, monkeypatch):
     """A case without an answer: exit code of its status, one line naming the status and what
-    to change; with --json one strict JSON object with the status and null numbers."""
+    to change; with --json one strict JSON object with the status and null numbers.  (The
+    spectral solver's cap of modes is lowered to 2¹² for tolerance_not_met: the same path,
+    without its 35 s of FFTs at 2¹⁷.)"""
     from longtrack.core.statuses import STATUS_ADVICE, STATUS_EXIT_CODES
+    from longtrack.solvers import series
+
+    if status == "tolerance_not_met":
+        monkeypatch.setattr(series, "MAX_MODES", 2**12)
     assert main(["solve", *argv]) == STATUS_EXIT_CODES[status]
     captured = capsys.readouterr()
     error = captured.err.strip()

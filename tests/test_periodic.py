@@ -338,16 +338,38 @@ def test_a_fixed_point_that_diverges_is_reached_by_continuation_in_the_varying_l
     'no_periodic_state': its fixed point on the slip diverged at the first level.  Stepping
     Δθ through 1/4, 1/2, 3/4 of itself, each from the last, the row is 'ok' and meets the
     tester's independent settled passage (43.04 mm, creep 41.04 mm, its last 1000 m unchanged
-    to 1e-5) within its own estimates, and within 0.5 % (measured −0.24 %, −0.26 %)."""
+    to 1e-5) within its own estimates (8.2 %, 6.5 %), and within 1 % (measured +0.81 %,
+    +0.85 % on the grid reaching 200 m either side; −0.24 %, −0.26 % on the chain's 50 m: the
+    margins' share, 1.1 %, is in the estimate)."""
     case = ballast_case(length=1.08, stiffness=6e6, loaded=6e6, damping=3000.0)
     found = row(case)
     assert found["status"] == "ok"
     for name, estimate, passage in (("u_total_max", "error_estimate", 43.04e-3),
                                     ("residual_creep", "creep_error_estimate", 41.04e-3)):
         assert abs(found[name] / passage - 1) <= found[estimate], name
-        assert found[name] == pytest.approx(passage, rel=stated(5e-3)), name
+        assert found[name] == pytest.approx(passage, rel=stated(1e-2)), name
     solve = periodic.periodic_state
     unloaded, loaded = resistances(case)
     load = LOADS["uniform"].build(185.0, None)
     first = periodic.PeriodicResolution(4, 4, substeps=4)
     assert solve(case, load, unloaded, loaded, first).status == "not_converged"  # without it
+
+
+def test_the_answer_is_within_its_estimate_of_every_margin():
+    """#31: at the Fig. 2 peak the rear margin alone moved max|u| by 0.5 % (50 → 200 m) and no
+    estimate saw it.  The answer is now the finest level on a grid reaching 4 times as far
+    (its change from the chain's grid a column, margin_change, and in the estimates): the
+    first margins 100 and 400 m give answers within the row's own estimates (measured: the
+    spread of 50–400 m is 1.0 %, the estimate 1.8 %)."""
+    case = fig2_peak_case()
+    found = row(case)
+    assert found["status"] == "ok" and found["margin_change"] > 1e-3
+    unloaded, loaded = resistances(case)
+    load = LOADS["uniform"].build(185.0, None)
+    for margin in (100.0, 400.0):
+        _, other, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64, margin=margin)
+        for name, estimate in (("u_total_max", "error_estimate"),
+                               ("N_total_max", "force_error_estimate"),
+                               ("residual_creep", "creep_error_estimate")):
+            reference = getattr(other, name)
+            assert abs(found[name] / reference - 1) <= found[estimate], (margin, name)

@@ -367,6 +367,7 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = {"paper_figure_two": SMALL_STUDIES["fig2"]}
+    config["irregularity"] = SMALL_IRREGULARITY
     config["report"] = {"fig2": "paper_figure_two"}
     config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
     config["mass_variants_kg_m"] = {"rails_and_sleepers": 653.3, "rails_only": 120.0}

@@ -69,7 +69,7 @@ __all__ = ["travel_problem", "reflection_estimate", "NonlinearSolver", "summaris
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
                        "travel_change", "reflection_estimate", "residual_creep",
                        "creep_error_estimate", "fixed_point_residual", "fixed_point_iterations",
-                       "smallest_pivot")
+                       "smallest_pivot", "margin_change")
 _LOG = logging.getLogger(__name__)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
@@ -149,6 +149,14 @@ def _sampling(case: Cases, values: dict, step: float, dx: float) -> float:
                    (dx, values["N_total_max"], values["u_total_max"])))
 
 
+def _margin_change(wide: dict, fine: dict) -> float:
+    """The largest relative change of the periodic state's maxima and creep when its grid
+    reaches twice as far ahead of and behind the train (0 where both are 0)."""
+    return max(abs(wide[name] - fine[name]) / max(abs(wide[name]), abs(fine[name]), 1e-300)
+               for name in ("u_total_max", "u_dyn_amp_max", "N_total_max", "N_tension_max",
+                            "N_compression_max", "residual_creep"))
+
+
 def _change(fine: float, middle: float, coarse: float) -> float:
     """Twice the first-order error of the fine grid's value as two grid pairs tell it,
     dx against 2·dx (|f − c|) and against 1.5·dx (2·|f − m|): a maximum sampled on cells that
@@ -191,7 +199,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
     from longtrack.solvers.bilinear import MAX_POINTS, steady_points
-    from longtrack.solvers.periodic import solve_periodic
+    from longtrack.solvers.periodic import solve_periodic, with_wider_margins
     from longtrack.solvers.timedomain import integrate_passage, passage_problem, time_domain_axles
 
     if steady_points(float(case.half_length[0]), _STEADY_STEP) > MAX_POINTS:
@@ -204,6 +212,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
     residual = max(state.residual for state in states)
     iterations = max(state.iterations for state in states)
     pivot = math.nan  # only the periodic state solves harmonic systems
+    margin = 0.0  # nor has margins of its own
     sampled = None
     varying = bool(varies(case)[0])
     passage = varying and options.nonlinear_method == "time_domain"
@@ -224,16 +233,23 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
             _LOG.info("nonlinear: no periodic state: %s", reason)
             return (STATUS_NO_PERIODIC_STATE if reason in ("not_converged", "slip_reach")
                     else STATUS_UNRESOLVED), {}
-        fine, coarse = (_periodic_summary(state, part) for state, part in
-                        ((periodic, static[0]), (rough, static[1])))
+        wide = with_wider_margins(case, load, unloaded, loaded, periodic, options.phases)
+        if wide is None or wide.status != STATUS_OK:
+            return STATUS_UNRESOLVED if wide is None else STATUS_NO_PERIODIC_STATE, {}
+        narrow, coarse = (_periodic_summary(state, part) for state, part in
+                          ((periodic, static[0]), (rough, static[1])))
+        # The answer is on the widest grid; against the coarse level (half the phases and lines,
+        # the first margins) the grid's and the margins' errors together.
+        fine = _periodic_summary(wide, static[0])
+        margin = _margin_change(fine, narrow)
         middle, period_change, travel_change, reflection = fine, 0.0, 0.0, 0.0
-        residual = max(residual, periodic.residual, rough.residual)
-        iterations = max(iterations, periodic.iterations, rough.iterations)
-        pivot = min(periodic.smallest_pivot, rough.smallest_pivot)
-        creep_error = _change(fine["residual_creep"], fine["residual_creep"],
-                              coarse["residual_creep"])
+        residual = max(residual, periodic.residual, rough.residual, wide.residual)
+        iterations = max(iterations, periodic.iterations, rough.iterations, wide.iterations)
+        pivot = min(periodic.smallest_pivot, rough.smallest_pivot, wide.smallest_pivot)
+        creep_error = max(_change(narrow["residual_creep"], narrow["residual_creep"],
+                                  coarse["residual_creep"]), margin)
         dx = float(periodic.xi[1] - periodic.xi[0])
-        sampled = (periodic.sampling, periodic.force_sampling)
+        sampled = (wide.sampling, wide.force_sampling)
     elif options.nonlinear_method == "time_domain":
         # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
         # the passage's second half, or it cannot show the passage settled.
@@ -265,17 +281,18 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
     if time_domain_axles(load, case)[0].size:
         grid_u = max(grid_u, _sampling(case, fine, step, dx if varying else step))
     if sampled is not None:  # the periodic state's maxima between its nodes and phases
-        grid_u = max(grid_u, sampled[0])
+        grid_u = max(grid_u, sampled[0], margin)
     grid_force = max(_change(fine[name], middle[name], coarse[name])
                      for name in ("N_static_max", "N_total_max", "N_tension_max",
                                   "N_compression_max"))
     if sampled is not None:
-        grid_force = max(grid_force, sampled[1])
+        grid_force = max(grid_force, sampled[1], margin)
     unsettled = max(period_change, travel_change)
     values = {**fine, "grid_change": max(grid_u, grid_force), "period_change": period_change,
               "travel_change": travel_change, "reflection_estimate": reflection,
               "creep_error_estimate": creep_error, "fixed_point_residual": residual,
               "fixed_point_iterations": iterations, "smallest_pivot": pivot,
+              "margin_change": margin,
               "error_estimate": max(grid_u, unsettled, reflection),
               "force_error_estimate": max(grid_force, unsettled, reflection)}
     if not (values["error_estimate"] <= options.error_bound

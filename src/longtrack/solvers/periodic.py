@@ -68,7 +68,7 @@ from longtrack.solvers.periodic_track import (
 from longtrack.solvers.segmented import segmented_evaluator
 
 __all__ = ["PeriodicResolution", "PeriodicState", "periodic_state", "periodic_problem",
-           "MAX_PERIODIC_BYTES", "FIXED_POINT_TOLERANCE"]
+           "MAX_PERIODIC_BYTES", "FIXED_POINT_TOLERANCE", "solve_periodic", "with_wider_margins"]
 
 #: Growth of the fixed point's residual over its best at which the mixing starts again.
 _RESTART = 100.0
@@ -287,6 +287,8 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
 
 
+#: How many times further the answer's grid reaches than the chain's (:func:`with_wider_margins`).
+WIDER = 4
 #: The varying load's fractions a level steps through where its fixed point fails from the
 #: level below: each solved from the one before (continuation in Δθ).
 CONTINUATION = (0.25, 0.5, 0.75, 1.0)
@@ -353,3 +355,22 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
                              2 * ahead if grow_ahead else ahead)
         levels.append(state)
     return None, levels[-1], levels[-2]
+
+
+def with_wider_margins(case: Cases, load: LoadDistribution, unloaded: Bilinear,
+                       loaded: Bilinear, fine: PeriodicState, phases: int
+                       ) -> PeriodicState | None:
+    """*fine* (the finest level of :func:`solve_periodic` at *phases*) solved again on a grid
+    reaching :data:`WIDER` times as far ahead of and behind the train, from *fine*: the
+    answer, and against *fine* the margins' share of its error (with the grid's alignment to
+    the train's ends, which moves with the span).  They converge unevenly: at the Fig. 2 peak
+    first margins of 50, 100, 200, 400 m give max|u| = 36.44, 36.54, 36.19, 36.20 mm, the slip
+    far inside every one (the slowly decaying harmonics reach them), so one doubling could not
+    tell.  None where that grid is beyond :data:`MAX_PERIODIC_BYTES`."""
+    half = float(case.half_length[0])
+    resolution = PeriodicResolution(phases // SUBSTEPS, LINES,
+                                    ahead=WIDER * (fine.xi[-1] - half),
+                                    behind=WIDER * (-half - fine.xi[0]), substeps=SUBSTEPS)
+    if periodic_problem(case, resolution) is not None:
+        return None  # beyond the memory cap: no estimate, so no answer
+    return _continued(case, load, unloaded, loaded, resolution, fine)
