@@ -124,3 +124,30 @@ def test_the_report_only_reads():
              if _part(module) == "report" for target in targets
              if target.startswith(solving)]
     assert found == []
+
+
+def test_no_status_name_is_written_outside_its_registry():
+    """#32: statuses lived in four parallel structures and 'ok' was a literal 12 times.  Each
+    status is now one row of core.statuses.STATUS_TABLE (meaning, advice, exit code), and no
+    module of the library or script writes a status's name as a string of its own: they take
+    the STATUS_* names (docstrings and comments may name them in prose; a parameter column of
+    the same name, ``contact_loss``, is a column, not the status)."""
+    import io
+    import tokenize
+
+    from longtrack.core.parameters import PARAMETERS
+    from longtrack.core.statuses import STATUS_TABLE
+
+    statuses = set(STATUS_TABLE) - {parameter.column for parameter in PARAMETERS.values()}
+    names = {repr(name) for name in statuses} | {f'"{name}"' for name in statuses}
+    found = []
+    root = PACKAGE.parents[1]
+    for path in [*sorted(PACKAGE.rglob("*.py")), *sorted((root / "scripts").glob("*.py"))]:
+        if path.name == "statuses.py":
+            continue
+        tokens = tokenize.generate_tokens(io.StringIO(path.read_text()).readline)
+        found += [f"{path.relative_to(root)}:{token.start[0]} {token.string}"
+                  for token in tokens if token.type == tokenize.STRING and token.string in names]
+    assert not found, found
+    assert len(STATUS_TABLE) == 14
+    assert len({status.exit_code for status in STATUS_TABLE.values()}) == 14

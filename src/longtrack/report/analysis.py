@@ -13,6 +13,7 @@ from longtrack.core.paper_statements import (
     PAPER_PEAK_LS,
 )
 from longtrack.core.parameters import PARAMETERS
+from longtrack.core.statuses import STATUS_OK
 from longtrack.core.units import KMH_PER_M_S
 
 __all__ = ["peak_locations", "dynamic_factors", "paper_method_deviation", "critical_speed_table",
@@ -124,7 +125,7 @@ def study_table(summaries: dict[str, pd.DataFrame], seconds: dict[str, float]) -
     """One row per study: cases, solver, a count per status, the rows beyond the elastic limit
     u₀ of the track's resistance, solve time."""
     statuses = sorted({status for frame in summaries.values() for status in frame["status"]},
-                      key=lambda status: (status != "ok", status))
+                      key=lambda status: (status != STATUS_OK, status))
     rows = []
     for name, frame in summaries.items():
         counts = frame["status"].value_counts()
@@ -146,7 +147,7 @@ def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20,
     columns = ["study", "status", *(f"{p.label} [{p.display_unit}]" for p in shown)]
     parts = []
     for name, frame in summaries.items():
-        bad = frame[frame["status"] != "ok"].head(limit)
+        bad = frame[frame["status"] != STATUS_OK].head(limit)
         if len(bad):
             parts.append(pd.DataFrame({
                 "study": name, "status": bad["status"],

@@ -19,6 +19,7 @@ from longtrack.core.paper_statements import (
     PAPER_PEAK_LS,
     PAPER_RESPONSE_EXTENT_M,
 )
+from longtrack.core.statuses import STATUS_OK
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.report.analysis import (
     critical_speed_records,
@@ -253,7 +254,7 @@ def elastic_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """Where the paper's conclusions depend on staying elastic: its Fig. 2 rows against the
     elastic limit u₀ of the code's resistance (UIC 774-3)."""
     fig2 = roles["fig2"]
-    ok = fig2[fig2["status"] == "ok"]
+    ok = fig2[fig2["status"] == STATUS_OK]
     limit = float(ok["elastic_limit"].iloc[0])
     beyond = ok[ok["beyond_elastic_limit"]]
     largest = float(ok["u_total_max"].max())
@@ -290,7 +291,7 @@ def bilinear_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     departure = table["ratio"].sub(1).abs()
     worst = table.loc[departure.idxmax()]
     bilinear = roles["bilinear"]
-    ok_rows = int(bilinear["status"].eq("ok").sum())
+    ok_rows = int(bilinear["status"].eq(STATUS_OK).sum())
     changed = abs(float(worst["ratio"]) - 1) > UNCHANGED
     kept = [str(load) for load, group in table.groupby("load", sort=False)
             if departure[group.index].max() <= UNCHANGED]

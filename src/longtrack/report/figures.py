@@ -18,6 +18,7 @@ import pandas as pd
 from longtrack.core.load_laws import static_axle_load
 from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.core.registry import Registry
+from longtrack.core.statuses import STATUS_CONTACT_LOSS
 from longtrack.loads.axles import EMU250_LAYOUT
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 from longtrack.report.bilinear_plots import figure_passage_approach
@@ -198,7 +199,7 @@ def _draw_significance_map(tables, params):
 def _draw_rms(tables, params, law):
     table = tables["rms"]
     rows = table[table["load_law"] == law] if "load_law" in table else table
-    lost = int((rows["status"] == "contact_loss").sum())
+    lost = int((rows["status"] == STATUS_CONTACT_LOSS).sum())
     name = ("the paper's load law (eq. 3)" if law == "contact_spring"
             else "the wheel–track law")
     caption = (f"RMS response to random vertical profiles under {name}: the largest RMS "

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import pandas as pd
 
+from longtrack.core.statuses import STATUS_OK
 from longtrack.report.plots import KN, MM, _pyplot
 from longtrack.report.random_profiles import RMS_BAND_LABELS
 
@@ -27,7 +28,7 @@ def figure_rms(table: pd.DataFrame, law: str):
         in_band = rows[rows["band"] == band]
         for index, (spectrum, group) in enumerate(in_band.groupby("spectrum", sort=False)):
             group = group.sort_values("speed_kmh")
-            ok = group["status"] == "ok"
+            ok = group["status"] == STATUS_OK
             style = {"color": f"C{index}", "marker": "o", "ms": 2.5, "lw": 1.0}
             panels[0][column].plot(group["speed_kmh"], (group["u_rms_max"] * MM).where(ok),
                                    label=spectrum.replace("_", " "), **style)

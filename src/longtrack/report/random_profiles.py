@@ -6,6 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from longtrack.core.statuses import STATUS_OK
+
 __all__ = ["RMS_BAND_LABELS", "rms_summary", "by_load_law"]
 
 
@@ -15,9 +17,9 @@ RMS_BAND_LABELS = {"D1": "D1 (3–25 m)", "D2": "D2 (25–70 m)", "short": "shor
 
 def rms_summary(table: pd.DataFrame) -> dict:
     """Numbers the report's prose and the claim quote from an RMS table (its ok rows)."""
-    ok = table[table["status"] == "ok"]
+    ok = table[table["status"] == STATUS_OK]
     return {
-        "rows": len(table), "ok": len(ok),
+        "rows": len(table), STATUS_OK: len(ok),
         "speeds_kmh": (float(table["speed_kmh"].min()), float(table["speed_kmh"].max())),
         "load_per_profile": float(table["load_per_profile"].iloc[0]),
         "peak_factor": float(table["peak_factor"].iloc[0]),

@@ -19,7 +19,7 @@ from pathlib import Path
 import pandas as pd
 
 from longtrack.core.machine import machine_facts
-from longtrack.core.statuses import STATUSES
+from longtrack.core.statuses import STATUS_CONTACT_LOSS, STATUSES
 from longtrack.report.analysis import (
     critical_speed_table,
     dynamic_factor_table,
@@ -221,7 +221,8 @@ def _numbered(template, context: dict) -> str:
 
 def _rms_wheel_track(table: pd.DataFrame) -> dict:
     """The wheel–track law's RMS rows for the report's prose: their summary and contact loss."""
-    return {**rms_summary(table), "contact_loss": int((table["status"] == "contact_loss").sum()),
+    return {**rms_summary(table),
+            "contact_loss": int((table["status"] == STATUS_CONTACT_LOSS).sum()),
             "load_per_profile": float(table["load_per_profile"].max()),
             "axle_force_rms": (float(table["axle_force_rms"].min()),
                                float(table["axle_force_rms"].max()))}

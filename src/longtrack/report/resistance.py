@@ -7,6 +7,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from longtrack.core.statuses import STATUS_OK
+
 __all__ = ["elastic_range", "loaded_unloaded_peaks", "bilinear_peaks", "bilinear_peak_records",
            "code_load_cases", "code_load_cases_bilinear", "fig2_bilinear_table",
            "bilinear_passages_table"]
@@ -17,7 +19,7 @@ def elastic_range(summaries: dict[str, pd.DataFrame]) -> pd.DataFrame:
     linear model stops being true), the largest max|u| [mm] and stress utilisation."""
     rows = []
     for name, frame in summaries.items():
-        ok = frame[frame["status"] == "ok"]
+        ok = frame[frame["status"] == STATUS_OK]
         if not len(ok) or "beyond_elastic_limit" not in ok:
             continue
         rows.append({"study": name, "ok rows": len(ok),
@@ -64,8 +66,8 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     for (model, variant, damping), group in roles["bilinear"].groupby(["load", "mass_variant",
                                                                        "c"], sort=False):
         linear = twin.loc[group["case_id"]]
-        ok = group["status"].to_numpy() == "ok"
-        if not ok.any() or not (linear["status"] == "ok").all():
+        ok = group["status"].to_numpy() == STATUS_OK
+        if not ok.any() or not (linear["status"] == STATUS_OK).all():
             continue
         limit = group["elastic_limit"].to_numpy()
         bilinear = group[ok]

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from longtrack.core.load_laws import static_axle_load
+from longtrack.core.statuses import STATUS_CONTACT_LOSS
 from longtrack.report.analysis import (
     contact_loss_amplitude,
     fig2_peak_records,
@@ -81,7 +82,7 @@ def wheel_track_random_profile_claim(config: dict, roles: dict[str, pd.DataFrame
     table = roles["rms_wheel_track"]
     summary = rms_summary(table)
     constant = float(roles["fig2"]["u_static_max"].max())
-    lost = int((table["status"] == "contact_loss").sum())
+    lost = int((table["status"] == STATUS_CONTACT_LOSS).sum())
     above = int((table["u_peak"] > SIGNIFICANT * constant).sum())
     peaks = [values["u_peak"] for values in summary["by_band"].values()]
     by_band = "; ".join(f"{band} {values['u_peak'][0] * 1e3:.2g}–{values['u_peak'][1] * 1e3:.2g}"

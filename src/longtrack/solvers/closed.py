@@ -16,7 +16,12 @@ import numpy as np
 from longtrack.core.cases import Cases, Roots, characteristic_roots, prepare
 from longtrack.core.maxima import search_grid
 from longtrack.core.solution import SUMMARY_FIELDS, summarise
-from longtrack.core.statuses import STATUS_RESONANT, STATUS_UNRESOLVED
+from longtrack.core.statuses import (
+    STATUS_OK,
+    STATUS_RESONANT,
+    STATUS_SUPERCRITICAL,
+    STATUS_UNRESOLVED,
+)
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.base import SingleCase, Solver, SolverOptions, evaluate_profiles
 from longtrack.solvers.segmented import loaded_cases, matching_terms, segmented_evaluator
@@ -204,7 +209,7 @@ class ClosedSolver(Solver):
 
     name = "closed"
     description = "exact Green's function of eq. (12); vectorised over cases"
-    statuses = ("supercritical", "resonant", STATUS_UNRESOLVED)
+    statuses = (STATUS_SUPERCRITICAL, STATUS_RESONANT, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     foundations = ("uniform", "loaded_unloaded")
 
@@ -215,7 +220,7 @@ class ClosedSolver(Solver):
     def single(self, cases: Cases, load: LoadDistribution, xi, options: SolverOptions
                ) -> SingleCase:
         summary = summarise_closed(cases, load)
-        if summary["status"][0] != "ok":
+        if summary["status"][0] != STATUS_OK:
             return SingleCase(summary)
         static = characteristic_roots(cases, np.zeros(1))
         dynamic = characteristic_roots(cases, cases.omega)

@@ -48,6 +48,7 @@ from longtrack.core.statuses import (
     STATUS_NOT_PERIODIC,
     STATUS_OK,
     STATUS_RESONANT,
+    STATUS_SUPERCRITICAL,
     STATUS_UNRESOLVED,
 )
 from longtrack.loads.shapes import LoadDistribution
@@ -231,7 +232,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
             return STATUS_RESONANT, {"smallest_pivot": periodic.smallest_pivot}
         if reason is not None:
             _LOG.info("nonlinear: no periodic state: %s", reason)
-            return (STATUS_NO_PERIODIC_STATE if reason in ("not_converged", "slip_reach")
+            return (STATUS_NO_PERIODIC_STATE if reason in (STATUS_NOT_CONVERGED, "slip_reach")
                     else STATUS_UNRESOLVED), {}
         wide = with_wider_margins(case, load, unloaded, loaded, periodic, options.phases)
         if wide is None or wide.status != STATUS_OK:
@@ -341,7 +342,7 @@ class NonlinearSolver(Solver):
                    "periodic state in the moving frame or a passage in the time domain "
                    "(varying load)")
     Options = NonlinearOptions
-    statuses = ("supercritical", STATUS_RESONANT, STATUS_AT_REST, STATUS_UNRESOLVED,
+    statuses = (STATUS_SUPERCRITICAL, STATUS_RESONANT, STATUS_AT_REST, STATUS_UNRESOLVED,
                 STATUS_NOT_CONVERGED, STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_PERIODIC,
                 STATUS_NO_PERIODIC_STATE, STATUS_NO_DECAY)
     foundations = ("bilinear",)

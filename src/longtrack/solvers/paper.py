@@ -27,6 +27,8 @@ from longtrack.core.statuses import (
     STATUS_NO_DECAY,
     STATUS_OK,
     STATUS_PERIOD_TOO_SHORT,
+    STATUS_RESONANT,
+    STATUS_SUPERCRITICAL,
     STATUS_UNRESOLVED,
 )
 from longtrack.loads.shapes import LoadDistribution
@@ -163,7 +165,7 @@ class PaperSolver(Solver):
     description = "eqs. (17)-(19) literally, one 4x4 system per mode (the reference; slow)"
     Options = PaperOptions
     in_phase_only = True
-    statuses = ("supercritical", "resonant", STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
+    statuses = (STATUS_SUPERCRITICAL, STATUS_RESONANT, STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
                 STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     units = DISCRETISATION_UNITS

@@ -343,7 +343,7 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
             except SingularHarmonics as singular:
                 return "singular", singular, None
             if state.status != STATUS_OK:
-                return "not_converged", None, None
+                return STATUS_NOT_CONVERGED, None, None
             rear, front = state.slip_reach
             grow_behind = rear < -half - behind / 2
             grow_ahead = front > half + ahead / 2

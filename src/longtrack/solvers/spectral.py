@@ -26,7 +26,10 @@ from longtrack.core.solution import SUMMARY_FIELDS, summarise
 from longtrack.core.statuses import (
     STATUS_ERROR_ABOVE_BOUND,
     STATUS_NO_DECAY,
+    STATUS_OK,
     STATUS_PERIOD_TOO_SHORT,
+    STATUS_RESONANT,
+    STATUS_SUPERCRITICAL,
     STATUS_TOLERANCE_NOT_MET,
     STATUS_UNRESOLVED,
 )
@@ -130,7 +133,7 @@ def summarise_spectral(cases: Cases, load: LoadDistribution | None = None, *,
                 chosen[i] = (Discretisation(chosen[i].period, 2 * chosen[i].modes)
                              if more_modes else chosen[i].doubled())
             pending = pending[refine]
-        bad = ok[status[ok] != "ok"]
+        bad = ok[status[ok] != STATUS_OK]
         for name in SUMMARY_FIELDS:
             out[name][bad] = np.nan
     out["status"] = status
@@ -213,7 +216,7 @@ class SpectralSolver(Solver):
     description = ("Fourier series of eqs. (16)-(18) by FFT; automatic period and modes, "
                    "or fixed ones")
     Options = SpectralOptions
-    statuses = ("supercritical", "resonant", STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
+    statuses = (STATUS_SUPERCRITICAL, STATUS_RESONANT, STATUS_NO_DECAY, STATUS_PERIOD_TOO_SHORT,
                 STATUS_TOLERANCE_NOT_MET, STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     units = DISCRETISATION_UNITS
@@ -227,7 +230,7 @@ class SpectralSolver(Solver):
     def single(self, cases: Cases, load: LoadDistribution, xi, options: SpectralOptions
                ) -> SingleCase:
         summary = self.summarise(cases, load, options)
-        if summary["status"][0] != "ok":
+        if summary["status"][0] != STATUS_OK:
             return SingleCase(summary)
         disc = Discretisation(float(summary["period"][0]), int(summary["modes"][0]))
         series = SpectralSeries.build(cases, load, disc, exact=options.discretisation is None)

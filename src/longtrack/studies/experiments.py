@@ -26,6 +26,7 @@ from longtrack.core.paper_statements import (
 )
 from longtrack.core.registry import Registry
 from longtrack.core.resistance import CODE_LOAD_CASES, CODE_RESISTANCE, stress_utilisation
+from longtrack.core.statuses import STATUS_OK
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.core.wheel_track import (
     contact_receptance,
@@ -212,7 +213,7 @@ def bilinear_passages(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd
     each, ``_periodic`` and ``_passage``, the passage's status, travel [m] and dx [m]."""
     settings = study_settings(config, config["roles"]["bilinear"])
     frame = tables["bilinear"]
-    ok = frame[(frame["status"] == "ok") & (frame["residual_creep"] > 0)]
+    ok = frame[(frame["status"] == STATUS_OK) & (frame["residual_creep"] > 0)]
     options = NonlinearOptions(nonlinear_method="time_domain", travel=PASSAGE_TRAVEL_M,
                                grid_spacing=PASSAGE_DX_M, error_bound=settings["error_bound"])
     rows = []

@@ -10,6 +10,7 @@ import pandas as pd
 
 from longtrack.api import summarise_cases
 from longtrack.core.resistance import Bilinear
+from longtrack.core.statuses import STATUS_OK
 from longtrack.solvers.options import NonlinearOptions
 from longtrack.solvers.timedomain import integrate_passage
 from longtrack.studies.grid import cases_from_frame
@@ -31,7 +32,7 @@ def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
     N_total_max_periodic [N], residual_creep_periodic [m], periodic_error_estimate (the
     largest of its estimates) and periodic_status."""
 
-    ok = summary[summary["status"] == "ok"]
+    ok = summary[summary["status"] == STATUS_OK]
     light = ok[ok["c"] == ok["c"].min()]
     rows = []
     for variant, group in light.groupby("mass_variant", sort=False):

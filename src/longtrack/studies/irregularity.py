@@ -11,6 +11,7 @@ import pandas as pd
 
 from longtrack.core.load_laws import DEFAULT_LOAD_LAW, LOAD_LAWS, static_axle_load
 from longtrack.core.parameters import cases_from_columns, complete_columns, parameter_units
+from longtrack.core.statuses import STATUS_CONTACT_LOSS
 from longtrack.irregularity.rms import band_rms, rms_response
 from longtrack.irregularity.spectra import SPECTRA, band
 from longtrack.loads.models import LOADS
@@ -111,7 +112,7 @@ def rms_table(settings: dict) -> pd.DataFrame:
                 law, settings, spectra, wavelengths, speed, tolerance=settings["tolerance"],
                 peak_factor=settings["peak_factor"])
             for index, name in enumerate(settings["spectra"]):
-                status = "contact_loss" if lost[index] else result.status
+                status = STATUS_CONTACT_LOSS if lost[index] else result.status
                 known = 1.0 if status == result.status else np.nan
                 rows.append({
                     **common, "band": band_name,
