@@ -5,14 +5,14 @@ from pathlib import Path
 
 import pandas as pd
 
-from longtrack.report.figures import draw, figure_data
+from longtrack.report.figures import draw, figure_data, figure_tables
 from longtrack.studies.tables import table_units
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")
 name = snakemake.wildcards.figure  # noqa: F821
 paths = {key: path for key, path in snakemake.input.items() if key != "library"}  # noqa: F821
-tables = {key: pd.read_parquet(path) for key, path in paths.items()}
+tables = figure_tables(name, {key: pd.read_parquet(path) for key, path in paths.items()})
 output = snakemake.output  # noqa: F821
 caption = draw(name, tables, snakemake.params.figure, output.svg, output.png)  # noqa: F821
 temporary = Path(output.caption).with_name(f".{Path(output.caption).name}.tmp")

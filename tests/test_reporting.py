@@ -193,3 +193,19 @@ def test_a_figure_s_data_keeps_its_case_ids_exact_where_another_input_has_none(t
     read = pd.read_csv(path, dtype={"case_id": "UInt64", "steps": "Int64"})
     assert read["case_id"].iloc[:2].tolist() == ids.tolist()
     assert read["steps"].iloc[2:].tolist() == [3, 4]
+
+
+def test_a_figure_s_data_holds_only_the_rows_it_draws():
+    """#31: figure-rms_wheel_track.csv held both laws' rows while its caption names one: the
+    RMS figures read the irregularity table's rows of their own law (FigureInput.rows), for
+    the drawing and the CSV alike; a figure without a row filter takes its tables whole."""
+    from longtrack.report.figures import figure_data, figure_tables
+
+    table = pd.DataFrame({"load_law": ["contact_spring", "wheel_track", "wheel_track"],
+                          "u_rms_max": [1.0, 2.0, 3.0]})
+    for name, law, count in (("rms", "contact_spring", 1), ("rms_wheel_track", "wheel_track", 2)):
+        selected = figure_tables(name, {"rms": table})["rms"]
+        assert list(selected["load_law"]) == [law] * count
+        assert len(figure_data({"rms": selected})) == count
+    summary = pd.DataFrame({"u_total_max": [1.0, 2.0]})
+    assert figure_tables("fig2", {"summary": summary})["summary"].equals(summary)

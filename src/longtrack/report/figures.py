@@ -235,11 +235,14 @@ class FigureInput:
     """A table a figure reads: the study bound to *role* (:mod:`longtrack.studies.roles`), its
     ``summary`` or ``profiles``, the ``convergence`` errors computed for that study, an
     experiment's table (``experiment:<name>``, made once *role* is bound), or the table of a
-    study of another kind bound to *role* (``kind``: the irregularity study's RMS table)."""
+    study of another kind bound to *role* (``kind``: the irregularity study's RMS table);
+    *rows*, if given, the (column, value) pairs of the rows it draws (the rest are not its
+    data: :func:`figure_tables`)."""
 
     role: str
     table: str = "summary"
     optional: bool = False
+    rows: tuple[tuple[str, str], ...] = ()
 
 
 def _paper_mode(config: Mapping) -> dict:
@@ -302,10 +305,25 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
         _draw_passage_approach, {"passages": FigureInput("fig2", "fig2_bilinear")},
         lambda config: dict(config["fig2_bilinear"])),
     "rms": FigureSpec(partial(_draw_rms, law="contact_spring"),
-                      {"rms": FigureInput("rms", "kind")}),
+                      {"rms": FigureInput("rms", "kind",
+                                          rows=(("load_law", "contact_spring"),))}),
     "rms_wheel_track": FigureSpec(partial(_draw_rms, law="wheel_track"),
-                                  {"rms": FigureInput("rms", "kind")}),
+                                  {"rms": FigureInput("rms", "kind",
+                                                      rows=(("load_law", "wheel_track"),))}),
 })
+
+
+def figure_tables(name: str, tables: Mapping[str, pd.DataFrame]) -> dict[str, pd.DataFrame]:
+    """The tables figure *name* draws from, read by input key: each input's rows only
+    (:attr:`FigureInput.rows`; a table without the column is taken whole)."""
+    inputs = FIGURES[name].inputs
+    selected = {}
+    for key, table in tables.items():
+        for column, value in inputs[key].rows if key in inputs else ():
+            if column in table:
+                table = table[table[column] == value].reset_index(drop=True)
+        selected[key] = table
+    return selected
 
 
 def figure_data(tables: Mapping[str, pd.DataFrame],
