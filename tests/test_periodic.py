@@ -231,9 +231,11 @@ def test_the_grid_grows_where_the_slip_reaches_and_the_answer_does_not_depend_on
         assert getattr(grown, name) == pytest.approx(getattr(wide, name), rel=1e-2), name
 
 
-def test_statuses_where_no_periodic_state_is_found(monkeypatch):
+def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     """The caps are checked before anything is allocated ('unresolved'); a fixed point that
-    does not settle, or slip that reaches beyond the largest margin, is 'no_periodic_state'."""
+    does not settle, or slip that reaches beyond the largest margin, is 'no_periodic_state',
+    and the job's log says at which resolution and with what residual (#31: it said only
+    'not_converged')."""
     case = fig2_peak_case()
     monkeypatch.setattr(periodic_grid, "MAX_PERIODIC_BYTES", 10**6)
     assert row(case)["status"] == "unresolved"
@@ -244,8 +246,12 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch):
     solve = periodic.periodic_state
     monkeypatch.setattr(periodic, "periodic_state",
                         lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
-    out = row(case)
+    with caplog.at_level("INFO", logger="longtrack.solvers.periodic"):
+        out = row(case)
     assert out["status"] == "no_periodic_state" and np.isnan(out["u_total_max"])
+    assert ("did not settle at 16 phases, 4 lines, margins 50 m behind and 50 m ahead, even "
+            "by continuation in the varying load: residual") in caplog.text
+    assert "after 3 iterations" in caplog.text
 
 
 def test_anderson_mixing_solves_a_slow_linear_fixed_point():

@@ -35,6 +35,7 @@ chain of resolutions and grows the grid's reach where the slip needs it.
 from __future__ import annotations
 
 import dataclasses
+import logging
 import math
 from dataclasses import dataclass
 
@@ -287,6 +288,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
 
 
+_LOG = logging.getLogger(__name__)
 #: How many times further the answer's grid reaches than the chain's (:func:`with_wider_margins`).
 WIDER = 4
 #: The varying load's fractions a level steps through where its fixed point fails from the
@@ -343,6 +345,11 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
             except SingularHarmonics as singular:
                 return "singular", singular, None
             if state.status != STATUS_OK:
+                _LOG.info("periodic state: the fixed point on the slip did not settle at %d "
+                          "phases, %d lines, margins %g m behind and %g m ahead, even by "
+                          "continuation in the varying load: residual %.1e after %d "
+                          "iterations", count, lines, behind, ahead, state.residual,
+                          state.iterations)
                 return STATUS_NOT_CONVERGED, None, None
             rear, front = state.slip_reach
             grow_behind = rear < -half - behind / 2
