@@ -289,3 +289,25 @@ def test_a_peak_just_behind_an_axle_is_found(wheelbase_over_Ls, pivots_over_Ls):
                                 characteristic_roots(cases, cases.omega), load)
     reference = _dense_maximum(evaluate, 0, lambda a, b: np.abs(b), 92.5, positions)
     assert found >= reference * (1 - 1e-12)
+
+
+@pytest.mark.parametrize("phased", [False, True])
+def test_the_varying_amplitude_alone_is_the_full_summary_s_to_the_bit(phased):
+    """summarise_closed(..., dynamic_only=True), the cancellation map's one search of six
+    (3.7× faster), gives the full summary's u_dyn_amp_max bit for bit, an estimate no larger
+    (that search's alone), and no other number (NaN)."""
+    from longtrack.loads.axles import AxleLoads, axle_layout
+    from longtrack.loads.phased import PhasedLoad
+    from longtrack.solvers.closed import summarise_closed
+
+    cases = lt.Cases.from_model(lt.Track(2.1e11, 0.015374, 653.3, 6e6, 9033.0), lt.PAPER_TRAIN,
+                                np.array([60 / 3.6, 160 / 3.6]),
+                                lt.Imperfection(0.75, 10e-6, 1.2e9, 0.2))
+    load = AxleLoads(tuple(axle_layout(185.0, 7, 16.5, 2.5)))
+    load = PhasedLoad(load) if phased else load
+    full = summarise_closed(cases, load)
+    alone = summarise_closed(cases, load, dynamic_only=True)
+    assert np.array_equal(alone["u_dyn_amp_max"], full["u_dyn_amp_max"])
+    assert (alone["error_estimate"] <= full["error_estimate"]).all()  # one search of its six
+    assert np.isnan(alone["u_total_max"]).all() and np.isnan(alone["N_total_max"]).all()
+    assert list(alone["status"]) == list(full["status"]) == ["ok", "ok"]

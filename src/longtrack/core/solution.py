@@ -30,7 +30,7 @@ SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
 
 
 def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray,
-              grid_values=None) -> dict:
+              grid_values=None, *, dynamic_only: bool = False) -> dict:
     """Summary scalars (:data:`SUMMARY_FIELDS`) of *n* cases from their profile evaluator.
 
     Parameters
@@ -43,6 +43,9 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
         EA [N], turning du/dξ into the rail force N.
     grid_values : list, optional
         [(u₀, U), (u₀', U')] on the grid if already known (spectral: from the FFT).
+    dynamic_only : bool
+        Only ``u_dyn_amp_max`` (and ``max_search_change``), by the same search: for a caller
+        that needs max|U| alone (the cancellation map: one of six searches).
 
     Returns
     -------
@@ -51,6 +54,12 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
         relative change of a displacement (rail-force) maximum in the last Newton step: an
         estimate of the maximisation error.
     """
+    if dynamic_only:
+        (values,) = evaluate(grid, (0,)) if grid_values is None else grid_values[:1]
+        dynamic = maximise(evaluate, grid, static=False, dynamic=True, grid_values=values)
+        return {"u_dyn_amp_max": dynamic.value,
+                "max_search_change": dynamic.change / np.where(dynamic.value > 0,
+                                                               dynamic.value, 1.0)}
     values, slopes = evaluate(grid, (0, 1)) if grid_values is None else grid_values
     static = maximise(evaluate, grid, static=True, dynamic=False, grid_values=values)
     dynamic = maximise(evaluate, grid, static=False, dynamic=True, grid_values=values)

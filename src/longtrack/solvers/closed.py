@@ -110,7 +110,8 @@ def _search_points(cases: Cases, static: Roots, dynamic: Roots, load: LoadDistri
                     0).astype(np.int64)
 
 
-def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict:
+def summarise_closed(cases: Cases, load: LoadDistribution | None = None, *,
+                     dynamic_only: bool = False) -> dict:
     """Summary scalars of every case, closed form, vectorised (one row per case).
 
     Returns the :data:`~longtrack.core.solution.SUMMARY_FIELDS` as float arrays (NaN where the
@@ -119,6 +120,8 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
     (relative change of the displacement and the rail-force maxima in the last refinement step:
     the closed form itself is exact).
     Each case's numbers depend on that case alone, never on the others in the batch.
+    With *dynamic_only* only ``u_dyn_amp_max`` and ``error_estimate`` are computed (the rest
+    NaN), by the same search.
     """
     load = UniformLoad() if load is None else load
     if not load.closed_form:
@@ -143,7 +146,7 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None) -> dict
             for group in _blocks(np.flatnonzero((points == size) & (segmented == flag)),
                                  int(size)):
                 _summarise_block(out, ok[group], sub.subset(group), static.subset(group),
-                                 dynamic.subset(group), load, int(size))
+                                 dynamic.subset(group), load, int(size), dynamic_only)
     solved = ok[points > 0]
     out["cancellation_estimate"][solved] = 0.0  # one medium: nothing to match, nothing cancels
     matched = np.flatnonzero((points > 0) & segmented)
@@ -179,17 +182,19 @@ def _blocks(index: np.ndarray, points: int):
         yield index[start:start + per_block]
 
 
-def _summarise_block(out, rows, cases_g, static_g, dynamic_g, load, size):
+def _summarise_block(out, rows, cases_g, static_g, dynamic_g, load, size, dynamic_only):
     """Fill *out* at *rows* with the summary of one block of cases sharing a grid size."""
     half = cases_g.half_length
     breakpoints = np.stack([load.search_points(h) for h in half])
     grid = search_grid(-half, half, size, breakpoints)
     result = summarise(_evaluator(cases_g, static_g, dynamic_g, load), grid,
-                       cases_g.axial_stiffness)
+                       cases_g.axial_stiffness, dynamic_only=dynamic_only)
     for name in SUMMARY_FIELDS:
-        out[name][rows] = result[name]
+        if name in result:  # all of them unless dynamic_only
+            out[name][rows] = result[name]
     out["error_estimate"][rows] = result["max_search_change"]
-    out["force_error_estimate"][rows] = result["force_search_change"]
+    if "force_search_change" in result:
+        out["force_error_estimate"][rows] = result["force_search_change"]
 
 
 def profile_grid(cases: Cases, static: Roots, dynamic: Roots, load: LoadDistribution, *,

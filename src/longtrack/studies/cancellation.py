@@ -51,9 +51,10 @@ def cancellation_map(case, train_length: float, cars: int, wheelbase_ratios,
             except ValueError:
                 ratio = np.nan
             else:
-                in_phase = summarise_closed(case, AxleLoads(positions))["u_dyn_amp_max"][0]
-                phased = summarise_closed(case, PhasedLoad(AxleLoads(positions)))
-                ratio = phased["u_dyn_amp_max"][0] / in_phase
+                in_phase, phased = (
+                    summarise_closed(case, load, dynamic_only=True)["u_dyn_amp_max"][0]
+                    for load in (AxleLoads(positions), PhasedLoad(AxleLoads(positions))))
+                ratio = phased / in_phase
             rows.append({"wheelbase_over_Ls": a, "pivot_over_Ls": b,
                          "wheelbase": a * length, "pivot_spacing": b * length, "ratio": ratio})
     return pd.DataFrame(rows)
