@@ -209,8 +209,9 @@ def _dense_maximum(evaluate, order, value, half_length, axles):
 def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
     """8 to 40 axles at their own phases, irregularly spaced over a random part of the train,
     30–350 km/h, L_s 0.1–5 m (log-uniform), k 1–100 MN/m², c 0–30 kN·s/m², m 120–700 kg/m:
-    u_total_max, u_dyn_amp_max and N_total_max within 1e-7 of an independent dense search
-    (:func:`_dense_maximum`), and never below it by more than rounding."""
+    u_total_max, u_dyn_amp_max and N_total_max within 1e-15 of an independent dense search
+    (:func:`_dense_maximum`: both evaluate the same closed form, so they agree to its rounding;
+    measured ≤ 2.2e-16), and never below it by more than rounding."""
     from longtrack.core.cases import prepare
     from longtrack.loads.models import LOADS
     from longtrack.solvers.closed import _evaluator
@@ -236,7 +237,7 @@ def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
     for name, (order, value) in parts.items():
         reference = _dense_maximum(evaluate, order, value, float(cases.half_length[0]),
                                    positions)
-        assert summary[name][0] == pytest.approx(reference, rel=stated(1e-7), abs=0), name
+        assert summary[name][0] == pytest.approx(reference, rel=stated(1e-15), abs=0), name
         assert summary[name][0] >= reference * (1 - 1e-12), name
 
 
@@ -244,8 +245,8 @@ def test_the_crest_a_tester_found_missed_under_eight_phased_axles_is_found():
     """The layout of issue #31 (8 axles at −80, −77.3, −60.1, −57.4, 10, 12.7, 70.2, 72.9 m;
     143 km/h, k = 4.5 MN/m², c = 21 kN·s/m², m = 653.33 kg/m, L_s = 0.52 m, θ₀ = 4840 N/m,
     Δθ = 4800 N/m): max|U| was 3.003276e-4 m at ξ = −60.1 m, 2.8e-4 below a dense search's
-    crest, with an estimate of 0.035 and status ok.  Now within 1e-7 of :func:`_dense_maximum`
-    and never below it."""
+    crest, with an estimate of 0.035 and status ok.  Now :func:`_dense_maximum`'s value to the
+    last bit: the crest is the kink at ξ = −60.1 m, which both searches evaluate."""
     from longtrack.loads.phased import PhasedLoad
 
     positions = (-80.0, -77.3, -60.1, -57.4, 10.0, 12.7, 70.2, 72.9)
@@ -260,8 +261,8 @@ def test_the_crest_a_tester_found_missed_under_eight_phased_axles_is_found():
                                 characteristic_roots(cases, cases.omega), load)
     reference = _dense_maximum(evaluate, 0, lambda a, b: np.abs(b), 92.5, positions)
     assert found["status"][0] == "ok"
-    assert found["u_dyn_amp_max"][0] == pytest.approx(reference, rel=stated(1e-7), abs=0)
-    assert found["u_dyn_amp_max"][0] >= reference * (1 - 1e-12)
+    assert found["u_dyn_amp_max"][0] == reference
+    assert found["xi_at_max"][0] == -60.1
 
 
 @pytest.mark.parametrize("wheelbase_over_Ls, pivots_over_Ls", [(8.0, 20.0), (8.0, 21.0),

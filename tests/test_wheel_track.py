@@ -174,17 +174,18 @@ def _quadrature_moving_receptance(omega, speed, track):
 @pytest.mark.parametrize(("speed_kmh", "length"), [(10.0, 0.05), (60.0, 0.2772), (200.0, 0.5),
                                                    (300.0, 0.75), (300.0, 20.0), (400.0, 0.05)])
 def test_the_moving_receptance_is_the_quadrature_of_its_integral(speed_kmh, length):
-    """10–400 km/h, L_s 0.05–20 m, against adaptive quadrature (≤ 1e-9; measured ≤ 5.5e-12);
-    at a creeping speed (1 mm/s) the standing receptance's closed form (≤ 1e-9)."""
+    """10–400 km/h, L_s 0.05–20 m, against adaptive quadrature (≤ 1e-11; measured ≤ 6.1e-12);
+    at a creeping speed (1 mm/s) the standing receptance's closed form (≤ 1e-10; measured
+    ≤ 2.1e-11)."""
     from longtrack.core.wheel_track import moving_rail_receptance
 
     speed = speed_kmh / 3.6
     omega = 2 * np.pi * speed / length
     reference = _quadrature_moving_receptance(omega, speed, TRACK)
     found = moving_rail_receptance(omega, speed, TRACK)
-    assert abs(found / reference - 1) <= stated(1e-9)
+    assert abs(found / reference - 1) <= stated(1e-11)
     creeping = moving_rail_receptance(omega, 1e-3, TRACK)
-    assert abs(creeping / rail_receptance(omega, TRACK) - 1) <= stated(1e-9)
+    assert abs(creeping / rail_receptance(omega, TRACK) - 1) <= stated(1e-10)
 
 
 def test_a_case_s_moving_receptance_does_not_depend_on_the_cases_beside_it():
