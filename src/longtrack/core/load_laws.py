@@ -139,16 +139,22 @@ def _wheel_track_axle_force(omega, speed, settings):
                                     track_from_config(settings["track_vertical"]), speed=speed))
 
 
-def _wheel_track_per_amplitude(omega, speed, settings):
-    return (settings["imperfection"]["mu_v"] * _wheel_track_axle_force(omega, speed, settings)
+def _spread_over_train(axle_force, settings):
+    """Δθ [N/m] of each axle's varying force 2|F| [N]: μ_v·2|F|·N_axles/(2l_t)."""
+    return (settings["imperfection"]["mu_v"] * axle_force
             * float(settings["vehicle"]["axles"]) / settings["train"]["length_m"])
 
 
+def _wheel_track_per_amplitude(omega, speed, settings):
+    return _spread_over_train(_wheel_track_axle_force(omega, speed, settings), settings)
+
+
 def _wheel_track(omega, speed, settings):
+    # the axle force once: each of its receptances is a quadrature per case
+    per_amplitude = _wheel_track_axle_force(omega, speed, settings)
     amplitude = settings["imperfection"]["amplitude_m"]
-    axle_force = _wheel_track_axle_force(omega, speed, settings) * amplitude
-    return (_wheel_track_per_amplitude(omega, speed, settings) * amplitude,
-            axle_force >= static_axle_load(settings))
+    return (_spread_over_train(per_amplitude, settings) * amplitude,
+            per_amplitude * amplitude >= static_axle_load(settings))
 
 
 LOAD_LAWS: Registry[LoadLaw] = Registry("load law", {
