@@ -151,8 +151,9 @@ def _sampling(case: Cases, values: dict, step: float, dx: float) -> float:
 
 
 def _margin_change(wide: dict, fine: dict) -> float:
-    """The largest relative change of the periodic state's maxima and creep when its grid
-    reaches twice as far ahead of and behind the train (0 where both are 0)."""
+    """The largest relative change of the periodic state's maxima and creep between its grid
+    and one reaching :data:`~longtrack.solvers.periodic.WIDER` times as far ahead of and behind
+    the train (0 where both are 0)."""
     return max(abs(wide[name] - fine[name]) / max(abs(wide[name]), abs(fine[name]), 1e-300)
                for name in ("u_total_max", "u_dyn_amp_max", "N_total_max", "N_tension_max",
                             "N_compression_max", "residual_creep"))
@@ -201,6 +202,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
     """(status, values) of one case whose own status is 'ok'."""
     from longtrack.solvers.bilinear import MAX_POINTS, steady_points
     from longtrack.solvers.periodic import solve_periodic, with_wider_margins
+    from longtrack.solvers.periodic_track import SingularHarmonics
     from longtrack.solvers.timedomain import integrate_passage, passage_problem, time_domain_axles
 
     if steady_points(float(case.half_length[0]), _STEADY_STEP) > MAX_POINTS:
@@ -226,15 +228,18 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
         if not float(case.foundation_damping[0]) > 0:  # no decaying waves for its ends
             return STATUS_NO_DECAY, {}
         unloaded, loaded = _resistances(case)
-        reason, periodic, rough = solve_periodic(case, load, unloaded, loaded, options.phases)
-        if reason == "singular":  # a harmonic at a resonance of the discrete track
-            _LOG.info("nonlinear: no periodic state: %s", periodic)
-            return STATUS_RESONANT, {"smallest_pivot": periodic.smallest_pivot}
+        try:
+            reason, periodic, rough = solve_periodic(case, load, unloaded, loaded,
+                                                     options.phases)
+            wide = None if reason is not None else with_wider_margins(
+                case, load, unloaded, loaded, periodic, options.phases)
+        except SingularHarmonics as singular:  # a harmonic at a resonance of the discrete track
+            _LOG.info("nonlinear: no periodic state: %s", singular)
+            return STATUS_RESONANT, {"smallest_pivot": singular.smallest_pivot}
         if reason is not None:
             _LOG.info("nonlinear: no periodic state: %s", reason)
             return (STATUS_NO_PERIODIC_STATE if reason in (STATUS_NOT_CONVERGED, "slip_reach")
                     else STATUS_UNRESOLVED), {}
-        wide = with_wider_margins(case, load, unloaded, loaded, periodic, options.phases)
         if wide is None or wide.status != STATUS_OK:
             return STATUS_UNRESOLVED if wide is None else STATUS_NO_PERIODIC_STATE, {}
         narrow, coarse = (_periodic_summary(state, part) for state, part in

@@ -47,8 +47,8 @@ from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.anderson import Anderson
 from longtrack.solvers.periodic_grid import (
-    _FEWEST_LINES,
     ANDERSON_DEPTH,
+    FEWEST_LINES,
     FIRST_MARGIN,
     LINES,
     MAX_PERIODIC_BYTES,
@@ -57,7 +57,6 @@ from longtrack.solvers.periodic_grid import (
     periodic_problem,
 )
 from longtrack.solvers.periodic_track import (
-    SingularHarmonics,
     Track,
     extremes,
     harmonics_of,
@@ -81,6 +80,12 @@ _FIRST_PHASES = 16
 MAX_MARGIN = 1600.0
 #: The fixed point on the slip stops when no slip changes by more than this × max|u|.
 FIXED_POINT_TOLERANCE = 1e-9
+#: How many times further the answer's grid reaches than the chain's (:func:`with_wider_margins`).
+WIDER = 4
+#: The varying load's fractions a level steps through where its fixed point fails from the
+#: level below: each solved from the one before (continuation in Δθ).
+CONTINUATION = (0.25, 0.5, 0.75, 1.0)
+_LOG = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -288,14 +293,6 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
 
 
-_LOG = logging.getLogger(__name__)
-#: How many times further the answer's grid reaches than the chain's (:func:`with_wider_margins`).
-WIDER = 4
-#: The varying load's fractions a level steps through where its fixed point fails from the
-#: level below: each solved from the one before (continuation in Δθ).
-CONTINUATION = (0.25, 0.5, 0.75, 1.0)
-
-
 def _continued(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
                resolution: PeriodicResolution, initial) -> PeriodicState:
     """The periodic state at *resolution* from *initial*; where its fixed point does not settle
@@ -324,8 +321,8 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     doubles (up to :data:`MAX_MARGIN`) and the level is solved again; a level whose fixed
     point fails is reached by continuation in Δθ (:func:`_continued`).
     The reason is why no state was found ('not_converged', 'slip_reach', or a cap's
-    message, checked before anything is allocated), with fine and coarse None; or
-    'singular', with the :class:`SingularHarmonics` raised for fine.
+    message, checked before anything is allocated), with fine and coarse None; a singular
+    harmonic system raises :class:`~longtrack.solvers.periodic_track.SingularHarmonics`.
     """
     half = float(case.half_length[0])
     ahead = behind = margin
@@ -333,17 +330,14 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     top = int(math.log2(phases // _FIRST_PHASES))
     for level in range(top + 1):
         count = _FIRST_PHASES * 2**level
-        lines = max(_FEWEST_LINES, LINES >> (top - level))
+        lines = max(FEWEST_LINES, LINES >> (top - level))
         while True:
             resolution = PeriodicResolution(count // SUBSTEPS, lines, ahead=ahead,
                                             behind=behind, substeps=SUBSTEPS)
             problem = periodic_problem(case, resolution)
             if problem is not None:
                 return problem, None, None
-            try:
-                state = _continued(case, load, unloaded, loaded, resolution, state)
-            except SingularHarmonics as singular:
-                return "singular", singular, None
+            state = _continued(case, load, unloaded, loaded, resolution, state)
             if state.status != STATUS_OK:
                 _LOG.info("periodic state: the fixed point on the slip did not settle at %d "
                           "phases, %d lines, margins %g m behind and %g m ahead, even by "

@@ -12,7 +12,7 @@ from longtrack.core.cases import Cases
 from longtrack.solvers.periodic_track import REFINE
 
 __all__ = ["PeriodicResolution", "periodic_problem", "MAX_PERIODIC_BYTES", "ANDERSON_DEPTH",
-           "LINES", "SUBSTEPS", "FIRST_MARGIN"]
+           "LINES", "FEWEST_LINES", "SUBSTEPS", "FIRST_MARGIN"]
 
 #: Most memory one periodic solve may take [bytes] (known before anything is allocated).
 MAX_PERIODIC_BYTES = 2**31
@@ -20,9 +20,9 @@ MAX_PERIODIC_BYTES = 2**31
 ANDERSON_DEPTH = 8
 #: Material lines (phases) per period at the finest level: harmonics 0 … 7.  They set the
 #: accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak, 9 % at L_s = 20 m), so
-#: each level below takes half the lines above it, at least _FEWEST_LINES, and the estimate sees
+#: each level below takes half the lines above it, at least FEWEST_LINES, and the estimate sees
 #: them (#31: with 16 lines at every level and the step capped, it compared one grid twice).
-LINES, _FEWEST_LINES = 16, 4
+LINES, FEWEST_LINES = 16, 4
 #: Steps of a material line's march per grid cell: its history is sampled *phases* times per
 #: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
 #: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with

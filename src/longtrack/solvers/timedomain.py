@@ -392,4 +392,3 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
                             else math.nan, steps=steps, dt=dt, earlier_u_max=float(earlier),
                             creep_nearer=(period_mean(final_slip[nearer:], dx, length)
                                           if passed else math.nan))
-
