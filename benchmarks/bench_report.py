@@ -10,16 +10,16 @@ runs it, so that the results/ of this checkout are not touched; a baseline is RE
 workflow and library (``git archive``), imported ahead of this checkout's (PYTHONPATH), with
 this environment's packages.  The CPU time is what the operating system counted for Snakemake
 and every job it ran (user + system, of the finished child processes); the floor is that time
-over the 2 cores, the wall time no scheduler could beat.  Each rule's job-seconds come from
-Snakemake's log (its start and finish stamps, 1 s resolution).  Prints the figures with the
+over the 2 cores, the wall time no scheduler could beat.  Each rule's seconds, CPU seconds and
+peak memory come from its jobs' ``benchmark:`` files (a baseline without them gives its totals
+only).  Prints the figures with the
 machine and its speed reference and writes benchmarks/results/report.json.
 """
 
 from __future__ import annotations
 
 import argparse
-import collections
-import datetime
+import csv
 import io
 import os
 import re
@@ -34,38 +34,45 @@ from pathlib import Path
 
 from common import write_results
 
+from longtrack.studies.paths import JOB_RECORDS, PATHS
+
 ROOT = Path(__file__).resolve().parents[1]
 CORES = 2
 GOAL_SECONDS = 90.0
 #: make report's CPU time against the baseline's, the goal of #30.
 GOAL_CPU_RATIO = 0.6
 WORKFLOW_PARTS = ("Snakefile", "config", "workflow", "scripts", "report", "profiles")
-_STAMP = re.compile(r"\[(\w{3} \w{3} +\d+ [\d:]{8} \d{4})\]")
 
 
-def job_seconds(log: str) -> dict[str, tuple[int, int]]:
-    """Rule → (jobs, seconds between each job's start and finish stamps) from a Snakemake log."""
-    started: dict[str, tuple[str, datetime.datetime]] = {}
-    totals: dict[str, list[int]] = collections.defaultdict(lambda: [0, 0])
-    stamp = rule = None
-    for line in log.splitlines():
-        if match := _STAMP.match(line):
-            stamp = datetime.datetime.strptime(match.group(1), "%a %b %d %H:%M:%S %Y")
-        elif match := re.match(r"(?:local)?rule (\w+):", line):
-            rule = match.group(1)
-        elif (match := re.match(r"\s+jobid: (\d+)", line)) and rule is not None:
-            started[match.group(1)] = (rule, stamp)
-            rule = None
-        elif match := re.match(r"Finished jobid: (\d+)", line):
-            name, start = started[match.group(1)]
-            totals[name][0] += 1
-            totals[name][1] += int((stamp - start).total_seconds())
-    return {name: (jobs, seconds) for name, (jobs, seconds) in totals.items()}
+def rule_benchmarks(work: Path) -> dict[str, dict[str, float]]:
+    """Rule → jobs, seconds, CPU seconds and the largest peak memory (MiB) of its jobs, from the
+    ``benchmark:`` files Snakemake wrote in the workflow folder *work*
+    (``PATHS["benchmark_<rule>"]``); {} for a workflow without them (a baseline older than
+    them)."""
+    files = {path.relative_to(work).as_posix(): path
+             for path in work.glob("results/**/benchmarks/*.tsv")}
+    totals: dict[str, dict[str, float]] = {}
+    # The most specific patterns first: a study table's folder and name are both wildcards.
+    for rule in sorted(JOB_RECORDS, key=lambda name: PATHS[f"benchmark_{name}"].count("{")):
+        pattern = re.compile(re.sub(r"\\\{\w+\\\}", "[^/]+",
+                                    re.escape(PATHS[f"benchmark_{rule}"])) + "$")
+        for name in sorted(filter(pattern.match, files)):
+            with files.pop(name).open() as handle:
+                row = next(csv.DictReader(handle, delimiter="\t"))
+            total = totals.setdefault(rule, {"jobs": 0, "seconds": 0.0, "cpu_seconds": 0.0,
+                                             "max_rss_mib": 0.0})
+            total["jobs"] += 1
+            total["seconds"] += float(row["s"])
+            total["cpu_seconds"] += float(row["cpu_time"])
+            total["max_rss_mib"] = max(total["max_rss_mib"], float(row["max_rss"]))
+    return {rule: {key: round(value, 2) for key, value in total.items()}
+            for rule, total in totals.items()}
 
 
 def run_report(source: Path, library: Path | None = None) -> dict:
     """make report from empty of the workflow in *source*, in a copy, with the library in
-    *library* ahead of this checkout's: wall and CPU seconds, job-seconds per rule."""
+    *library* ahead of this checkout's: wall and CPU seconds, and per rule its jobs' seconds,
+    CPU seconds and peak memory."""
     with tempfile.TemporaryDirectory(prefix="longtrack-report-") as folder:
         work = Path(folder)
         for part in WORKFLOW_PARTS:
@@ -85,12 +92,12 @@ def run_report(source: Path, library: Path | None = None) -> dict:
         if process.returncode != 0:
             sys.exit(f"make report failed in {source}:\n{process.stderr[-3000:]}")
         pdf_bytes = (work / "results" / "report" / "report.pdf").stat().st_size
+        rules = rule_benchmarks(work)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     return {"wall_seconds": round(wall, 1), "cpu_seconds": round(cpu, 1),
             "floor_seconds": round(cpu / CORES, 1), "wall_over_floor": round(wall * CORES / cpu, 3),
             "report_pdf_bytes": pdf_bytes,
-            "rules": {name: {"jobs": jobs, "seconds": seconds}
-                      for name, (jobs, seconds) in job_seconds(process.stderr).items()}}
+            "rules": rules}
 
 
 def _print(label: str, run: dict) -> None:
@@ -99,7 +106,8 @@ def _print(label: str, run: dict) -> None:
           f"CPU {run['cpu_seconds']:.1f} s, floor {run['floor_seconds']:.1f} s, "
           f"wall / floor {run['wall_over_floor']:.2f}")
     for name, rule in sorted(run["rules"].items(), key=lambda item: -item[1]["seconds"]):
-        print(f"    {name:15s} {rule['jobs']:3d} jobs {rule['seconds']:4d} s")
+        print(f"    {name:15s} {rule['jobs']:3.0f} jobs {rule['seconds']:6.1f} s, "
+              f"CPU {rule['cpu_seconds']:6.1f} s, peak {rule['max_rss_mib']:5.0f} MiB")
 
 
 def checkout(revision: str, folder: Path) -> Path:

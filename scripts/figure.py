@@ -14,7 +14,7 @@ name = snakemake.wildcards.figure  # noqa: F821
 paths = {key: path for key, path in snakemake.input.items() if key != "library"}  # noqa: F821
 tables = figure_tables(name, {key: pd.read_parquet(path) for key, path in paths.items()})
 output = snakemake.output  # noqa: F821
-caption = draw(name, tables, snakemake.params.figure, output.svg, output.png)  # noqa: F821
+caption = draw(name, tables, snakemake.params.figure, output.svg)  # noqa: F821
 temporary = Path(output.caption).with_name(f".{Path(output.caption).name}.tmp")
 temporary.write_text(caption + "\n", encoding="utf-8")
 temporary.replace(output.caption)

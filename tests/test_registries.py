@@ -96,7 +96,7 @@ def test_a_toy_solver_and_figure_run_through_a_study_by_registration_alone(toy_p
     assert "toy" in drawable_figures(roles)
     assert figure_inputs("toy", roles) == {"summary": "results/mine/summary.parquet"}
     caption = draw("toy", {"summary": summary}, FIGURES["toy"].params(config),
-                   tmp_path / "toy.svg", tmp_path / "toy.png")
+                   tmp_path / "toy.svg")
     assert caption == "toy: 3 cases, static_only"
     assert (tmp_path / "toy.svg").read_text().lstrip().startswith("<?xml")
 
@@ -111,7 +111,7 @@ def test_registry_refuses_duplicates_and_names_the_known_entries():
 
 def test_unknown_figure_is_an_error_never_a_fallback(tmp_path):
     with pytest.raises(UnknownNameError, match="unknown figure 'map_stress'"):
-        draw("map_stress", {}, {}, tmp_path / "a.svg", tmp_path / "a.png")
+        draw("map_stress", {}, {}, tmp_path / "a.svg")
 
 
 def test_choices_of_schema_and_command_line_are_the_registries():

@@ -473,7 +473,7 @@ def test_strict_fails_the_run_through_snakemake_and_leaves_no_summary(tmp_path):
 
 
 def test_the_rules_write_only_where_the_path_table_says():
-    """Every path a rule writes (its outputs, but for logs) is a pattern of
+    """Every path a rule writes (its outputs, logs and benchmarks) is a pattern of
     ``longtrack.studies.paths.PATHS``, written nowhere else, and every fixed folder of the table
     is a name no study may take."""
     import re

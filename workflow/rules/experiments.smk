@@ -14,7 +14,9 @@ rule experiment:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/experiments/logs/{experiment}.log",
+        PATHS["log_experiment"],
+    benchmark:
+        PATHS["benchmark_experiment"]
     wildcard_constraints:
         experiment="|".join(EXPERIMENTS_MADE),
     resources:

@@ -1,12 +1,11 @@
 # Each figure of longtrack.report.figures.FIGURES whose roles are bound: SVG (vector, embedded in the
-# HTML and the PDF), PNG, and its caption computed from the same data.
+# HTML and the PDF), its caption computed from the same data.
 rule figure:
     input:
         unpack(lambda wildcards: figure_inputs(wildcards.figure, FIGURE_ROLES)),
         library=library("figure.py"),
     output:
         svg=PATHS["figure_svg"],
-        png=PATHS["figure_png"],
         caption=PATHS["figure_caption"],
         data=PATHS["figure_data"],
     params:
@@ -14,7 +13,9 @@ rule figure:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/figures/logs/{figure}.log",
+        PATHS["log_figure"],
+    benchmark:
+        PATHS["benchmark_figure"]
     wildcard_constraints:
         figure="|".join(FIGURES_DRAWN),
     resources:
@@ -38,7 +39,9 @@ rule convergence:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/convergence/logs/convergence.log",
+        PATHS["log_convergence"],
+    benchmark:
+        PATHS["benchmark_convergence"]
     resources:
         mem_mb=2000,
         runtime=15,
@@ -62,7 +65,9 @@ rule cancellation:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/cancellation/logs/cancellation.log",
+        PATHS["log_cancellation"],
+    benchmark:
+        PATHS["benchmark_cancellation"]
     resources:
         mem_mb=1000,
         runtime=10,
@@ -88,7 +93,9 @@ rule fig2_bilinear:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/time_domain/logs/fig2_bilinear.log",
+        PATHS["log_fig2_bilinear"],
+    benchmark:
+        PATHS["benchmark_fig2_bilinear"]
     resources:
         mem_mb=1000,
         runtime=30,

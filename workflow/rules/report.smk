@@ -28,7 +28,9 @@ rule report:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/report/logs/report.log",
+        PATHS["log_report"],
+    benchmark:
+        PATHS["benchmark_report"]
     resources:
         mem_mb=2000,
         runtime=15,

@@ -10,7 +10,9 @@ rule solve_chunk:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/{study}/logs/chunk_{chunk}.log",
+        PATHS["log_solve_chunk"],
+    benchmark:
+        PATHS["benchmark_solve_chunk"]
     wildcard_constraints:
         study=MANY_CHUNKS,
     resources:
@@ -33,7 +35,9 @@ rule solve_study:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/{study}/logs/study.log",
+        PATHS["log_solve_study"],
+    benchmark:
+        PATHS["benchmark_solve_study"]
     wildcard_constraints:
         study=ONE_CHUNK,
     resources:
@@ -60,7 +64,9 @@ rule merge_chunks:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/{study}/logs/merge.log",
+        PATHS["log_merge_chunks"],
+    benchmark:
+        PATHS["benchmark_merge_chunks"]
     wildcard_constraints:
         study=MANY_CHUNKS,
     resources:
@@ -80,7 +86,9 @@ rule solve_profiles:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/{study}/logs/profiles.log",
+        PATHS["log_solve_profiles"],
+    benchmark:
+        PATHS["benchmark_solve_profiles"]
     resources:
         mem_mb=2000,
         runtime=30,

@@ -12,7 +12,9 @@ rule study_table:
     conda:
         "../envs/longtrack.yaml"
     log:
-        "results/{kind}/logs/{name}.log",
+        PATHS["log_study_table"],
+    benchmark:
+        PATHS["benchmark_study_table"]
     wildcard_constraints:
         kind="|".join(TABLE_STUDIES) or "^$",
         name="|".join(name for names in TABLE_STUDIES.values() for name in names) or "^$",

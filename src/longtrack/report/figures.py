@@ -346,9 +346,8 @@ def figure_data(tables: Mapping[str, pd.DataFrame],
     return pd.concat([labelled(key, table) for key, table in tables.items()], ignore_index=True)
 
 
-def draw(name: str, tables: Mapping[str, pd.DataFrame], params: Mapping, svg: str | Path,
-         png: str | Path) -> str:
-    """Draw figure *name* of :data:`FIGURES` from its *tables*, write it as SVG and PNG, and
+def draw(name: str, tables: Mapping[str, pd.DataFrame], params: Mapping, svg: str | Path) -> str:
+    """Draw figure *name* of :data:`FIGURES` from its *tables*, write it as SVG, and
     return its caption.  An unknown name is an error, never a fallback."""
     spec = FIGURES[name]
     missing = [key for key, item in spec.inputs.items()
@@ -356,5 +355,5 @@ def draw(name: str, tables: Mapping[str, pd.DataFrame], params: Mapping, svg: st
     if missing:
         raise ValueError(f"figure {name!r} needs the tables {', '.join(missing)}")
     figure, caption = spec.draw(tables, params)
-    save(figure, svg, png)
+    save(figure, svg)
     return caption

@@ -58,10 +58,10 @@ def _pyplot():
     return plt
 
 
-def save(figure, svg: str | Path, png: str | Path) -> None:
-    """Write *figure* as SVG (vector, for HTML and PDF) and PNG, deterministically."""
+def save(figure, svg: str | Path) -> None:
+    """Write *figure* as SVG (vector, for HTML and PDF), deterministically, cropped to all it
+    draws (text placed beside the axes too)."""
     figure.savefig(svg, format="svg", bbox_inches="tight", metadata={"Date": None})
-    figure.savefig(png, format="png", bbox_inches="tight", metadata={"Software": None})
     _pyplot().close(figure)
 
 

@@ -5,7 +5,7 @@ these)."""
 
 from __future__ import annotations
 
-__all__ = ["PATHS"]
+__all__ = ["PATHS", "JOB_RECORDS"]
 
 #: Name → path pattern (Snakemake wildcards in braces).
 PATHS: dict[str, str] = {
@@ -18,7 +18,6 @@ PATHS: dict[str, str] = {
     "cancellation": "results/cancellation/map.parquet",
     "fig2_bilinear": "results/time_domain/fig2_bilinear.parquet",
     "figure_svg": "results/figures/{figure}.svg",
-    "figure_png": "results/figures/{figure}.png",
     "figure_caption": "results/figures/{figure}.txt",
     "figure_data": "results/figures/{figure}.csv",
     "report_html": "results/report/report.html",
@@ -26,3 +25,24 @@ PATHS: dict[str, str] = {
     "report_config": "results/report/config_used.yaml",
     "report_data": "results/report/data",
 }
+
+#: Rule → the name of one of its jobs (its output's wildcards): its log is
+#: ``results/<job>.log`` under a ``logs`` folder and its benchmark (Snakemake's seconds, CPU
+#: seconds and peak memory of the job) ``results/<job>.tsv`` under ``benchmarks``, as
+#: ``PATHS["log_<rule>"]`` and ``PATHS["benchmark_<rule>"]``.
+JOB_RECORDS: dict[str, tuple[str, str]] = {
+    "solve_chunk": ("{study}", "chunk_{chunk}"),
+    "solve_study": ("{study}", "study"),
+    "merge_chunks": ("{study}", "merge"),
+    "solve_profiles": ("{study}", "profiles"),
+    "study_table": ("{kind}", "{name}"),
+    "experiment": ("experiments", "{experiment}"),
+    "figure": ("figures", "{figure}"),
+    "convergence": ("convergence", "convergence"),
+    "cancellation": ("cancellation", "cancellation"),
+    "fig2_bilinear": ("time_domain", "fig2_bilinear"),
+    "report": ("report", "report"),
+}
+for _rule, (_folder, _job) in JOB_RECORDS.items():
+    PATHS[f"log_{_rule}"] = f"results/{_folder}/logs/{_job}.log"
+    PATHS[f"benchmark_{_rule}"] = f"results/{_folder}/benchmarks/{_job}.tsv"
