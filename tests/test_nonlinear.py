@@ -225,6 +225,9 @@ def bilinear_config(**study) -> dict:
         "mass": ["rails_and_sleepers"], "solver": "nonlinear", "foundation": "bilinear",
         "time_domain": {"travel_m": 500.0, "dx_m": 1.0}, "nonlinear": {"method": "time_domain"},
         **study}}
+    # A key given as None is left out (the periodic method takes no time_domain section).
+    config["studies"]["slip"] = {key: value for key, value in config["studies"]["slip"].items()
+                                 if value is not None}
     config["report"] = {}
     config.pop("irregularity", None)
     return prepare_config(config, SCHEMA)
@@ -263,8 +266,8 @@ def test_the_case_id_holds_the_nonlinear_solvers_options():
     assert len(set(base)) == 2
     changed = [ids(time_domain={"travel_m": 600.0, "dx_m": 1.0}),
                ids(time_domain={"travel_m": 500.0, "dx_m": 0.5}),
-               ids(error_bound=0.01), ids(nonlinear={"method": "periodic"}),
-               ids(nonlinear={"method": "periodic", "phases": 128})]
+               ids(error_bound=0.01), ids(nonlinear={"method": "periodic"}, time_domain=None),
+               ids(nonlinear={"method": "periodic", "phases": 128}, time_domain=None)]
     for other in changed:
         assert not set(other) & set(base)
     assert len({other for other in changed}) == 5
@@ -280,6 +283,11 @@ def test_the_case_id_holds_the_nonlinear_solvers_options():
                            "'bilinear' foundation"),
     ({"foundation": "uniform"}, "studies.slip.foundation: solver 'nonlinear' cannot solve the "
                                 "'uniform' foundation"),
+    # A section the study's method does not read is refused, not silently ignored (#31).
+    ({"nonlinear": {"method": "periodic"}}, "studies.slip.time_domain: nonlinear.method "
+                                            "'periodic' does not take it"),
+    ({"nonlinear": {"method": "time_domain", "phases": 128}},
+     "studies.slip.nonlinear.phases: nonlinear.method 'time_domain' does not take it"),
 ])
 def test_config_mistakes_name_the_key(study, message):
     with pytest.raises(ConfigError, match=message):

@@ -58,7 +58,7 @@ SMALL_STUDIES = {
                  "Ls_m": [0.4, 0.5], "mass": ["rails_only"], "solver": "nonlinear",
                  "load": ["uniform", "axles_phased"],
                  "foundation": "bilinear", "loaded_track": {"k_kN_m2": 30000},
-                 "time_domain": {"travel_m": 500, "dx_m": 1.0}, "chunk_size": 1},
+                 "chunk_size": 1},
     "fig2_wheel_track": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033, 75000],
                          "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10},
                          "mass": ["rails_and_sleepers", "rails_only"],
@@ -484,7 +484,7 @@ def test_the_rules_write_only_where_the_path_table_says():
     rules = "".join(path.read_text() for path in [ROOT / "Snakefile",
                                                    *sorted((ROOT / "workflow" / "rules")
                                                            .glob("*.smk"))])
-    literals = [text for text in re.findall(r'"(results/[^"]*)"', rules) if "/logs/" not in text]
+    literals = re.findall(r'"(results/[^"]*)"', rules)
     assert literals == []
     folders = {pattern.split("/")[1] for pattern in PATHS.values()
                if not pattern.split("/")[1].startswith("{")}

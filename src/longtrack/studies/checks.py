@@ -172,8 +172,18 @@ def check_study(config: dict, name: str) -> None:
             raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
                               + (f"; use solver: {' or '.join(able)}" if able else ""))
     if "travel" in solver.Options.names():
-        if settings["nonlinear"]["method"] == "time_domain":
+        method = settings["nonlinear"]["method"]
+        if method == "time_domain":
             _check_travel(settings, name)
+        study = config["studies"][name]
+        given = ["time_domain"] if method != "time_domain" and "time_domain" in study else []
+        given += (["nonlinear.phases"] if method != "periodic"
+                  and "phases" in (study.get("nonlinear") or {}) else [])
+        if given:
+            raise ConfigError(
+                f"studies.{name}.{given[0]}: nonlinear.method {method!r} does not take it "
+                f"(time_domain goes with method: time_domain, a passage; nonlinear.phases with "
+                f"method: periodic); remove it or change the method")
     else:
         for key in ("time_domain", "nonlinear"):
             if key in config["studies"][name]:
