@@ -27,6 +27,7 @@ spring law of eq. 3 read per wheel.  (The standing receptance, which neglects th
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, fields
 
@@ -204,22 +205,33 @@ def rail_receptance(omega, track: VerticalTrack):
     return 1j / (4.0 * bending) * upper.sum(axis=-1)
 
 
+@functools.cache
+def _panel_rule(panels: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """tan θ, cos²θ and the weights of composite Gauss–Legendre on *panels* equal panels of
+    (−π/2, π/2) (read-only; made once per panel count)."""
+    nodes, weights = np.polynomial.legendre.leggauss(_PANEL_NODES)
+    edges = np.linspace(-np.pi / 2, np.pi / 2, panels + 1)
+    half = (edges[1] - edges[0]) / 2
+    theta = ((edges[:-1] + edges[1:]) / 2 + half * nodes[:, None]).T.ravel()
+    rule = (np.tan(theta), np.cos(theta) ** 2, np.tile(weights * half, panels))
+    for array in rule:
+        array.flags.writeable = False
+    return rule
+
+
 def _moving_sum(omega, speed, scale, panels: int, track: VerticalTrack):
     """(1/2π)∫ over k = K·tan θ of the moving receptance's integrand, composite Gauss–Legendre
     in θ on *panels* equal panels of (−π/2, π/2) (the integrand ~ 1/(EI·k⁴) far out), per case
     (*omega*, *speed*, *scale* = K of shape (n, 1)); each row summed on its own (pairwise), so
     a case's value does not depend on the cases beside it."""
-    nodes, weights = np.polynomial.legendre.leggauss(_PANEL_NODES)
-    edges = np.linspace(-np.pi / 2, np.pi / 2, panels + 1)
-    half = (edges[1] - edges[0]) / 2
-    theta = ((edges[:-1] + edges[1:]) / 2 + half * nodes[:, None]).T.ravel()
-    wavenumber = scale * np.tan(theta)
+    tangent, cosine_squared, weights = _panel_rule(panels)
+    wavenumber = scale * tangent
     frequency = omega - wavenumber * speed
     bending = track.rail_bending_stiffness
-    integrand = scale / np.cos(theta) ** 2 / (bending * wavenumber ** 4
-                                              - track.rail_mass * frequency ** 2
-                                              + support_stiffness(frequency, track))
-    return np.sum(integrand * np.tile(weights * half, panels), axis=-1) / (2 * np.pi)
+    integrand = scale / cosine_squared / (bending * wavenumber ** 4
+                                          - track.rail_mass * frequency ** 2
+                                          + support_stiffness(frequency, track))
+    return np.sum(integrand * weights, axis=-1) / (2 * np.pi)
 
 
 def _moving_block(omega, speed, track: VerticalTrack) -> np.ndarray:
