@@ -1,5 +1,12 @@
+import os
 import sys
 from pathlib import Path
+
+# One BLAS thread per process, as Snakemake gives each job of the pipeline (threads: 1): the
+# two test workers share the two cores without OpenBLAS threads spinning against each other,
+# and the tests compute as the jobs do.  Set before NumPy loads, and for the subprocesses.
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_variable] = "1"
 
 # tests/ holds helpers (the time-domain integrator) imported by the tests.
 sys.path.insert(0, str(Path(__file__).parent))

@@ -27,7 +27,8 @@ def test_the_simd_level_drops_a_group_numpy_is_told_to_leave_out():
         pytest.skip("NumPy dispatches no group beyond its baseline on this CPU")
     held = _facts_with(NPY_DISABLE_CPU_FEATURES=used[-1])
     assert used[-1] not in held["numpy_simd"].split()
-    assert held["numpy_simd"].split()[:2] == simd_level().split()[:2]  # the same baseline
+    # The same baseline, with or without groups beyond it left.
+    assert held["numpy_simd"].partition(" + ")[0] == simd_level().partition(" + ")[0]
 
 
 def test_numba_s_target_is_the_one_it_is_told():
