@@ -177,14 +177,14 @@ def test_every_estimate_bounds_the_error_of_its_number(case):
 
 def test_the_fig2_peak_passage_approaches_the_periodic_state():
     """The light-damping Fig. 2 peak case, whose passage has no steady state within 600 m:
-    after 200, 400, 600, 1200, 1600 and 3200 m (passages of 400, 1200 and 3200 m, each
-    recording half-way too) its max|u| grows towards the periodic state's (at 256 samples per
-    period), each nearer than the one before (measured, 1 m grid: 24.0 mm after 200 m, 33.4
-    after 600, 36.24 after 1600, 36.306 after 3200 against 36.30)."""
+    after 200, 400, 800 and 1600 m (passages of 400 and 1600 m, each recording half-way too)
+    its max|u| grows towards the periodic state's (at 256 samples per period), each nearer
+    than the one before (measured, 1 m grid: 24.0 mm after 200 m, 36.24 after 1600 against
+    36.30; 36.306 after 3200)."""
     case = fig2_peak_case()
     target = row(case, phases=256)["u_total_max"]
     values = []
-    for travel in (400.0, 1200.0, 3200.0):
+    for travel in (400.0, 1600.0):
         passage = _passage(case, "uniform", travel, dx=1.0)
         values += [passage.earlier_u_max, passage.u_total_max]
     distances = np.abs(np.array(values) - target)

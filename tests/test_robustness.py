@@ -112,7 +112,7 @@ def _chunks(directory):
 
 @pytest.mark.parametrize("how", ["SIGINT", "SIGKILL of the process group"])
 def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how):
-    _workflow(tmp_path, chunk_size=1)  # 16 jobs: the kill lands mid-run however fast they are
+    _workflow(tmp_path, chunk_size=2)  # 8 jobs: the kill lands mid-run however fast they are
     # A shell that runs the suite in the background ignores SIGINT, and its children inherit
     # that: give Snakemake the default disposition, as an interactive user's would be.
     process = subprocess.Popen(_snakemake(tmp_path, "--cores", "1"), cwd=tmp_path,
@@ -131,7 +131,7 @@ def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how)
     else:
         os.killpg(process.pid, signal.SIGKILL)
     process.wait(timeout=60)
-    assert 2 <= len(_chunks(tmp_path)) < 16, "the kill must land mid-run"
+    assert 2 <= len(_chunks(tmp_path)) < 8, "the kill must land mid-run"
     assert not (tmp_path / "results" / "slow" / "summary.parquet").exists()
     for path in (tmp_path / "results" / "slow" / "chunks").glob("*.parquet"):
         pd.read_parquet(path)  # every chunk file present is whole
@@ -145,7 +145,7 @@ def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how)
     rerun = subprocess.run(_snakemake(tmp_path, "--cores", "2"), cwd=tmp_path,
                            capture_output=True, text=True)
     assert rerun.returncode == 0, rerun.stderr[-2000:]
-    assert len(_chunks(tmp_path)) == 16
+    assert len(_chunks(tmp_path)) == 8
     pd.testing.assert_frame_equal(_numbers(tmp_path), baseline, check_exact=True)
 
 

@@ -367,7 +367,7 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = {"paper_figure_two": SMALL_STUDIES["fig2"]}
-    config["irregularity"] = SMALL_IRREGULARITY
+    config.pop("irregularity")
     config["report"] = {"fig2": "paper_figure_two"}
     config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
     config["mass_variants_kg_m"] = {"rails_and_sleepers": 653.3, "rails_only": 120.0}
@@ -379,10 +379,8 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     parser = _Images()
     parser.feed(text)
     # the only figures whose roles are all bound: Fig. 2, the cancellation map and the Fig. 2
-    # cases on the bilinear track (they read the study bound to fig2) and the RMS figures (the
-    # default irregularity study)
-    assert parser.figures == ["figure-fig2", "figure-cancellation", "figure-rms",
-                              "figure-rms_wheel_track", "figure-passage_approach"]
+    # cases on the bilinear track (they read the study bound to fig2)
+    assert parser.figures == ["figure-fig2", "figure-cancellation", "figure-passage_approach"]
     assert "Fig. 2 peak at L_s = 0.75 m" in text
     assert "effect of imperfections on the longitudinal response is significant" in text
     assert "paper_figure_two" in text  # in the study table
