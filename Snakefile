@@ -1,11 +1,7 @@
 # longtrack: parametric studies of the longitudinal track response (Czyczuła & Chudyba 2018).
 #   snakemake --profile profiles/default                       the report (rule all)
 #   snakemake --profile profiles/default results/grid/summary.parquet   one study
-from pathlib import Path
-
-from snakemake.utils import min_version, validate
-
-from longtrack.studies.config import check_values
+from snakemake.utils import min_version
 
 min_version("9.0")
 
@@ -13,12 +9,7 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
-# One short message per mistake (NaN, numbers YAML read as text, keys that are not names, ...),
-# then the schema's own validation, which fills in its defaults.
-check_values(config, Path(workflow.basedir) / "config" / "schema.yaml")
-validate(config, "config/schema.yaml")
-
-
+# The config is checked and completed once, in common.smk, before any rule is defined.
 include: "workflow/rules/common.smk"
 
 

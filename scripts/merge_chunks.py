@@ -11,5 +11,5 @@ logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
 params, study = snakemake.params, snakemake.wildcards.study  # noqa: F821
 metadata = merge_study(study_settings(json.loads(params.config), study), study,
                        config_fingerprint(params.config), snakemake.input.chunks,  # noqa: F821
-                       snakemake.output.summary, log=logging.warning)  # noqa: F821
+                       snakemake.output.summary)  # noqa: F821
 logging.info("study %s: %d cases from %d chunks", study, metadata["cases"], metadata["chunks"])

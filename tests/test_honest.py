@@ -24,6 +24,7 @@ from longtrack.studies.grid import profiles_table, solve_range, study_columns
 from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings
 from longtrack.studies.tables import (
+    StaleChunks,
     chunk_problem,
     merge_study,
     write_chunk,
@@ -190,7 +191,9 @@ def _chunks(tmp_path, settings, name="s"):
     return paths
 
 
-def test_merge_recomputes_a_copied_truncated_or_stale_chunk(tmp_path):
+def test_merge_refuses_and_removes_a_copied_truncated_or_stale_chunk(tmp_path):
+    """The merge only verifies: chunks it cannot trust are named, removed and not merged (no
+    summary); solved again (as their own jobs would), the merge gives the same numbers."""
     settings = study_settings(_config(s={**ONE, "chunk_size": 2}), "s")
     paths = _chunks(tmp_path, settings)
     merge_study(settings, "s", "fingerprint", paths, tmp_path / "good.parquet")
@@ -199,13 +202,19 @@ def test_merge_recomputes_a_copied_truncated_or_stale_chunk(tmp_path):
     paths[1].write_bytes(paths[0].read_bytes())                       # a copy over another
     paths[2].write_bytes(paths[2].read_bytes()[:200])                 # truncated
     write_chunk(settings, 0, "s", "another config", paths[0])         # stale
-    said = []
     problems = [chunk_problem(settings, i, "s", "fingerprint", p) for i, p in enumerate(paths)]
     assert "config_sha256 'another config'" in problems[0]
     assert "chunk 0 (expected 1)" in problems[1]
     assert problems[2].startswith("unreadable")
-    merge_study(settings, "s", "fingerprint", paths, tmp_path / "again.parquet", log=said.append)
-    assert len(said) == 3 and all("solving it again" in line for line in said)
+    with pytest.raises(StaleChunks, match=r"study s: 3 chunk file\(s\) cannot be merged, "
+                                          r"removed; run again.*chunk 0 .*another config.*"
+                                          r"chunk 1 .*chunk 2 .*unreadable"):
+        merge_study(settings, "s", "fingerprint", paths, tmp_path / "again.parquet")
+    assert not any(path.exists() for path in paths)
+    assert not (tmp_path / "again.parquet").exists()
+    for index, path in enumerate(paths):
+        write_chunk(settings, index, "s", "fingerprint", path)
+    merge_study(settings, "s", "fingerprint", paths, tmp_path / "again.parquet")
     again = pd.read_parquet(tmp_path / "again.parquet")
     numeric = [c for c in good.columns if c not in ("solver", "status", "mass_variant")]
     assert np.array_equal(good[numeric].to_numpy(), again[numeric].to_numpy())

@@ -403,7 +403,8 @@ def test_a_role_bound_to_a_missing_study_fails_before_any_job(tmp_path):
 
 def test_stale_and_truncated_chunks_are_solved_again_not_merged(tmp_path):
     """After .snakemake/ is removed and the config changed, or a chunk is truncated, the
-    merge does not trust the old files: it solves those chunks again and says so."""
+    merge does not trust the old files: it fails naming them and why, and removes them, so
+    that the next run solves each again in its own job."""
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     study = {"speed_kmh": [60, 120], "k_kN_m2": [6000], "c_Ns_m2": [9033],
@@ -420,13 +421,18 @@ def test_stale_and_truncated_chunks_are_solved_again_not_merged(tmp_path):
     summary.unlink()
     chunk = tmp_path / "results" / "s" / "chunks" / "1.parquet"
     chunk.write_bytes(chunk.read_bytes()[:100])
-    snakemake(tmp_path, str(summary.relative_to(tmp_path)))
+    failed = snakemake(tmp_path, str(summary.relative_to(tmp_path)), check=False)
+    said = failed.stdout + failed.stderr
+    assert failed.returncode != 0 and not summary.exists()
+    assert "2 chunk file(s) cannot be merged, removed; run again" in said
+    assert "chunk 0" in said and "config_sha256" in said
+    assert "chunk 1" in said and "unreadable" in said
+    assert not list((tmp_path / "results" / "s" / "chunks").glob("*.parquet"))
+    again = snakemake(tmp_path, str(summary.relative_to(tmp_path)))
+    assert again.stderr.count("rule solve_chunk:") == 2  # each chunk by its own job
     second = pd.read_parquet(summary)
     assert set(second["c"]) == {20000.0} and len(second) == 4
     assert not np.array_equal(first["u_total_max"], second["u_total_max"])
-    log = (tmp_path / "results" / "s" / "logs" / "merge.log").read_text()
-    assert "chunk 0" in log and "config_sha256" in log and "solving it again" in log
-    assert "chunk 1" in log and "unreadable" in log
 
 
 def test_the_report_refuses_a_summary_computed_from_another_config(small_run, tmp_path):

@@ -56,7 +56,7 @@ from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
 from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.base import PAPER_DISCRETISATION
-from longtrack.solvers.nonlinear import travel_problem, varies
+from longtrack.solvers.nonlinear import track_resistances, travel_problem, varies
 from longtrack.solvers.options import NONLINEAR_METHODS, PERIODIC_PHASES, NonlinearOptions
 from longtrack.studies.config import paper_config
 from longtrack.studies.settings import train_axles
@@ -562,6 +562,7 @@ def _nonlinear(args, cases, load) -> int:
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])
     limit = float(cases.elastic_limit[0])
+    resistances = track_resistances(cases)
     area = float(cases.rail_area[0])
     varying = bool(varies(cases)[0])
     passage = varying and args.nonlinear_method == "time_domain"
@@ -578,8 +579,8 @@ def _nonlinear(args, cases, load) -> int:
         "c_Ns_m2": float(cases.foundation_damping[0]),
         "c_loaded_Ns_m2": float(cases.loaded_damping[0]), "theta0_N_m": float(cases.theta0[0]),
         "dtheta_N_m": float(cases.dtheta[0]), "omega_rad_s": float(cases.omega[0]),
-        "elastic_limit_m": limit, "r_max_N_m": float(cases.foundation_stiffness[0]) * limit,
-        "r_max_loaded_N_m": float(cases.loaded_stiffness[0]) * limit,
+        "elastic_limit_m": limit, "r_max_N_m": resistances[0].plastic_resistance,
+        "r_max_loaded_N_m": resistances[1].plastic_resistance,
         **{f"{name}_{unit}": value[name]
            for name, unit in (*_SUMMARY_KEYS, ("residual_creep", "m"))},
         "beyond_elastic_limit": (bool(value["u_total_max"] > limit) if status == STATUS_OK

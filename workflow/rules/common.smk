@@ -3,15 +3,14 @@ from pathlib import Path
 
 from longtrack.report.figures import FIGURES
 from longtrack.studies.cancellation import MAP_LENGTH, PIVOTS_OVER_LS, WHEELBASES_OVER_LS
-from longtrack.studies.config import complete_config
 from longtrack.studies.convergence import SWEEP_MODES, SWEEP_PERIODS_M
 from longtrack.studies.experiments import made_experiments
 from longtrack.studies.kinds import (
     STUDY_KINDS,
     bind_kind_roles,
-    check_config,
     default_names,
     kind_table,
+    prepare_config,
     table_kinds,
 )
 from longtrack.studies.roles import bind_roles
@@ -29,10 +28,11 @@ from longtrack.workflow import (
     study_priority,
 )
 
-# The paper's model values the config leaves out come from the library (longtrack.core.model), then
-# the checks the schema cannot make; both before any job.
-complete_config(config)
-check_config(config)
+# The config, once, before any job: one short message per mistake (NaN, numbers YAML read as
+# text, keys that are not names, ...), the schema's validation filling in its defaults, the
+# paper's model values it leaves out (longtrack.core.model), then the checks the schema cannot
+# make (longtrack.studies.kinds.prepare_config).
+prepare_config(config, Path(workflow.basedir) / "config" / "schema.yaml")
 
 STUDIES = list(config["studies"])
 DEFAULT_STUDIES = default_studies(config)

@@ -64,7 +64,7 @@ from longtrack.solvers.options import (
 # so that importing this module (the command line, the config check) loads neither.
 
 __all__ = ["travel_problem", "reflection_estimate", "NonlinearSolver", "summarise_nonlinear",
-           "NONLINEAR_ESTIMATES", "varies"]
+           "NONLINEAR_ESTIMATES", "varies", "track_resistances"]
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
@@ -86,8 +86,9 @@ def varies(cases: Cases) -> np.ndarray:
     return (cases.dtheta != 0) & (cases.omega != 0)
 
 
-def _resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
-    """The bilinear resistance outside and under the train: r_max = k·u₀ and k_L·u₀."""
+def track_resistances(case: Cases) -> tuple[Bilinear, Bilinear]:
+    """The bilinear resistance of one case outside and under the train: r_max = k·u₀ and
+    k_L·u₀ [N/m] at its elastic limit u₀ (the one place r_max is made from a case)."""
     limit = float(case.elastic_limit[0])
     return (Bilinear(float(case.foundation_stiffness[0]) * limit, limit),
             Bilinear(float(case.loaded_stiffness[0]) * limit, limit))
@@ -98,7 +99,7 @@ def _steady(case: Cases, load: LoadDistribution, step: float):
     from longtrack.solvers.bilinear import bilinear_steady_state
     from longtrack.solvers.timedomain import time_domain_axles
 
-    unloaded, loaded = _resistances(case)
+    unloaded, loaded = track_resistances(case)
     positions, _, _ = time_domain_axles(load, case)
     return bilinear_steady_state(
         axial_stiffness=float(case.axial_stiffness[0]), mass=float(case.mass_per_length[0]),
@@ -227,7 +228,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
     elif options.nonlinear_method == "periodic":
         if not float(case.foundation_damping[0]) > 0:  # no decaying waves for its ends
             return STATUS_NO_DECAY, {}
-        unloaded, loaded = _resistances(case)
+        unloaded, loaded = track_resistances(case)
         try:
             reason, periodic, rough = solve_periodic(case, load, unloaded, loaded,
                                                      options.phases)
@@ -265,7 +266,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
         reflection = reflection_estimate(case, _BEYOND, _BEYOND)
         if not reflection <= options.error_bound:  # the ends' echoes would swamp the record
             return STATUS_ERROR_ABOVE_BOUND, {"reflection_estimate": reflection}
-        unloaded, loaded = _resistances(case)
+        unloaded, loaded = track_resistances(case)
         dx = options.grid_spacing
         for spacing in _GRIDS * dx:
             if passage_problem(case, options.travel, spacing, _BEYOND, _BEYOND,

@@ -9,8 +9,8 @@ import numpy as np
 import pandas as pd
 
 from longtrack.api import summarise_cases
-from longtrack.core.resistance import Bilinear
 from longtrack.core.statuses import STATUS_OK
+from longtrack.solvers.nonlinear import track_resistances
 from longtrack.solvers.options import NonlinearOptions
 from longtrack.solvers.timedomain import integrate_passage
 from longtrack.studies.grid import cases_from_frame
@@ -21,10 +21,10 @@ __all__ = ["fig2_on_bilinear"]
 def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
                      phases: int = NonlinearOptions.phases):
     """The Fig. 2 peak case of the lightest damping, per mass variant of *summary* (a Fig. 2
-    study table), on the bilinear track (r_max = k·u₀, the study's k): its periodic state
-    (*phases* samples per period) and the passage of the train over each of *travels* [m]
-    (grid *dx* [m]): the peak max|u| with plasticity against the linear closed form's, and the
-    creep.
+    study table), on the bilinear track (r_max = k·u₀ and k_L·u₀, the study's k and k_L): its
+    periodic state (*phases* samples per period) and the passage of the train over each of
+    *travels* [m] (grid *dx* [m]): the peak max|u| with plasticity against the linear closed
+    form's, and the creep.
 
     Returns a DataFrame: mass_variant, m [kg/m], c, Ls [m], travel [m], r_max [N/m],
     elastic_limit [m], u_total_max_linear, u_total_max [m], N_total_max [N], residual_creep
@@ -39,8 +39,7 @@ def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
         peak = group.loc[[group["u_total_max"].idxmax()]]
         case = cases_from_frame(peak)
         case = dataclasses.replace(case, elastic_limit=np.full(1, elastic_limit))
-        resistance = Bilinear(float(case.foundation_stiffness[0]) * elastic_limit,
-                              elastic_limit)
+        resistance, loaded = track_resistances(case)
         state = summarise_cases(case, "nonlinear", phases=phases)
         periodic = {"u_total_max_periodic": float(state["u_total_max"][0]),
                     "N_total_max_periodic": float(state["N_total_max"][0]),
@@ -50,7 +49,8 @@ def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
                                                     "creep_error_estimate"))),
                     "periodic_status": str(state["status"][0])}
         for travel in travels:
-            result = integrate_passage(case, travel=float(travel), unloaded=resistance, dx=dx)
+            result = integrate_passage(case, travel=float(travel), unloaded=resistance,
+                                       loaded=loaded, dx=dx)
             rows.append({"mass_variant": variant, "m": float(peak["m"].iloc[0]),
                          "c": float(peak["c"].iloc[0]), "Ls": float(peak["Ls"].iloc[0]),
                          "travel": float(travel), "r_max": resistance.plastic_resistance,

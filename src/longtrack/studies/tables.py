@@ -20,8 +20,9 @@ from longtrack.studies.config import ConfigError
 from longtrack.studies.grid import solve_chunk, study_cases, study_units
 from longtrack.studies.settings import chunk_count, study_size
 
-__all__ = ["ROW_GROUP_ROWS", "write_parquet", "config_fingerprint", "chunk_range", "write_chunk",
-           "write_study", "chunk_problem", "merge_study", "summary_problem", "solved_on"]
+__all__ = ["ROW_GROUP_ROWS", "StaleChunks", "write_parquet", "config_fingerprint", "chunk_range",
+           "write_chunk", "write_study", "chunk_problem", "merge_study", "summary_problem",
+           "solved_on"]
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -164,12 +165,18 @@ def chunk_problem(settings: dict, index: int, name: str, fingerprint: str, path)
     return None
 
 
-def merge_study(settings: dict, name: str, fingerprint: str, paths, output, log=None) -> dict:
+class StaleChunks(ValueError):
+    """Chunk files a merge cannot trust (stale, foreign or truncated): removed, so that the next
+    run solves each again in its own job."""
+
+
+def merge_study(settings: dict, name: str, fingerprint: str, paths, output) -> dict:
     """Merge the chunk files *paths* (in chunk order) of study *name* into *output*, streamed
     row group by row group (memory does not grow with the study).
 
-    Every chunk is verified first (:func:`chunk_problem`); one that is stale, foreign or
-    truncated is solved again in place, and *log* (a callable) is told which and why.  Returns
+    Every chunk is verified first (:func:`chunk_problem`); the merge solves nothing: chunks
+    that are stale, foreign or truncated are removed and :class:`StaleChunks` names each and
+    why (a rerun solves them again, each by its own job), and no summary is written.  Returns
     the summary's metadata (study, config fingerprint, chunks, cases, solve time [s], the
     machines its chunks were solved on).
     """
@@ -177,13 +184,18 @@ def merge_study(settings: dict, name: str, fingerprint: str, paths, output, log=
     if len(paths) != chunk_count(settings):
         raise ConfigError(f"studies.{name}: {len(paths)} chunk files for "
                           f"{chunk_count(settings)} chunks")
+    problems = {index: problem for index, path in enumerate(paths)
+                if (problem := chunk_problem(settings, index, name, fingerprint, path))}
+    if problems:
+        for index in problems:
+            paths[index].unlink(missing_ok=True)
+        raise StaleChunks(
+            f"study {name}: {len(problems)} chunk file(s) cannot be merged, removed; run again "
+            "and their jobs solve them again: " + "; ".join(
+                f"chunk {index} ({paths[index]}) is {problem}"
+                for index, problem in problems.items()))
     seconds, machines = 0.0, set()
-    for index, path in enumerate(paths):
-        problem = chunk_problem(settings, index, name, fingerprint, path)
-        if problem is not None:
-            if log is not None:
-                log(f"study {name}: chunk {index} ({path}) is {problem}: solving it again")
-            write_chunk(settings, index, name, fingerprint, path)
+    for path in paths:
         chunk = _metadata(path)
         seconds += float(chunk.get("solve_seconds", 0.0))
         machines.update(chunk.get("machines", []))
