@@ -1,5 +1,7 @@
 """The code's bilinear resistance law (UIC 774-3) and its load cases and stress limits."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -180,3 +182,36 @@ def test_a_row_without_numbers_is_not_known_to_stay_elastic():
     assert bool(checks["beyond_elastic_limit"][0]) is True
     assert checks["beyond_elastic_limit"].isna().tolist() == [False, True]
     assert np.isnan(checks["rail_stress_max"][1]) and np.isnan(checks["stress_utilisation"][1])
+
+
+def test_one_case_is_checked_as_its_study_row_and_by_one_function_only():
+    """code_check of one case gives its study row's code_checks, value for value (the rail
+    stress 1e5/0.015374 Pa, the utilisation σ/72 N/mm² against compression); and no module
+    but core.resistance computes a utilisation (the CLI and the experiments call code_check)."""
+    import tokenize
+
+    from longtrack.core.resistance import code_check, code_checks
+
+    columns = {"A": np.full(1, 0.015374), "u_total_max": np.array([0.003]),
+               "elastic_limit": np.full(1, 0.002), "N_total_max": np.array([1e5]),
+               "N_compression_max": np.array([1e5]), "N_tension_max": np.array([2e4])}
+    row = code_checks(columns, np.array([True]))
+    one = code_check(**{name: float(values[0]) for name, values in columns.items()
+                        if name not in ("A", "elastic_limit")}, area=0.015374,
+                     elastic_limit=0.002)
+    assert one == {"beyond_elastic_limit": True, "rail_stress_max": row["rail_stress_max"][0],
+                   "stress_utilisation": row["stress_utilisation"][0]}
+    assert one["rail_stress_max"] == 1e5 / 0.015374
+    assert one["stress_utilisation"] == pytest.approx(1e5 / 0.015374 / 72e6, rel=1e-15)
+    assert code_check(**{name: float(values[0]) for name, values in columns.items()
+                         if name not in ("A", "elastic_limit")}, area=0.015374,
+                      elastic_limit=0.002, ok=False)["beyond_elastic_limit"] is None
+    source = Path(__file__).resolve().parents[1] / "src" / "longtrack"
+    callers = []
+    for path in sorted(source.rglob("*.py")):
+        with path.open("rb") as handle:
+            names = [token.string for token in tokenize.tokenize(handle.readline)
+                     if token.type == tokenize.NAME]
+        if "stress_utilisation" in names and path.name != "resistance.py":
+            callers.append(path.relative_to(source).as_posix())
+    assert callers == []

@@ -36,7 +36,7 @@ from longtrack.core.model import (
     critical_speed,
 )
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
-from longtrack.core.resistance import stress_utilisation
+from longtrack.core.resistance import code_check
 from longtrack.core.solution import MAX_TOLERANCE, SUMMARY_FIELDS
 from longtrack.core.statuses import (
     STATUS_CONTACT_LOSS,
@@ -407,10 +407,8 @@ def _solve(args) -> int:
               "k_loaded_N_m2": float(cases.loaded_stiffness[0]),
               "c_loaded_Ns_m2": float(cases.loaded_damping[0]),
               "elastic_limit_m": elastic_limit,
-              "beyond_elastic_limit": bool(solution.u_total_max > elastic_limit),
-              "rail_stress_max_Pa": solution.N_total_max / area,
-              "stress_utilisation": float(stress_utilisation(
-                  solution.N_compression_max, solution.N_tension_max, area)),
+              **_checks({name: getattr(solution, name) for name in _CHECKED}, area,
+                        elastic_limit, ok=True),
               "status": STATUS_OK}
     if args.json:
         _print_json(result)
@@ -553,6 +551,19 @@ def _dest(flag: str) -> str:
     return flag.removeprefix("--").replace("-", "_")
 
 
+#: The summary numbers the code's checks read (core.resistance.code_check).
+_CHECKED = ("u_total_max", "N_total_max", "N_compression_max", "N_tension_max")
+
+
+def _checks(values, area: float, elastic_limit: float, ok: bool) -> dict:
+    """The code's checks of one case (core.resistance.code_check) under the CLI's keys."""
+    checks = code_check(**{name: values[name] for name in _CHECKED}, area=area,
+                        elastic_limit=elastic_limit, ok=ok)
+    return {"beyond_elastic_limit": checks["beyond_elastic_limit"],
+            "rail_stress_max_Pa": checks["rail_stress_max"],
+            "stress_utilisation": checks["stress_utilisation"]}
+
+
 def _nonlinear(args, cases, load) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
     moving-frame steady state, a varying load's periodic state or passage over --travel."""
@@ -583,11 +594,7 @@ def _nonlinear(args, cases, load) -> int:
         "r_max_loaded_N_m": resistances[1].plastic_resistance,
         **{f"{name}_{unit}": value[name]
            for name, unit in (*_SUMMARY_KEYS, ("residual_creep", "m"))},
-        "beyond_elastic_limit": (bool(value["u_total_max"] > limit) if status == STATUS_OK
-                                 else None),
-        "rail_stress_max_Pa": value["N_total_max"] / area,
-        "stress_utilisation": float(stress_utilisation(value["N_compression_max"],
-                                                       value["N_tension_max"], area)),
+        **_checks(value, area, limit, ok=status == STATUS_OK),
         **{name: value[name] for name in ("error_estimate", "force_error_estimate",
                                           "grid_change", "period_change", "travel_change",
                                           "reflection_estimate", "creep_error_estimate",

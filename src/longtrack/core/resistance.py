@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CHECK_FIELDS", "code_checks", "Bilinear", "CODE_RESISTANCE", "return_mapping",
-           "DEFAULT_ELASTIC_LIMIT",
+__all__ = ["CHECK_FIELDS", "code_checks", "code_check", "Bilinear", "CODE_RESISTANCE",
+           "return_mapping", "DEFAULT_ELASTIC_LIMIT",
            "RAIL_STRESS_LIMITS", "stress_utilisation", "CODE_LOAD_CASES", "CodeLoadCase",
            "period_mean"]
 
@@ -162,6 +162,19 @@ CHECK_FIELDS = {
 }
 
 
+def _checks(columns, ok) -> tuple[np.ndarray, dict]:
+    """max|u| > u₀ of every row, and the other :data:`CHECK_FIELDS` (NaN unless *ok*)."""
+    area = np.asarray(columns["A"], dtype=float)
+    beyond = np.asarray(columns["u_total_max"], dtype=float) > np.asarray(
+        columns["elastic_limit"], dtype=float)
+    return beyond, {
+        "rail_stress_max": np.where(ok, np.asarray(columns["N_total_max"]) / area, np.nan),
+        "stress_utilisation": np.where(ok, stress_utilisation(
+            np.asarray(columns["N_compression_max"]), np.asarray(columns["N_tension_max"]),
+            area), np.nan),
+    }
+
+
 def code_checks(columns, ok) -> dict:
     """The :data:`CHECK_FIELDS` of study rows from their summary columns (u_total_max,
     N_total_max, N_tension_max, N_compression_max [m, N]), the rail area A [m²] and the
@@ -169,18 +182,23 @@ def code_checks(columns, ok) -> dict:
     a row without numbers is not known to stay within the limit."""
     import pandas as pd
 
-    area = np.asarray(columns["A"], dtype=float)
-    beyond = np.asarray(columns["u_total_max"], dtype=float) > np.asarray(
-        columns["elastic_limit"], dtype=float)
+    beyond, others = _checks(columns, ok)
     known = pd.array(beyond, dtype="boolean")
     known[~np.asarray(ok, dtype=bool)] = pd.NA
-    return {
-        "beyond_elastic_limit": known,
-        "rail_stress_max": np.where(ok, np.asarray(columns["N_total_max"]) / area, np.nan),
-        "stress_utilisation": np.where(ok, stress_utilisation(
-            np.asarray(columns["N_compression_max"]), np.asarray(columns["N_tension_max"]),
-            area), np.nan),
-    }
+    return {"beyond_elastic_limit": known, **others}
+
+
+def code_check(*, u_total_max: float, N_total_max: float, N_compression_max: float,
+               N_tension_max: float, area: float, elastic_limit: float, ok: bool = True) -> dict:
+    """The :data:`CHECK_FIELDS` of one case (as :func:`code_checks` makes them for a row), as
+    Python values: beyond_elastic_limit (None unless *ok*), rail_stress_max [Pa] and
+    stress_utilisation [–] (NaN unless *ok*)."""
+    beyond, others = _checks({"A": area, "u_total_max": u_total_max,
+                              "elastic_limit": elastic_limit, "N_total_max": N_total_max,
+                              "N_compression_max": N_compression_max,
+                              "N_tension_max": N_tension_max}, ok)
+    return {"beyond_elastic_limit": bool(beyond) if ok else None,
+            **{name: float(value) for name, value in others.items()}}
 
 
 def period_mean(values: np.ndarray, dx: float, period: float) -> float:

@@ -25,7 +25,7 @@ from longtrack.core.paper_statements import (
     PAPER_STIFFNESS,
 )
 from longtrack.core.registry import Registry
-from longtrack.core.resistance import CODE_LOAD_CASES, CODE_RESISTANCE, stress_utilisation
+from longtrack.core.resistance import CODE_LOAD_CASES, CODE_RESISTANCE, code_check
 from longtrack.core.statuses import STATUS_OK
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.core.wheel_track import (
@@ -79,13 +79,15 @@ def code_load_cases(config: Mapping, tables: Mapping[str, pd.DataFrame]) -> pd.D
                           half_length=length / 2, theta0=case.load, dtheta=0.0, omega=0.0,
                           loaded_stiffness=loaded_stiffness)
             summary = summarise_closed(cases, UniformLoad())
+            checks = code_check(**{name: float(summary[name][0]) for name in (
+                "u_total_max", "N_total_max", "N_compression_max", "N_tension_max")},
+                area=area, elastic_limit=limit)
             rows.append({
                 "load_case": case.description, "loaded_length": length, "track": label,
                 "u_total_max": float(summary["u_total_max"][0]),
                 "N_total_max": float(summary["N_total_max"][0]),
-                "stress_utilisation": float(stress_utilisation(
-                    summary["N_compression_max"][0], summary["N_tension_max"][0], area)),
-                "beyond_elastic_limit": bool(summary["u_total_max"][0] > limit),
+                **{name: checks[name] for name in ("stress_utilisation",
+                                                   "beyond_elastic_limit")},
             })
     return pd.DataFrame(rows)
 
@@ -117,6 +119,11 @@ def code_load_cases_bilinear(config: Mapping, tables: Mapping[str, pd.DataFrame]
                 speed=PAPER_SPEED_KMH / KMH_PER_M_S, damping=PAPER_DAMPING, half_length=length / 2,
                 load=case.load, unloaded=unloaded, loaded=loaded, step=0.5)
             force = state.rail_force
+            checks = code_check(u_total_max=float(np.max(np.abs(state.displacement))),
+                                N_total_max=float(np.max(np.abs(force))),
+                                N_compression_max=max(float(-np.min(force)), 0.0),
+                                N_tension_max=max(float(np.max(force)), 0.0), area=area,
+                                elastic_limit=unloaded.elastic_limit)
             rows.append({
                 "load_case": case.description,
                 "track": name.removesuffix("_unloaded").replace("_", " "),
@@ -125,8 +132,7 @@ def code_load_cases_bilinear(config: Mapping, tables: Mapping[str, pd.DataFrame]
                 "elastic_limit": unloaded.elastic_limit,
                 "u_total_max": float(np.max(np.abs(state.displacement))),
                 "N_total_max": float(np.max(np.abs(force))),
-                "stress_utilisation": float(stress_utilisation(
-                    max(float(-np.min(force)), 0.0), max(float(np.max(force)), 0.0), area)),
+                "stress_utilisation": checks["stress_utilisation"],
                 "residual_creep": state.residual_creep,
                 "status": state.status,
             })
