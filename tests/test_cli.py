@@ -118,7 +118,7 @@ def test_rms_json_matches_the_library(capsys):
     (["rms", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
     (["solve", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
     (["rms", "--load", "distributed_phased", "--axle-positions", "1,2"],
-     "--axle-positions goes with --load axles_phased"),
+     "--axle-positions goes with --load axles or axles_phased, not distributed_phased"),
 ])
 def test_rms_errors_name_the_option(argv, message, capsys):
     try:

@@ -265,3 +265,48 @@ def test_the_rms_work_is_bounded_before_each_doubling(monkeypatch):
     capped = rms_response(_case(), load, spectra, BANDS["D1"], PER_PROFILE)
     assert capped.status == "unresolved" and 0 < capped.nodes < ordinary.nodes
     assert np.isnan(capped.u_rms_max[0])
+
+
+@pytest.mark.parametrize("law", ["contact_spring", "wheel_track"])
+def test_longtrack_rms_prints_the_irregularity_tables_row(law, capsys):
+    """One RMS row function (studies.irregularity.rms_rows) for the table and the command: the
+    default config's row at 120 km/h, short band, FRA class 5, and ``longtrack rms`` with the
+    same inputs agree in every number to rounding (10⁻¹²: the command reaches its case's SI
+    inputs by its own conversions, a few ulps apart)."""
+    import json
+    from pathlib import Path
+
+    import yaml
+
+    from longtrack.cli import main
+    from longtrack.studies.irregularity import irregularity_settings, rms_table
+    from longtrack.studies.kinds import prepare_config
+
+    root = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((root / "config" / "config.yaml").read_text())
+    study = config["irregularity"]["rms"]
+    study.update(speed_kmh=[120], band=["short"], load_law=[law])
+    config["report"] = {}
+    settings = irregularity_settings(prepare_config(config, root / "config" / "schema.yaml"),
+                                     "rms")
+    table = rms_table(settings)
+    row = table[table["spectrum"] == "fra_5"].iloc[0]
+    band_m = settings["short_wave_band_m"]
+    code = main(["rms", "--speed-kmh", "120", "--k", repr(float(row["k"])),
+                 "--c", repr(float(row["c"])), "--mass", repr(float(row["m"])),
+                 "--spectrum", "fra_5", "--band", "short",
+                 f"--short-wave-band={band_m[0]!r},{band_m[1]!r}", "--load", "axles_phased",
+                 "--load-law", law, "--json"])
+    printed = json.loads(capsys.readouterr().out)
+    assert code == 0 and printed["status"] == row["status"] == "ok"
+    # An error estimate is a difference of two nearly equal sums: to rounding of itself.
+    for name, key, rel in (("u_rms_max", "u_rms_max_m", 1e-12), ("N_rms_max", "N_rms_max_N", 1e-12),
+                           ("xi_u_rms_max", "xi_u_rms_max_m", 1e-12),
+                           ("profile_rms", "profile_rms_m", 1e-12),
+                           ("axle_force_rms", "axle_force_rms_N", 1e-12),
+                           ("load_per_profile", "load_per_profile_N_m2", 1e-12),
+                           ("quadrature_error_estimate", "quadrature_error_estimate", 1e-6)):
+        if math.isnan(row[name]):  # unknown: null in the strict JSON
+            assert printed[key] is None, name
+        else:
+            assert printed[key] == pytest.approx(float(row[name]), rel=rel, abs=0), name

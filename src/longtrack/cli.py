@@ -52,7 +52,7 @@ from longtrack.core.wheel_track import (
     wheel_force,
     wheel_receptance,
 )
-from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR, rms_response
+from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR
 from longtrack.irregularity.spectra import BANDS, SPECTRA, band
 from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.base import PAPER_DISCRETISATION
@@ -440,11 +440,17 @@ def _solve(args) -> int:
     return 0
 
 
+#: The RMS row's numbers (studies.irregularity.rms_rows) and the unit their JSON key ends in.
+_RMS_KEYS = (("load_per_profile", "N_m2"), ("profile_rms", "m"), ("u_rms_max", "m"),
+             ("xi_u_rms_max", "m"), ("N_rms_max", "N"), ("xi_N_rms_max", "m"),
+             ("peak_factor", ""), ("u_peak", "m"), ("N_peak", "N"),
+             ("quadrature_error_estimate", ""), ("search_error_estimate", ""),
+             ("axle_force_rms", "N"), ("axle_force_error_estimate", ""))
+
+
 def _rms(args) -> int:
-    from longtrack.studies.irregularity import (  # pandas: loaded only where a table is made
-        axle_force_rms,
-        band_load_per_profile,
-    )
+    # pandas: loaded only where a table is made
+    from longtrack.studies.irregularity import rms_rows
 
     try:
         if not 0 < args.tol < MAX_TOLERANCE:
@@ -452,8 +458,9 @@ def _rms(args) -> int:
         _check_vertical_options(args)
         if len(args.short_wave_band) != 2:
             raise ValueError("--short-wave-band takes two wavelengths, SHORTEST,LONGEST [m]")
-        if args.axle_positions is not None and not args.load.startswith("axles"):
-            raise ValueError(f"--axle-positions goes with --load axles_phased, not {args.load}")
+        if args.axle_positions is not None and args.load not in axle_load_names():
+            raise ValueError(f"--axle-positions goes with --load "
+                             f"{' or '.join(axle_load_names())}, not {args.load}")
         cases, _ = _case(args, law=DEFAULT_LOAD_LAW)  # its Δθ is not read: the band's is
         wavelengths = band(args.band, args.short_wave_band)
         load = LOADS[args.load].build(float(cases.half_length[0]) * 2, args.axle_positions)
@@ -464,40 +471,20 @@ def _rms(args) -> int:
         settings["imperfection"]["contact_stiffness_N_m"] = args.contact_stiffness
         settings["vehicle"]["contact_stiffness_N_m"] = args.contact_stiffness
         settings["train"]["length_m"] = float(cases.half_length[0]) * 2
-        law = LOAD_LAWS[args.load_law]
-        spectra = [SPECTRA[args.spectrum]]
-        result = rms_response(cases, load, spectra, wavelengths,
-                              partial(law.per_amplitude, speed=float(cases.speed[0]),
-                                      settings=settings), tolerance=args.tol)
-        force, force_estimate, lost = axle_force_rms(
-            law, settings, spectra, wavelengths, float(cases.speed[0]), tolerance=args.tol,
-            peak_factor=args.peak_factor)
-        per_profile = band_load_per_profile(law, settings, wavelengths, float(cases.speed[0]))
+        [row] = rms_rows(cases, load, LOAD_LAWS[args.load_law], settings, [args.spectrum],
+                         wavelengths, args.tol, args.peak_factor)
     except ValueError as error:
         print(f"longtrack rms: error: {error}", file=sys.stderr)
         return 2
-    status = STATUS_CONTACT_LOSS if lost[0] else result.status
-    values = {name: float(getattr(result, name)[0]) if status == result.status
-              or name == "profile_rms" else math.nan for name in (
-        "profile_rms", "u_rms_max", "xi_u_rms_max", "N_rms_max", "xi_N_rms_max",
-        "quadrature_error_estimate", "search_error_estimate")}
+    status = row["status"]
     out = {
         "spectrum": args.spectrum, "band": args.band,
         "band_m": [wavelengths.shortest, wavelengths.longest], "load": args.load,
         "axle_positions_m": None if load.axle_positions is None else list(load.axle_positions),
         "v_m_s": float(cases.speed[0]), "k_N_m2": float(cases.foundation_stiffness[0]),
         "c_Ns_m2": float(cases.foundation_damping[0]), "m_kg_m": float(cases.mass_per_length[0]),
-        "load_per_profile_N_m2": per_profile,
-        "profile_rms_m": values["profile_rms"], "u_rms_max_m": values["u_rms_max"],
-        "xi_u_rms_max_m": values["xi_u_rms_max"], "N_rms_max_N": values["N_rms_max"],
-        "xi_N_rms_max_m": values["xi_N_rms_max"], "peak_factor": args.peak_factor,
-        "u_peak_m": args.peak_factor * values["u_rms_max"],
-        "N_peak_N": args.peak_factor * values["N_rms_max"],
-        "quadrature_error_estimate": values["quadrature_error_estimate"],
-        "search_error_estimate": values["search_error_estimate"],
-        "load_law": args.load_law, "axle_force_rms_N": float(force[0]),
-        "axle_force_error_estimate": float(force_estimate[0]),
-        "nodes": result.nodes, "status": status,
+        **{f"{name}_{unit}" if unit else name: float(row[name]) for name, unit in _RMS_KEYS},
+        "load_law": args.load_law, "nodes": row["nodes"], "status": status,
     }
     if args.json:
         _print_json(_strict(out))
@@ -516,7 +503,7 @@ def _rms(args) -> int:
         (f"peak N ({args.peak_factor:g}σ)", f"{out['N_peak_N'] / 1e3:.4g}", "kN"),
         ("error estimate, quadrature", f"{out['quadrature_error_estimate']:.1e}", "relative"),
         ("error estimate, ξ search", f"{out['search_error_estimate']:.1e}", "relative"),
-        ("status", result.status, ""),
+        ("status", status, ""),
     ]
     _print_table(rows)
     return 0

@@ -84,7 +84,6 @@ def rms_table(settings: dict) -> pd.DataFrame:
     ``tolerance`` and the config's track, train, imperfection and mass variants.
     """
 
-    spectra = [SPECTRA[name] for name in settings["spectra"]]
     axes = settings["axes"]
     rows = []
     for load_name, law_name in itertools.product(axes["load"], axes["load_law"]):
@@ -100,39 +99,52 @@ def rms_table(settings: dict) -> pd.DataFrame:
                 "load": np.array([load_name]), "load_law": np.array([law_name]),
                 "Ls": np.array([1.0])}, settings)
             case = cases_from_columns(columns)
-            wavelengths = band(band_name, settings["short_wave_band_m"])
-            speed = float(case.speed[0])
-            result = rms_response(case, load, spectra, wavelengths,
-                                  partial(law.per_amplitude, speed=speed, settings=settings),
-                                  tolerance=settings["tolerance"])
             common = {name: values[0] for name, values in columns.items()
                       if name not in _NOT_RMS_COLUMNS}
-            per_profile = band_load_per_profile(law, settings, wavelengths, speed)
-            force, force_estimate, lost = axle_force_rms(
-                law, settings, spectra, wavelengths, speed, tolerance=settings["tolerance"],
-                peak_factor=settings["peak_factor"])
-            for index, name in enumerate(settings["spectra"]):
-                status = STATUS_CONTACT_LOSS if lost[index] else result.status
-                known = 1.0 if status == result.status else np.nan
-                rows.append({
-                    **common, "band": band_name,
-                    "band_shortest_wavelength": wavelengths.shortest,
-                    "band_longest_wavelength": wavelengths.longest,
-                    "spectrum": name, "load_per_profile": per_profile,
-                    "profile_rms": result.profile_rms[index],
-                    "u_rms_max": known * result.u_rms_max[index],
-                    "xi_u_rms_max": known * result.xi_u_rms_max[index],
-                    "N_rms_max": known * result.N_rms_max[index],
-                    "xi_N_rms_max": known * result.xi_N_rms_max[index],
-                    "peak_factor": settings["peak_factor"],
-                    "u_peak": known * settings["peak_factor"] * result.u_rms_max[index],
-                    "N_peak": known * settings["peak_factor"] * result.N_rms_max[index],
-                    "quadrature_error_estimate": result.quadrature_error_estimate[index],
-                    "search_error_estimate": result.search_error_estimate[index],
-                    "axle_force_rms": force[index],
-                    "axle_force_error_estimate": force_estimate[index],
-                    "nodes": result.nodes, "status": status})
+            wavelengths = band(band_name, settings["short_wave_band_m"])
+            rows += [{**common, "band": band_name, **row} for row in rms_rows(
+                case, load, law, settings, settings["spectra"], wavelengths,
+                settings["tolerance"], settings["peak_factor"])]
     return pd.DataFrame(rows)
+
+
+def rms_rows(case, load, law, settings, spectrum_names, wavelengths, tolerance: float,
+             peak_factor: float) -> list[dict]:
+    """The RMS response of one *case* (one speed, track and mass) under *load* over one band
+    (*wavelengths*), per spectrum of *spectrum_names*, under the load law *law* read with
+    *settings*: one row each (SI units, the irregularity table's columns from band_shortest
+    on; a spectrum whose axle loses contact is 'contact_loss', without response numbers).
+    The one place an RMS row is made: the study table and ``longtrack rms``."""
+    spectra = [SPECTRA[name] for name in spectrum_names]
+    speed = float(case.speed[0])
+    result = rms_response(case, load, spectra, wavelengths,
+                          partial(law.per_amplitude, speed=speed, settings=settings),
+                          tolerance=tolerance)
+    per_profile = band_load_per_profile(law, settings, wavelengths, speed)
+    force, force_estimate, lost = axle_force_rms(law, settings, spectra, wavelengths, speed,
+                                                 tolerance=tolerance, peak_factor=peak_factor)
+    rows = []
+    for index, name in enumerate(spectrum_names):
+        status = STATUS_CONTACT_LOSS if lost[index] else result.status
+        known = 1.0 if status == result.status else np.nan
+        rows.append({
+            "band_shortest_wavelength": wavelengths.shortest,
+            "band_longest_wavelength": wavelengths.longest,
+            "spectrum": name, "load_per_profile": per_profile,
+            "profile_rms": result.profile_rms[index],
+            "u_rms_max": known * result.u_rms_max[index],
+            "xi_u_rms_max": known * result.xi_u_rms_max[index],
+            "N_rms_max": known * result.N_rms_max[index],
+            "xi_N_rms_max": known * result.xi_N_rms_max[index],
+            "peak_factor": peak_factor,
+            "u_peak": known * peak_factor * result.u_rms_max[index],
+            "N_peak": known * peak_factor * result.N_rms_max[index],
+            "quadrature_error_estimate": result.quadrature_error_estimate[index],
+            "search_error_estimate": result.search_error_estimate[index],
+            "axle_force_rms": force[index],
+            "axle_force_error_estimate": force_estimate[index],
+            "nodes": result.nodes, "status": status})
+    return rows
 
 
 def band_load_per_profile(law, settings, wavelengths, speed) -> float:
