@@ -493,3 +493,39 @@ def test_the_rules_write_only_where_the_path_table_says():
     folders = {pattern.split("/")[1] for pattern in PATHS.values()
                if not pattern.split("/")[1].startswith("{")}
     assert folders <= set(RESERVED_NAMES)
+
+
+def test_a_figure_depends_on_the_modules_it_draws_with_and_not_on_the_others(small_run, tmp_path):
+    """Rule figure's library input (longtrack.workflow.figure_modules): every longtrack module
+    whose code runs while the figure is drawn from the small run's tables is in it, and the
+    plot modules only other figures draw with are not (editing one reruns only those)."""
+    import sys
+
+    from longtrack.report.figures import FIGURES, draw, figure_tables
+    from longtrack.workflow import drawable_figures, figure_inputs, figure_modules, report_roles
+
+    config = yaml.safe_load((small_run / "results" / "report" / "config_used.yaml").read_text())
+    roles = report_roles(config)
+    script = ROOT / "scripts" / "figure.py"
+    package = ROOT / "src" / "longtrack"
+    plot_modules = {str(package / "report" / name) for name in (
+        "bilinear_plots.py", "random_profile_plots.py", "wheel_track_plots.py")}
+    narrower = 0
+    for name in drawable_figures(roles):
+        paths = {key: small_run / path for key, path in figure_inputs(name, roles).items()}
+        tables = figure_tables(name, {key: pd.read_parquet(path) for key, path in paths.items()})
+        ran = set()
+
+        def called(frame, event, argument, ran=ran):
+            if event == "call" and "/longtrack/" in frame.f_code.co_filename:
+                ran.add(frame.f_code.co_filename)
+
+        sys.setprofile(called)
+        try:
+            draw(name, tables, FIGURES[name].params(config), tmp_path / f"{name}.svg")
+        finally:
+            sys.setprofile(None)
+        library = set(figure_modules(name, script))
+        assert ran <= library, (name, ran - library)
+        narrower += bool(plot_modules - library)
+    assert narrower == len(drawable_figures(roles))  # each figure leaves some plot module out

@@ -21,6 +21,7 @@ from longtrack.workflow import (
     experiment_inputs,
     experiment_params,
     figure_inputs,
+    figure_modules,
     kind_params,
     report_roles,
     script_modules,
@@ -68,3 +69,9 @@ def library(script):
     """The library modules *script* imports (from the import graph): a change to them reruns
     the rule's jobs, a change elsewhere does not."""
     return script_modules(Path(workflow.basedir) / "scripts" / script)
+
+
+def figure_library(wildcards):
+    """The library modules the figure script imports for figure *wildcards.figure*: a change
+    to one plot module reruns the figures drawn with it (longtrack.workflow.figure_modules)."""
+    return figure_modules(wildcards.figure, Path(workflow.basedir) / "scripts" / "figure.py")

@@ -3,7 +3,7 @@
 rule figure:
     input:
         unpack(lambda wildcards: figure_inputs(wildcards.figure, FIGURE_ROLES)),
-        library=library("figure.py"),
+        library=figure_library,
     output:
         svg=PATHS["figure_svg"],
         caption=PATHS["figure_caption"],
