@@ -151,3 +151,18 @@ def test_no_status_name_is_written_outside_its_registry():
     assert not found, found
     assert len(STATUS_TABLE) == 14
     assert len({status.exit_code for status in STATUS_TABLE.values()}) == 14
+
+
+def test_the_report_groups_by_the_parameter_tables_axes_never_by_a_list_of_names():
+    """No ``groupby([...])`` of literal names in the library: the report's curves come from
+    longtrack.report.curves (every study axis but those a curve runs along), so that a new
+    axis cannot be merged silently into another curve."""
+    import re
+
+    package = Path(__file__).resolve().parents[1] / "src" / "longtrack"
+    literal = re.compile(r"groupby\(\s*\[\s*[\"']")
+    found = [f"{path.relative_to(package)}:{number}"
+             for path in sorted(package.rglob("*.py"))
+             for number, line in enumerate(path.read_text().splitlines(), start=1)
+             if literal.search(line)]
+    assert found == []

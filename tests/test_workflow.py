@@ -529,3 +529,49 @@ def test_a_figure_depends_on_the_modules_it_draws_with_and_not_on_the_others(sma
         assert ran <= library, (name, ran - library)
         narrower += bool(plot_modules - library)
     assert narrower == len(drawable_figures(roles))  # each figure leaves some plot module out
+
+
+@pytest.mark.parametrize("figure, axis, value", [
+    ("fig2", "speed_kmh", 61.0), ("fig2_laws", "speed_kmh", 61.0),
+    ("phased", "speed_kmh", 61.0), ("convergence", "speed_kmh", 61.0),
+    ("dynamic_factor", "Ls", 0.61)])
+def test_a_study_axis_a_figure_does_not_name_is_a_curve_of_its_own(small_run, figure, axis,
+                                                                   value):
+    """Each table a figure groups, with every row doubled at a second value of a study axis
+    it holds one value of (its numbers ×1.01): every curve of the figure is drawn twice, once
+    per value, its label saying which (grouped by the axes of core.parameters, not by a list
+    of names that would merge the two into one curve)."""
+    from longtrack.core.parameters import PARAMETERS
+    from longtrack.report.figures import FIGURES, figure_tables
+    from longtrack.workflow import figure_inputs, report_roles
+
+    config = yaml.safe_load((small_run / "results" / "report" / "config_used.yaml").read_text())
+    roles = report_roles(config)
+    paths = {key: small_run / path for key, path in figure_inputs(figure, roles).items()}
+    tables = figure_tables(figure, {key: pd.read_parquet(path) for key, path in paths.items()})
+
+    def labels(tables):
+        drawn, _ = FIGURES[figure].draw(tables, FIGURES[figure].params(config))
+        return [label for axes in drawn.axes for label in axes.get_legend_handles_labels()[1]]
+
+    def doubled(table):
+        if axis not in table.columns or table[axis].nunique() != 1 or "u_total_max" not in table:
+            return table
+        other = table.copy()
+        other[axis] = value
+        numbers = [column for column in other.columns if column.startswith(("u_", "N_"))]
+        other[numbers] = other[numbers] * 1.01
+        return pd.concat([table, other], ignore_index=True)
+
+    before = labels(tables)
+    first = float(next(t[axis].iloc[0] for t in tables.values() if axis in t.columns))
+    after = labels({key: doubled(table) for key, table in tables.items()})
+    unit = {"speed_kmh": "km/h", "Ls": "m"}[axis]
+    # The curves of the doubled tables: their labels are replaced by one per value.
+    replaced = [label for label in before if label not in after]
+    assert [label for label in replaced if "c = " in label or "k = " in label], before
+    for label in replaced:
+        for shown in (first, value):
+            assert f"{label}, {PARAMETERS[axis].label} = {shown:g} {unit}" in after, (
+                label, shown, after)
+    assert len(after) == len(before) + len(replaced)

@@ -15,6 +15,7 @@ from longtrack.core.paper_statements import (
 from longtrack.core.parameters import PARAMETERS
 from longtrack.core.statuses import STATUS_OK
 from longtrack.core.units import KMH_PER_M_S
+from longtrack.report.curves import curve_keys, curves, same_curve
 
 __all__ = ["peak_locations", "dynamic_factors", "paper_method_deviation", "critical_speed_table",
            "critical_speed_records", "dynamic_factor_table", "dynamic_factor_records",
@@ -41,33 +42,32 @@ def _peak(ls: np.ndarray, values: np.ndarray) -> tuple[float, float]:
 
 
 def peak_locations(summary: pd.DataFrame) -> pd.DataFrame:
-    """Peak of max|u| over L_s for every (mass variant, k, c): L_s at the peak [m] (NaN where
-    the maximum sits at an end of the L_s range: no interior peak) and its value [m]."""
+    """Peak of max|u| over L_s for every curve (mass variant, k, c and any other study axis,
+    :func:`~longtrack.report.curves.curves`): L_s at the peak [m] (NaN where the maximum
+    sits at an end of the L_s range: no interior peak) and its value [m]."""
     rows = []
-    for (variant, stiffness, damping), group in summary.groupby(["mass_variant", "k", "c"]):
+    for key, group in curves(summary, along=("Ls",)):
         group = group.sort_values("Ls")
         ls = group["Ls"].to_numpy()
         values = group["u_total_max"].to_numpy()
         best = int(np.argmax(values))
         interior = 0 < best < len(values) - 1
         peak_ls, peak_value = _peak(ls, values)
-        rows.append({"mass_variant": variant, "k": stiffness, "c": damping,
-                     "peak_Ls": peak_ls if interior else np.nan, "peak_u": peak_value})
+        rows.append({**key, "peak_Ls": peak_ls if interior else np.nan, "peak_u": peak_value})
     return pd.DataFrame(rows)
 
 
 def dynamic_factors(summary: pd.DataFrame) -> pd.DataFrame:
-    """Dynamic factors of the constant-load response against speed, per (mass variant, k):
-    u_static_max(v)/u_static_max(0) and N_static_max(v)/N_static_max(0)."""
+    """Dynamic factors of the constant-load response against speed, per curve (mass variant,
+    k, c, …): u_static_max(v)/u_static_max(0) and N_static_max(v)/N_static_max(0)."""
     rows = []
-    for (variant, stiffness, damping), group in summary.groupby(["mass_variant", "k", "c"]):
+    for key, group in curves(summary, along=("speed_kmh",)):
         group = group.sort_values("speed_kmh")
         still = group.iloc[0]
         if still["speed_kmh"] != 0:
             raise ValueError("the dynamic factor needs the speed 0 km/h in the study")
         rows.append(pd.DataFrame({
-            "mass_variant": variant, "k": stiffness, "c": damping, "m": group["m"],
-            "speed_kmh": group["speed_kmh"],
+            **key, "m": group["m"], "speed_kmh": group["speed_kmh"],
             "displacement_factor": group["u_static_max"] / still["u_static_max"],
             "force_factor": group["N_static_max"] / still["N_static_max"],
         }))
@@ -76,8 +76,9 @@ def dynamic_factors(summary: pd.DataFrame) -> pd.DataFrame:
 
 def paper_method_deviation(fig2: pd.DataFrame, paper_method: pd.DataFrame) -> pd.DataFrame:
     """The Fig. 2 rows with ``deviation``, the relative difference of u_total_max computed by the
-    paper's method (λ = 780 m, n = 1000) from the exact one, per (L_s, c, mass variant)."""
-    merged = fig2.merge(paper_method, on=["Ls", "c", "mass_variant"], suffixes=("", "_paper"))
+    paper's method (λ = 780 m, n = 1000) from the exact one, per L_s on each curve."""
+    merged = fig2.merge(paper_method, on=[*curve_keys(fig2, along=("Ls",)), "Ls"],
+                        suffixes=("", "_paper"))
     merged["deviation"] = np.abs(merged["u_total_max_paper"] / merged["u_total_max"] - 1)
     return merged
 
@@ -157,12 +158,12 @@ def failed_cases(summaries: dict[str, pd.DataFrame], limit: int = 20,
 
 
 def fig2_peak_records(summary: pd.DataFrame) -> pd.DataFrame:
-    """:func:`peak_locations` per (mass variant, c), with the constant part's max|u₀|
-    ``u_static_max`` [m] and ``peak_ratio`` = peak max|u| / max|u₀|."""
+    """:func:`peak_locations` per curve, with the constant part's max|u₀| ``u_static_max``
+    [m] and ``peak_ratio`` = peak max|u| / max|u₀|."""
     peaks = peak_locations(summary)
-    static = summary.groupby(["mass_variant", "c"])["u_static_max"].first()
-    constant = np.array([float(static[(row.mass_variant, row.c)])
-                         for row in peaks.itertuples()])
+    constant = np.array([float(same_curve(summary, key)["u_static_max"].iloc[0])
+                         for key in peaks[curve_keys(summary, along=("Ls",))]
+                         .to_dict("records")])
     return peaks.assign(u_static_max=constant, peak_ratio=peaks["peak_u"] / constant)
 
 
@@ -189,14 +190,14 @@ def peak_crossing_records(summary: pd.DataFrame, target: float = PAPER_PEAK_LS
     ``crossings``, the dampings c at which the Fig. 2 peak sits at L_s = *target* [m] (linear
     interpolation between neighbouring c; a tuple, empty if none)."""
     rows = []
-    for (variant, stiffness), group in peak_locations(summary).groupby(["mass_variant", "k"]):
+    for key, group in curves(peak_locations(summary), along=("c",)):
         group = group.sort_values("c").dropna(subset=["peak_Ls"])
         c, ls = group["c"].to_numpy(), group["peak_Ls"].to_numpy() - target
         crossings = tuple(float(c[i] - ls[i] * (c[i + 1] - c[i]) / (ls[i + 1] - ls[i]))
                           for i in range(len(c) - 1)
                           if ls[i] * ls[i + 1] <= 0 and ls[i] != ls[i + 1])
         some = len(c) > 0
-        rows.append({"mass_variant": variant, "k": stiffness,
+        rows.append({**key,
                      "c_min": c.min() if some else np.nan, "c_max": c.max() if some else np.nan,
                      "Ls_min": ls.min() + target if some else np.nan,
                      "Ls_max": ls.max() + target if some else np.nan, "crossings": crossings})
@@ -248,13 +249,11 @@ def phased_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     (``u_dyn_peak_<role>``, :data:`PHASED_LOADS`), and ``phased_ratio`` of the phased to the
     in-phase axle loads' peaks (where both are bound)."""
     rows = []
-    for (variant, damping), group in roles["fig2"].groupby(["mass_variant", "c"]):
-        row = {"mass_variant": variant, "c": damping,
-               "u_static_max": float(group["u_static_max"].max())}
+    for key, group in curves(roles["fig2"], along=("Ls", "load")):
+        row = {**key, "u_static_max": float(group["u_static_max"].max())}
         for role in PHASED_LOADS:
             if role in roles:
-                frame = roles[role]
-                same = frame[(frame["mass_variant"] == variant) & (frame["c"] == damping)]
+                same = same_curve(roles[role], key)
                 row[f"u_dyn_peak_{role}"] = float(same["u_dyn_amp_max"].max())
         if {"axles", "axles_phased"} <= roles.keys():
             row["phased_ratio"] = row["u_dyn_peak_axles_phased"] / row["u_dyn_peak_axles"]

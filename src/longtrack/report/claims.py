@@ -28,6 +28,7 @@ from longtrack.report.analysis import (
     peak_crossing_records,
     phased_peak_records,
 )
+from longtrack.report.curves import curve_keys, same_curve
 from longtrack.report.verdicts import ABOUT, NEGLIGIBLE, SIGNIFICANT, UNCHANGED
 from longtrack.report.wheel_track_claims import (
     wheel_track_random_profile_claim,
@@ -196,7 +197,9 @@ def phased_significance_claim(config: dict, roles: dict[str, pd.DataFrame]) -> d
     in_phase = peaks["u_dyn_peak_fig2"] * 1e3
     constant = peaks["u_static_max"] * 1e3
     fig2 = roles["axles_phased"]
-    total = fig2.groupby(["mass_variant", "c"])["u_total_max"].max().to_numpy() * 1e3
+    keys = curve_keys(roles["fig2"], along=("Ls", "load"))
+    total = np.array([same_curve(fig2, key)["u_total_max"].max()
+                      for key in peaks[keys].to_dict("records")]) * 1e3
     worst = float(np.max(total / constant.to_numpy()))
     return {
         "claim": "effect of imperfections significant — with each axle at its own phase "

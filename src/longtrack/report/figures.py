@@ -22,6 +22,7 @@ from longtrack.core.statuses import STATUS_CONTACT_LOSS
 from longtrack.loads.axles import EMU250_LAYOUT
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 from longtrack.report.bilinear_plots import figure_passage_approach
+from longtrack.report.curves import curve_keys
 from longtrack.report.plots import (
     discretisation_text,
     figure_cancellation,
@@ -173,8 +174,9 @@ def _draw_wheel_track_load(tables, params):
 
 def _draw_fig2_laws(tables, params):
     paper, wheel_track = tables["paper"], tables["wheel_track"]
-    ratio = (wheel_track.groupby(["mass_variant", "c"])["u_dyn_amp_max"].max()
-             / paper.groupby(["mass_variant", "c"])["u_dyn_amp_max"].max())
+    keys = curve_keys(paper, along=("Ls", "load_law"))
+    ratio = (wheel_track.groupby(keys)["u_dyn_amp_max"].max()
+             / paper.groupby(keys)["u_dyn_amp_max"].max())
     caption = ("Fig. 2 under the paper's load law and under the wheel–track law (both mass "
                "variants, both dampings). The wheel–track law's varying amplitude peaks at "
                f"{ratio.min():.2g}–{ratio.max():.2g} of the paper's.")

@@ -21,6 +21,7 @@ from longtrack.report.analysis import (
     peak_locations,
 )
 from longtrack.report.analysis import _peak as refined_peak
+from longtrack.report.curves import curves, other_axes, same_curve
 
 __all__ = ["MM", "KN", "COLOURS", "discretisation_text", "save", "figure_fig1", "figure_fig2",
            "figure_dynamic_factor", "figure_map", "figure_convergence", "figure_peak_bounds",
@@ -117,7 +118,8 @@ def figure_fig2(summary: pd.DataFrame, paper_method: pd.DataFrame | None = None,
     *paper_mode* period_m, modes) dashed, if given."""
     plt = _pyplot()
     figure, axes = plt.subplots(figsize=(7.0, 3.5), constrained_layout=True)
-    for (variant, damping), group in summary.groupby(["mass_variant", "c"], sort=True):
+    for key, group in curves(summary, along=("Ls",)):
+        variant, damping = key["mass_variant"], key["c"]
         index = sorted(summary["c"].unique()).index(damping)
         colour = COLOURS.get((variant, index % 2), None)
         group = group.sort_values("Ls")
@@ -125,14 +127,14 @@ def figure_fig2(summary: pd.DataFrame, paper_method: pd.DataFrame | None = None,
         values = group["u_total_max"].to_numpy() * MM
         axes.plot(ls, values, color=colour, lw=1.5,
                   label=f"{variant.replace('_', ' ')} (m = {group['m'].iloc[0]:.1f} kg/m), "
-                        f"c = {damping:.0f} N·s/m²")
+                        f"c = {damping:.0f} N·s/m²"
+                        + other_axes(key, summary, ("mass_variant", "c")))
         peak_ls, peak_value = refined_peak(ls, values)
         axes.plot([peak_ls], [peak_value], "o", color=colour, ms=5)
         axes.annotate(f"{peak_ls:.2f} m", (peak_ls, peak_value), textcoords="offset points",
                       xytext=(4, 4), fontsize=7, color=colour)
         if paper_method is not None:
-            same = paper_method[(paper_method["mass_variant"] == variant)
-                                & (paper_method["c"] == damping)].sort_values("Ls")
+            same = same_curve(paper_method, key).sort_values("Ls")
             axes.plot(same["Ls"], same["u_total_max"] * MM, color=colour, lw=0.8, ls="--")
     axes.axvline(reported_peak, color="grey", ls=":", lw=1.2)
     axes.annotate(f"peak reported by the paper: {reported_peak} m", (reported_peak, 0.02),
@@ -159,10 +161,12 @@ def _percent_above_one(factor):
 
 
 def _curves_by_track(frame: pd.DataFrame, x: str, panels) -> None:
-    """One curve per (mass variant, k) of *frame* in each panel; *panels* are
-    (axes, column, transform) with the transform from SI to the plotted unit."""
-    for (variant, stiffness), group in frame.groupby(["mass_variant", "k"]):
-        label = f"{variant.replace('_', ' ')}, k = {stiffness / 1e6:.0f} MN/m²"
+    """One curve per study-axis value but *x*'s (mass variant, k, …) of *frame* in each
+    panel; *panels* are (axes, column, transform) with the transform from SI to the plotted
+    unit."""
+    for key, group in curves(frame, along=(x,)):
+        label = (f"{key['mass_variant'].replace('_', ' ')}, k = {key['k'] / 1e6:.0f} MN/m²"
+                 + other_axes(key, frame, ("mass_variant", "k")))
         for axes, column, transform in panels:
             axes.plot(group[x], transform(group[column]), label=label)
 
@@ -246,10 +250,11 @@ def figure_convergence(errors: pd.DataFrame, fig2: pd.DataFrame, paper_method: p
     by_period.set_title("(a) period; dashed: estimate", fontsize=8)
     by_modes.set_title("(b) modes", fontsize=8)
     deviation = paper_method_deviation(fig2, paper_method)
-    for (variant, damping), group in deviation.groupby(["mass_variant", "c"]):
+    for key, group in curves(deviation, along=("Ls",)):
         group = group.sort_values("Ls")
         curve.semilogy(group["Ls"], group["deviation"],
-                       label=f"{variant.replace('_', ' ')}, c = {damping:.0f}")
+                       label=f"{key['mass_variant'].replace('_', ' ')}, c = {key['c']:.0f}"
+                             + other_axes(key, deviation, ("mass_variant", "c")))
     curve.set_xlabel("L_s [m]")
     curve.set_title("(c) paper's Fig. 2 curves", fontsize=8)
     curve.legend(fontsize=6)
@@ -329,13 +334,15 @@ def figure_phased(tables: Mapping[str, pd.DataFrame]):
     panels[0].legend(fontsize=6)
     ratio_axes = panels[-1]
     if {"axles", "axles_phased"} <= tables.keys():
-        for (variant, damping), group in tables["axles_phased"].groupby(["mass_variant", "c"]):
-            other = tables["axles"]
-            other = other[(other["mass_variant"] == variant) & (other["c"] == damping)]
+        phased = tables["axles_phased"]
+        for key, group in curves(phased, along=("Ls", "load")):
+            other = same_curve(tables["axles"], key)
             merged = group.merge(other, on="Ls", suffixes=("", "_in_phase")).sort_values("Ls")
             ratio_axes.semilogy(merged["Ls"], merged["u_dyn_amp_max"]
                                 / merged["u_dyn_amp_max_in_phase"],
-                                label=f"{variant.replace('_', ' ')}, c = {damping:.0f}")
+                                label=f"{key['mass_variant'].replace('_', ' ')}, "
+                                      f"c = {key['c']:.0f}"
+                                      + other_axes(key, phased, ("mass_variant", "c")))
         ratio_axes.axhline(1.0, color="grey", lw=0.8)
         ratio_axes.legend(fontsize=6)
     ratio_axes.set_title("axles: own phase / in phase", fontsize=8)

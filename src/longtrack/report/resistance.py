@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from longtrack.core.statuses import STATUS_OK
+from longtrack.report.curves import curves, other_axes, same_curve
 
 __all__ = ["elastic_range", "loaded_unloaded_peaks", "bilinear_peaks", "bilinear_peak_records",
            "code_load_cases", "code_load_cases_bilinear", "fig2_bilinear_table",
@@ -32,16 +33,17 @@ def elastic_range(summaries: dict[str, pd.DataFrame]) -> pd.DataFrame:
 
 
 def loaded_unloaded_peaks(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
-    """Per (mass variant, c): the Fig. 2 peaks (over L_s) on the paper's uniform track and on the
-    code's loaded/unloaded track, and their ratio."""
+    """Per curve of the Fig. 2 study (mass variant, c, …): the Fig. 2 peaks (over L_s) on the
+    paper's uniform track and on the code's loaded/unloaded track, and their ratio."""
     rows = []
-    code = roles["loaded_unloaded"]
-    for (variant, damping), paper in roles["fig2"].groupby(["mass_variant", "c"]):
-        same = code[(code["mass_variant"] == variant) & (code["c"] == damping)]
+    code, fig2 = roles["loaded_unloaded"], roles["fig2"]
+    for key, paper in curves(fig2, along=("Ls", "k")):
+        same = same_curve(code, key)
         if not len(same):
             continue
         rows.append({
-            "mass variant": variant, "c [N·s/m²]": f"{damping:.0f}",
+            "mass variant": key["mass_variant"] + other_axes(key, fig2, ("mass_variant", "c")),
+            "c [N·s/m²]": f"{key['c']:.0f}",
             "paper: k [kN/m²]": float(paper["k"].iloc[0]) / 1e3,
             "paper: peak max|u| [mm]": float(paper["u_total_max"].max()) * 1e3,
             "code: k / k_L [kN/m²]": f"{same['k'].iloc[0] / 1e3:.0f} / "
@@ -63,8 +65,7 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
     largest residual creep [m], and the largest error estimate of u, N and the creep."""
     twin = roles["linear_twin"].set_index("case_id")
     rows = []
-    for (model, variant, damping), group in roles["bilinear"].groupby(["load", "mass_variant",
-                                                                       "c"], sort=False):
+    for key, group in curves(roles["bilinear"], along=("Ls",), sort=False):
         linear = twin.loc[group["case_id"]]
         ok = group["status"].to_numpy() == STATUS_OK
         if not ok.any() or not (linear["status"] == STATUS_OK).all():
@@ -74,8 +75,7 @@ def bilinear_peak_records(roles: dict[str, pd.DataFrame]) -> pd.DataFrame:
         linear_peak = linear["u_total_max"].to_numpy()
         same_rows = float(linear_peak[ok].max())
         rows.append({
-            "load": model, "mass_variant": variant, "c": damping,
-            "Ls_min": group["Ls"].min(), "Ls_max": group["Ls"].max(), "rows": len(group),
+            **key, "Ls_min": group["Ls"].min(), "Ls_max": group["Ls"].max(), "rows": len(group),
             "linear_peak": same_rows,
             "linear_beyond": int((linear_peak > limit).sum()),
             "bilinear_peak": float(bilinear["u_total_max"].max()),

@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
+from longtrack.report.curves import curves, other_axes, same_curve
 from longtrack.report.plots import COLOURS, KN, MM, _pyplot
 
 __all__ = ["figure_wheel_track_load", "figure_fig2_laws", "figure_significance_map"]
@@ -58,13 +59,14 @@ def figure_fig2_laws(paper: pd.DataFrame, wheel_track: pd.DataFrame):
     plt = _pyplot()
     figure, axes = plt.subplots(figsize=(7.0, 3.8), constrained_layout=True)
     dampings = sorted(paper["c"].unique())
-    for (variant, damping), group in paper.groupby(["mass_variant", "c"], sort=True):
+    for key, group in curves(paper, along=("Ls", "load_law")):
+        variant, damping = key["mass_variant"], key["c"]
         colour = COLOURS.get((variant, dampings.index(damping) % 2))
-        other = wheel_track[(wheel_track["mass_variant"] == variant)
-                            & (wheel_track["c"] == damping)].sort_values("Ls")
+        other = same_curve(wheel_track, key).sort_values("Ls")
         group = group.sort_values("Ls")
         axes.plot(group["Ls"], group["u_total_max"] * MM, color=colour, lw=1.4,
-                  label=f"{variant.replace('_', ' ')}, c = {damping:.0f} N·s/m²")
+                  label=f"{variant.replace('_', ' ')}, c = {damping:.0f} N·s/m²"
+                        + other_axes(key, paper, ("mass_variant", "c")))
         axes.plot(other["Ls"], other["u_total_max"] * MM, color=colour, lw=1.4, ls="--")
         axes.plot(group["Ls"], group["u_static_max"] * MM, color=colour, lw=0.8, ls=":")
     axes.set_xlabel("imperfection length L_s [m]")
