@@ -33,12 +33,6 @@ for role, path, study_json in zip(params.kind_roles, inputs.kind_tables, params.
     if problem is not None:
         raise SystemExit(f"{path} is {problem}; remove it so that it is computed again")
     kind_tables[role] = pd.read_parquet(path)
-time_domain = None
-for path in inputs.time_domain:
-    problem = summary_problem(path, config_fingerprint(study_params(config, params.roles["fig2"])))
-    if problem is not None:
-        raise SystemExit(f"{path} is {problem}; remove it so that it is computed again")
-    time_domain = pd.read_parquet(path)
 experiments = {}
 for name, path, experiment_json in zip(params.experiments, inputs.experiments,
                                        params.experiments_config, strict=True):
@@ -53,7 +47,7 @@ figure_data = dict(zip(params.figures, map(Path, inputs.figure_data), strict=Tru
 render_report(
     config=config, summaries={study: tables[study] for study in params.listed},
     roles={role: tables[study] for role, study in params.roles.items()},
-    kind_tables=kind_tables, time_domain=time_domain, experiments=experiments,
+    kind_tables=kind_tables, experiments=experiments,
     seconds={study: seconds[study] for study in params.listed}, figures=figures,
     solved_on=sorted(machines),
     template=Path(inputs.template), css=Path(inputs.css),

@@ -349,7 +349,7 @@ def test_an_edit_outside_the_studies_reruns_no_study_chunk(small_run, tmp_path, 
     config = yaml.safe_load(config_path.read_text())
     if edit == "fig2_bilinear":
         config["fig2_bilinear"] = {"travel_m": [40.0], "dx_m": 1.0}
-        expected = {"fig2_bilinear", "figure", "report", "all"}  # its figure reads it
+        expected = {"experiment", "figure", "report", "all"}  # its figure reads it
     elif edit == "irregularity":
         config["irregularity"]["rms"]["speed_kmh"] = [60, 200]
         expected = {"study_table", "figure", "report", "all"}  # the RMS figures read it

@@ -32,15 +32,13 @@ _PACKAGE = Path(__file__).resolve().parent
 
 
 def table_path(kind: str, study: str) -> str:
-    """Where a study's table of *kind* ('summary', 'profiles', 'convergence', 'cancellation',
-    'fig2_bilinear', or 'experiment:<name>', an experiment's table) is written."""
+    """Where a study's table of *kind* ('summary', 'profiles', or 'experiment:<name>', an
+    experiment's table) is written."""
     if kind.startswith("experiment:"):
         return PATHS["experiment"].format(experiment=kind.removeprefix("experiment:"))
-    if kind in ("convergence", "cancellation", "fig2_bilinear"):
-        return PATHS[kind]
     if kind not in ("summary", "profiles"):
-        raise ValueError(f"unknown table kind {kind!r}; known: summary, profiles, convergence, "
-                         "cancellation, fig2_bilinear, experiment:<name>")
+        raise ValueError(f"unknown table kind {kind!r}; known: summary, profiles, "
+                         "experiment:<name>")
     return PATHS[kind].format(study=study)
 
 

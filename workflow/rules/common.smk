@@ -2,9 +2,7 @@ import json
 from pathlib import Path
 
 from longtrack.report.figures import FIGURES
-from longtrack.studies.cancellation import MAP_LENGTH, PIVOTS_OVER_LS, WHEELBASES_OVER_LS
-from longtrack.studies.convergence import SWEEP_MODES, SWEEP_PERIODS_M
-from longtrack.studies.experiments import made_experiments
+from longtrack.studies.experiments import EXPERIMENTS, made_experiments
 from longtrack.studies.kinds import (
     STUDY_KINDS,
     bind_kind_roles,

@@ -1,7 +1,8 @@
 # The report's experiments (longtrack.studies.experiments.EXPERIMENTS): what the report needs
 # beyond the parameter studies, each a table, so that the report job only reads.
 rule experiment:
-    priority: 5  # the report waits for them; the passage beside the bilinear study takes seconds
+    # The report waits for them; the longest (the Fig. 2 passages) first.
+    priority: lambda wildcards: EXPERIMENTS[wildcards.experiment].priority
     input:
         unpack(lambda wildcards: experiment_inputs(wildcards.experiment, ROLES)),
         library=library("experiment.py"),
@@ -20,7 +21,7 @@ rule experiment:
     wildcard_constraints:
         experiment="|".join(EXPERIMENTS_MADE),
     resources:
-        mem_mb=1000,
-        runtime=10,
+        mem_mb=lambda wildcards: EXPERIMENTS[wildcards.experiment].mem_mb,
+        runtime=lambda wildcards: EXPERIMENTS[wildcards.experiment].runtime_min,
     script:
         "../../scripts/experiment.py"

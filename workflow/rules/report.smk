@@ -5,7 +5,6 @@ rule report:
         figure_data=expand(PATHS["figure_data"], figure=FIGURES_DRAWN),
         summaries=expand(PATHS["summary"], study=REPORTED),
         kind_tables=[kind_table(kind, name) for kind, role, name in KIND_ROLES],
-        time_domain=[PATHS["fig2_bilinear"]] if "fig2" in ROLES else [],
         experiments=expand(PATHS["experiment"], experiment=EXPERIMENTS_MADE),
         template="report/report.html.j2",
         css="report/style.css",

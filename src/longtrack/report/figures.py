@@ -281,7 +281,7 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
                                  {"summary": FigureInput("critical_speed")}),
     "peak_bounds": FigureSpec(_draw_peak_bounds, {"summary": FigureInput("fig2_bounds")}),
     "convergence": FigureSpec(_draw_convergence, {
-        "errors": FigureInput("fig2", "convergence"), "summary": FigureInput("fig2"),
+        "errors": FigureInput("fig2", "experiment:convergence"), "summary": FigureInput("fig2"),
         "paper_method": FigureInput("fig2_paper_method")}),
     "map_displacement": FigureSpec(partial(_draw_map, quantity="u_total_max"),
                                    {"summary": FigureInput("map")}),
@@ -290,7 +290,7 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
     "loads": FigureSpec(_draw_loads, {"summary": FigureInput("fig2"),
                                       "axles": FigureInput("axles")}),
     "cancellation": FigureSpec(_draw_cancellation,
-                               {"table": FigureInput("fig2", "cancellation")}),
+                               {"table": FigureInput("fig2", "experiment:cancellation")}),
     "phased": FigureSpec(_draw_phased, {
         "summary": FigureInput("fig2"), "axles_phased": FigureInput("axles_phased"),
         "axles": FigureInput("axles", optional=True),
@@ -304,7 +304,7 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
     "significance_map": FigureSpec(_draw_significance_map,
                                    {"summary": FigureInput("map_wheel_track")}, _law_params),
     "passage_approach": FigureSpec(
-        _draw_passage_approach, {"passages": FigureInput("fig2", "fig2_bilinear")},
+        _draw_passage_approach, {"passages": FigureInput("fig2", "experiment:fig2_bilinear")},
         lambda config: dict(config["fig2_bilinear"])),
     "rms": FigureSpec(partial(_draw_rms, law="contact_spring"),
                       {"rms": FigureInput("rms", "kind",

@@ -88,17 +88,15 @@ def _data_uri(path: Path) -> str:
 def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                    roles: dict[str, pd.DataFrame], seconds: dict[str, float],
                    kind_tables: dict[str, pd.DataFrame] | None = None,
-                   time_domain: pd.DataFrame | None = None,
                    experiments: dict[str, pd.DataFrame] | None = None) -> dict:
     """Everything the template shows but the figures: tables by role, claims, study table.
 
     *summaries* are the summary tables of the listed studies (by study name), *roles* the
     tables of the studies bound to the report's roles (by role), *kind_tables* the tables of
     the studies of the other kinds (:data:`longtrack.studies.kinds.STUDY_KINDS`: the
-    ``irregularity:`` study's RMS table, role ``rms``) bound to their roles,
-    *time_domain* the Fig. 2 peak cases on the bilinear track
-    (:func:`longtrack.studies.fig2_bilinear.fig2_on_bilinear`), *experiments* the tables of
-    the experiments (:data:`longtrack.studies.experiments.EXPERIMENTS`) by name.
+    ``irregularity:`` study's RMS table, role ``rms``) bound to their roles, *experiments*
+    the tables of the experiments (:data:`longtrack.studies.experiments.EXPERIMENTS`) by name
+    (among them the Fig. 2 peak cases on the bilinear track, ``fig2_bilinear``).
     """
     kind_tables = kind_tables or {}
     laws = by_load_law(kind_tables)
@@ -131,8 +129,8 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                                 if "code_load_cases_bilinear" in experiments else None),
         "bilinear_passages": (bilinear_passages_table(experiments["bilinear_passages"])
                               if "bilinear_passages" in experiments else None),
-        "fig2_bilinear": (fig2_bilinear_table(time_domain) if time_domain is not None
-                          else None),
+        "fig2_bilinear": (fig2_bilinear_table(experiments["fig2_bilinear"])
+                          if "fig2_bilinear" in experiments else None),
         "rms_summary": rms_summary(laws["rms"]) if "rms" in laws else None,
         "rms_wheel_track": (_rms_wheel_track(laws["rms_wheel_track"])
                             if "rms_wheel_track" in laws else None),
@@ -234,7 +232,6 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
                   html_path: Path, pdf_path: Path, built: str, config_path: Path | None = None,
                   data_path: Path | None = None, figure_data: dict[str, Path] | None = None,
                   kind_tables: dict[str, pd.DataFrame] | None = None,
-                  time_domain: pd.DataFrame | None = None,
                   experiments: dict[str, pd.DataFrame] | None = None,
                   solved_on: list[str] | None = None) -> None:
     """Render the HTML report from *template* and the same HTML to PDF with WeasyPrint, the
@@ -250,8 +247,7 @@ def render_report(*, config: dict, summaries: dict[str, pd.DataFrame],
 
     context = {
         **report_context(config=config, summaries=summaries, roles=roles, seconds=seconds,
-                         kind_tables=kind_tables, time_domain=time_domain,
-                         experiments=experiments),
+                         kind_tables=kind_tables, experiments=experiments),
         "config": config,
         "config_changes": config_changes(config),
         "provenance": provenance(config),

@@ -68,9 +68,8 @@ def complete_config(config: dict) -> dict:
 
 
 #: Names a study may not have: folders of results/ that the pipeline writes itself.
-RESERVED_NAMES = ("report", "figures", "convergence", "cancellation", "irregularity", "logs",
-                  "experiments",
-                  "chunks", "time_domain", "benchmarks")
+RESERVED_NAMES = ("report", "figures", "irregularity", "logs", "experiments", "chunks",
+                  "benchmarks")
 
 
 #: Most values of one axis: an axis is built in memory (8 bytes a value) before the study's

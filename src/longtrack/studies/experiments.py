@@ -38,6 +38,19 @@ from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.options import NonlinearOptions
+from longtrack.studies.cancellation import (
+    MAP_LENGTH,
+    PIVOTS_OVER_LS,
+    WHEELBASES_OVER_LS,
+    study_cancellation,
+)
+from longtrack.studies.convergence import (
+    SWEEP_MODES,
+    SWEEP_PERIODS_M,
+    discretisation_errors,
+    fig2_cases,
+)
+from longtrack.studies.fig2_bilinear import fig2_on_bilinear
 from longtrack.studies.grid import cases_from_frame, solve_row
 from longtrack.studies.settings import study_load, study_settings
 
@@ -277,6 +290,10 @@ class Experiment:
         Roles it reads when bound.
     sections : tuple of str
         The config sections it reads.
+    priority : int
+        Its job's priority (the longest first, so that no long job starts last).
+    mem_mb, runtime_min : int
+        Its job's memory [MB] and time [min] on a cluster.
     """
 
     build: Callable[[Mapping, Mapping[str, pd.DataFrame]], pd.DataFrame]
@@ -284,6 +301,36 @@ class Experiment:
     roles: tuple[str, ...] = ()
     optional_roles: tuple[str, ...] = ()
     sections: tuple[str, ...] = ("track", "train", "mass_variants_kg_m", "resistance")
+    priority: int = 5
+    mem_mb: int = 1000
+    runtime_min: int = 10
+
+
+def _fig2_study(config: Mapping) -> dict:
+    """The settings of the study bound to the role fig2 (an experiment's *config*)."""
+    return study_settings(config, config["roles"]["fig2"])
+
+
+def _convergence(config, tables) -> pd.DataFrame:
+    """The error of the paper's discretisation against λ and n at the Fig. 2 peak L_s."""
+    return discretisation_errors(*fig2_cases(_fig2_study(config)), SWEEP_PERIODS_M,
+                                 SWEEP_MODES)
+
+
+def _cancellation(config, tables) -> pd.DataFrame:
+    """How much of the varying part survives each axle's own phase, over the bogie geometry
+    in imperfection lengths (the Fig. 2 study's lightest damping, L_s = MAP_LENGTH)."""
+    return study_cancellation(_fig2_study(config), MAP_LENGTH, WHEELBASES_OVER_LS,
+                              PIVOTS_OVER_LS)
+
+
+def _fig2_bilinear(config, tables) -> pd.DataFrame:
+    """The Fig. 2 peak cases on the bilinear track: periodic state and passages after each
+    travel of config ``fig2_bilinear``."""
+    section = config["fig2_bilinear"]
+    return fig2_on_bilinear(tables["fig2"], section["travel_m"],
+                            float(config["resistance"]["elastic_limit_m"]), section["dx_m"],
+                            section["phases"])
 
 
 EXPERIMENTS: Registry[Experiment] = Registry("experiment", {
@@ -309,6 +356,21 @@ EXPERIMENTS: Registry[Experiment] = Registry("experiment", {
         "frequency": "Hz", "force_per_amplitude": "N/m", "receptance_wheel": "m/N",
         "receptance_contact": "m/N", "receptance_rail": "m/N"},
         roles=("fig2_wheel_track",), sections=("vehicle", "track_vertical")),
+    "convergence": Experiment(_convergence, {"period": "m", "error": "relative",
+                                             "estimate": "relative"},
+                              roles=("fig2",), sections=(), mem_mb=2000, runtime_min=15),
+    "cancellation": Experiment(_cancellation, {
+        "wheelbase": "m", "pivot_spacing": "m", "ratio": "-", "k": "N/m^2", "c": "N*s/m^2",
+        "m": "kg/m", "Ls": "m", "speed_kmh": "km/h"}, roles=("fig2",), sections=()),
+    # The longest job of the report (its passages): started as soon as it can.
+    "fig2_bilinear": Experiment(_fig2_bilinear, {
+        "mass_variant": "-", "m": "kg/m", "c": "N*s/m^2", "Ls": "m", "travel": "m",
+        "r_max": "N/m", "elastic_limit": "m", "u_total_max_linear": "m", "u_total_max": "m",
+        "N_total_max": "N", "residual_creep": "m", "steps": "-", "u_total_max_periodic": "m",
+        "N_total_max_periodic": "N", "residual_creep_periodic": "m",
+        "periodic_error_estimate": "relative", "periodic_status": "-"},
+        roles=("fig2",), sections=("fig2_bilinear", "resistance"), priority=10,
+        runtime_min=30),
 })
 
 

@@ -14,9 +14,6 @@ PATHS: dict[str, str] = {
     "profiles": "results/{study}/profiles.parquet",
     "kind_table": "results/{kind}/{name}.parquet",
     "experiment": "results/experiments/{experiment}.parquet",
-    "convergence": "results/convergence/errors.parquet",
-    "cancellation": "results/cancellation/map.parquet",
-    "fig2_bilinear": "results/time_domain/fig2_bilinear.parquet",
     "figure_svg": "results/figures/{figure}.svg",
     "figure_caption": "results/figures/{figure}.txt",
     "figure_data": "results/figures/{figure}.csv",
@@ -38,9 +35,6 @@ JOB_RECORDS: dict[str, tuple[str, str]] = {
     "study_table": ("{kind}", "{name}"),
     "experiment": ("experiments", "{experiment}"),
     "figure": ("figures", "{figure}"),
-    "convergence": ("convergence", "convergence"),
-    "cancellation": ("cancellation", "cancellation"),
-    "fig2_bilinear": ("time_domain", "fig2_bilinear"),
     "report": ("report", "report"),
 }
 for _rule, (_folder, _job) in JOB_RECORDS.items():
