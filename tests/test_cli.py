@@ -330,3 +330,39 @@ def test_braking_beyond_floating_point_on_the_bilinear_track_is_a_status_not_a_l
     printed = capfd.readouterr()
     assert code == 20 and printed.err.count("\n") == 1
     assert "status 'not_converged'" in printed.err and "DLASCL" not in printed.err
+
+
+def test_a_flag_takes_the_sign_its_parameter_allows(capsys):
+    """Each case parameter's flag of ``longtrack solve`` refuses exactly what its parameter
+    refuses (core.parameters: its own sign or its Cases field's): −1 unless it may take any
+    sign, 0 where it must be positive; the loads θ₀ and Δθ take a negative value (traction
+    against braking), whose response mirrors the positive one's bit for bit."""
+    from longtrack.core.parameters import PARAMETERS
+
+    signs = {}
+    for parameter in PARAMETERS.values():
+        if parameter.cli_flag is None:
+            continue
+        refused = []
+        for value in ("-1", "0"):
+            try:
+                code = main(["solve", parameter.cli_flag, value, "--json"])
+            except SystemExit as exit:
+                code = exit.code
+            said = capsys.readouterr().err
+            if code == 2 and f"argument {parameter.cli_flag}: must be a finite number" in said:
+                refused.append(value)
+        signs[parameter.column] = refused
+        expected = {"any": [], "nonnegative": ["-1"], "positive": ["-1", "0"]}
+        assert refused == expected[parameter.allowed_sign], parameter.column
+    assert signs["theta0"] == signs["dtheta"] == [] and signs["k"] == ["-1", "0"]
+    assert signs["c"] == ["-1"]
+
+    def solved(*loads):
+        assert main(["solve", "--theta0", loads[0], "--dtheta", loads[1], "--json"]) == 0
+        return json.loads(capsys.readouterr().out)
+
+    braking, traction = solved("4840", "4800"), solved("-4840", "-4800")
+    for key in ("u_total_max_m", "N_total_max_N", "u_static_max_m", "xi_at_max_m"):
+        assert traction[key] == braking[key], key
+    assert traction["N_compression_max_N"] == braking["N_tension_max_N"]

@@ -69,18 +69,20 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def _number(lowest: float, inclusive: bool):
-    """An argparse type: a finite number ≥ *lowest* (> *lowest* unless *inclusive*)."""
-    relation = ">=" if inclusive else ">"
+def _number(sign: str):
+    """An argparse type: a finite number of *sign* ('positive': > 0, 'nonnegative': ≥ 0,
+    'any'; a parameter's :attr:`~longtrack.core.parameters.Parameter.allowed_sign`)."""
+    relation = {"positive": " > 0", "nonnegative": " >= 0", "any": ""}[sign]
 
     def parse(text: str) -> float:
         try:
             value = float(text)
         except ValueError:
             raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-        if not math.isfinite(value) or value < lowest or (value == lowest and not inclusive):
+        if not math.isfinite(value) or (sign == "positive" and value <= 0) or (
+                sign == "nonnegative" and value < 0):
             raise argparse.ArgumentTypeError(
-                f"must be a finite number {relation} {lowest:g}, got {text!r}")
+                f"must be a finite number{relation}, got {text!r}")
         return value
 
     return parse
@@ -101,8 +103,6 @@ def _positions(text: str) -> tuple[float, ...]:
 #: Parameters of one RMS case (the imperfection's L_s and Δθ come from the band and eq. 3).
 _RMS_PARAMETERS = {"speed_kmh", "k", "c", "m", "E", "A", "train_length"}
 
-#: Parameters that may be zero (speed, damping, loads); the others must be positive.
-_MAY_BE_ZERO = {"speed_kmh", "c", "c_loaded", "theta0", "dtheta"}
 
 
 #: The summary's keys in the JSON of ``solve``: (name, unit suffix).
@@ -155,15 +155,15 @@ def _add_wheel_track_options(command, profile: bool = False) -> None:
     defaults = paper_config()
     add = command.add_argument
     if not profile:
-        add("--s0", type=_number(0.0, inclusive=True), default=None,
+        add("--s0", type=_number("nonnegative"), default=None,
             help=f"imperfection amplitude s₀ per rail [m] ({PAPER_IMPERFECTION.amplitude:g})")
-        add("--mu-v", dest="mu_v", type=_number(0.0, inclusive=True), default=None,
+        add("--mu-v", dest="mu_v", type=_number("nonnegative"), default=None,
             help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
     for (section, key), flag in _WHEEL_TRACK_FLAGS.items():
         if profile and flag == "--contact-stiffness":
             continue
         add(flag, dest=f"{section}.{key}", default=None,
-            type=_number(0.0, inclusive=key.endswith("damping_Ns_m")),
+            type=_number("nonnegative" if key.endswith("damping_Ns_m") else "positive"),
             help=f"wheel_track law: {section}.{key} ({defaults[section][key]:g})")
 
 
@@ -212,7 +212,7 @@ def build_parser() -> argparse.ArgumentParser:
         if parameter.cli_flag:
             solve_cmd.add_argument(
                 parameter.cli_flag, dest=parameter.column, default=None,
-                type=_number(0.0, inclusive=parameter.column in _MAY_BE_ZERO),
+                type=_number(parameter.allowed_sign),
                 help=f"{parameter.description} [{parameter.unit}] "
                      f"({defaults[parameter.column]:g})")
     add = solve_cmd.add_argument
@@ -241,16 +241,16 @@ def build_parser() -> argparse.ArgumentParser:
     add("--phases", type=int, choices=PERIODIC_PHASES, default=None,
         help="the periodic state's samples per load period of a material point's history (the "
              f"estimate compares it with half as many) ({NonlinearOptions.phases})")
-    add("--travel", type=_number(0.0, inclusive=False), default=None,
+    add("--travel", type=_number("positive"), default=None,
         help="--nonlinear-method time_domain: how far the train runs [m] "
              f"({NonlinearOptions.travel:g})")
-    add("--dx", type=_number(0.0, inclusive=False), default=None,
+    add("--dx", type=_number("positive"), default=None,
         help=f"its grid spacing [m] ({NonlinearOptions.grid_spacing:g})")
     add("--solver", choices=SOLVERS.names(), default=None,
         help="method: " + "; ".join(f"{name}: {solver.description}"
                                     for name, solver in SOLVERS.items())
              + " (default: closed, or the first that takes the load and foundation)")
-    add("--tol", type=_number(0.0, inclusive=False), default=1e-4,
+    add("--tol", type=_number("positive"), default=1e-4,
         help="relative tolerance, spectral (1e-4)")
     add("--paper-mode", action="store_true",
         help=f"the paper's λ = {PAPER_DISCRETISATION.period:g} m, "
@@ -263,7 +263,9 @@ def build_parser() -> argparse.ArgumentParser:
         if parameter.cli_flag and parameter.column in _RMS_PARAMETERS:
             rms_cmd.add_argument(
                 parameter.cli_flag, dest=parameter.column, default=None,
-                type=_number(0.0, inclusive=parameter.column in _MAY_BE_ZERO - {"speed_kmh"}),
+                # a random profile is met only by a moving train
+                type=_number("positive" if parameter.column == "speed_kmh"
+                             else parameter.allowed_sign),
                 help=f"{parameter.description} [{parameter.unit}] "
                      f"({defaults[parameter.column]:g})")
     add = rms_cmd.add_argument
@@ -282,26 +284,26 @@ def build_parser() -> argparse.ArgumentParser:
     add("--load-law", choices=LOAD_LAWS.names(), default=DEFAULT_LOAD_LAW,
         help=f"law of the varying load ({DEFAULT_LOAD_LAW}); wheel_track: |F|/s₀ per wavelength")
     _add_wheel_track_options(rms_cmd, profile=True)
-    add("--contact-stiffness", type=_number(0.0, inclusive=False),
+    add("--contact-stiffness", type=_number("positive"),
         default=PAPER_IMPERFECTION.contact_stiffness,
         help=f"k_c of eq. (3), or k_H of the wheel–track law [N/m] "
              f"({PAPER_IMPERFECTION.contact_stiffness:g})")
-    add("--mu-v", type=_number(0.0, inclusive=True), default=PAPER_IMPERFECTION.load_factor,
+    add("--mu-v", type=_number("nonnegative"), default=PAPER_IMPERFECTION.load_factor,
         help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
-    add("--peak-factor", type=_number(0.0, inclusive=False), default=DEFAULT_PEAK_FACTOR,
+    add("--peak-factor", type=_number("positive"), default=DEFAULT_PEAK_FACTOR,
         help=f"stated peak = factor × RMS ({DEFAULT_PEAK_FACTOR:g})")
-    add("--tol", type=_number(0.0, inclusive=False), default=1e-3,
+    add("--tol", type=_number("positive"), default=1e-3,
         help="relative tolerance of the RMS maxima (1e-3)")
     add("--json", action="store_true", help="print one JSON object with SI keys")
 
     wheel_cmd = commands.add_parser(
         "wheel-force", help="the wheel–track law's varying force at one speed and L_s")
     add = wheel_cmd.add_argument
-    add("--speed-kmh", type=_number(0.0, inclusive=True), default=defaults["speed_kmh"],
+    add("--speed-kmh", type=_number("nonnegative"), default=defaults["speed_kmh"],
         help=f"train speed v [km/h] ({defaults['speed_kmh']:g})")
-    add("--Ls", type=_number(0.0, inclusive=False), default=defaults["Ls"],
+    add("--Ls", type=_number("positive"), default=defaults["Ls"],
         help=f"imperfection length L_s [m] ({defaults['Ls']:g})")
-    add("--train-length", type=_number(0.0, inclusive=False), default=defaults["train_length"],
+    add("--train-length", type=_number("positive"), default=defaults["train_length"],
         help=f"train length 2·l_t [m], over which the axles' force is spread "
              f"({defaults['train_length']:g})")
     add("--axle-positions", type=_positions, default=None, metavar="X1,X2,...",

@@ -29,13 +29,20 @@ from longtrack.core.resistance import DEFAULT_ELASTIC_LIMIT
 from longtrack.core.statuses import STATUS_OK, STATUS_RESONANT, STATUS_SUPERCRITICAL
 
 __all__ = ["Cases", "Roots", "Prepared", "prepare", "characteristic_roots", "STATUS_OK",
-           "STATUS_SUPERCRITICAL", "STATUS_RESONANT"]
+           "STATUS_SUPERCRITICAL", "STATUS_RESONANT", "field_sign"]
 
 
 _POSITIVE = ("youngs_modulus", "rail_area", "mass_per_length", "foundation_stiffness",
              "half_length", "loaded_stiffness", "elastic_limit")
 _NONNEGATIVE = ("speed", "foundation_damping", "omega", "imperfection_wavenumber",
                 "loaded_damping")
+
+
+def field_sign(name: str) -> str:
+    """What sign field *name* of :class:`Cases` may have: 'positive' (> 0), 'nonnegative'
+    (≥ 0) or 'any' (the loads θ₀ and Δθ: braking or traction), the rule its constructor
+    checks."""
+    return "positive" if name in _POSITIVE else "nonnegative" if name in _NONNEGATIVE else "any"
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from longtrack.core.cases import Cases
+from longtrack.core.cases import Cases, field_sign
 from longtrack.core.load_laws import DEFAULT_LOAD_LAW, varying_load
 from longtrack.core.model import (
     PAPER_IMPERFECTION,
@@ -66,6 +66,11 @@ class Parameter:
     default : float, optional
         The value of a single case that neither the command line nor a setting gives (the
         paper's section 5 example), in the column's unit.
+    sign : str, optional
+        'positive', 'nonnegative' or 'any' where the parameter fills no field (or needs a
+        stricter sign than its field); by default its field's
+        (:func:`~longtrack.core.cases.field_sign`), 'positive' without one.  Its CLI flag
+        takes what it allows.
     shown : bool
         Listed with the cases that have no result in the report.
     identifies : bool
@@ -85,12 +90,18 @@ class Parameter:
     derive: Callable[[Mapping, Mapping], np.ndarray] | None = None
     cli_flag: str | None = None
     default: float | None = None
+    sign: str | None = None
     shown: bool = False
     identifies: bool = False
 
     @property
     def display_unit(self) -> str:
         return self.config_unit or self.unit
+
+    @property
+    def allowed_sign(self) -> str:
+        """'positive', 'nonnegative' or 'any': what values the parameter takes."""
+        return self.sign or (field_sign(self.field) if self.field else "positive")
 
 
 def _mass(columns, settings):
@@ -120,7 +131,8 @@ def _loaded(key: str, column: str, to_si: float):
 
 _PARAMETER_ROWS: tuple[Parameter, ...] = (
     Parameter("speed_kmh", "km/h", "speed", "train speed v", axis="speed_kmh",
-              cli_flag="--speed-kmh", default=PAPER_SPEED_KMH, shown=True),
+              cli_flag="--speed-kmh", default=PAPER_SPEED_KMH, sign=field_sign("speed"),
+              shown=True),
     Parameter("v_m_s", "m/s", "v", "train speed v", field="speed",
               derive=lambda columns, settings: columns["speed_kmh"] * M_S_PER_KMH),
     Parameter("k", "N/m^2", "k", "longitudinal foundation stiffness k",
