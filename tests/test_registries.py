@@ -532,3 +532,20 @@ def test_a_toy_case_parameter_is_an_axis_a_column_an_id_and_a_flag_by_registrati
     assert list(listed["toy d [cm]"]) == pytest.approx([50, 75, 50, 75], rel=1e-15)
     assert printed[0] == printed[2]  # taken, and (a toy) it changes no number
     assert refused.value.code == 2 and "--toy-spacing" in message
+
+
+def test_each_status_raises_its_own_exception_from_beside_the_table():
+    """core.statuses holds the statuses' exceptions with the table: status_error gives the
+    status's own class where it has one (supercritical, resonant, no_decay, each carrying its
+    status), CaseStatusError for the rest, and the public names are those classes."""
+    from longtrack.core.statuses import STATUS_TABLE, CaseStatusError, status_error
+
+    own = {"supercritical": lt.SupercriticalSpeedError, "resonant": lt.ResonanceError,
+           "no_decay": lt.NoDecayError}
+    for name in STATUS_TABLE.names():
+        if name == "ok":
+            continue
+        error = status_error(name, "why")
+        assert type(error) is own.get(name, CaseStatusError), name
+        assert error.status == name and str(error) == "why"
+    assert str(status_error("supercritical")).startswith(STATUS_TABLE["supercritical"].meaning)

@@ -11,22 +11,21 @@ __version__ = "0.1.0"
 
 #: Each public name -> the module that defines it.
 _HOMES = {
-    "longtrack.api": ("SOLVERS", "ResonanceError", "SupercriticalSpeedError", "solve",
-                      "solve_case", "summarise_cases"),
+    "longtrack.api": ("SOLVERS", "solve", "solve_case", "summarise_cases"),
     "longtrack.core.cases": ("Cases", "characteristic_roots"),
     "longtrack.core.foundations": ("FOUNDATIONS",),
     "longtrack.core.model": ("MASS_VARIANTS", "PAPER_IMPERFECTION", "PAPER_TRACK", "PAPER_TRAIN",
                              "Imperfection", "Track", "Train"),
     "longtrack.core.parameters": ("PARAMETERS",),
     "longtrack.core.solution": ("SUMMARY_FIELDS", "Solution"),
-    "longtrack.core.statuses": ("STATUSES", "CaseStatusError"),
+    "longtrack.core.statuses": ("STATUSES", "CaseStatusError", "NoDecayError", "ResonanceError",
+                                "SupercriticalSpeedError"),
     "longtrack.loads.axles": ("AxleLoads", "emu250_axle_positions"),
     "longtrack.loads.models": ("LOADS",),
     "longtrack.loads.shapes": ("SampledLoad", "UniformLoad"),
     "longtrack.solvers.base": ("PAPER_DISCRETISATION", "Discretisation", "Solver",
                                "SolverOptions"),
     "longtrack.solvers.options": ("NonlinearOptions", "PaperOptions", "SpectralOptions"),
-    "longtrack.solvers.series": ("NoDecayError",),
 }
 _HOME_OF = {name: module for module, names in _HOMES.items() for name in names}
 

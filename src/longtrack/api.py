@@ -20,26 +20,16 @@ from longtrack.core.statuses import (
     STATUS_RESONANT,
     STATUS_SUPERCRITICAL,
     STATUS_TOLERANCE_NOT_MET,
-    CaseStatusError,
+    status_error,
 )
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.base import Solver, SolverOptions
 from longtrack.solvers.closed import ClosedSolver
 from longtrack.solvers.nonlinear import NonlinearSolver
 from longtrack.solvers.paper import PaperSolver
-from longtrack.solvers.series import NoDecayError
 from longtrack.solvers.spectral import SpectralSolver
 
-__all__ = ["SOLVERS", "solvers_taking", "SupercriticalSpeedError", "ResonanceError", "solve",
-           "solve_case", "summarise_cases"]
-
-
-class SupercriticalSpeedError(CaseStatusError):
-    """v ≥ v_cr = √(EA/m): no steady state exists (eq. 7)."""
-
-
-class ResonanceError(CaseStatusError):
-    """Undamped track with ω exactly at the moving cut-off: the response is unbounded."""
+__all__ = ["SOLVERS", "solvers_taking", "solve", "solve_case", "summarise_cases"]
 
 
 def summarise_cases(cases: Cases, solver: str = "closed", *, load: LoadDistribution | None = None,
@@ -182,11 +172,7 @@ def _raise_for_status(status: str, cases: Cases, options: SolverOptions) -> None
         facts[status] = (f"the error estimate of the fixed discretisation exceeds the bound "
                          f"{options.error_bound} (or is not finite)")
     message = (f"{facts[status]}; {STATUS_ADVICE[status]}" if status in facts else None)
-    error = {STATUS_SUPERCRITICAL: SupercriticalSpeedError, STATUS_RESONANT: ResonanceError,
-             }.get(status, CaseStatusError)
-    if status == STATUS_NO_DECAY:
-        raise NoDecayError(message)
-    raise error(status, message)
+    raise status_error(status, message)
 
 
 #: The solvers, by name: one table (like SciPy's ``solve_ivp`` methods).  Adding a solver is one

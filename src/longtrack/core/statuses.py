@@ -15,7 +15,8 @@ __all__ = ["Status", "STATUS_TABLE", "STATUS_OK", "STATUS_SUPERCRITICAL", "STATU
            "STATUS_TOLERANCE_NOT_MET", "STATUS_ERROR_ABOVE_BOUND", "STATUS_NOT_PERIODIC",
            "STATUS_AT_REST", "STATUS_NOT_CONVERGED", "STATUS_CONTACT_LOSS",
            "STATUS_NO_PERIODIC_STATE", "STATUS_ERROR_ABOVE_TOLERANCE", "STATUSES",
-           "STATUS_ADVICE", "STATUS_EXIT_CODES", "CaseStatusError"]
+           "STATUS_ADVICE", "STATUS_EXIT_CODES", "CaseStatusError", "SupercriticalSpeedError",
+           "ResonanceError", "NoDecayError", "status_error"]
 
 
 #: Each status's name, for the code that sets or tests it.
@@ -152,3 +153,37 @@ class CaseStatusError(ValueError):
         entry = STATUS_TABLE[status]
         super().__init__(message or f"{entry.meaning}; {entry.advice}")
         self.status = status
+
+
+class SupercriticalSpeedError(CaseStatusError):
+    """v ≥ v_cr = √(EA/m): no steady state exists (eq. 7)."""
+
+    def __init__(self, message: str | None = None):
+        super().__init__(STATUS_SUPERCRITICAL, message)
+
+
+class ResonanceError(CaseStatusError):
+    """Undamped track with ω exactly at the moving cut-off: the response is unbounded."""
+
+    def __init__(self, message: str | None = None):
+        super().__init__(STATUS_RESONANT, message)
+
+
+class NoDecayError(CaseStatusError):
+    """The response does not decay away from the train (c = 0 above cut-off): no period is long
+    enough for a periodic method; use the closed form (limiting absorption)."""
+
+    def __init__(self, message: str | None = None):
+        super().__init__(STATUS_NO_DECAY, message)
+
+
+#: The statuses with an exception of their own (the others raise CaseStatusError).
+_STATUS_ERRORS = MappingProxyType({error("").status: error for error in (
+    SupercriticalSpeedError, ResonanceError, NoDecayError)})
+
+
+def status_error(status: str, message: str | None = None) -> CaseStatusError:
+    """The exception of a single case of *status* (not 'ok'): its own class where it has one,
+    CaseStatusError otherwise, with *message* (or the status's meaning and advice)."""
+    error = _STATUS_ERRORS.get(status)
+    return error(message) if error is not None else CaseStatusError(status, message)

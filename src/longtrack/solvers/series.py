@@ -11,14 +11,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from longtrack.core.cases import Cases, Roots, characteristic_roots
-from longtrack.core.statuses import STATUS_NO_DECAY, CaseStatusError
+from longtrack.core.statuses import NoDecayError
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import (
     Discretisation,
 )
 from longtrack.solvers.closed import closed_evaluator
 
-__all__ = ["MAX_MODES", "MAX_BATCH_ELEMENTS", "NoDecayError", "wavenumbers", "symbol",
+__all__ = ["MAX_MODES", "MAX_BATCH_ELEMENTS", "wavenumbers", "symbol",
            "series_load", "SpectralSeries", "tail_bound", "choose_discretisation"]
 
 
@@ -33,14 +33,6 @@ MAX_BATCH_ELEMENTS = 2**22  # complex values per batch of cases (memory bound)
 #: Points summed per matrix product in SpectralSeries.evaluate (a fixed shape, so that a
 #: point's rounding does not depend on how many are evaluated together).
 _POINTS_PER_PRODUCT = 16
-
-
-class NoDecayError(CaseStatusError):
-    """The response does not decay away from the train (c = 0 above cut-off): no period is long
-    enough for a periodic method; use the closed form (limiting absorption)."""
-
-    def __init__(self, message: str):
-        super().__init__(STATUS_NO_DECAY, message)
 
 
 

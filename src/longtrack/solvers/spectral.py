@@ -32,6 +32,7 @@ from longtrack.core.statuses import (
     STATUS_SUPERCRITICAL,
     STATUS_TOLERANCE_NOT_MET,
     STATUS_UNRESOLVED,
+    NoDecayError,
 )
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers import series
@@ -44,7 +45,6 @@ from longtrack.solvers.base import (
 from longtrack.solvers.options import SpectralOptions
 from longtrack.solvers.series import (
     MAX_BATCH_ELEMENTS,
-    NoDecayError,
     SpectralSeries,
     choose_discretisation,
     series_load,
