@@ -272,3 +272,27 @@ def test_axle_positions_go_with_a_load_axis_that_has_axle_loads():
     settings = study_settings(checked(config), "fig2")
     assert list(settings["axes"]["load"]) == ["uniform", "axles_phased"]
     assert settings["axle_positions_m"] == [-60.0, -20.0, 20.0, 60.0]
+
+
+def test_the_schemas_choices_and_caps_are_the_librarys():
+    """The schema's enums and caps are the library's tables and limits, so that the library
+    refuses what the config refuses (#32: SpectralOptions took a tolerance of 0.5): the
+    nonlinear methods and phases, the bands (and 'short'), and the tolerance below
+    MAX_TOLERANCE, which SpectralOptions refuses too."""
+    from longtrack.core.solution import MAX_TOLERANCE
+    from longtrack.irregularity.spectra import BANDS
+    from longtrack.solvers.options import NONLINEAR_METHODS, PERIODIC_PHASES, SpectralOptions
+
+    schema = yaml.safe_load(Path(SCHEMA).read_text())
+    definitions = schema["$defs"]
+    nonlinear = definitions["nonlinear_solver"]["properties"]
+    assert tuple(nonlinear["method"]["enum"]) == NONLINEAR_METHODS
+    assert tuple(nonlinear["phases"]["enum"]) == PERIODIC_PHASES
+    assert tuple(schema["properties"]["fig2_bilinear"]["properties"]["phases"]["enum"]) \
+        == PERIODIC_PHASES
+    bands = definitions["irregularity_study"]["properties"]["band"]["items"]["enum"]
+    assert bands == [*BANDS, "short"]
+    assert definitions["tolerance"]["exclusiveMaximum"] == MAX_TOLERANCE
+    with pytest.raises(ValueError, match=r"tolerance must be a number in \(0, 0\.1\)"):
+        SpectralOptions(tolerance=0.5)
+    assert SpectralOptions(tolerance=0.09).tolerance == 0.09

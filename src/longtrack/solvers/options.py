@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from longtrack.core.solution import MAX_TOLERANCE
 from longtrack.solvers.base import (
     PAPER_DISCRETISATION,
     Discretisation,
@@ -53,7 +54,8 @@ class SpectralOptions(SolverOptions):
     Parameters
     ----------
     tolerance : float
-        Relative tolerance [–] of the automatic discretisation, 0 < tol < 1.
+        Relative tolerance [–] of the automatic discretisation, 0 < tol < MAX_TOLERANCE (0.1,
+        as the config and the command line take).
     discretisation : Discretisation, optional
         Fixed period λ [m] and number of modes n (the paper's method: λ = 780 m, n = 1000);
         None (default): chosen for *tolerance*.
@@ -69,8 +71,9 @@ class SpectralOptions(SolverOptions):
 
     def __post_init__(self) -> None:
         tolerance = float(self.tolerance)
-        if not (math.isfinite(tolerance) and 0 < tolerance < 1):
-            raise ValueError(f"tolerance must be a number in (0, 1), got {self.tolerance!r}")
+        if not (math.isfinite(tolerance) and 0 < tolerance < MAX_TOLERANCE):
+            raise ValueError(f"tolerance must be a number in (0, {MAX_TOLERANCE:g}), got "
+                             f"{self.tolerance!r}")
         object.__setattr__(self, "tolerance", tolerance)
         check_discretisation(self.discretisation, optional=True)
         object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
