@@ -205,7 +205,7 @@ def test_statuses_no_input_here_reaches_still_reach_the_command_line(status, mon
     """The statuses the real inputs above do not give (an exact resonance, a passage that keeps
     changing, an RMS search that does not settle) go through the same path: the command's
     solver call is made to return them."""
-    import longtrack.cli as cli
+    import longtrack.cli.solve as cli
     from longtrack.core.statuses import STATUS_EXIT_CODES, CaseStatusError
 
     def no_answer(*args, **kwargs):

@@ -24,11 +24,7 @@ LAYERS = {
 }
 #: Longest module, in lines, but for the documented exceptions.
 MAX_LINES = 400
-LONG_MODULES = {
-    # One parser of every subcommand and its flags, with the help text a user reads: splitting
-    # it would scatter the flags of one command over files.
-    "cli.py",
-}
+LONG_MODULES: set[str] = set()
 
 
 def _module(path: Path) -> str:

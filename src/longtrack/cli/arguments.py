@@ -1,0 +1,222 @@
+"""The command line's parser: every subcommand, its flags and their help, each case
+parameter's flag from :data:`~longtrack.core.parameters.PARAMETERS` (its unit and sign)."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from longtrack import __version__
+from longtrack.api import SOLVERS
+from longtrack.core.foundations import FOUNDATIONS
+from longtrack.core.load_laws import (
+    DEFAULT_LOAD_LAW,
+    LOAD_LAWS,
+    TRACK_VERTICAL_KEYS,
+    VEHICLE_KEYS,
+)
+from longtrack.core.model import (
+    PAPER_IMPERFECTION,
+)
+from longtrack.core.parameters import PARAMETERS, complete_columns
+from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR
+from longtrack.irregularity.spectra import BANDS, SPECTRA
+from longtrack.loads.models import LOADS
+from longtrack.solvers.base import PAPER_DISCRETISATION
+from longtrack.solvers.options import NONLINEAR_METHODS, PERIODIC_PHASES, NonlinearOptions
+from longtrack.studies.config import paper_config
+
+__all__ = ["build_parser"]
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit code 2
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _number(sign: str):
+    """An argparse type: a finite number of *sign* ('positive': > 0, 'nonnegative': ≥ 0,
+    'any'; a parameter's :attr:`~longtrack.core.parameters.Parameter.allowed_sign`)."""
+    relation = {"positive": " > 0", "nonnegative": " >= 0", "any": ""}[sign]
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
+        if not math.isfinite(value) or (sign == "positive" and value <= 0) or (
+                sign == "nonnegative" and value < 0):
+            raise argparse.ArgumentTypeError(
+                f"must be a finite number{relation}, got {text!r}")
+        return value
+
+    return parse
+
+
+def _positions(text: str) -> tuple[float, ...]:
+    """An argparse type: comma-separated finite axle positions [m]."""
+    try:
+        values = tuple(float(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected numbers separated by commas, got {text!r}") from None
+    if not all(math.isfinite(value) for value in values):
+        raise argparse.ArgumentTypeError(f"positions must be finite, got {text!r}")
+    return values
+
+
+#: Parameters of one RMS case (the imperfection's L_s and Δθ come from the band and eq. 3).
+_RMS_PARAMETERS = {"speed_kmh", "k", "c", "m", "E", "A", "train_length"}
+
+
+def paper_defaults() -> dict:
+    """Column → default value of every command-line parameter: the paper's section 5 case."""
+    columns = complete_columns({parameter.column: np.array([parameter.default])
+                                for parameter in PARAMETERS.values()
+                                if parameter.default is not None}, paper_config())
+    return {column: float(values[0]) for column, values in columns.items()}
+
+
+#: The wheel–track law's options: (section, config key) → flag (SI, per wheel, pad or half
+#: sleeper).
+WHEEL_TRACK_FLAGS = {
+    **{("vehicle", key): "--" + field.replace("_", "-") for key, field in VEHICLE_KEYS.items()},
+    **{("track_vertical", key): "--rail-EI" if field == "rail_bending_stiffness"
+       else "--" + field.replace("_", "-") for key, field in TRACK_VERTICAL_KEYS.items()},
+}
+
+
+def _add_wheel_track_options(command, profile: bool = False) -> None:
+    """--s0, --mu-v and the vehicle's and vertical track's values; for a random *profile*
+    (``rms``, which has its own --mu-v and --contact-stiffness) the vehicle's and track's
+    values but the contact stiffness."""
+    defaults = paper_config()
+    add = command.add_argument
+    if not profile:
+        add("--s0", type=_number("nonnegative"), default=None,
+            help=f"imperfection amplitude s₀ per rail [m] ({PAPER_IMPERFECTION.amplitude:g})")
+        add("--mu-v", dest="mu_v", type=_number("nonnegative"), default=None,
+            help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
+    for (section, key), flag in WHEEL_TRACK_FLAGS.items():
+        if profile and flag == "--contact-stiffness":
+            continue
+        add(flag, dest=f"{section}.{key}", default=None,
+            type=_number("nonnegative" if key.endswith("damping_Ns_m") else "positive"),
+            help=f"wheel_track law: {section}.{key} ({defaults[section][key]:g})")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="longtrack", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"longtrack {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    solve_cmd = commands.add_parser(
+        "solve", help="steady response of one case (defaults: the paper's section 5 example)")
+    defaults = paper_defaults()
+    for parameter in PARAMETERS.values():
+        if parameter.cli_flag:
+            solve_cmd.add_argument(
+                parameter.cli_flag, dest=parameter.column, default=None,
+                type=_number(parameter.allowed_sign),
+                help=f"{parameter.description} [{parameter.unit}] "
+                     f"({defaults[parameter.column]:g})")
+    add = solve_cmd.add_argument
+    add("--load-law", choices=LOAD_LAWS.names(), default=DEFAULT_LOAD_LAW,
+        help="law of the varying load: " + "; ".join(f"{name}: {law.description}"
+                                                   for name, law in LOAD_LAWS.items())
+             + f" ({DEFAULT_LOAD_LAW}); --dtheta goes with {DEFAULT_LOAD_LAW} only")
+    _add_wheel_track_options(solve_cmd)
+    add("--load", choices=LOADS.names(), default="uniform",
+        help="load model: " + "; ".join(f"{name}: {model.description}"
+                                        for name, model in LOADS.items()) + " (uniform)")
+    add("--axle-positions", type=_positions, default=None, metavar="X1,X2,...",
+        help="axle positions [m] in the moving frame (train centre 0, + ahead), for the axle "
+             "loads (default: the assumed EMU-250 layout); a negative first one as "
+             "--axle-positions=-50,0,50")
+    add("--foundation", choices=FOUNDATIONS.names(), default="uniform",
+        help="foundation: " + "; ".join(f"{name}: {model.description}"
+                                        for name, model in FOUNDATIONS.items())
+             + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
+               "loaded one's (default: the same); bilinear: the constant load as a steady "
+               "state, a varying one at its periodic state (--nonlinear-method)")
+    add("--nonlinear-method", choices=NONLINEAR_METHODS, default=None,
+        help="--foundation bilinear with a varying load: periodic: its periodic state in the "
+             "moving frame; time_domain: a passage over --travel, the independent reference "
+             f"({NonlinearOptions.nonlinear_method})")
+    add("--phases", type=int, choices=PERIODIC_PHASES, default=None,
+        help="the periodic state's samples per load period of a material point's history (the "
+             f"estimate compares it with half as many) ({NonlinearOptions.phases})")
+    add("--travel", type=_number("positive"), default=None,
+        help="--nonlinear-method time_domain: how far the train runs [m] "
+             f"({NonlinearOptions.travel:g})")
+    add("--dx", type=_number("positive"), default=None,
+        help=f"its grid spacing [m] ({NonlinearOptions.grid_spacing:g})")
+    add("--solver", choices=SOLVERS.names(), default=None,
+        help="method: " + "; ".join(f"{name}: {solver.description}"
+                                    for name, solver in SOLVERS.items())
+             + " (default: closed, or the first that takes the load and foundation)")
+    add("--tol", type=_number("positive"), default=1e-4,
+        help="relative tolerance, spectral (1e-4)")
+    add("--paper-mode", action="store_true",
+        help=f"the paper's λ = {PAPER_DISCRETISATION.period:g} m, "
+             f"n = {PAPER_DISCRETISATION.modes} (spectral, paper)")
+    add("--json", action="store_true", help="print one JSON object with SI keys")
+
+    rms_cmd = commands.add_parser(
+        "rms", help="RMS response to one random vertical-profile spectrum over one band")
+    for parameter in PARAMETERS.values():
+        if parameter.cli_flag and parameter.column in _RMS_PARAMETERS:
+            rms_cmd.add_argument(
+                parameter.cli_flag, dest=parameter.column, default=None,
+                # a random profile is met only by a moving train
+                type=_number("positive" if parameter.column == "speed_kmh"
+                             else parameter.allowed_sign),
+                help=f"{parameter.description} [{parameter.unit}] "
+                     f"({defaults[parameter.column]:g})")
+    add = rms_cmd.add_argument
+    add("--spectrum", choices=SPECTRA.names(), default="german_low",
+        help="; ".join(f"{name}: {spectrum.description}" for name, spectrum in SPECTRA.items())
+             + " (german_low)")
+    add("--band", choices=[*BANDS.names(), "short"], default="D1",
+        help="wavelength band: D1 3–25 m, D2 25–70 m (EN 13848), short = --short-wave-band "
+             "(D1)")
+    add("--short-wave-band", type=_positions, default=(0.3, 3.0), metavar="SHORTEST,LONGEST",
+        help="wavelengths [m] of the band 'short' (0.3,3)")
+    add("--load", choices=[name for name, model in LOADS.items() if not model.in_phase],
+        default="axles_phased", help="load model, each point at its own phase (axles_phased)")
+    add("--axle-positions", type=_positions, default=None, metavar="X1,X2,...",
+        help="axle positions [m] in the moving frame (default: the assumed EMU-250 layout)")
+    add("--load-law", choices=LOAD_LAWS.names(), default=DEFAULT_LOAD_LAW,
+        help=f"law of the varying load ({DEFAULT_LOAD_LAW}); wheel_track: |F|/s₀ per wavelength")
+    _add_wheel_track_options(rms_cmd, profile=True)
+    add("--contact-stiffness", type=_number("positive"),
+        default=PAPER_IMPERFECTION.contact_stiffness,
+        help=f"k_c of eq. (3), or k_H of the wheel–track law [N/m] "
+             f"({PAPER_IMPERFECTION.contact_stiffness:g})")
+    add("--mu-v", type=_number("nonnegative"), default=PAPER_IMPERFECTION.load_factor,
+        help=f"μ_v, factor of the varying load [–] ({PAPER_IMPERFECTION.load_factor:g})")
+    add("--peak-factor", type=_number("positive"), default=DEFAULT_PEAK_FACTOR,
+        help=f"stated peak = factor × RMS ({DEFAULT_PEAK_FACTOR:g})")
+    add("--tol", type=_number("positive"), default=1e-3,
+        help="relative tolerance of the RMS maxima (1e-3)")
+    add("--json", action="store_true", help="print one JSON object with SI keys")
+
+    wheel_cmd = commands.add_parser(
+        "wheel-force", help="the wheel–track law's varying force at one speed and L_s")
+    add = wheel_cmd.add_argument
+    add("--speed-kmh", type=_number("nonnegative"), default=defaults["speed_kmh"],
+        help=f"train speed v [km/h] ({defaults['speed_kmh']:g})")
+    add("--Ls", type=_number("positive"), default=defaults["Ls"],
+        help=f"imperfection length L_s [m] ({defaults['Ls']:g})")
+    add("--train-length", type=_number("positive"), default=defaults["train_length"],
+        help=f"train length 2·l_t [m], over which the axles' force is spread "
+             f"({defaults['train_length']:g})")
+    add("--axle-positions", type=_positions, default=None, metavar="X1,X2,...",
+        help="axle positions [m] (their number is N_axles; default: the assumed EMU-250 layout)")
+    _add_wheel_track_options(wheel_cmd)
+    add("--json", action="store_true", help="print one JSON object with SI keys")
+
+    commands.add_parser("critical-speed", help="v_cr = √(EA/m) for the mass variants (eq. 7)")
+    return parser
