@@ -96,7 +96,7 @@ $defs:
     description: "the nonlinear solver's passage of the train in the time domain (varying load on the bilinear track)"
     properties:
       travel_m: {type: number, exclusiveMinimum: 0, maximum: 5000, description: "how far the train runs over the track [m]; at least its length + 300 m (the residual creep is read there)"}
-      dx_m: {type: number, exclusiveMinimum: 0.05, maximum: 5, description: "grid spacing [m] (the estimate compares it with twice it)"}
+      dx_m: {type: number, minimum: 0.05, maximum: 5, description: "grid spacing [m] (the estimate compares it with twice it)"}
   nonlinear_solver:
     type: object
     additionalProperties: false
@@ -275,7 +275,7 @@ properties:
         items: {type: number, exclusiveMinimum: 0, maximum: 5000}
         default: [200.0, 600.0, 1200.0]
         description: "how far the train runs [m]; the slip builds up with it"
-      dx_m: {type: number, exclusiveMinimum: 0.05, maximum: 5, default: 1.0, description: "grid spacing of the passages [m]"}
+      dx_m: {type: number, minimum: 0.05, maximum: 5, default: 1.0, description: "grid spacing of the passages [m]"}
       phases: {enum: [32, 64, 128, 256, 512], default: 64, description: "the periodic state's samples per load period"}
   irregularity:
     type: object

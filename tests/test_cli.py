@@ -274,8 +274,9 @@ def test_a_flag_the_chosen_method_does_not_take_is_refused_naming_what_it_takes(
 
 
 @pytest.mark.parametrize("argv, named", [
-    (["--travel", "1e308"], "travel must lie in [0, 1e+06] m, got 1e+308"),
-    (["--dx", "1e-320"], "grid_spacing must lie in [1e-06, 100] m"),
+    (["--travel", "1e308"], "travel must lie in [0, 5000] m, got 1e+308"),
+    (["--dx", "1e-320"], "grid_spacing must lie in [0.05, 5] m"),
+    (["--dx", "0.01"], "grid_spacing must lie in [0.05, 5] m"),
 ])
 def test_a_passage_out_of_every_range_is_refused_in_one_line(argv, named, capsys):
     """#31: --travel 1e308 overflowed the passage's step count (a traceback, exit 1)."""

@@ -281,7 +281,13 @@ def test_the_schemas_choices_and_caps_are_the_librarys():
     MAX_TOLERANCE, which SpectralOptions refuses too."""
     from longtrack.core.solution import MAX_TOLERANCE
     from longtrack.irregularity.spectra import BANDS
-    from longtrack.solvers.options import NONLINEAR_METHODS, PERIODIC_PHASES, SpectralOptions
+    from longtrack.solvers.options import (
+        NONLINEAR_METHODS,
+        PASSAGE_LENGTHS,
+        PERIODIC_PHASES,
+        NonlinearOptions,
+        SpectralOptions,
+    )
 
     schema = yaml.safe_load(Path(SCHEMA).read_text())
     definitions = schema["$defs"]
@@ -293,6 +299,13 @@ def test_the_schemas_choices_and_caps_are_the_librarys():
     bands = definitions["irregularity_study"]["properties"]["band"]["items"]["enum"]
     assert bands == [*BANDS, "short"]
     assert definitions["tolerance"]["exclusiveMaximum"] == MAX_TOLERANCE
+    passage = definitions["time_domain_solver"]["properties"]
+    for key, option in (("travel_m", "travel"), ("dx_m", "grid_spacing")):
+        smallest, largest = PASSAGE_LENGTHS[option]
+        assert passage[key]["maximum"] == largest, key
+        assert passage[key].get("minimum", passage[key].get("exclusiveMinimum")) == smallest
+    with pytest.raises(ValueError, match=r"travel must lie in \[0, 5000\] m"):
+        NonlinearOptions(travel=5001.0)
     with pytest.raises(ValueError, match=r"tolerance must be a number in \(0, 0\.1\)"):
         SpectralOptions(tolerance=0.5)
     assert SpectralOptions(tolerance=0.09).tolerance == 0.09

@@ -307,7 +307,9 @@ def test_a_passage_is_bounded_in_memory_before_it_allocates():
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
     assert peak < 1e6  # bytes
-    options = lt.NonlinearOptions(travel=700.0, grid_spacing=1e-5, nonlinear_method="time_domain")
+    # The longest travel on the finest grid the options take: 2·10¹² node updates.
+    options = lt.NonlinearOptions(travel=5000.0, grid_spacing=0.05,
+                                  nonlinear_method="time_domain")
     assert list(summarise_cases(case, "nonlinear", options=options)["status"]) == ["unresolved"]
 
 

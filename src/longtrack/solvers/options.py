@@ -23,7 +23,7 @@ from longtrack.solvers.base import (
 )
 
 __all__ = ["SpectralOptions", "PaperOptions", "NonlinearOptions", "P1_FORMS",
-           "NONLINEAR_METHODS", "PERIODIC_PHASES"]
+           "NONLINEAR_METHODS", "PERIODIC_PHASES", "PASSAGE_LENGTHS"]
 
 #: The two forms of P₁ in eq. (19): the one derived from eq. (15), and the one printed.
 P1_FORMS = ("corrected", "printed")
@@ -38,11 +38,12 @@ RECORD_PERIODS = 2
 #: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
 #: point of the train meets at its own phase varies like cos κx, which it would.
 LOADS_IN_TIME = ("uniform", "axles", "axles_phased")
-#: The passage's travel and grid spacing dx [m]: a micrometre to 100 m a cell, and at most
-#: 1000 km of travel (within these the work and memory caps refuse what is too fine, before
-#: anything is allocated; beyond them, 1e308 m or 1e-320 m, the counts that bound the work
+#: The passage's travel and grid spacing dx [m], as the config's schema takes them
+#: (``time_domain.travel_m``, ``dx_m``; tested against it): at most 5 km of travel, 5 cm to
+#: 5 m a cell (within these the work and memory caps refuse what is too fine, before anything
+#: is allocated; beyond far wider ones, 1e308 m or 1e-320 m, the counts that bound the work
 #: would overflow).
-_PASSAGE_LENGTHS = {"travel": (0.0, 1e6), "grid_spacing": (1e-6, 100.0)}
+PASSAGE_LENGTHS = {"travel": (0.0, 5000.0), "grid_spacing": (0.05, 5.0)}
 #: The periodic state's resolutions: samples per load period of a material point's history.
 PERIODIC_PHASES = (32, 64, 128, 256, 512)
 
@@ -137,7 +138,7 @@ class NonlinearOptions(SolverOptions):
         check_choice("nonlinear_method", self.nonlinear_method, NONLINEAR_METHODS)
         object.__setattr__(self, "phases", int(check_choice("phases", self.phases,
                                                             PERIODIC_PHASES)))
-        for name, (smallest, largest) in _PASSAGE_LENGTHS.items():
+        for name, (smallest, largest) in PASSAGE_LENGTHS.items():
             object.__setattr__(self, name, check_length(name, getattr(self, name), smallest,
                                                         largest))
         object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
