@@ -283,7 +283,6 @@ def test_the_schemas_choices_and_caps_are_the_librarys():
     from longtrack.irregularity.spectra import BANDS
     from longtrack.solvers.options import (
         NONLINEAR_METHODS,
-        PASSAGE_LENGTHS,
         PERIODIC_PHASES,
         NonlinearOptions,
         SpectralOptions,
@@ -294,16 +293,23 @@ def test_the_schemas_choices_and_caps_are_the_librarys():
     nonlinear = definitions["nonlinear_solver"]["properties"]
     assert tuple(nonlinear["method"]["enum"]) == NONLINEAR_METHODS
     assert tuple(nonlinear["phases"]["enum"]) == PERIODIC_PHASES
+    # Every option a solver declares (solvers.base.option) is the config key it names, with
+    # its choices or bounds (the config's solver: section, where a study's overrides go too).
+    solver = schema["properties"]["solver"]["properties"]
+    for item in NonlinearOptions.declared():
+        section, key = item.metadata["config"]
+        entry = definitions[solver[section]["$ref"].rsplit("/", 1)[1]]["properties"][key]
+        if item.metadata["choices"] is not None:
+            assert tuple(entry["enum"]) == item.metadata["choices"], item.name
+        else:
+            smallest, largest = item.metadata["bounds"]
+            assert entry["maximum"] == largest, item.name
+            assert entry.get("minimum", entry.get("exclusiveMinimum")) == smallest, item.name
     assert tuple(schema["properties"]["fig2_bilinear"]["properties"]["phases"]["enum"]) \
         == PERIODIC_PHASES
     bands = definitions["irregularity_study"]["properties"]["band"]["items"]["enum"]
     assert bands == [*BANDS, "short"]
     assert definitions["tolerance"]["exclusiveMaximum"] == MAX_TOLERANCE
-    passage = definitions["time_domain_solver"]["properties"]
-    for key, option in (("travel_m", "travel"), ("dx_m", "grid_spacing")):
-        smallest, largest = PASSAGE_LENGTHS[option]
-        assert passage[key]["maximum"] == largest, key
-        assert passage[key].get("minimum", passage[key].get("exclusiveMinimum")) == smallest
     with pytest.raises(ValueError, match=r"travel must lie in \[0, 5000\] m"):
         NonlinearOptions(travel=5001.0)
     with pytest.raises(ValueError, match=r"tolerance must be a number in \(0, 0\.1\)"):

@@ -284,10 +284,10 @@ def test_the_case_id_holds_the_nonlinear_solvers_options():
     ({"foundation": "uniform"}, "studies.slip.foundation: solver 'nonlinear' cannot solve the "
                                 "'uniform' foundation"),
     # A section the study's method does not read is refused, not silently ignored (#31).
-    ({"nonlinear": {"method": "periodic"}}, "studies.slip.time_domain: nonlinear.method "
-                                            "'periodic' does not take it"),
+    ({"nonlinear": {"method": "periodic"}}, "studies.slip.time_domain.travel_m: goes with "
+                                            "nonlinear.method: time_domain, not 'periodic'"),
     ({"nonlinear": {"method": "time_domain", "phases": 128}},
-     "studies.slip.nonlinear.phases: nonlinear.method 'time_domain' does not take it"),
+     "studies.slip.nonlinear.phases: goes with nonlinear.method: periodic, not 'time_domain'"),
 ])
 def test_config_mistakes_name_the_key(study, message):
     with pytest.raises(ConfigError, match=message):

@@ -25,7 +25,7 @@ from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR
 from longtrack.irregularity.spectra import BANDS, SPECTRA
 from longtrack.loads.models import LOADS
 from longtrack.solvers.base import PAPER_DISCRETISATION
-from longtrack.solvers.options import NONLINEAR_METHODS, PERIODIC_PHASES, NonlinearOptions
+from longtrack.solvers.options import NonlinearOptions
 from longtrack.studies.config import paper_config
 
 __all__ = ["build_parser"]
@@ -141,18 +141,13 @@ def build_parser() -> argparse.ArgumentParser:
              + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
                "loaded one's (default: the same); bilinear: the constant load as a steady "
                "state, a varying one at its periodic state (--nonlinear-method)")
-    add("--nonlinear-method", choices=NONLINEAR_METHODS, default=None,
-        help="--foundation bilinear with a varying load: periodic: its periodic state in the "
-             "moving frame; time_domain: a passage over --travel, the independent reference "
-             f"({NonlinearOptions.nonlinear_method})")
-    add("--phases", type=int, choices=PERIODIC_PHASES, default=None,
-        help="the periodic state's samples per load period of a material point's history (the "
-             f"estimate compares it with half as many) ({NonlinearOptions.phases})")
-    add("--travel", type=_number("positive"), default=None,
-        help="--nonlinear-method time_domain: how far the train runs [m] "
-             f"({NonlinearOptions.travel:g})")
-    add("--dx", type=_number("positive"), default=None,
-        help=f"its grid spacing [m] ({NonlinearOptions.grid_spacing:g})")
+    for item in NonlinearOptions.declared():  # each declared with its flag, help and check
+        choices, goes_with = item.metadata["choices"], item.metadata["goes_with"]
+        default = item.default if isinstance(item.default, str) else f"{item.default:g}"
+        takes = f"--{goes_with[0].replace('_', '-')} {goes_with[1]}: " if goes_with else ""
+        add(item.metadata["flag"], dest=item.name, default=None, choices=choices,
+            type=type(choices[0]) if choices else _number("positive"),
+            help=f"{takes}{item.metadata['help']} ({default})")
     add("--solver", choices=SOLVERS.names(), default=None,
         help="method: " + "; ".join(f"{name}: {solver.description}"
                                     for name, solver in SOLVERS.items())

@@ -197,35 +197,28 @@ def solve_command(args) -> int:
     return 0
 
 
-#: The nonlinear solver's method flags, and the option each fills; each method's own flags.
-_METHOD_FLAGS = {"--nonlinear-method": "nonlinear_method", "--phases": "phases",
-                 "--travel": "travel", "--dx": "grid_spacing"}
-
-
-_FLAGS_OF_METHOD = {"periodic": ("--phases",), "time_domain": ("--travel", "--dx")}
+#: The nonlinear solver's flags, and the option each fills (its declared fields).
+_METHOD_FLAGS = {item.metadata["flag"]: item.name for item in NonlinearOptions.declared()}
 
 
 def _method_options(args) -> None:
     """Refuse a method flag the chosen solver or method does not take (it would be dropped
     silently), then fill the rest with the nonlinear solver's defaults."""
-    given = [flag for flag in _METHOD_FLAGS if getattr(args, _dest(flag)) is not None]
+    given = [flag for flag, name in _METHOD_FLAGS.items() if getattr(args, name) is not None]
     if given and args.solver != "nonlinear":
         raise ValueError(f"{given[0]} goes with the nonlinear solver (--foundation bilinear); "
                          f"the {args.solver} solver takes none of {', '.join(_METHOD_FLAGS)}")
     method = args.nonlinear_method or NonlinearOptions.nonlinear_method
-    other = [flag for flag in given if flag not in ("--nonlinear-method",
-                                                    *_FLAGS_OF_METHOD[method])]
+    goes_with = {item.metadata["flag"]: item.metadata["goes_with"][1]
+                 for item in NonlinearOptions.declared() if item.metadata["goes_with"]}
+    takes = [flag for flag, needs in goes_with.items() if needs == method]
+    other = [flag for flag in given if flag in goes_with and flag not in takes]
     if other:
-        takes = next(name for name, flags in _FLAGS_OF_METHOD.items() if other[0] in flags)
-        raise ValueError(f"{other[0]} goes with --nonlinear-method {takes}; the {method} method "
-                         f"takes {', '.join(_FLAGS_OF_METHOD[method])}")
-    for flag, option in _METHOD_FLAGS.items():
-        if getattr(args, _dest(flag)) is None:
-            setattr(args, _dest(flag), getattr(NonlinearOptions, option))
-
-
-def _dest(flag: str) -> str:
-    return flag.removeprefix("--").replace("-", "_")
+        raise ValueError(f"{other[0]} goes with --nonlinear-method {goes_with[other[0]]}; the "
+                         f"{method} method takes {', '.join(takes)}")
+    for name in _METHOD_FLAGS.values():
+        if getattr(args, name) is None:
+            setattr(args, name, getattr(NonlinearOptions, name))
 
 
 #: The summary numbers the code's checks read (core.resistance.code_check).
@@ -244,8 +237,7 @@ def _checks(values, area: float, elastic_limit: float, ok: bool) -> dict:
 def _nonlinear(args, cases, load) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
     moving-frame steady state, a varying load's periodic state or passage over --travel."""
-    options = NonlinearOptions(travel=args.travel, grid_spacing=args.dx,
-                               nonlinear_method=args.nonlinear_method, phases=args.phases)
+    options = NonlinearOptions(**{name: getattr(args, name) for name in _METHOD_FLAGS.values()})
     summary = summarise_cases(cases, "nonlinear", load=load, options=options)
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])
@@ -261,7 +253,8 @@ def _nonlinear(args, cases, load) -> int:
         "method": (("time_domain" if passage else "periodic") if varying
                    else "moving-frame steady state"),
         "phases": args.phases if varying and not passage else None,
-        "travel_m": args.travel if passage else None, "dx_m": args.dx if passage else None,
+        "travel_m": args.travel if passage else None,
+        "dx_m": args.grid_spacing if passage else None,
         "v_m_s": float(cases.speed[0]), "k_N_m2": float(cases.foundation_stiffness[0]),
         "k_loaded_N_m2": float(cases.loaded_stiffness[0]),
         "c_Ns_m2": float(cases.foundation_damping[0]),

@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from longtrack.core.cases import Cases
     from longtrack.loads.shapes import LoadDistribution
 
-__all__ = ["SolverOptions", "check_error_bound", "check_length", "check_choice",
+__all__ = ["SolverOptions", "option", "check_error_bound", "check_length", "check_choice",
            "check_discretisation", "SingleCase", "Solver", "evaluate_profiles"]
 
 _PROFILE_BLOCK = 256  # ξ points per block of direct evaluation (bounds memory)
@@ -97,19 +97,74 @@ def check_discretisation(value, optional: bool) -> Discretisation | None:
     return value
 
 
+def option(default, *, config: tuple[str, ...], flag: str | None = None, help: str = "",
+           choices: tuple | None = None, bounds: tuple[float, float] | None = None,
+           goes_with: tuple[str, str] | None = None):
+    """A field of a :class:`SolverOptions` subclass, declared once for the library, the config
+    and the command line: its *default*; its key path *config* in a study's settings (the
+    config's ``solver:`` section, which a study may override); its command-line *flag* and
+    *help*; its check, *choices* or the *bounds* [smallest, largest] of a length [m], which
+    the constructor applies (and the schema's are tested against); *goes_with* (option,
+    value): taken only where that other option has that value (else refused, never dropped)."""
+    return field(default=default, metadata={"config": config, "flag": flag, "help": help,
+                                            "choices": choices, "bounds": bounds,
+                                            "goes_with": goes_with})
+
+
 @dataclass(frozen=True)
 class SolverOptions:
     """Base of the solvers' options.
 
     Each solver's :attr:`Solver.Options` is a frozen subclass whose fields are the method
     options that change its numbers; they enter the case ids of its studies.  This base has
-    none: a solver without options (the closed form, a toy) takes it as it is.
+    none: a solver without options (the closed form, a toy) takes it as it is.  A field made
+    by :func:`option` is read from a study's settings, given a flag and checked from its
+    declaration alone.
     """
 
     @classmethod
     def names(cls) -> tuple[str, ...]:
         """The option names, in field order."""
         return tuple(option.name for option in fields(cls))
+
+    @classmethod
+    def declared(cls) -> tuple:
+        """The fields declared by :func:`option`, in field order."""
+        return tuple(item for item in fields(cls) if "config" in item.metadata)
+
+    @classmethod
+    def settings_values(cls, settings) -> dict:
+        """Option name → its value in a study's *settings* (its config key path)."""
+        values = {}
+        for item in cls.declared():
+            value = settings
+            for key in item.metadata["config"]:
+                value = value[key]
+            values[item.name] = value
+        return values
+
+    @classmethod
+    def config_defaults(cls) -> dict:
+        """The ``solver:`` sections of the config its declared fields fill, with their
+        defaults: {section: {key: default}}."""
+        out: dict = {}
+        for item in cls.declared():
+            *sections, key = item.metadata["config"]
+            target = out
+            for section in sections:
+                target = target.setdefault(section, {})
+            target[key] = item.default
+        return out
+
+    def check_declared(self) -> None:
+        """Apply each declared field's check (its choices, or its bounds as a length)."""
+        for item in self.declared():
+            value, choices = getattr(self, item.name), item.metadata["choices"]
+            if choices is not None:
+                value = type(choices[0])(check_choice(item.name, value, choices))
+            elif item.metadata["bounds"] is not None:
+                value = check_length(item.name, value, *item.metadata["bounds"])
+            object.__setattr__(self, item.name, value)
 
     def describe(self) -> dict:
         """Every option as a plain JSON value (for case ids and provenance)."""

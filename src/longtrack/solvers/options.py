@@ -19,7 +19,7 @@ from longtrack.solvers.base import (
     check_choice,
     check_discretisation,
     check_error_bound,
-    check_length,
+    option,
 )
 
 __all__ = ["SpectralOptions", "PaperOptions", "NonlinearOptions", "P1_FORMS",
@@ -128,17 +128,26 @@ class NonlinearOptions(SolverOptions):
         Largest error estimate [–] a case may have and still be 'ok' (default 10 %).
     """
 
-    nonlinear_method: str = "periodic"
-    phases: int = 64
-    travel: float = 600.0
-    grid_spacing: float = 0.5
+    nonlinear_method: str = option(
+        "periodic", config=("nonlinear", "method"), flag="--nonlinear-method",
+        choices=NONLINEAR_METHODS,
+        help="--foundation bilinear with a varying load: periodic: its periodic state in the "
+             "moving frame; time_domain: a passage over --travel, the independent reference")
+    phases: int = option(
+        64, config=("nonlinear", "phases"), flag="--phases", choices=PERIODIC_PHASES,
+        goes_with=("nonlinear_method", "periodic"),
+        help="the periodic state's samples per load period of a material point's history (the "
+             "estimate compares it with half as many)")
+    travel: float = option(
+        600.0, config=("time_domain", "travel_m"), flag="--travel",
+        bounds=PASSAGE_LENGTHS["travel"], goes_with=("nonlinear_method", "time_domain"),
+        help="how far the train runs [m]")
+    grid_spacing: float = option(
+        0.5, config=("time_domain", "dx_m"), flag="--dx",
+        bounds=PASSAGE_LENGTHS["grid_spacing"], goes_with=("nonlinear_method", "time_domain"),
+        help="the passage's grid spacing [m]")
     error_bound: float = 0.1
 
     def __post_init__(self) -> None:
-        check_choice("nonlinear_method", self.nonlinear_method, NONLINEAR_METHODS)
-        object.__setattr__(self, "phases", int(check_choice("phases", self.phases,
-                                                            PERIODIC_PHASES)))
-        for name, (smallest, largest) in PASSAGE_LENGTHS.items():
-            object.__setattr__(self, name, check_length(name, getattr(self, name), smallest,
-                                                        largest))
+        self.check_declared()
         object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))

@@ -172,18 +172,9 @@ def check_study(config: dict, name: str) -> None:
             raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
                               + (f"; use solver: {' or '.join(able)}" if able else ""))
     if "travel" in solver.Options.names():
-        method = settings["nonlinear"]["method"]
-        if method == "time_domain":
+        if settings["nonlinear"]["method"] == "time_domain":
             _check_travel(settings, name)
-        study = config["studies"][name]
-        given = ["time_domain"] if method != "time_domain" and "time_domain" in study else []
-        given += (["nonlinear.phases"] if method != "periodic"
-                  and "phases" in (study.get("nonlinear") or {}) else [])
-        if given:
-            raise ConfigError(
-                f"studies.{name}.{given[0]}: nonlinear.method {method!r} does not take it "
-                f"(time_domain goes with method: time_domain, a passage; nonlinear.phases with "
-                f"method: periodic); remove it or change the method")
+        _check_options_taken(solver.Options, config["studies"][name], settings, name)
     else:
         for key in ("time_domain", "nonlinear"):
             if key in config["studies"][name]:
@@ -191,6 +182,26 @@ def check_study(config: dict, name: str) -> None:
                                   f"bilinear track (solver: nonlinear), not solver: "
                                   f"{solver.name}")
     _check_axle_positions(settings, f"studies.{name}")
+
+
+def _check_options_taken(options, study: dict, settings: dict, name: str) -> None:
+    """An option the study gives that goes with another option's value it does not have
+    (:func:`~longtrack.solvers.base.option` ``goes_with``: the passage's travel beside the
+    periodic method) is refused naming its key, never dropped silently."""
+    declared = {item.name: item for item in options.declared()}
+    values = options.settings_values(settings)
+    for item in declared.values():
+        if item.metadata["goes_with"] is None:
+            continue
+        other, needed = item.metadata["goes_with"]
+        given = study
+        for key in item.metadata["config"]:
+            given = given.get(key) if isinstance(given, dict) else None
+        if given is not None and values[other] != needed:
+            path = ".".join(item.metadata["config"])
+            other_path = ".".join(declared[other].metadata["config"])
+            raise ConfigError(f"studies.{name}.{path}: goes with {other_path}: {needed}, not "
+                              f"{values[other]!r}; remove it or change {other_path}")
 
 
 def _check_size(config: dict, settings: dict, name: str) -> None:

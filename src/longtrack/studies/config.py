@@ -44,10 +44,7 @@ def paper_config() -> dict:
                          "mu_v": PAPER_IMPERFECTION.load_factor},
         "solver": {"paper_mode": {"period_m": PAPER_DISCRETISATION.period,
                                   "modes": PAPER_DISCRETISATION.modes},
-                   "time_domain": {"travel_m": NonlinearOptions.travel,
-                                   "dx_m": NonlinearOptions.grid_spacing},
-                   "nonlinear": {"method": NonlinearOptions.nonlinear_method,
-                                 "phases": NonlinearOptions.phases}},
+                   **NonlinearOptions.config_defaults()},
         "resistance": {"elastic_limit_m": DEFAULT_ELASTIC_LIMIT},
         **vehicle_config(),
     }

@@ -121,12 +121,10 @@ def solver_options(settings: dict) -> SolverOptions:
     # Imported here: a job that only reads settings (a figure) need not load the solvers.
     from longtrack.api import SOLVERS
 
+    options = SOLVERS[settings["solver"]].Options
     return SOLVERS[settings["solver"]].options_from({
         "tolerance": settings["tolerance"], "discretisation": _discretisation(settings),
-        "error_bound": settings["error_bound"], "travel": settings["time_domain"]["travel_m"],
-        "grid_spacing": settings["time_domain"]["dx_m"],
-        "nonlinear_method": settings["nonlinear"]["method"],
-        "phases": settings["nonlinear"]["phases"]})
+        "error_bound": settings["error_bound"], **options.settings_values(settings)})
 
 
 def fill_train_axles(settings: dict, laws, where: str) -> None:
