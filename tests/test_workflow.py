@@ -516,15 +516,15 @@ def test_a_figure_depends_on_the_modules_it_draws_with_and_not_on_the_others(sma
         tables = figure_tables(name, {key: pd.read_parquet(path) for key, path in paths.items()})
         ran = set()
 
-        def called(frame, event, argument, ran=ran):
-            if event == "call" and "/longtrack/" in frame.f_code.co_filename:
+        def called(frame, event, argument, ran=ran):  # Python calls only, no line events
+            if "/longtrack/" in frame.f_code.co_filename:
                 ran.add(frame.f_code.co_filename)
 
-        sys.setprofile(called)
+        sys.settrace(called)
         try:
             draw(name, tables, FIGURES[name].params(config), tmp_path / f"{name}.svg")
         finally:
-            sys.setprofile(None)
+            sys.settrace(None)
         library = set(figure_modules(name, script))
         assert ran <= library, (name, ran - library)
         narrower += bool(plot_modules - library)
