@@ -116,7 +116,11 @@ def test_rms_json_matches_the_library(capsys):
     (["rms", "--band", "short", "--short-wave-band", "2,1"], "0.001 m ≤ shortest < longest"),
     (["rms", "--band", "short", "--short-wave-band=1e-300,1"], "0.001 m ≤ shortest < longest"),
     (["rms", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
-    (["solve", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
+    (["solve", "--solver", "spectral", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
+    # #31: a flag the solver does not take is refused, not dropped (the closed form has no
+    # tolerance: it took --tol and ignored it)
+    (["solve", "--tol", "1e-5"], "--tol goes with the spectral solver; the closed solver has "
+                                 "no tolerance"),
     (["rms", "--load", "distributed_phased", "--axle-positions", "1,2"],
      "--axle-positions goes with --load axles or axles_phased, not distributed_phased"),
 ])

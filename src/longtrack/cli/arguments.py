@@ -25,7 +25,7 @@ from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR
 from longtrack.irregularity.spectra import BANDS, SPECTRA
 from longtrack.loads.models import LOADS
 from longtrack.solvers.base import PAPER_DISCRETISATION
-from longtrack.solvers.options import NonlinearOptions
+from longtrack.solvers.options import NonlinearOptions, SpectralOptions
 from longtrack.studies.config import paper_config
 
 __all__ = ["build_parser"]
@@ -152,8 +152,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="method: " + "; ".join(f"{name}: {solver.description}"
                                     for name, solver in SOLVERS.items())
              + " (default: closed, or the first that takes the load and foundation)")
-    add("--tol", type=_number("positive"), default=1e-4,
-        help="relative tolerance, spectral (1e-4)")
+    add("--tol", type=_number("positive"), default=None,
+        help="relative tolerance of the spectral solver's automatic discretisation "
+             f"({SpectralOptions.tolerance:g})")
     add("--paper-mode", action="store_true",
         help=f"the paper's λ = {PAPER_DISCRETISATION.period:g} m, "
              f"n = {PAPER_DISCRETISATION.modes} (spectral, paper)")

@@ -97,7 +97,13 @@ def solve_command(args) -> int:
                 name for name, solver in SOLVERS.items()
                 if args.foundation in solver.foundations] or ["closed"]
             args.solver = "closed" if "closed" in able else able[0]
-        if not args.tol < MAX_TOLERANCE:
+        tolerant = [name for name, solver in SOLVERS.items()
+                    if "tolerance" in solver.Options.names()]
+        if args.tol is not None and args.solver not in tolerant:
+            raise ValueError(f"--tol goes with the {' or '.join(tolerant)} solver; the "
+                             f"{args.solver} solver has no tolerance (use --solver "
+                             f"{tolerant[0]})")
+        if args.tol is not None and not args.tol < MAX_TOLERANCE:
             raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
         if args.paper_mode and "discretisation" not in SOLVERS[args.solver].Options.names():
             raise ValueError(f"--paper-mode fixes the period and modes of a Fourier method; "
@@ -139,7 +145,7 @@ def solve_command(args) -> int:
             if problem is not None:
                 raise ValueError(f"--travel {problem}")
             return _nonlinear(args, cases, load)
-        given = {"tolerance": args.tol,
+        given = {**({"tolerance": args.tol} if args.tol is not None else {}),
                  **({"discretisation": PAPER_DISCRETISATION} if args.paper_mode else {})}
         solution = solve_case(cases, solver=args.solver, load=load,
                               options=SOLVERS[args.solver].options_from(given))
