@@ -4,6 +4,7 @@ the parameter table drives the study columns and the command line; rules depend 
 their scripts import."""
 
 import copy
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -549,3 +550,52 @@ def test_each_status_raises_its_own_exception_from_beside_the_table():
         assert type(error) is own.get(name, CaseStatusError), name
         assert error.status == name and str(error) == "why"
     assert str(status_error("supercritical")).startswith(STATUS_TABLE["supercritical"].meaning)
+
+
+def test_a_toy_solvers_declared_option_is_a_flag_checked_and_refused_by_registration_alone(
+        capsys):
+    """A solver whose options declare one field (solvers.base.option: config key, default,
+    bounds, flag, help) gets its flag on ``longtrack solve``, its default and its bound, and
+    the flag is refused with any other solver, by registering the solver alone."""
+    from dataclasses import dataclass
+
+    from longtrack.cli import main
+    from longtrack.solvers.base import SolverOptions, option
+
+    @dataclass(frozen=True)
+    class ScaledOptions(SolverOptions):
+        scale: float = option(1.0, config=("toy", "scale_m"), flag="--toy-scale",
+                              bounds=(0.5, 2.0), help="toy: the constant load's scale [m]")
+
+        def __post_init__(self):
+            self.check_declared()
+
+    class Scaled(StaticOnly):
+        name = "toy_scaled"
+        Options = ScaledOptions
+
+        def single(self, cases, load, xi, options):  # the closed form of θ₀ × scale alone
+            closed = lt.SOLVERS["closed"]
+            scaled = lt.Cases(**{**cases.__dict__, "theta0": cases.theta0 * options.scale,
+                                 "dtheta": np.zeros(len(cases))})
+            return closed.single(scaled, load, xi, closed.Options())
+
+    lt.SOLVERS.register("toy_scaled", Scaled())
+    try:
+        answers = {}
+        for scale in ("1", "1.5"):
+            assert main(["solve", "--solver", "toy_scaled", "--toy-scale", scale,
+                         "--json"]) == 0
+            answers[scale] = json.loads(capsys.readouterr().out)
+        assert main(["solve", "--solver", "toy_scaled", "--toy-scale", "3"]) == 2
+        bound = capsys.readouterr().err
+        assert main(["solve", "--toy-scale", "1.5"]) == 2
+        other = capsys.readouterr().err
+        assert ScaledOptions.config_defaults() == {"toy": {"scale_m": 1.0}}
+        assert ScaledOptions.settings_values({"toy": {"scale_m": 1.5}}) == {"scale": 1.5}
+    finally:
+        lt.SOLVERS.unregister("toy_scaled")
+    assert answers["1.5"]["u_static_max_m"] == pytest.approx(
+        1.5 * answers["1"]["u_static_max_m"], rel=1e-12)
+    assert "scale must lie in [0.5, 2] m, got 3.0" in bound
+    assert "--toy-scale goes with the toy_scaled solver; the closed solver takes none of" in other

@@ -25,10 +25,10 @@ from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR
 from longtrack.irregularity.spectra import BANDS, SPECTRA
 from longtrack.loads.models import LOADS
 from longtrack.solvers.base import PAPER_DISCRETISATION
-from longtrack.solvers.options import NonlinearOptions, SpectralOptions
+from longtrack.solvers.options import SpectralOptions
 from longtrack.studies.config import paper_config
 
-__all__ = ["build_parser"]
+__all__ = ["build_parser", "declared_flags"]
 
 
 class _Parser(argparse.ArgumentParser):
@@ -107,6 +107,17 @@ def _add_wheel_track_options(command, profile: bool = False) -> None:
             help=f"wheel_track law: {section}.{key} ({defaults[section][key]:g})")
 
 
+def declared_flags() -> dict:
+    """Flag → (solver, field) of every option a registered solver declares with a flag
+    (:func:`longtrack.solvers.base.option`), in registry order."""
+    flags = {}
+    for name, solver in SOLVERS.items():
+        for item in solver.Options.declared():
+            if item.metadata["flag"]:
+                flags.setdefault(item.metadata["flag"], (name, item))
+    return flags
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="longtrack", description=__doc__.splitlines()[0])
     parser.add_argument("--version", action="version", version=f"longtrack {__version__}")
@@ -141,7 +152,7 @@ def build_parser() -> argparse.ArgumentParser:
              + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
                "loaded one's (default: the same); bilinear: the constant load as a steady "
                "state, a varying one at its periodic state (--nonlinear-method)")
-    for item in NonlinearOptions.declared():  # each declared with its flag, help and check
+    for _, item in declared_flags().values():  # each with its declared help and check
         choices, goes_with = item.metadata["choices"], item.metadata["goes_with"]
         default = item.default if isinstance(item.default, str) else f"{item.default:g}"
         takes = f"--{goes_with[0].replace('_', '-')} {goes_with[1]}: " if goes_with else ""

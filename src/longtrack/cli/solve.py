@@ -9,7 +9,7 @@ import sys
 import numpy as np
 
 from longtrack.api import SOLVERS, solve_case, solvers_taking, summarise_cases
-from longtrack.cli.arguments import WHEEL_TRACK_FLAGS, paper_defaults
+from longtrack.cli.arguments import WHEEL_TRACK_FLAGS, declared_flags, paper_defaults
 from longtrack.cli.output import SUMMARY_KEYS, no_answer, print_json, print_table, strict
 from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.load_laws import (
@@ -146,7 +146,9 @@ def solve_command(args) -> int:
                 raise ValueError(f"--travel {problem}")
             return _nonlinear(args, cases, load)
         given = {**({"tolerance": args.tol} if args.tol is not None else {}),
-                 **({"discretisation": PAPER_DISCRETISATION} if args.paper_mode else {})}
+                 **({"discretisation": PAPER_DISCRETISATION} if args.paper_mode else {}),
+                 **{item.name: getattr(args, item.name)
+                    for item in SOLVERS[args.solver].Options.declared()}}
         solution = solve_case(cases, solver=args.solver, load=load,
                               options=SOLVERS[args.solver].options_from(given))
     except CaseStatusError as error:
@@ -203,17 +205,21 @@ def solve_command(args) -> int:
     return 0
 
 
-#: The nonlinear solver's flags, and the option each fills (its declared fields).
-_METHOD_FLAGS = {item.metadata["flag"]: item.name for item in NonlinearOptions.declared()}
-
-
 def _method_options(args) -> None:
-    """Refuse a method flag the chosen solver or method does not take (it would be dropped
+    """Refuse a solver's flag the chosen solver or method does not take (it would be dropped
     silently), then fill the rest with the nonlinear solver's defaults."""
-    given = [flag for flag, name in _METHOD_FLAGS.items() if getattr(args, name) is not None]
-    if given and args.solver != "nonlinear":
-        raise ValueError(f"{given[0]} goes with the nonlinear solver (--foundation bilinear); "
-                         f"the {args.solver} solver takes none of {', '.join(_METHOD_FLAGS)}")
+    flags = declared_flags()
+    given = [flag for flag, (_, item) in flags.items() if getattr(args, item.name) is not None]
+    for flag in given:
+        owner = flags[flag][0]
+        if owner != args.solver:
+            foundations = SOLVERS[owner].foundations
+            where = ("" if "uniform" in foundations
+                     else f" (--foundation {' or '.join(foundations)})")
+            own = [other for other, (name, _) in flags.items() if name == args.solver]
+            raise ValueError(f"{flag} goes with the {owner} solver{where}; the {args.solver} "
+                             "solver takes " + (", ".join(own) if own else
+                                                f"none of {', '.join(flags)}"))
     method = args.nonlinear_method or NonlinearOptions.nonlinear_method
     goes_with = {item.metadata["flag"]: item.metadata["goes_with"][1]
                  for item in NonlinearOptions.declared() if item.metadata["goes_with"]}
@@ -222,9 +228,9 @@ def _method_options(args) -> None:
     if other:
         raise ValueError(f"{other[0]} goes with --nonlinear-method {goes_with[other[0]]}; the "
                          f"{method} method takes {', '.join(takes)}")
-    for name in _METHOD_FLAGS.values():
-        if getattr(args, name) is None:
-            setattr(args, name, getattr(NonlinearOptions, name))
+    for _, item in flags.values():
+        if getattr(args, item.name) is None:
+            setattr(args, item.name, item.default)
 
 
 #: The summary numbers the code's checks read (core.resistance.code_check).
@@ -243,7 +249,8 @@ def _checks(values, area: float, elastic_limit: float, ok: bool) -> dict:
 def _nonlinear(args, cases, load) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
     moving-frame steady state, a varying load's periodic state or passage over --travel."""
-    options = NonlinearOptions(**{name: getattr(args, name) for name in _METHOD_FLAGS.values()})
+    options = NonlinearOptions(**{item.name: getattr(args, item.name)
+                                  for item in NonlinearOptions.declared()})
     summary = summarise_cases(cases, "nonlinear", load=load, options=options)
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])
