@@ -116,11 +116,12 @@ def test_rms_json_matches_the_library(capsys):
     (["rms", "--band", "short", "--short-wave-band", "2,1"], "0.001 m ≤ shortest < longest"),
     (["rms", "--band", "short", "--short-wave-band=1e-300,1"], "0.001 m ≤ shortest < longest"),
     (["rms", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
-    (["solve", "--solver", "spectral", "--tol", "0.5"], "--tol must lie in (0, 0.1)"),
+    (["solve", "--solver", "spectral", "--tol", "0.5"],
+     "argument --tol: tolerance must be a number in (0, 0.1), got 0.5"),
     # #31: a flag the solver does not take is refused, not dropped (the closed form has no
     # tolerance: it took --tol and ignored it)
-    (["solve", "--tol", "1e-5"], "--tol goes with the spectral solver; the closed solver has "
-                                 "no tolerance"),
+    (["solve", "--tol", "1e-5"], "--tol goes with the spectral solver; the closed solver takes "
+                                 "none of"),
     (["rms", "--load", "distributed_phased", "--axle-positions", "1,2"],
      "--axle-positions goes with --load axles or axles_phased, not distributed_phased"),
 ])
@@ -283,10 +284,13 @@ def test_a_flag_the_chosen_method_does_not_take_is_refused_naming_what_it_takes(
     (["--dx", "0.01"], "grid_spacing must lie in [0.05, 5] m"),
 ])
 def test_a_passage_out_of_every_range_is_refused_in_one_line(argv, named, capsys):
-    """#31: --travel 1e308 overflowed the passage's step count (a traceback, exit 1)."""
-    assert main(["solve", "--foundation", "bilinear", "--nonlinear-method", "time_domain",
-                 *argv]) == 2
+    """#31: --travel 1e308 overflowed the passage's step count (a traceback, exit 1); the
+    flag's declared bound refuses it as the command line is read, naming the flag."""
+    with pytest.raises(SystemExit) as refused:
+        main(["solve", "--foundation", "bilinear", "--nonlinear-method", "time_domain", *argv])
+    assert refused.value.code == 2
     error = capsys.readouterr().err
+    assert f"argument {argv[0]}: " in error
     assert named in error and len(error.strip().splitlines()) == 1
 
 

@@ -587,7 +587,9 @@ def test_a_toy_solvers_declared_option_is_a_flag_checked_and_refused_by_registra
             assert main(["solve", "--solver", "toy_scaled", "--toy-scale", scale,
                          "--json"]) == 0
             answers[scale] = json.loads(capsys.readouterr().out)
-        assert main(["solve", "--solver", "toy_scaled", "--toy-scale", "3"]) == 2
+        with pytest.raises(SystemExit) as refused:  # as the command line is read
+            main(["solve", "--solver", "toy_scaled", "--toy-scale", "3"])
+        assert refused.value.code == 2
         bound = capsys.readouterr().err
         assert main(["solve", "--toy-scale", "1.5"]) == 2
         other = capsys.readouterr().err
@@ -597,5 +599,5 @@ def test_a_toy_solvers_declared_option_is_a_flag_checked_and_refused_by_registra
         lt.SOLVERS.unregister("toy_scaled")
     assert answers["1.5"]["u_static_max_m"] == pytest.approx(
         1.5 * answers["1"]["u_static_max_m"], rel=1e-12)
-    assert "scale must lie in [0.5, 2] m, got 3.0" in bound
+    assert "argument --toy-scale: scale must lie in [0.5, 2] m, got 3.0" in bound
     assert "--toy-scale goes with the toy_scaled solver; the closed solver takes none of" in other

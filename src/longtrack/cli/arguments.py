@@ -25,7 +25,6 @@ from longtrack.irregularity.rms import DEFAULT_PEAK_FACTOR
 from longtrack.irregularity.spectra import BANDS, SPECTRA
 from longtrack.loads.models import LOADS
 from longtrack.solvers.base import PAPER_DISCRETISATION
-from longtrack.solvers.options import SpectralOptions
 from longtrack.studies.config import paper_config
 
 __all__ = ["build_parser", "declared_flags"]
@@ -107,6 +106,17 @@ def _add_wheel_track_options(command, profile: bool = False) -> None:
             help=f"wheel_track law: {section}.{key} ({defaults[section][key]:g})")
 
 
+def _declared(options, name: str):
+    """An argparse type: a number as declared option *name* of *options* checks it."""
+    def parse(text: str) -> float:
+        try:
+            return options.checked(name, float(text))
+        except ValueError as error:
+            raise argparse.ArgumentTypeError(str(error)) from None
+
+    return parse
+
+
 def declared_flags() -> dict:
     """Flag → (solver, field) of every option a registered solver declares with a flag
     (:func:`longtrack.solvers.base.option`), in registry order."""
@@ -152,20 +162,17 @@ def build_parser() -> argparse.ArgumentParser:
              + " (uniform); --k, --c are the unloaded track's, --k-loaded, --c-loaded the "
                "loaded one's (default: the same); bilinear: the constant load as a steady "
                "state, a varying one at its periodic state (--nonlinear-method)")
-    for _, item in declared_flags().values():  # each with its declared help and check
+    for solver, item in declared_flags().values():  # each with its declared help and check
         choices, goes_with = item.metadata["choices"], item.metadata["goes_with"]
         default = item.default if isinstance(item.default, str) else f"{item.default:g}"
         takes = f"--{goes_with[0].replace('_', '-')} {goes_with[1]}: " if goes_with else ""
         add(item.metadata["flag"], dest=item.name, default=None, choices=choices,
-            type=type(choices[0]) if choices else _number("positive"),
+            type=type(choices[0]) if choices else _declared(SOLVERS[solver].Options, item.name),
             help=f"{takes}{item.metadata['help']} ({default})")
     add("--solver", choices=SOLVERS.names(), default=None,
         help="method: " + "; ".join(f"{name}: {solver.description}"
                                     for name, solver in SOLVERS.items())
              + " (default: closed, or the first that takes the load and foundation)")
-    add("--tol", type=_number("positive"), default=None,
-        help="relative tolerance of the spectral solver's automatic discretisation "
-             f"({SpectralOptions.tolerance:g})")
     add("--paper-mode", action="store_true",
         help=f"the paper's λ = {PAPER_DISCRETISATION.period:g} m, "
              f"n = {PAPER_DISCRETISATION.modes} (spectral, paper)")

@@ -19,7 +19,6 @@ from longtrack.core.load_laws import (
 )
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import code_check
-from longtrack.core.solution import MAX_TOLERANCE
 from longtrack.core.statuses import (
     STATUS_CONTACT_LOSS,
     STATUS_EXIT_CODES,
@@ -97,14 +96,6 @@ def solve_command(args) -> int:
                 name for name, solver in SOLVERS.items()
                 if args.foundation in solver.foundations] or ["closed"]
             args.solver = "closed" if "closed" in able else able[0]
-        tolerant = [name for name, solver in SOLVERS.items()
-                    if "tolerance" in solver.Options.names()]
-        if args.tol is not None and args.solver not in tolerant:
-            raise ValueError(f"--tol goes with the {' or '.join(tolerant)} solver; the "
-                             f"{args.solver} solver has no tolerance (use --solver "
-                             f"{tolerant[0]})")
-        if args.tol is not None and not args.tol < MAX_TOLERANCE:
-            raise ValueError(f"--tol must lie in (0, {MAX_TOLERANCE:g}), got {args.tol:g}")
         if args.paper_mode and "discretisation" not in SOLVERS[args.solver].Options.names():
             raise ValueError(f"--paper-mode fixes the period and modes of a Fourier method; "
                              f"the {args.solver} solver has none (use --solver spectral or "
@@ -145,8 +136,7 @@ def solve_command(args) -> int:
             if problem is not None:
                 raise ValueError(f"--travel {problem}")
             return _nonlinear(args, cases, load)
-        given = {**({"tolerance": args.tol} if args.tol is not None else {}),
-                 **({"discretisation": PAPER_DISCRETISATION} if args.paper_mode else {}),
+        given = {**({"discretisation": PAPER_DISCRETISATION} if args.paper_mode else {}),
                  **{item.name: getattr(args, item.name)
                     for item in SOLVERS[args.solver].Options.declared()}}
         solution = solve_case(cases, solver=args.solver, load=load,

@@ -99,16 +99,17 @@ def check_discretisation(value, optional: bool) -> Discretisation | None:
 
 def option(default, *, config: tuple[str, ...], flag: str | None = None, help: str = "",
            choices: tuple | None = None, bounds: tuple[float, float] | None = None,
-           goes_with: tuple[str, str] | None = None):
+           check=None, goes_with: tuple[str, str] | None = None):
     """A field of a :class:`SolverOptions` subclass, declared once for the library, the config
     and the command line: its *default*; its key path *config* in a study's settings (the
     config's ``solver:`` section, which a study may override); its command-line *flag* and
-    *help*; its check, *choices* or the *bounds* [smallest, largest] of a length [m], which
-    the constructor applies (and the schema's are tested against); *goes_with* (option,
-    value): taken only where that other option has that value (else refused, never dropped)."""
+    *help*; its check, *choices*, the *bounds* [smallest, largest] of a length [m] or a
+    *check* (name, value) → value, which the constructor applies (and the schema's are tested
+    against); *goes_with* (option, value): taken only where that other option has that value
+    (else refused, never dropped)."""
     return field(default=default, metadata={"config": config, "flag": flag, "help": help,
                                             "choices": choices, "bounds": bounds,
-                                            "goes_with": goes_with})
+                                            "check": check, "goes_with": goes_with})
 
 
 @dataclass(frozen=True)
@@ -156,15 +157,22 @@ class SolverOptions:
             target[key] = item.default
         return out
 
+    @classmethod
+    def checked(cls, name: str, value):
+        """*value* of declared option *name* as its check makes it (ValueError naming it)."""
+        item = next(item for item in cls.declared() if item.name == name)
+        choices, check = item.metadata["choices"], item.metadata["check"]
+        if choices is not None:
+            return type(choices[0])(check_choice(name, value, choices))
+        if item.metadata["bounds"] is not None:
+            return check_length(name, value, *item.metadata["bounds"])
+        return check(name, value) if check is not None else value
+
     def check_declared(self) -> None:
-        """Apply each declared field's check (its choices, or its bounds as a length)."""
+        """Apply each declared field's check (:meth:`checked`)."""
         for item in self.declared():
-            value, choices = getattr(self, item.name), item.metadata["choices"]
-            if choices is not None:
-                value = type(choices[0])(check_choice(item.name, value, choices))
-            elif item.metadata["bounds"] is not None:
-                value = check_length(item.name, value, *item.metadata["bounds"])
-            object.__setattr__(self, item.name, value)
+            object.__setattr__(self, item.name, self.checked(item.name,
+                                                             getattr(self, item.name)))
 
     def describe(self) -> dict:
         """Every option as a plain JSON value (for case ids and provenance)."""

@@ -48,6 +48,14 @@ PASSAGE_LENGTHS = {"travel": (0.0, 5000.0), "grid_spacing": (0.05, 5.0)}
 PERIODIC_PHASES = (32, 64, 128, 256, 512)
 
 
+def check_tolerance(name: str, value) -> float:
+    """A relative tolerance *name*: a number in (0, MAX_TOLERANCE), as the config takes."""
+    tolerance = float(value)
+    if not (math.isfinite(tolerance) and 0 < tolerance < MAX_TOLERANCE):
+        raise ValueError(f"{name} must be a number in (0, {MAX_TOLERANCE:g}), got {value!r}")
+    return tolerance
+
+
 @dataclass(frozen=True)
 class SpectralOptions(SolverOptions):
     """The spectral solver's options.
@@ -66,16 +74,14 @@ class SpectralOptions(SolverOptions):
         estimate is never 'ok'.
     """
 
-    tolerance: float = 1e-4
+    tolerance: float = option(
+        1e-4, config=("tolerance",), flag="--tol", check=check_tolerance,
+        help="relative tolerance of the spectral solver's automatic discretisation")
     discretisation: Discretisation | None = None
     error_bound: float = 0.1
 
     def __post_init__(self) -> None:
-        tolerance = float(self.tolerance)
-        if not (math.isfinite(tolerance) and 0 < tolerance < MAX_TOLERANCE):
-            raise ValueError(f"tolerance must be a number in (0, {MAX_TOLERANCE:g}), got "
-                             f"{self.tolerance!r}")
-        object.__setattr__(self, "tolerance", tolerance)
+        self.check_declared()
         check_discretisation(self.discretisation, optional=True)
         object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
 

@@ -123,7 +123,7 @@ def solver_options(settings: dict) -> SolverOptions:
 
     options = SOLVERS[settings["solver"]].Options
     return SOLVERS[settings["solver"]].options_from({
-        "tolerance": settings["tolerance"], "discretisation": _discretisation(settings),
+        "discretisation": _discretisation(settings),
         "error_bound": settings["error_bound"], **options.settings_values(settings)})
 
 
