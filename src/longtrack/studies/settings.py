@@ -61,18 +61,18 @@ def study_settings(config: dict, name: str) -> dict:
         raise ConfigError(f"studies.{name}: no such study; known: "
                           f"{', '.join(sorted(config.get('studies', {})))}")
     study = config["studies"][name]
+    # Every key of the config's solver: section (tolerance, error_bound, its sections: where
+    # the solvers' declared options live, solvers.base.option), a study overriding any of them.
+    solver = {key: dict(value) if isinstance(value, dict) else value
+              for key, value in config["solver"].items()}
     settings = {
         **base_settings(config, study),
-        "tolerance": config["solver"]["tolerance"],
-        "error_bound": config["solver"]["error_bound"],
-        "paper_mode": dict(config["solver"]["paper_mode"]),
-        "time_domain": dict(config["solver"]["time_domain"]),
-        "nonlinear": dict(config["solver"]["nonlinear"]),
+        **solver,
         "chunk_size": config["chunk_size"],
         "strict": config.get("strict", False),
         "loaded_track": dict(config.get("loaded_track") or {}),
     }
-    for key in OVERRIDABLE:
+    for key in dict.fromkeys((*OVERRIDABLE, *solver)):
         if key in study and key not in SHARED_SECTIONS:
             value = study[key]
             settings[key] = {**settings[key], **value} if isinstance(value, dict) else value
