@@ -197,7 +197,7 @@ def solve_command(args) -> int:
 
 def _method_options(args) -> None:
     """Refuse a solver's flag the chosen solver or method does not take (it would be dropped
-    silently), then fill the rest with the nonlinear solver's defaults."""
+    silently), then fill the rest with their declared defaults."""
     flags = declared_flags()
     given = [flag for flag, (_, item) in flags.items() if getattr(args, item.name) is not None]
     for flag in given:
@@ -211,13 +211,14 @@ def _method_options(args) -> None:
                              "solver takes " + (", ".join(own) if own else
                                                 f"none of {', '.join(flags)}"))
     method = args.nonlinear_method or NonlinearOptions.nonlinear_method
-    goes_with = {item.metadata["flag"]: item.metadata["goes_with"][1]
-                 for item in NonlinearOptions.declared() if item.metadata["goes_with"]}
-    takes = [flag for flag, needs in goes_with.items() if needs == method]
-    other = [flag for flag in given if flag in goes_with and flag not in takes]
-    if other:
-        raise ValueError(f"{other[0]} goes with --nonlinear-method {goes_with[other[0]]}; the "
-                         f"{method} method takes {', '.join(takes)}")
+    refused = NonlinearOptions.not_taken([flags[flag][1].name for flag in given],
+                                         {"nonlinear_method": method})
+    if refused:
+        takes = [item.metadata["flag"] for item in NonlinearOptions.declared()
+                 if item.metadata["goes_with"] == ("nonlinear_method", method)]
+        raise ValueError(f"{refused[0].metadata['flag']} goes with --nonlinear-method "
+                         f"{refused[0].metadata['goes_with'][1]}; the {method} method takes "
+                         f"{', '.join(takes)}")
     for _, item in flags.values():
         if getattr(args, item.name) is None:
             setattr(args, item.name, item.default)

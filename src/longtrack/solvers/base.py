@@ -158,6 +158,14 @@ class SolverOptions:
         return out
 
     @classmethod
+    def not_taken(cls, given, values: dict) -> list:
+        """The declared fields among the option names *given* whose ``goes_with`` the option
+        *values* (name → value) do not meet: those to refuse, never drop."""
+        return [item for item in cls.declared() if item.name in given
+                and item.metadata["goes_with"] is not None
+                and values[item.metadata["goes_with"][0]] != item.metadata["goes_with"][1]]
+
+    @classmethod
     def checked(cls, name: str, value):
         """*value* of declared option *name* as its check makes it (ValueError naming it)."""
         item = next(item for item in cls.declared() if item.name == name)

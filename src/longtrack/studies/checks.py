@@ -190,18 +190,19 @@ def _check_options_taken(options, study: dict, settings: dict, name: str) -> Non
     periodic method) is refused naming its key, never dropped silently."""
     declared = {item.name: item for item in options.declared()}
     values = options.settings_values(settings)
+    given = []
     for item in declared.values():
-        if item.metadata["goes_with"] is None:
-            continue
-        other, needed = item.metadata["goes_with"]
-        given = study
+        value = study
         for key in item.metadata["config"]:
-            given = given.get(key) if isinstance(given, dict) else None
-        if given is not None and values[other] != needed:
-            path = ".".join(item.metadata["config"])
-            other_path = ".".join(declared[other].metadata["config"])
-            raise ConfigError(f"studies.{name}.{path}: goes with {other_path}: {needed}, not "
-                              f"{values[other]!r}; remove it or change {other_path}")
+            value = value.get(key) if isinstance(value, dict) else None
+        if value is not None:
+            given.append(item.name)
+    for item in options.not_taken(given, values)[:1]:
+        other, needed = item.metadata["goes_with"]
+        path = ".".join(item.metadata["config"])
+        other_path = ".".join(declared[other].metadata["config"])
+        raise ConfigError(f"studies.{name}.{path}: goes with {other_path}: {needed}, not "
+                          f"{values[other]!r}; remove it or change {other_path}")
 
 
 def _check_size(config: dict, settings: dict, name: str) -> None:
