@@ -214,7 +214,7 @@ def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
     measured ≤ 2.2e-16), and never below it by more than rounding."""
     from longtrack.core.cases import prepare
     from longtrack.loads.models import LOADS
-    from longtrack.solvers.closed import _evaluator
+    from longtrack.solvers.closed import closed_form_evaluator
 
     rng = np.random.default_rng(seed)
     spread = rng.uniform(30.0, 92.0)
@@ -229,7 +229,7 @@ def test_phased_axle_maxima_are_global_against_an_independent_search(seed):
     summary = lt.summarise_cases(cases, load=load)
     assert summary["status"][0] == "ok"
     prepared = prepare(cases)
-    evaluate = _evaluator(prepared.cases, prepared.static, prepared.dynamic, load)
+    evaluate = closed_form_evaluator(prepared.cases, prepared.static, prepared.dynamic, load)
     axial = float(cases.axial_stiffness[0])
     parts = {"u_total_max": (0, lambda a, b: np.abs(a.real) + np.abs(b)),
              "u_dyn_amp_max": (0, lambda a, b: np.abs(b)),

@@ -121,3 +121,54 @@ def integrate_wheels(*, axial_stiffness, mass, stiffness, damping, speed, wavenu
                            stiffness=stiffness, damping=damping, duration=duration, load=load,
                            order=4, courant=courant)
     return x - speed * final_time, u, final_time
+
+
+def integrate_two_layers(*, axial_stiffness, rail_mass, sleeper_mass, fastening_stiffness,
+                         fastening_damping, ballast_stiffness, ballast_damping, half_length,
+                         theta0, dtheta, omega, speed, duration, dx=0.5, ramp=0.3,
+                         courant=0.9):
+    """Integrate the two layers of issue #33 from rest in the fixed frame, the load
+    (θ₀ + Δθ cos ωt)·H(l − |x − vt|)·r(t) on the rail (each cell by the fraction the train
+    covers):
+
+        m_r u_tt + c_f (u_t − w_t) + k_f (u − w) − EA u_xx = load,
+        m_s w_tt + c_b w_t + k_b w − c_f (u_t − w_t) − k_f (u − w) = 0,
+
+    central differences in space and time; the velocities' coupling makes a 2×2 system per
+    node, solved in closed form.  Returns (x − v T [m], u(x, T), w(x, T) [m], T [s])."""
+    wave_speed = np.sqrt(axial_stiffness / rail_mass)
+    pad = 0.5 * (wave_speed + speed) * duration + 4 * half_length + 600.0
+    x = np.arange(-pad, speed * duration + pad, dx)
+    edges = np.concatenate([x - dx / 2, [x[-1] + dx / 2]])
+    relative = fastening_stiffness * (1 / rail_mass + 1 / sleeper_mass)
+    spectral_radius = 4 * wave_speed**2 / dx**2 + relative + ballast_stiffness / sleeper_mass
+    dt = 2 * courant / np.sqrt(spectral_radius)
+    steps = int(np.ceil(duration / dt))
+    dt = duration / steps
+    u_old, u = np.zeros_like(x), np.zeros_like(x)
+    w_old, w = np.zeros_like(x), np.zeros_like(x)
+    # (m/dt² + c/(2dt)) terms of the new values: [[a, −b], [−b, d]]·[u_new, w_new] = rhs
+    a = rail_mass / dt**2 + fastening_damping / (2 * dt)
+    b = fastening_damping / (2 * dt)
+    d = sleeper_mass / dt**2 + (fastening_damping + ballast_damping) / (2 * dt)
+    determinant = a * d - b * b
+    for n in range(steps):
+        t = n * dt
+        centre = speed * t
+        covered = np.clip(np.minimum(edges[1:], centre + half_length)
+                          - np.maximum(edges[:-1], centre - half_length), 0.0, None) / dx
+        load = _ramp(t, ramp) * (theta0 + dtheta * np.cos(omega * t)) * covered
+        laplacian = np.zeros_like(u)
+        laplacian[1:-1] = (u[2:] - 2 * u[1:-1] + u[:-2]) / dx**2
+        spring = fastening_stiffness * (u - w)
+        rail_rhs = (load + axial_stiffness * laplacian - spring
+                    + rail_mass * (2 * u - u_old) / dt**2
+                    + fastening_damping * (u_old - w_old) / (2 * dt))
+        sleeper_rhs = (spring - ballast_stiffness * w + sleeper_mass * (2 * w - w_old) / dt**2
+                       - fastening_damping * (u_old - w_old) / (2 * dt)
+                       + ballast_damping * w_old / (2 * dt))
+        u_new = (d * rail_rhs + b * sleeper_rhs) / determinant
+        w_new = (b * rail_rhs + a * sleeper_rhs) / determinant
+        u_new[0] = u_new[-1] = w_new[0] = w_new[-1] = 0.0
+        u_old, u, w_old, w = u, u_new, w, w_new
+    return x - speed * steps * dt, u, w, steps * dt

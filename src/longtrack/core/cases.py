@@ -28,14 +28,16 @@ from longtrack.core.model import (
 from longtrack.core.resistance import DEFAULT_ELASTIC_LIMIT
 from longtrack.core.statuses import STATUS_OK, STATUS_RESONANT, STATUS_SUPERCRITICAL
 
-__all__ = ["Cases", "Roots", "Prepared", "prepare", "characteristic_roots", "STATUS_OK",
+__all__ = ["Cases", "Roots", "Prepared", "prepare", "validate_load", "characteristic_roots",
+           "STATUS_OK",
            "STATUS_SUPERCRITICAL", "STATUS_RESONANT", "field_sign"]
 
 
 _POSITIVE = ("youngs_modulus", "rail_area", "mass_per_length", "foundation_stiffness",
              "half_length", "loaded_stiffness", "elastic_limit")
 _NONNEGATIVE = ("speed", "foundation_damping", "omega", "imperfection_wavenumber",
-                "loaded_damping")
+                "loaded_damping", "fastening_stiffness", "fastening_damping",
+                "sleeper_layer_mass")
 
 
 def field_sign(name: str) -> str:
@@ -69,6 +71,13 @@ class Cases:
     elastic_limit : u₀, elastic limit of the track's resistance [m] (UIC 774-3, default 2 mm):
         the bilinear track slips at r_max = k·u₀ (k_L·u₀ under the train); the linear
         foundations hold while max|u| ≤ u₀.
+    fastening_stiffness : k_f, the fastenings' longitudinal stiffness per metre of track, both
+        rails [N/m²]; 0 (the default): no fastening layer, the paper's one-layer track.  Where
+        it is > 0 the track has two layers (:mod:`longtrack.core.layered`): k, c are then the
+        sleeper–ballast interface's.
+    fastening_damping : c_f, the fastenings' damping per metre of track [N·s/m²].
+    sleeper_layer_mass : m_s, the sleeper layer's share of m [kg/m] (0 < m_s < m where the
+        track has two layers: the rails carry m_r = m − m_s).
     """
 
     speed: np.ndarray
@@ -85,6 +94,9 @@ class Cases:
     loaded_stiffness: np.ndarray | None = None
     loaded_damping: np.ndarray | None = None
     elastic_limit: np.ndarray = DEFAULT_ELASTIC_LIMIT
+    fastening_stiffness: np.ndarray = 0.0
+    fastening_damping: np.ndarray = 0.0
+    sleeper_layer_mass: np.ndarray = 0.0
 
     def __post_init__(self) -> None:
         if self.loaded_stiffness is None:
@@ -109,6 +121,16 @@ class Cases:
                     f"; case {int(np.argmax(bad))} has {float(array[np.argmax(bad)])!r}"
                 )
             object.__setattr__(self, f.name, array)
+        layered = self.fastening_stiffness > 0
+        split = layered & ~((self.sleeper_layer_mass > 0)
+                            & (self.sleeper_layer_mass < self.mass_per_length))
+        if split.any():
+            case = int(np.argmax(split))
+            raise ValueError(
+                f"sleeper_layer_mass must be > 0 and below mass_per_length on a two-layer track "
+                f"(fastening_stiffness > 0): case {case} has sleeper_layer_mass "
+                f"{float(self.sleeper_layer_mass[case])!r} kg/m and mass_per_length "
+                f"{float(self.mass_per_length[case])!r} kg/m")
 
     @classmethod
     def from_model(
@@ -166,6 +188,16 @@ class Cases:
                 | (self.loaded_damping != self.foundation_damping))
 
     @property
+    def layered(self) -> np.ndarray:
+        """Whether each case's track has two layers (fastenings on a sleeper layer)."""
+        return self.fastening_stiffness > 0
+
+    @property
+    def rail_mass(self) -> np.ndarray:
+        """m_r = m − m_s [kg/m]: the rails' mass (all of m on a one-layer track)."""
+        return self.mass_per_length - self.sleeper_layer_mass
+
+    @property
     def axial_stiffness(self) -> np.ndarray:
         """EA [N]."""
         return self.youngs_modulus * self.rail_area
@@ -204,7 +236,8 @@ class Prepared:
     cases : Cases
         Those cases.
     static, dynamic : Roots
-        Their characteristic roots for ω = 0 (constant part) and for their ω (varying part).
+        Their characteristic roots for ω = 0 (constant part) and for their ω (varying part)
+        (:class:`~longtrack.core.layered.LayeredRoots` on a two-layer track).
     """
 
     status: np.ndarray
@@ -216,7 +249,8 @@ class Prepared:
 
 def prepare(cases: Cases, load=None) -> Prepared:
     """Status of every case and the roots of the solvable ones; *load*, if given, is checked
-    against every train length (its ``validate``)."""
+    against every train length (its ``validate``).  The one-layer track's: on either,
+    :func:`longtrack.core.layered.prepare_track`."""
     status = np.full(len(cases), STATUS_OK, dtype=object)
     subcritical = np.flatnonzero(cases.effective_stiffness > 0)
     status[cases.effective_stiffness <= 0] = STATUS_SUPERCRITICAL
@@ -228,11 +262,16 @@ def prepare(cases: Cases, load=None) -> Prepared:
     keep = np.flatnonzero(~resonant)
     prepared = Prepared(status=status, ok=subcritical[keep], cases=sub.subset(keep),
                         static=static.subset(keep), dynamic=dynamic.subset(keep))
+    validate_load(prepared.cases, load)
+    return prepared
+
+
+def validate_load(cases: Cases, load) -> None:
+    """*load*'s ``validate`` for every train length of *cases* (nothing if *load* is None)."""
     if load is not None:
         # Each train length once, in order (not np.unique: it loads numpy.ma, 40 ms a command).
-        for half_length in dict.fromkeys(prepared.cases.half_length.tolist()):
+        for half_length in dict.fromkeys(cases.half_length.tolist()):
             load.validate(half_length)
-    return prepared
 
 
 @dataclass(frozen=True)

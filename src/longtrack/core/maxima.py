@@ -13,7 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Maximum", "maximise", "search_grid"]
+__all__ = ["Maximum", "maximise", "search_grid", "MAX_SEARCH_POINTS"]
+
+#: Most search points per case of a closed form: the shortest length scale of a case must be
+#: resolved over the train with at most this many (bounds its work and memory before anything
+#: is allocated).
+MAX_SEARCH_POINTS = 2**20
 
 #: evaluate(ξ, orders) → [(d^q a/dξ^q, d^q B/dξ^q) for q in orders], ξ of shape (n, p).
 Evaluator = Callable[[np.ndarray, tuple[int, ...]], list[tuple[np.ndarray, np.ndarray]]]

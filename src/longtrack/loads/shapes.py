@@ -158,8 +158,11 @@ def point_loads(roots: Roots, positions: np.ndarray, amplitudes, weight, xi, ord
                                    index, axis=1)
     nearest_behind = at[np.maximum(index - 1, 0)]
     nearest_ahead = at[np.minimum(index, count - 1)]
-    from_behind = np.where(index > 0, np.exp(ahead * (xi - nearest_behind)), 0.0) * behind_sum
-    from_ahead = np.where(index < count, np.exp(behind * (xi - nearest_ahead)), 0.0) * ahead_sum
+    # (clipped where the side holds no axle, so that a fast root's exponential cannot overflow)
+    from_behind = np.where(index > 0, np.exp(ahead * np.maximum(xi - nearest_behind, 0.0)),
+                           0.0) * behind_sum
+    from_ahead = np.where(index < count, np.exp(behind * np.minimum(xi - nearest_ahead, 0.0)),
+                          0.0) * ahead_sum
     scale = np.asarray(weight)[:, None] * roots.green_amplitude[:, None]
     return [scale * (ahead**q * from_behind + behind**q * from_ahead) for q in orders]
 

@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from longtrack.core.cases import Cases, Roots, characteristic_roots, prepare
-from longtrack.core.maxima import search_grid
+from longtrack.core.cases import Cases, Roots, prepare
+from longtrack.core.layered import prepare_track
+from longtrack.core.maxima import MAX_SEARCH_POINTS, search_grid
 from longtrack.core.solution import SUMMARY_FIELDS, summarise
 from longtrack.core.statuses import (
     STATUS_OK,
@@ -24,9 +25,11 @@ from longtrack.core.statuses import (
 )
 from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.base import SingleCase, Solver, SolverOptions, evaluate_profiles
+from longtrack.solvers.layered import layered_evaluator, summarise_layered
 from longtrack.solvers.segmented import loaded_cases, matching_terms, segmented_evaluator
 
-__all__ = ["paper_eq10", "summarise_closed", "closed_evaluator", "profile_grid",
+__all__ = ["paper_eq10", "summarise_closed", "closed_evaluator", "closed_form_evaluator",
+           "profile_grid",
            "ClosedSolver", "ESTIMATES", "MAX_CANCELLATION"]
 
 #: The closed form's estimates: the search's changes of the displacement and rail-force
@@ -34,9 +37,6 @@ __all__ = ["paper_eq10", "summarise_closed", "closed_evaluator", "profile_grid",
 ESTIMATES = ("error_estimate", "force_error_estimate", "cancellation_estimate")
 
 _MIN_SEARCH_POINTS = 64
-#: Most search points per case: the shortest length scale of a case must be resolved over the
-#: train with at most this many (bounds its work and memory before anything is allocated).
-MAX_SEARCH_POINTS = 2**20
 #: Search-grid spacing in units of the shortest length scale 1/max|r| (≈ 12 points per
 #: wavelength of the radiated waves; the best three local maxima are refined).
 _SEARCH_SPACING = 0.5
@@ -79,9 +79,13 @@ def closed_evaluator(cases: Cases, static: Roots, dynamic: Roots, load: LoadDist
     return evaluate
 
 
-def _evaluator(cases: Cases, static: Roots, dynamic: Roots, load: LoadDistribution):
-    """The closed form's evaluator: on a uniform track, or on the loaded/unloaded one
-    (:mod:`longtrack.solvers.segmented`) when every case has a loaded stretch of its own."""
+def closed_form_evaluator(cases: Cases, static, dynamic, load: LoadDistribution):
+    """The closed form's evaluator of u₀ and U: on a uniform track, on the loaded/unloaded one
+    (:mod:`longtrack.solvers.segmented`) when every case has a loaded stretch of its own, on
+    the two-layer track (:mod:`longtrack.solvers.layered`, the rail) when every case has two
+    layers; *static*, *dynamic* the roots :func:`~longtrack.core.cases.prepare` gave."""
+    if cases.layered.any():
+        return layered_evaluator(cases, static, dynamic, load)
     if cases.segmented.any():
         if not cases.segmented.all():
             raise ValueError("a block mixes uniform and loaded/unloaded cases")
@@ -126,6 +130,8 @@ def summarise_closed(cases: Cases, load: LoadDistribution | None = None, *,
     load = UniformLoad() if load is None else load
     if not load.closed_form:
         raise ValueError(f"{type(load).__name__} has no closed form; use the spectral solver")
+    if cases.layered.any():
+        return summarise_layered(cases, load)
     prepared = prepare(cases, load)
     out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, *ESTIMATES)}
     ok, sub, static, dynamic = prepared.ok, prepared.cases, prepared.static, prepared.dynamic
@@ -187,7 +193,7 @@ def _summarise_block(out, rows, cases_g, static_g, dynamic_g, load, size, dynami
     half = cases_g.half_length
     breakpoints = np.stack([load.search_points(h) for h in half])
     grid = search_grid(-half, half, size, breakpoints)
-    result = summarise(_evaluator(cases_g, static_g, dynamic_g, load), grid,
+    result = summarise(closed_form_evaluator(cases_g, static_g, dynamic_g, load), grid,
                        cases_g.axial_stiffness, dynamic_only=dynamic_only)
     for name in SUMMARY_FIELDS:
         if name in result:  # all of them unless dynamic_only
@@ -216,7 +222,7 @@ class ClosedSolver(Solver):
     description = "exact Green's function of eq. (12); vectorised over cases"
     statuses = (STATUS_SUPERCRITICAL, STATUS_RESONANT, STATUS_UNRESOLVED)
     estimates = ESTIMATES
-    foundations = ("uniform", "loaded_unloaded")
+    foundations = ("uniform", "loaded_unloaded", "two_layer")
 
     def solve_batch(self, cases: Cases, load: LoadDistribution, options: SolverOptions
                     ) -> dict:
@@ -227,9 +233,9 @@ class ClosedSolver(Solver):
         summary = summarise_closed(cases, load)
         if summary["status"][0] != STATUS_OK:
             return SingleCase(summary)
-        static = characteristic_roots(cases, np.zeros(1))
-        dynamic = characteristic_roots(cases, cases.omega)
+        prepared = prepare_track(cases)
+        static, dynamic = prepared.static, prepared.dynamic
         grid = (profile_grid(cases, static, dynamic, load) if xi is None
                 else np.asarray(xi, float))
-        profiles = evaluate_profiles(_evaluator(cases, static, dynamic, load), grid)
+        profiles = evaluate_profiles(closed_form_evaluator(cases, static, dynamic, load), grid)
         return SingleCase(summary, grid, profiles)

@@ -10,13 +10,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from longtrack.core.cases import Cases, Roots, characteristic_roots
+from longtrack.core.cases import Cases, Roots
+from longtrack.core.layered import layered_polynomial, prepare_track
 from longtrack.core.statuses import NoDecayError
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import (
     Discretisation,
 )
-from longtrack.solvers.closed import closed_evaluator
+from longtrack.solvers.closed import closed_form_evaluator
 
 __all__ = ["MAX_MODES", "MAX_BATCH_ELEMENTS", "wavenumbers", "symbol",
            "series_load", "SpectralSeries", "tail_bound", "choose_discretisation"]
@@ -43,7 +44,11 @@ def wavenumbers(discretisation: Discretisation) -> np.ndarray:
 
 
 def symbol(cases: Cases, omega, wavenumber) -> np.ndarray:
-    """S(Ω) [N/m²] of eq. (12) for U ∝ e^{iΩξ}, shape (n_cases, n_modes)."""
+    """S(Ω) [N/m²] of eq. (12) for U ∝ e^{iΩξ}, shape (n_cases, n_modes): the load over the
+    rail's response, P/(F + B) on a two-layer track (:mod:`longtrack.core.layered`)."""
+    if cases.layered.any():
+        value, _, rail, _ = layered_polynomial(cases, omega, 1j * np.asarray(wavenumber)[None, :])
+        return value / rail
     omega = np.asarray(omega, dtype=float)[:, None]
     d = cases.effective_stiffness[:, None]
     m = cases.mass_per_length[:, None]
@@ -109,9 +114,9 @@ class SpectralSeries:
                    / symbol(cases, cases.omega, omega_p))
         evaluator = None
         if carried is not load:
-            evaluator = closed_evaluator(cases, characteristic_roots(cases, np.zeros(len(cases))),
-                                         characteristic_roots(cases, cases.omega),
-                                         carried.singular)
+            prepared = prepare_track(cases)
+            evaluator = closed_form_evaluator(cases, prepared.static, prepared.dynamic,
+                                              carried.singular)
         return cls(discretisation, static, dynamic, evaluator)
 
     def _with_exact(self, xi, orders, parts):
@@ -266,7 +271,7 @@ def choose_discretisation(cases: Cases, load: LoadDistribution, tolerance: float
     resolvable = np.isfinite(period) & np.isfinite(needed) & (needed <= MAX_MODES)
     modes = np.where(resolvable, 2 ** np.ceil(np.log2(np.where(resolvable, needed, 1))),
                      0).astype(np.int64)
-    scale = np.abs(cases.theta0 / cases.foundation_stiffness) + np.abs(
+    scale = np.abs(cases.theta0 / static.dynamic_stiffness) + np.abs(
         cases.dtheta / dynamic.dynamic_stiffness
     )
     pending = np.flatnonzero(resolvable)

@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from longtrack.core.cases import Cases, prepare
+from longtrack.core.cases import Cases
+from longtrack.core.layered import prepare_track
 from longtrack.core.solution import SUMMARY_FIELDS, summarise
 from longtrack.core.statuses import (
     STATUS_ERROR_ABOVE_BOUND,
@@ -85,7 +86,7 @@ def summarise_spectral(cases: Cases, load: LoadDistribution | None = None, *,
     """
     load = UniformLoad() if load is None else load
     exact = discretisation is None
-    prepared = prepare(cases, load)
+    prepared = prepare_track(cases, load)
     status = prepared.status
     out = {name: np.full(len(cases), np.nan) for name in (*SUMMARY_FIELDS, *ESTIMATES)}
     sub, static, dynamic = prepared.cases, prepared.static, prepared.dynamic
@@ -220,6 +221,7 @@ class SpectralSolver(Solver):
                 STATUS_TOLERANCE_NOT_MET, STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     units = DISCRETISATION_UNITS
+    foundations = ("uniform", "two_layer")
 
     def solve_batch(self, cases: Cases, load: LoadDistribution, options: SpectralOptions
                     ) -> dict:
