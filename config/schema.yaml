@@ -82,6 +82,14 @@ $defs:
     description: "the track's longitudinal resistance as UIC 774-3 defines it"
     properties:
       elastic_limit_m: {$ref: "#/$defs/positive", description: "elastic limit u0 [m] (default 0.002): rows with max|u| above it are beyond the linear model"}
+  fastening:
+    type: object
+    additionalProperties: false
+    description: "the two-layer track (foundation two_layer): rail on fastenings on a sleeper layer on the ballast (k, c); per metre of track, both rails"
+    properties:
+      stiffness_N_m2: {$ref: "#/$defs/positive", description: "fastenings' longitudinal stiffness k_f [N/m²] (default 6.67e7: 20 kN/mm per rail seat every 0.6 m)"}
+      damping_Ns_m2: {$ref: "#/$defs/nonnegative", description: "fastenings' longitudinal damping c_f [N·s/m²] (default 2e4)"}
+      sleeper_layer_mass_kg_m: {$ref: "#/$defs/positive", description: "sleeper layer's mass m_s [kg/m], part of the mass variant's m (default 533.3: 320 kg every 0.6 m)"}
   loaded_track:
     type: object
     additionalProperties: false
@@ -143,6 +151,9 @@ $defs:
       c_Ns_m2: {$ref: "#/$defs/nonnegative_axis", description: "foundation damping c [N·s/m²]"}
       Ls_m: {$ref: "#/$defs/positive_axis", description: "imperfection length L_s [m]"}
       mass: {type: array, minItems: 1, items: {type: string}, description: "mass variant names"}
+      kf_N_m2: {$ref: "#/$defs/positive_axis", description: "fastenings' stiffness k_f [N/m²] (foundation two_layer; default: fastening.stiffness_N_m2)"}
+      ms_kg_m: {$ref: "#/$defs/positive_axis", description: "sleeper layer's mass m_s [kg/m] (foundation two_layer; default: fastening.sleeper_layer_mass_kg_m)"}
+      fastening: {$ref: "#/$defs/fastening"}
       solver: {type: string, default: closed, description: "a registered solver, nonlinear for the bilinear foundation: closed, spectral, paper, nonlinear"}
       time_domain: {$ref: "#/$defs/time_domain_solver"}
       nonlinear: {$ref: "#/$defs/nonlinear_solver"}
@@ -152,7 +163,7 @@ $defs:
         oneOf:
           - {type: string}
           - {type: array, minItems: 1, items: {type: string}}
-      foundation: {type: string, default: uniform, description: "a registered foundation model: uniform, loaded_unloaded, bilinear"}
+      foundation: {type: string, default: uniform, description: "a registered foundation model: uniform, loaded_unloaded, bilinear, two_layer"}
       load_law: {$ref: "#/$defs/load_law"}
       vehicle: {$ref: "#/$defs/vehicle"}
       track_vertical: {$ref: "#/$defs/track_vertical"}
@@ -235,6 +246,7 @@ properties:
   imperfection: {$ref: "#/$defs/imperfection"}
   vehicle: {$ref: "#/$defs/vehicle"}
   track_vertical: {$ref: "#/$defs/track_vertical"}
+  fastening: {$ref: "#/$defs/fastening"}
   solver:
     type: object
     additionalProperties: false

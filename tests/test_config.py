@@ -98,7 +98,7 @@ SEMANTIC_MISTAKES = [
      "apart; give the axles' own positions (axle_positions_m"),
     ("bilinear without its solver", ("studies", "loaded_unloaded", "foundation"), "bilinear",
      "studies.loaded_unloaded.foundation: solver 'closed' cannot solve the 'bilinear' "
-     "foundation; it solves uniform, loaded_unloaded; use solver: nonlinear"),
+     "foundation; it solves uniform, loaded_unloaded, two_layer; use solver: nonlinear"),
     ("a passage's travel under the closed form", ("studies", "fig2", "time_domain"),
      {"travel_m": 800.0}, "studies.fig2.time_domain: goes with the solver of the bilinear track "
      "(solver: nonlinear), not solver: closed"),

@@ -145,9 +145,15 @@ def test_study_columns_are_the_parameter_table():
     config = prepare_config(yaml.safe_load((ROOT / "config" / "config.yaml").read_text()),
                             SCHEMA)
     frame = study_cases(study_settings(config, "fig2"), 0, 3)
-    assert list(frame.columns) == ["case_id", *(p.column for p in PARAMETERS.values())]
+    one_layer = [p.column for p in PARAMETERS.values() if not p.layered]
+    assert list(frame.columns) == ["case_id", *one_layer]
     units = study_units(study_settings(config, "fig2"))
-    assert list(units)[1:len(PARAMETERS) + 1] == [p.column for p in PARAMETERS.values()]
+    assert list(units)[1:len(one_layer) + 1] == one_layer
+    # the two-layer track's parameters are columns of its studies only
+    config["studies"]["fig2"]["foundation"] = "two_layer"
+    frame = study_cases(study_settings(config, "fig2"), 0, 3)
+    assert list(frame.columns) == ["case_id", *(p.column for p in PARAMETERS.values())]
+    assert frame["kf"].iloc[0] == config["fastening"]["stiffness_N_m2"]
     # Hand-derived: k = 6000 kN/m² → 6e6 N/m²; ω = 2π·(60/3.6)/0.3; θ₀ = 0.2·24220;
     # Δθ = 0.2·2·10e-6·1.2e9 = 4800 N/m.
     first = frame.iloc[0]

@@ -71,10 +71,14 @@ _RMS_PARAMETERS = {"speed_kmh", "k", "c", "m", "E", "A", "train_length"}
 
 
 def paper_defaults() -> dict:
-    """Column → default value of every command-line parameter: the paper's section 5 case."""
+    """Column → default value of every command-line parameter: the paper's section 5 case, and
+    the two-layer track's fastenings and sleepers (:data:`~longtrack.core.layered.
+    FASTENING_DEFAULTS`: its parameters are the cases' with a layered --foundation only)."""
+    layered = next(name for name, model in FOUNDATIONS.items() if model.layered)
     columns = complete_columns({parameter.column: np.array([parameter.default])
                                 for parameter in PARAMETERS.values()
-                                if parameter.default is not None}, paper_config())
+                                if parameter.default is not None},
+                               {**paper_config(), "foundation": layered})
     return {column: float(values[0]) for column, values in columns.items()}
 
 

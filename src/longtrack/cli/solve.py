@@ -79,12 +79,12 @@ def single_case(args, settings: dict | None = None, law: str | None = None):
     for parameter in PARAMETERS.values():
         if parameter.cli_flag:
             value = getattr(args, parameter.column, None)
-            if value is None and parameter.derive is not None and parameter.field in (
-                    "loaded_stiffness", "loaded_damping", "dtheta"):
-                continue  # derived: the loaded track from the unloaded one, Δθ by its law
+            if value is None and parameter.cli_derived:
+                continue  # derived: the loaded track from the unloaded one, Δθ by its law...
             given[parameter.column] = np.array([defaults[parameter.column] if value is None
                                                 else value])
-    columns = complete_columns(given, settings or paper_config())
+    foundation = getattr(args, "foundation", None) or "uniform"
+    columns = complete_columns(given, {**(settings or paper_config()), "foundation": foundation})
     return cases_from_columns(columns), columns
 
 
@@ -108,6 +108,18 @@ def solve_command(args) -> int:
         if loaded and not FOUNDATIONS[args.foundation].loaded_stretch:
             raise ValueError(f"{loaded[0]} goes with --foundation "
                              f"{' or '.join(with_loaded_stretch())}")
+        layer = [parameter.cli_flag for parameter in PARAMETERS.values()
+                 if parameter.layered and getattr(args, parameter.column) is not None]
+        if layer and not FOUNDATIONS[args.foundation].layered:
+            raise ValueError(f"{layer[0]} goes with --foundation "
+                             f"{' or '.join(n for n, f in FOUNDATIONS.items() if f.layered)}")
+        if FOUNDATIONS[args.foundation].layered:
+            mass, sleepers = (paper_defaults()[column] if getattr(args, column) is None
+                              else getattr(args, column) for column in ("m", "ms"))
+            if not sleepers < mass:
+                raise ValueError(f"--sleeper-layer-mass {sleepers:g} kg/m must be below --mass "
+                                 f"{mass:g} kg/m: the sleeper layer is part of the track's "
+                                 "mass, the rails carry the rest")
         refusal = SOLVERS[args.solver].refusal(args.load, args.foundation)
         if refusal is not None:
             able = solvers_taking(args.load, args.foundation)
@@ -165,6 +177,11 @@ def solve_command(args) -> int:
               **_checks({name: getattr(solution, name) for name in _CHECKED}, area,
                         elastic_limit, ok=True),
               "status": STATUS_OK}
+    layered = FOUNDATIONS[args.foundation].layered
+    if layered:
+        result.update({"fastening_stiffness_N_m2": float(cases.fastening_stiffness[0]),
+                       "fastening_damping_Ns_m2": float(cases.fastening_damping[0]),
+                       "sleeper_layer_mass_kg_m": float(cases.sleeper_layer_mass[0])})
     if args.json:
         print_json(result)
         return 0
@@ -191,6 +208,15 @@ def solve_command(args) -> int:
         ("error estimate, displacement", f"{result['error_estimate']:.2e}", "relative"),
         ("error estimate, rail force", f"{result['force_error_estimate']:.2e}", "relative"),
     ]
+    if layered:
+        rows += [
+            ("max |w| sleepers, total", f"{result['sleeper_u_total_max_m'] * 1e3:.4f}", "mm"),
+            ("max |u − w| fastenings", f"{result['fastening_relative_max_m'] * 1e3:.4f}",
+             "mm"),
+            ("max fastening force", f"{result['fastening_force_max_N_m'] / 1e3:.3f}", "kN/m"),
+            ("max ballast force", f"{result['ballast_force_max_N_m'] / 1e3:.3f}", "kN/m"),
+            ("error estimate, layers", f"{result['layer_error_estimate']:.2e}", "relative"),
+        ]
     print_table(rows)
     return 0
 

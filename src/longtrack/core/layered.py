@@ -38,7 +38,18 @@ from longtrack.core.cases import Cases, Prepared, Roots, prepare, validate_load
 from longtrack.core.statuses import STATUS_AT_REST, STATUS_OK, STATUS_RESONANT, STATUS_SUPERCRITICAL
 
 __all__ = ["LayeredRoots", "layered_roots", "layered_polynomial", "layered_transfer",
-           "prepare_layered", "prepare_track", "LAYERED_FIELDS"]
+           "prepare_layered", "prepare_track", "LAYERED_FIELDS", "FASTENING_DEFAULTS"]
+
+#: The two-layer track's defaults, the config's ``fastening:`` section (docs/model.md, "The
+#: track as two layers", says where each comes from): a fastening of 20 kN/mm per rail seat,
+#: two rails, a seat every 0.6 m; a sleeper of 320 kg every 0.6 m (the paper's own sleepers:
+#: 653.3 = 2·60.0 + 320/0.6 kg/m, so the rails carry 120 kg/m); the fastening's damping an
+#: assumption of the order of the ballast's.
+FASTENING_DEFAULTS = {
+    "stiffness_N_m2": 2 * 20e6 / 0.6,
+    "damping_Ns_m2": 2.0e4,
+    "sleeper_layer_mass_kg_m": 320.0 / 0.6,
+}
 
 #: Summary scalars of the two-layer track beside the rail's (which are
 #: :data:`~longtrack.core.solution.SUMMARY_FIELDS`): name → (unit, meaning).
@@ -93,25 +104,29 @@ class LayeredRoots:
         """min_j |Re r_j| [1/m]: the slowest spatial decay of the response."""
         return np.min(np.abs(self.roots.real), axis=1)
 
-    def kernels(self, field: str) -> list[Roots]:
-        """The field's Green's function as three one-layer kernels (root ahead, root behind j):
-        G = Σ_j g_j·(e^{r_a x} for x ≥ 0, e^{r_j x} for x < 0) with g_j = −Res_j (j behind);
-        their parts ahead add up to Res_a (the residues sum to zero).  Each is returned as the
+    def kernels(self) -> list[Roots]:
+        """The Green's functions as three one-layer kernels K_j of unit amplitude, the root
+        ahead with root behind j: K_j = e^{r_a x} for x ≥ 0, e^{r_j x} for x < 0.  A field's
+        Green's function is Σ_j g_j·K_j with g_j = −Res_j (:meth:`weights`), its parts ahead
+        adding up to Res_a (the residues sum to zero).  Each K_j is returned as the
         :class:`~longtrack.core.cases.Roots` of the quadratic D'(r − r_a)(r − r_j) with
-        D' = 1/(g_j (r_j − r_a)), whose Green's amplitude is g_j."""
-        residues = getattr(self, field)
+        D' = 1/(r_j − r_a), whose Green's amplitude is 1, so that every closed-form load of
+        :mod:`longtrack.loads` convolves with it."""
         ahead = self.roots[:, 0]
         out = []
         for j in (1, 2, 3):
             behind = self.roots[:, j]
-            amplitude = -residues[:, j]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                leading = 1.0 / (amplitude * (behind - ahead))
+            leading = 1.0 / (behind - ahead)
             out.append(Roots(behind=behind, ahead=ahead, effective_stiffness=leading,
                              dynamic_stiffness=-leading * ahead * behind,
                              first_order=-leading * (ahead + behind),
                              degenerate=np.zeros(ahead.shape, dtype=bool)))
         return out
+
+    def weights(self, field: str) -> np.ndarray:
+        """g_j = −Res_j of *field* ('rail' or 'sleeper') at the three roots behind, (n, 3)
+        [m/N]: its Green's function is Σ_j g_j·K_j (:meth:`kernels`)."""
+        return -getattr(self, field)[:, 1:]
 
 
 def _coefficients(cases: Cases, omega):

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from longtrack.core.cases import Cases, field_sign
+from longtrack.core.foundations import FOUNDATIONS
 from longtrack.core.load_laws import DEFAULT_LOAD_LAW, varying_load
 from longtrack.core.model import (
     PAPER_IMPERFECTION,
@@ -30,7 +31,7 @@ from longtrack.core.registry import Registry
 from longtrack.core.units import M_S_PER_KMH
 
 __all__ = ["Parameter", "PARAMETERS", "axis_parameters", "complete_columns",
-           "cases_from_columns", "case_ids", "parameter_units"]
+           "cases_from_columns", "case_ids", "parameter_units", "axis_default", "layered_track"]
 
 
 @dataclass(frozen=True)
@@ -75,6 +76,14 @@ class Parameter:
         Listed with the cases that have no result in the report.
     identifies : bool
         A text column that enters the case id (numeric columns always do).
+    layered : bool
+        A parameter of the two-layer track (:attr:`FoundationModel.layered`): its axis and its
+        flag go with such a foundation only; elsewhere the tables have no such column (the
+        :class:`Cases` field keeps its default 0: one layer), so the studies before it keep
+        their columns and case ids.
+    cli_derived : bool
+        Derived on the command line too where its flag is not given (from the other flags and
+        the settings), not set to its ``default``.
     """
 
     column: str
@@ -93,6 +102,8 @@ class Parameter:
     sign: str | None = None
     shown: bool = False
     identifies: bool = False
+    layered: bool = False
+    cli_derived: bool = False
 
     @property
     def display_unit(self) -> str:
@@ -118,6 +129,20 @@ def _varying_load(columns, settings):
     laws = columns.get("load_law", settings.get("load_law") or DEFAULT_LOAD_LAW)
     return varying_load(laws, load_frequency(columns["v_m_s"], columns["Ls"]), columns["v_m_s"],
                         settings)
+
+
+def layered_track(settings: Mapping) -> bool:
+    """Whether the settings' foundation (a study's, or the command line's) has two layers."""
+    foundation = settings.get("foundation") or "uniform"
+    return foundation in FOUNDATIONS and FOUNDATIONS[foundation].layered
+
+
+def _fastening(key: str):
+    """derive() of a two-layer track's value: the settings' ``fastening.<key>`` where the
+    study's foundation has two layers, else 0 (no fastening layer)."""
+    def derive(columns, settings):
+        return float(settings["fastening"][key]) if layered_track(settings) else 0.0
+    return derive
 
 
 def _loaded(key: str, column: str, to_si: float):
@@ -163,7 +188,7 @@ _PARAMETER_ROWS: tuple[Parameter, ...] = (
     Parameter("dtheta", "N/m", "Δθ", "amplitude of the varying load Δθ (eqs. 2, 3: μ_v·2·s₀·k_c "
               "under the contact-spring law)", field="dtheta",
               derive=lambda columns, settings: _varying_load(columns, settings)[0],
-              cli_flag="--dtheta"),
+              cli_flag="--dtheta", cli_derived=True),
     Parameter("contact_loss", "-", "contact loss", "the varying axle force reaches the static "
               "axle load (wheel_track law): the wheel would lift off, no linear answer",
               derive=lambda columns, settings: _varying_load(columns, settings)[1]),
@@ -175,13 +200,25 @@ _PARAMETER_ROWS: tuple[Parameter, ...] = (
               derive=lambda columns, settings: imperfection_wavenumber(columns["Ls"])),
     Parameter("k_loaded", "N/m^2", "k_L", "foundation stiffness under the train k_L (UIC "
               "774-3 loaded track; k unless set)", field="loaded_stiffness",
-              derive=_loaded("k_kN_m2", "k", 1e3), cli_flag="--k-loaded"),
+              derive=_loaded("k_kN_m2", "k", 1e3), cli_flag="--k-loaded", cli_derived=True),
     Parameter("c_loaded", "N*s/m^2", "c_L", "foundation damping under the train c_L (c unless "
               "set)", field="loaded_damping", derive=_loaded("c_Ns_m2", "c", 1.0),
-              cli_flag="--c-loaded"),
+              cli_flag="--c-loaded", cli_derived=True),
     Parameter("elastic_limit", "m", "u₀", "elastic limit u₀ of the track's resistance (UIC "
               "774-3): the linear model holds while max|u| ≤ u₀",
               field="elastic_limit", setting=("resistance", "elastic_limit_m"), cli_flag="--u0"),
+    Parameter("kf", "N/m^2", "k_f", "fastenings' longitudinal stiffness k_f per metre of track, "
+              "both rails (two-layer track; 0: one layer)", field="fastening_stiffness",
+              axis="kf_N_m2", config_unit="N/m²", derive=_fastening("stiffness_N_m2"),
+              cli_flag="--fastening-stiffness", sign="positive", layered=True,
+              cli_derived=True),
+    Parameter("cf", "N*s/m^2", "c_f", "fastenings' longitudinal damping c_f per metre of track "
+              "(two-layer track)", field="fastening_damping", derive=_fastening("damping_Ns_m2"),
+              cli_flag="--fastening-damping", layered=True, cli_derived=True),
+    Parameter("ms", "kg/m", "m_s", "the sleeper layer's mass m_s per metre, part of m (two-layer "
+              "track: the rails carry m − m_s)", field="sleeper_layer_mass", axis="ms_kg_m",
+              derive=_fastening("sleeper_layer_mass_kg_m"), cli_flag="--sleeper-layer-mass",
+              sign="positive", layered=True, cli_derived=True),
 )
 
 #: Every case parameter by its column, in table order (a new one: :meth:`Registry.register`).
@@ -193,9 +230,21 @@ def axis_parameters() -> tuple[Parameter, ...]:
     return tuple(parameter for parameter in PARAMETERS.values() if parameter.axis)
 
 
-def parameter_units() -> dict[str, str]:
-    """Column → unit of every parameter column, in table order."""
-    return {parameter.column: parameter.unit for parameter in PARAMETERS.values()}
+def axis_default(parameter: Parameter, settings: Mapping) -> list:
+    """The values of *parameter*'s axis where a study gives none: its fastening value on a
+    two-layer track, 0 elsewhere (a layered axis, whose column a one-layer table does not
+    have); None for an axis every study must give."""
+    if not parameter.layered:
+        return None
+    return [float(parameter.derive({}, settings)) / parameter.to_si]
+
+
+def parameter_units(settings: Mapping | None = None) -> dict[str, str]:
+    """Column → unit of every parameter column of a table of *settings*, in table order: the
+    two-layer track's only where its foundation has two layers."""
+    layered = settings is not None and layered_track(settings)
+    return {parameter.column: parameter.unit for parameter in PARAMETERS.values()
+            if layered or not parameter.layered}
 
 
 def complete_columns(given: Mapping[str, np.ndarray], settings: Mapping
@@ -208,7 +257,10 @@ def complete_columns(given: Mapping[str, np.ndarray], settings: Mapping
     """
     count = max((np.size(value) for value in given.values()), default=1)
     columns: dict[str, np.ndarray] = {}
+    layered = layered_track(settings)
     for parameter in PARAMETERS.values():
+        if parameter.layered and not layered:
+            continue  # one layer: the Cases' default, no fastening layer
         if parameter.column in given:
             value = given[parameter.column]
         elif parameter.setting is not None:
@@ -228,7 +280,8 @@ def cases_from_columns(columns: Mapping) -> Cases:
     with the parameter columns."""
     return Cases(**{parameter.field: np.asarray(columns[parameter.column], dtype=float)
                     * parameter.field_factor
-                    for parameter in PARAMETERS.values() if parameter.field})
+                    for parameter in PARAMETERS.values() if parameter.field
+                    and (parameter.column in columns or not parameter.layered)})
 
 
 def _splitmix(state: np.ndarray, bits: np.ndarray) -> np.ndarray:

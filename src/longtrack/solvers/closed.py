@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 
 from longtrack.core.cases import Cases, Roots, prepare
-from longtrack.core.layered import prepare_track
+from longtrack.core.layered import LAYERED_FIELDS, prepare_track
 from longtrack.core.maxima import MAX_SEARCH_POINTS, search_grid
 from longtrack.core.solution import SUMMARY_FIELDS, summarise
 from longtrack.core.statuses import (
@@ -238,4 +238,9 @@ class ClosedSolver(Solver):
         grid = (profile_grid(cases, static, dynamic, load) if xi is None
                 else np.asarray(xi, float))
         profiles = evaluate_profiles(closed_form_evaluator(cases, static, dynamic, load), grid)
-        return SingleCase(summary, grid, profiles)
+        # The two-layer track's own maxima, keyed with their units as the rail's are.
+        details = {f"{name}_{unit.replace('/', '_')}": float(summary[name][0])
+                   for name, (unit, _) in LAYERED_FIELDS.items() if name in summary}
+        if "layer_error_estimate" in summary:
+            details["layer_error_estimate"] = float(summary["layer_error_estimate"][0])
+        return SingleCase(summary, grid, profiles, details)

@@ -2,13 +2,17 @@
 convolved with the rail's and the sleepers' Green's functions, each a sum of three one-layer
 kernels, and the maxima of the rail, the sleeper layer, the fastening and the ballast.
 
-The search grid resolves every root whose term can matter.  A sleeper root so fast that its
-grid would need more than :data:`FAST_POINTS` points (a stiff fastening: |r| ∝ √k_f) is left
-unresolved, and what its terms can add to any maximum is bounded and added to the row's
-estimates: |term| ≤ |θ|·Σ|coefficient·Res_j·r_j^q|·L, L = 2l_t for point loads (their weights
-sum to the train) and 2/min(|r_j|, |r_j − iκ|) for loads of uniform pieces (two edges, each
-term a primitive of the exponential).  Rows whose bound exceeds :data:`MAX_NEGLECTED` of the
-maximum are 'unresolved'.  Behind the train, where three exponentials of the roots behind may
+The search grid resolves the root ahead and the slow root behind, and first only those sleeper
+roots whose grid would take at most :data:`FAST_POINTS` points; what the others' terms can add
+to any maximum is bounded: |term| ≤ |θ|·|Σ coefficient·Res_j·r_j^q|·L, L the train's weight of
+point loads (2l_t) or the edges' 1/min(|r_j|, |r_j − iκ|) for loads of uniform pieces, the
+terms of several load points piled up by their decay.  Where a bound exceeds its group's
+:data:`MAX_NEGLECTED` of the maximum (the rail's maxima, or the layers'), the case is solved
+again with every root resolved (up to :data:`~longtrack.core.maxima.MAX_SEARCH_POINTS`), and
+is 'unresolved' if it still does; the bounds are part of the estimates.  (The sleepers ring
+behind each edge and axle at √((k_f + k_b)/m_s): at the Fig. 2 speed their terms are below
+10⁻⁴ of the fastening force on a grid of the rail's scales, and a hundred times finer one is
+not needed.)  Behind the train, where three exponentials of the roots behind may
 interfere, the grid runs on until the sleeper roots have decayed (at most l_t), and beyond its
 end every quantity is bounded by the sum of its terms' moduli there (each decays further).
 """
@@ -27,11 +31,13 @@ from longtrack.loads.shapes import LoadDistribution
 __all__ = ["summarise_layered", "layered_evaluator", "FAST_POINTS", "LAYERED_ESTIMATES",
            "MAX_NEGLECTED", "QUANTITIES"]
 
-#: Most search points per case a root may ask for before it is bounded instead of resolved.
-FAST_POINTS = 2**16
-#: Largest bound, relative to the maximum, of what the unresolved roots may add to an 'ok' row
-#: (the spectral solver's default tolerance).
-MAX_NEGLECTED = 1e-4
+#: Most search points per case a sleeper root may ask for on the first pass (bounded beyond).
+FAST_POINTS = 2**8
+#: Largest bound, relative to its maximum, of what unresolved roots may add to a maximum, by
+#: estimate: the rail's to the closed form's own accuracy, the layers' to the spectral
+#: solver's default tolerance.
+MAX_NEGLECTED = {"error_estimate": 1e-9, "force_error_estimate": 1e-9,
+                 "layer_error_estimate": 1e-4}
 #: The estimates of a two-layer row (relative), each a column.
 LAYERED_ESTIMATES = ("error_estimate", "force_error_estimate", "cancellation_estimate",
                      "layer_error_estimate")
@@ -77,45 +83,64 @@ def _linear(cases: Cases, rail=None, sleeper=None):
     return static, dynamic
 
 
+def kernel_convolutions(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots,
+                        load: LoadDistribution, xi, orders, kernels=(0, 1, 2)) -> dict:
+    """{(part, j): {q: d^q/dξ^q (K_j * load)} for q in *orders*} at *xi* (n, p), part 'static' (the
+    constant load's shape, ω = 0) or 'dynamic' (the varying load's), per unit load: every
+    quantity of either layer is a combination of these (:func:`combine`)."""
+    half = cases.half_length
+    out = {}
+    for part, roots in (("static", static), ("dynamic", dynamic)):
+        units = roots.kernels()
+        for j in kernels:
+            if part == "static":
+                values = load.green_convolution(units[j], half, xi, orders)
+            else:
+                values = load.dynamic_green_convolution(
+                    units[j], half, cases.imperfection_wavenumber, xi, orders)
+            out[part, j] = dict(zip(orders, values, strict=True))
+    return out
+
+
+def combine(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots, convolutions: dict,
+            quantity: str, orders) -> list[tuple[np.ndarray, np.ndarray]]:
+    """[(d^q Q₀/dξ^q, d^q Q_U/dξ^q) for q in *orders*] of a :data:`QUANTITIES` entry from the
+    kernels' convolutions (which must hold the orders q and q + 1), times θ₀ and Δθ: with
+    Q = w₀u + w₁u' + w₂w + w₃w',
+    Q⁽ᵠ⁾ = Σ_j [(w₀g_j^u + w₂g_j^w)·K_j⁽ᵠ⁾ + (w₁g_j^u + w₃g_j^w)·K_j⁽ᵠ⁺¹⁾]."""
+    coefficients = QUANTITIES[quantity](cases)
+    kernels = sorted({j for _, j in convolutions})
+    out = {}
+    for part, roots, weights, load in (("static", static, coefficients[0], cases.theta0),
+                                       ("dynamic", dynamic, coefficients[1], cases.dtheta)):
+        rail, sleeper = roots.weights("rail"), roots.weights("sleeper")
+        value = (weights[0][:, None] * rail + weights[2][:, None] * sleeper)
+        slope = (weights[1][:, None] * rail + weights[3][:, None] * sleeper)
+        totals = []
+        for q in orders:
+            total = 0.0
+            for j in kernels:
+                by_order = convolutions[part, j]
+                total = total + value[:, j:j + 1] * by_order[q]
+                if np.any(slope[:, j] != 0):
+                    total = total + slope[:, j:j + 1] * by_order[q + 1]
+            totals.append(load[:, None] * total)
+        out[part] = totals
+    return [(a.real, b) for a, b in zip(out["static"], out["dynamic"], strict=True)]
+
+
 def layered_evaluator(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots,
                       load: LoadDistribution, quantity: str = "rail", *,
                       kernel: int | None = None):
     """evaluate(ξ, orders) → [(d^q Q₀/dξ^q, d^q Q_U/dξ^q)] of a :data:`QUANTITIES` entry, as
     :func:`longtrack.solvers.closed.closed_evaluator` gives u₀ and U on one layer; with
     *kernel* (0–2) only that kernel's terms (:meth:`LayeredRoots.kernels`)."""
-    coefficients = QUANTITIES[quantity](cases)
-    half = cases.half_length
-    kappa = cases.imperfection_wavenumber
-    fields = [field for field, columns in (("rail", (0, 1)), ("sleeper", (2, 3)))
-              if any(np.any(part[list(columns)] != 0) for part in coefficients)]
-    slopes = any(np.any(part[[1, 3]] != 0) for part in coefficients)
-    chosen = slice(None) if kernel is None else slice(kernel, kernel + 1)
-    kernels = {(part, field): roots.kernels(field)[chosen] for part, roots in
-               (("static", static), ("dynamic", dynamic)) for field in fields}
-    loads = {"static": cases.theta0[:, None], "dynamic": cases.dtheta[:, None]}
-
-    def convolve(part, kernel, xi, orders):
-        if part == "static":
-            return load.green_convolution(kernel, half, xi, orders)
-        return load.dynamic_green_convolution(kernel, half, kappa, xi, orders)
+    kernels = (0, 1, 2) if kernel is None else (kernel,)
 
     def evaluate(xi, orders):
-        needed = sorted(set(orders) | ({q + 1 for q in orders} if slopes else set()))
-        out = {}
-        for part, weights in zip(("static", "dynamic"), coefficients, strict=True):
-            total = [np.zeros(xi.shape, dtype=complex) for _ in orders]
-            for field in fields:
-                values = [sum(terms) for terms in zip(*(convolve(part, kernel, xi, needed)
-                                                        for kernel in kernels[part, field]),
-                                                      strict=True)]
-                by_order = dict(zip(needed, values, strict=True))
-                first = 0 if field == "rail" else 2
-                for total_q, q in zip(total, orders, strict=True):
-                    total_q += weights[first][:, None] * by_order[q]
-                    if slopes:
-                        total_q += weights[first + 1][:, None] * by_order[q + 1]
-            out[part] = [loads[part] * value for value in total]
-        return [(a.real, b) for a, b in zip(out["static"], out["dynamic"], strict=True)]
+        needed = sorted(set(orders) | {q + 1 for q in orders})
+        convolutions = kernel_convolutions(cases, static, dynamic, load, xi, needed, kernels)
+        return combine(cases, static, dynamic, convolutions, quantity, orders)
 
     return evaluate
 
@@ -212,11 +237,11 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
             for start in range(0, index.size, per_block):
                 group = solvable[index[start:start + per_block]]
                 local = index[start:start + per_block]
-                neglected = _summarise_block(
+                within = _summarise_block(
                     out, ok[group], sub.subset(group), static.subset(group),
                     dynamic.subset(group), load, int(size), tail[local],
                     {part: keep[local] for part, keep in resolved.items()})
-                retry.extend(group[~(neglected <= MAX_NEGLECTED)].tolist())
+                retry.extend(group[~within].tolist())
         out["cancellation_estimate"][ok[solvable[points > 0]]] = 0.0
         solvable = np.asarray(retry, dtype=np.int64)
         if not solvable.size:
@@ -229,47 +254,54 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
     return out
 
 
-def _maxima(evaluate, grid, order=0):
-    """(static, dynamic, total) maxima of |Q₀|, |Q_U| and |Q₀| + |Q_U| (or of their slopes)."""
-    (values,) = evaluate(grid, (order,))
-    return tuple(maximise(evaluate, grid, order=order, static=static, dynamic=dynamic,
-                          grid_values=values)
-                 for static, dynamic in ((True, False), (False, True), (True, True)))
+def _maxima(evaluate, grid, values, parts):
+    """The maxima of |Q₀|, |Q_U| and |Q₀| + |Q_U| (each where *parts* names it: 'static',
+    'dynamic', 'total'), *values* (Q₀, Q_U) on the grid."""
+    flags = {"static": (True, False), "dynamic": (False, True), "total": (True, True)}
+    return {part: maximise(evaluate, grid, static=flags[part][0], dynamic=flags[part][1],
+                           grid_values=values) for part in parts}
 
 
 def _summarise_block(out, rows, cases, static, dynamic, load, size, tail, resolved):
-    """Fill *out* at *rows* for one block of cases sharing a grid size; returns the largest
-    bound, relative to its maximum, of what the unresolved roots may add."""
+    """Fill *out* at *rows* for one block of cases sharing a grid size; returns whether each
+    case's unresolved roots may add no more than :data:`MAX_NEGLECTED` to its maxima."""
     half = cases.half_length
     breakpoints = np.stack([load.search_points(h) for h in half])
     grid = search_grid(-half - tail, half, size, breakpoints)
+    # Every quantity's grid values from one set of the kernels' convolutions.
+    on_grid = kernel_convolutions(cases, static, dynamic, load, grid, (0, 1))
     rail = summarise(layered_evaluator(cases, static, dynamic, load), grid,
-                     cases.axial_stiffness)
+                     cases.axial_stiffness,
+                     grid_values=combine(cases, static, dynamic, on_grid, "rail", (0, 1)))
     for name in SUMMARY_FIELDS:
         out[name][rows] = rail[name]
     changes = {"error_estimate": [rail["max_search_change"]],
                "force_error_estimate": [rail["force_search_change"]],
                "layer_error_estimate": []}
     found = {}
-    for quantity in ("sleeper", "relative", "fastening", "ballast"):
-        maxima = _maxima(layered_evaluator(cases, static, dynamic, load, quantity), grid)
+    for quantity, parts in (("sleeper", ("static", "dynamic", "total")),
+                            ("relative", ("total",)), ("fastening", ("total",)),
+                            ("ballast", ("total",))):
+        maxima = _maxima(layered_evaluator(cases, static, dynamic, load, quantity), grid,
+                         combine(cases, static, dynamic, on_grid, quantity, (0,))[0], parts)
         found[quantity] = maxima
         changes["layer_error_estimate"].append(
-            np.max([m.change / np.where(m.value > 0, m.value, 1.0) for m in maxima], axis=0))
+            np.max([m.change / np.where(m.value > 0, m.value, 1.0) for m in maxima.values()],
+                   axis=0))
     sleeper = found["sleeper"]
-    out["sleeper_u_static_max"][rows] = sleeper[0].value
-    out["sleeper_u_dyn_amp_max"][rows] = sleeper[1].value
-    out["sleeper_u_total_max"][rows] = sleeper[2].value
-    out["fastening_relative_max"][rows] = found["relative"][2].value
-    out["fastening_force_max"][rows] = found["fastening"][2].value
-    out["ballast_force_max"][rows] = found["ballast"][2].value
+    out["sleeper_u_static_max"][rows] = sleeper["static"].value
+    out["sleeper_u_dyn_amp_max"][rows] = sleeper["dynamic"].value
+    out["sleeper_u_total_max"][rows] = sleeper["total"].value
+    out["fastening_relative_max"][rows] = found["relative"]["total"].value
+    out["fastening_force_max"][rows] = found["fastening"]["total"].value
+    out["ballast_force_max"][rows] = found["ballast"]["total"].value
     # What the unresolved roots and the region behind the grid may add, relative to each maximum.
     checks = (("rail", 0, rail["u_total_max"], "error_estimate"),
               ("rail", 1, rail["N_total_max"] / cases.axial_stiffness, "force_error_estimate"),
-              *((quantity, 0, found[quantity][2].value, "layer_error_estimate")
+              *((quantity, 0, found[quantity]["total"].value, "layer_error_estimate")
                 for quantity in found))
     rear = (-half - tail)[:, None]
-    worst = np.zeros(len(cases))
+    within = np.ones(len(cases), dtype=bool)
     for quantity, order, maximum, estimate in checks:
         static_w, dynamic_w = QUANTITIES[quantity](cases)
         neglected = (np.abs(cases.theta0) * _neglected_bound(cases, static, load,
@@ -281,10 +313,10 @@ def _summarise_block(out, rows, cases, static, dynamic, load, size, tail, resolv
         beyond = _rear_bound(cases, static, dynamic, load, quantity, order, rear)
         scale = np.where(maximum > 0, maximum, 1.0)
         changes[estimate].append((neglected + np.maximum(beyond - maximum, 0.0)) / scale)
-        worst = np.maximum(worst, neglected / scale)
+        within &= neglected / scale <= MAX_NEGLECTED[estimate]
     for estimate, parts in changes.items():
         out[estimate][rows] = np.max(parts, axis=0)
-    return worst
+    return within
 
 
 def _rear_bound(cases, static, dynamic, load, quantity, order, rear):

@@ -221,7 +221,6 @@ class SpectralSolver(Solver):
                 STATUS_TOLERANCE_NOT_MET, STATUS_ERROR_ABOVE_BOUND, STATUS_UNRESOLVED)
     estimates = ESTIMATES
     units = DISCRETISATION_UNITS
-    foundations = ("uniform", "two_layer")
 
     def solve_batch(self, cases: Cases, load: LoadDistribution, options: SpectralOptions
                     ) -> dict:

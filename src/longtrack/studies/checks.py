@@ -16,7 +16,7 @@ import numpy as np
 from longtrack.api import SOLVERS, solvers_taking
 from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
 from longtrack.core.load_laws import LOAD_LAWS, track_from_config, vehicle_from_config
-from longtrack.core.parameters import axis_parameters, complete_columns
+from longtrack.core.parameters import PARAMETERS, axis_parameters, complete_columns
 from longtrack.core.registry import UnknownNameError
 from longtrack.irregularity.spectra import SPECTRA, Band
 from longtrack.loads.models import LOADS, axle_load_names
@@ -27,7 +27,7 @@ from longtrack.studies.config import (
     axis_values,
 )
 from longtrack.studies.irregularity import irregularity_settings
-from longtrack.studies.settings import study_load, study_settings, study_size
+from longtrack.studies.settings import FOUNDATION_SECTIONS, study_load, study_settings, study_size
 
 __all__ = ["check_study", "check_irregularity", "check_name", "MAX_RMS_CASES"]
 
@@ -160,6 +160,7 @@ def check_study(config: dict, name: str) -> None:
                 registry[entry]
             except UnknownNameError as error:
                 raise ConfigError(f"studies.{name}.{key}: {error}") from None
+    _check_layers(config["studies"][name], settings, name)
     solver = SOLVERS[settings["solver"]]
     if settings["loaded_track"] and not FOUNDATIONS[settings["foundation"]].loaded_stretch:
         raise ConfigError(
@@ -182,6 +183,31 @@ def check_study(config: dict, name: str) -> None:
                                   f"bilinear track (solver: nonlinear), not solver: "
                                   f"{solver.name}")
     _check_axle_positions(settings, f"studies.{name}")
+
+
+def _check_layers(study: dict, settings: dict, name: str) -> None:
+    """The two-layer track's axes and section go with a layered foundation only, and its
+    sleeper layer is lighter than every mass variant the study splits it from (m_r = m − m_s
+    > 0)."""
+    foundation = FOUNDATIONS[settings["foundation"]]
+    keys = [parameter.axis for parameter in PARAMETERS.values()
+            if parameter.layered and parameter.axis] + list(FOUNDATION_SECTIONS)
+    if not foundation.layered:
+        for key in keys:
+            if key in study:
+                layered = [n for n, model in FOUNDATIONS.items() if model.layered]
+                raise ConfigError(f"studies.{name}.{key}: goes with foundation: "
+                                  f"{' or '.join(layered)}, not {settings['foundation']!r}")
+        return
+    heaviest = float(np.max(settings["axes"]["ms_kg_m"]))
+    for variant in map(str, settings["axes"]["mass"]):
+        mass = float(settings["mass_variants_kg_m"][variant])
+        if not heaviest < mass:
+            raise ConfigError(
+                f"studies.{name}.ms_kg_m (or fastening.sleeper_layer_mass_kg_m): a sleeper "
+                f"layer of {heaviest:g} kg/m is not below the mass of variant {variant!r} "
+                f"({mass:g} kg/m): it is part of that mass, the rails carry the rest; choose "
+                "a lighter sleeper layer or a heavier mass variant")
 
 
 def _check_options_taken(options, study: dict, settings: dict, name: str) -> None:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from longtrack.core.layered import FASTENING_DEFAULTS
 from longtrack.core.load_laws import vehicle_config
 from longtrack.core.model import (
     MASS_VARIANTS,
@@ -32,8 +33,9 @@ class ConfigError(ValueError):
 def paper_config() -> dict:
     """The paper's section 5 values in the config's shape and units: the defaults of every
     config (from :mod:`longtrack.core.model` and the paper's λ, n; nowhere else), and the
-    wheel–track law's typical vehicle and vertical track (:mod:`longtrack.core.wheel_track`),
-    which the paper does not state."""
+    wheel–track law's typical vehicle and vertical track (:mod:`longtrack.core.wheel_track`)
+    and the two-layer track's fastenings and sleepers (:mod:`longtrack.core.layered`), which
+    the paper does not state."""
     return {
         "track": {"E_Pa": PAPER_TRACK.youngs_modulus, "A_m2": PAPER_TRACK.rail_area},
         "mass_variants_kg_m": dict(MASS_VARIANTS),
@@ -46,6 +48,7 @@ def paper_config() -> dict:
                                   "modes": PAPER_DISCRETISATION.modes},
                    **NonlinearOptions.config_defaults()},
         "resistance": {"elastic_limit_m": DEFAULT_ELASTIC_LIMIT},
+        "fastening": dict(FASTENING_DEFAULTS),
         **vehicle_config(),
     }
 
@@ -54,7 +57,7 @@ def complete_config(config: dict) -> dict:
     """Fill, in place, every value of the paper's model the config leaves out
     (:func:`paper_config`); the config's own values win.  Returns *config*."""
     defaults = paper_config()
-    for section in ("track", "train", "imperfection", "vehicle", "track_vertical"):
+    for section in ("track", "train", "imperfection", "vehicle", "track_vertical", "fastening"):
         config[section] = {**defaults[section], **config.get(section, {})}
     config.setdefault("mass_variants_kg_m", defaults["mass_variants_kg_m"])
     solver = config.setdefault("solver", {})

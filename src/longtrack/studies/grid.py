@@ -14,6 +14,7 @@ import pandas as pd
 
 from longtrack.api import SOLVERS, solve_case, summarise_cases
 from longtrack.core.cases import Cases
+from longtrack.core.foundations import FOUNDATIONS
 from longtrack.core.model import (
     imperfection_wavenumber,
     load_frequency,
@@ -40,10 +41,13 @@ __all__ = ["ConfigError", "study_size", "axis_values", "study_cases", "solve_ran
 def study_units(settings: dict) -> dict[str, str]:
     """Column → unit of the study's summary table, in column order: the case id, the
     parameters, ω₀, v_cr and the summary fields, the estimate columns of the study's solver
-    (:meth:`Solver.estimate_units`), the code checks, the solver and the status."""
-    return {"case_id": "-", **parameter_units(), "omega0": "rad/s", "v_cr": "m/s",
+    (:meth:`Solver.estimate_units`), the foundation's own summary fields (the two-layer
+    track's sleepers, fastenings and ballast), the code checks, the solver and the status."""
+    foundation = FOUNDATIONS[settings["foundation"]]
+    return {"case_id": "-", **parameter_units(settings), "omega0": "rad/s", "v_cr": "m/s",
             **{name: unit for name, (unit, _) in SUMMARY_FIELDS.items()},
             **SOLVERS[settings["solver"]].estimate_units(),
+            **{name: unit for name, (unit, _) in foundation.fields.items()},
             **{name: unit for name, (unit, _) in CHECK_FIELDS.items()},
             "solver": "-", "status": "-"}
 
@@ -109,13 +113,15 @@ def solve_range(settings: dict, start: int, stop: int, name: str = "study") -> p
     frame = study_cases(settings, start, stop)
     summary = _summarise_by_load(settings, frame)
     columns = study_columns(settings)
-    for key in ("omega0", "v_cr", *SUMMARY_FIELDS, *SOLVERS[settings["solver"]].estimates):
+    results = ("omega0", "v_cr", *SUMMARY_FIELDS, *SOLVERS[settings["solver"]].estimates,
+               *FOUNDATIONS[settings["foundation"]].fields)
+    for key in results:
         frame[key] = np.asarray(summary[key], dtype=float)
     frame["solver"] = settings["solver"]
     frame["status"] = np.asarray(summary["status"]).astype(str)
     lost = frame["contact_loss"].to_numpy()
     frame.loc[lost, "status"] = STATUS_CONTACT_LOSS
-    frame.loc[lost, [*SUMMARY_FIELDS, *SOLVERS[settings["solver"]].estimates]] = np.nan
+    frame.loc[lost, list(results[2:])] = np.nan
     ok = frame["status"] == STATUS_OK
     for key, values in code_checks(frame, ok.to_numpy()).items():
         frame[key] = values
@@ -127,7 +133,7 @@ def solve_range(settings: dict, start: int, stop: int, name: str = "study") -> p
         bad = frame.loc[~ok].iloc[0]
         where = ", ".join(f"{p.axis}={bad[p.column]}" if isinstance(bad[p.column], str)
                           else f"{p.axis}={bad[p.column] / p.to_si:g}"
-                          for p in axis_parameters())
+                          for p in axis_parameters() if p.column in bad.index)
         raise ConfigError(
             f"studies.{name}: {int((~ok).sum())} case(s) have no steady state (strict: true), "
             f"first: status {bad['status']!r} at {where}")
@@ -147,10 +153,13 @@ def solve_row(row, **options):
     """:func:`longtrack.api.solve_case` for one row of a study table (a dict, a pandas Series
     or an ``itertuples`` row with the parameter columns of :func:`study_cases`); *options* go
     to ``solve_case`` (solver, xi, load, options)."""
-    value = (row.__getitem__ if isinstance(row, dict | pd.Series)
-             else lambda name: getattr(row, name))
+    mapping = isinstance(row, dict | pd.Series)
+    value = row.__getitem__ if mapping else lambda name: getattr(row, name)
+    present = (lambda name: name in row) if mapping else (lambda name: hasattr(row, name))
+    # (a one-layer table has no column of the two-layer track's parameters)
     cases = cases_from_columns({p.column: np.atleast_1d(value(p.column))
-                                for p in PARAMETERS.values() if p.field})
+                                for p in PARAMETERS.values()
+                                if p.field and (present(p.column) or not p.layered)})
     return solve_case(cases, **options)
 
 

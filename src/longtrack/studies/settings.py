@@ -6,8 +6,9 @@ from __future__ import annotations
 import copy
 import math
 
+from longtrack.core.foundations import FOUNDATIONS
 from longtrack.core.load_laws import DEFAULT_LOAD_LAW, LOAD_LAWS
-from longtrack.core.parameters import axis_parameters
+from longtrack.core.parameters import axis_default, axis_parameters
 from longtrack.loads.models import LOADS
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import Discretisation, SolverOptions
@@ -15,7 +16,8 @@ from longtrack.studies.config import ConfigError, axis_values
 
 __all__ = ["OVERRIDABLE", "SHARED_SECTIONS", "STUDY_SECTIONS", "base_settings", "study_settings",
            "default_studies", "study_size", "chunk_count", "solver_options", "study_load",
-           "case_method", "train_axles", "fill_train_axles", "LAW_SECTIONS", "sections_read"]
+           "case_method", "train_axles", "fill_train_axles", "LAW_SECTIONS",
+           "FOUNDATION_SECTIONS", "sections_read"]
 
 #: Settings a study may override (the rest of its keys are its own).
 OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "tolerance",
@@ -25,7 +27,7 @@ OVERRIDABLE = ("track", "train", "imperfection", "mass_variants_kg_m", "toleranc
 
 #: Config sections every kind of study reads, each overridable key by key per study.
 SHARED_SECTIONS = ("track", "train", "imperfection", "mass_variants_kg_m", "resistance",
-                   "vehicle", "track_vertical")
+                   "vehicle", "track_vertical", "fastening")
 #: Every top-level config section :func:`study_settings` reads (besides ``studies``): a
 #: parameter study's jobs are given these and no others, so editing another section (the
 #: report's, ``fig2_bilinear:``, ``irregularity:``) reruns none of its chunks.
@@ -33,17 +35,23 @@ STUDY_SECTIONS = (*SHARED_SECTIONS, "solver", "chunk_size", "strict", "loaded_tr
 #: Shared sections only a load law reads (its :attr:`~longtrack.core.load_laws.LoadLaw.sections`):
 #: a study depends on them only where one of its laws reads them.
 LAW_SECTIONS = ("vehicle", "track_vertical")
+#: Shared sections only a foundation reads (its :attr:`FoundationModel.sections`).
+FOUNDATION_SECTIONS = ("fastening",)
 
 
 def sections_read(sections, study) -> tuple[str, ...]:
     """Those of *sections* the config's *study* reads: :data:`LAW_SECTIONS` only where one of
-    its load laws (``load_law``, one name or several; the paper's if none) reads them, so an
-    edit of the vehicle reruns only the studies of the wheel–track law."""
+    its load laws (``load_law``, one name or several; the paper's if none) reads them, and
+    :data:`FOUNDATION_SECTIONS` only where its foundation does, so an edit of the vehicle
+    reruns only the studies of the wheel–track law, one of the fastening only the two-layer
+    studies."""
     laws = study.get("load_law") or DEFAULT_LOAD_LAW
     laws = [laws] if isinstance(laws, str) else list(laws)
     read = {section for law in laws if law in LOAD_LAWS for section in LOAD_LAWS[law].sections}
-    return tuple(section for section in sections if section not in LAW_SECTIONS
-                 or section in read)
+    foundation = study.get("foundation") or "uniform"
+    read |= set(FOUNDATIONS[foundation].sections if foundation in FOUNDATIONS else ())
+    return tuple(section for section in sections
+                 if section not in (*LAW_SECTIONS, *FOUNDATION_SECTIONS) or section in read)
 
 
 def base_settings(config: dict, study: dict) -> dict:
@@ -86,9 +94,9 @@ def study_settings(config: dict, name: str) -> dict:
     axes = {**study, "load": [loads] if isinstance(loads, str) else loads,
             "load_law": [laws] if isinstance(laws, str) else laws}
     fill_train_axles(settings, axes["load_law"], f"studies.{name}")
-    settings["axes"] = {parameter.axis: axis_values(axes[parameter.axis], "studies", name,
-                                                    parameter.axis)
-                        for parameter in axis_parameters()}
+    settings["axes"] = {parameter.axis: axis_values(
+        axes[parameter.axis] if parameter.axis in axes else axis_default(parameter, settings),
+        "studies", name, parameter.axis) for parameter in axis_parameters()}
     return settings
 
 

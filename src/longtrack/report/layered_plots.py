@@ -1,0 +1,79 @@
+"""The report's plots of the two-layer track against the paper's one layer: Fig. 2 on both, and
+the one-layer model's error over speed × L_s.  Tables in SI; mm and km/h only on the axes."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from longtrack.report.curves import curves, other_axes, same_curve
+from longtrack.report.layered import one_layer_error, sleeper_resonant_length
+from longtrack.report.plots import MM, _pyplot
+
+__all__ = ["figure_fig2_layers", "figure_layer_error_map"]
+
+
+def figure_fig2_layers(fig2: pd.DataFrame, two_layer: pd.DataFrame):
+    """Fig. 2 (max|u| against L_s) on the two-layer track, a solid curve per damping, beside
+    the paper's one-layer curves of each mass variant (dashed, dotted), and the L_s at which the
+    varying load meets the sleeper layer's frequency."""
+    plt = _pyplot()
+    figure, axes = plt.subplots(figsize=(7.0, 3.6), constrained_layout=True)
+    styles = {"rails_and_sleepers": "--", "rails_only": ":"}
+    for index, (key, group) in enumerate(curves(two_layer, along=("Ls",))):
+        colour = f"C{index}"
+        group = group.sort_values("Ls")
+        axes.plot(group["Ls"], group["u_total_max"] * MM, color=colour, lw=1.6,
+                  label=f"two layers, c = {key['c']:.0f} N·s/m²"
+                        + other_axes(key, two_layer, ("c", "mass_variant")))
+        for variant, style in styles.items():
+            one = same_curve(fig2, {"c": key["c"], "mass_variant": variant,
+                                    "k": key["k"], "speed_kmh": key["speed_kmh"]})
+            if len(one):
+                one = one.sort_values("Ls")
+                axes.plot(one["Ls"], one["u_total_max"] * MM, color=colour, lw=0.9, ls=style,
+                          label=f"one layer, {variant.replace('_', ' ')} (m = "
+                                f"{one['m'].iloc[0]:.1f} kg/m)")
+    resonance = float(sleeper_resonant_length(two_layer["speed_kmh"].iloc[0], two_layer)[0])
+    if two_layer["Ls"].min() <= resonance <= two_layer["Ls"].max():
+        axes.axvline(resonance, color="grey", ls="-.", lw=1.0)
+        axes.annotate("sleeper layer: ω = ω_s", (resonance, 0.02), rotation=90, fontsize=7,
+                      xycoords=("data", "axes fraction"), color="grey", xytext=(-9, 0),
+                      textcoords="offset points")
+    first = two_layer.iloc[0]
+    axes.set_title(f"v = {first['speed_kmh']:.0f} km/h, k = {first['k'] / 1e6:.0f} MN/m², "
+                   f"k_f = {first['kf'] / 1e6:.3g} MN/m², m_s = {first['ms']:.1f} kg/m")
+    axes.set_xlabel("imperfection length L_s [m]")
+    axes.set_ylabel("maximum rail displacement max|u| [mm]")
+    axes.set_xlim(two_layer["Ls"].min(), two_layer["Ls"].max())
+    axes.grid(alpha=0.3)
+    axes.legend(fontsize=6, ncol=2)
+    return figure
+
+
+def figure_layer_error_map(one_layer: pd.DataFrame, two_layer: pd.DataFrame):
+    """(one-layer − two-layer)/two-layer max|u| over (v, L_s), a panel per mass variant of the
+    one-layer map, with the L_s where the varying load meets the sleeper layer's frequency."""
+    errors = one_layer_error(one_layer, two_layer)
+    variants = sorted(errors["mass_variant"].unique())
+    plt = _pyplot()
+    figure, panels = plt.subplots(1, len(variants), figsize=(7.2, 3.4), constrained_layout=True,
+                                  squeeze=False)
+    bound = max(float(errors["error"].abs().max()), 1e-12)
+    for axes, variant in zip(panels[0], variants, strict=True):
+        subset = errors[errors["mass_variant"] == variant]
+        table = subset.pivot_table(index="Ls", columns="speed_kmh", values="error")
+        mesh = axes.pcolormesh(table.columns, table.index, table.to_numpy() * 100,
+                               shading="nearest", cmap="RdBu_r", vmin=-bound * 100,
+                               vmax=bound * 100, rasterized=True)
+        figure.colorbar(mesh, ax=axes).set_label("one-layer error of max|u| [%]")
+        speeds = np.linspace(table.columns.min(), table.columns.max(), 200)
+        axes.plot(speeds, sleeper_resonant_length(speeds, two_layer), color="black", lw=1.0,
+                  ls="-.", label="L_s = 2πv/ω_s (sleeper layer)")
+        axes.set_ylim(table.index.min(), table.index.max())
+        axes.set_xlabel("train speed v [km/h]")
+        axes.set_ylabel("imperfection length L_s [m]")
+        axes.set_title(f"one layer: {variant.replace('_', ' ')} (m = "
+                       f"{subset['m'].iloc[0]:.1f} kg/m)", fontsize=7)
+        axes.legend(loc="upper left", fontsize=6)
+    return figure
