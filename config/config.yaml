@@ -90,6 +90,24 @@ studies:
     solver: closed
     load: axles_phased
     default: true
+  fig2_two_layer:          # beyond the paper: Fig. 2 on the track as two layers (rail on fastenings on sleepers on ballast)
+    speed_kmh: [60]
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033, 75000]
+    Ls_m: {start: 0.3, stop: 1.2, num: 91}
+    mass: [rails_and_sleepers]   # split: rails 120 kg/m, sleepers fastening.sleeper_layer_mass_kg_m
+    solver: closed
+    foundation: two_layer
+    default: true
+  map_two_layer:           # the one-layer map's error against two layers, on points of the map
+    speed_kmh: {start: 10, stop: 290, step: 20}
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033]
+    Ls_m: {start: 0.3, stop: 1.2, num: 31}
+    mass: [rails_and_sleepers]
+    solver: closed
+    foundation: two_layer
+    default: true
   distributed_phased:      # beyond the paper: the uniform load, each point at its own phase
     speed_kmh: [60]
     k_kN_m2: [6000]

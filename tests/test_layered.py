@@ -2,16 +2,28 @@
 form, against the paper's one-layer track as its limit, a Fourier synthesis of the two
 equations written here, and a fixed-frame march of the two layers."""
 
+import json
+import re
+from pathlib import Path
+
 import numpy as np
 import pytest
+import yaml
 from accuracy import stated
 from timedomain import integrate_two_layers
 
+from longtrack.cli import main
 from longtrack.core.cases import Cases
 from longtrack.core.layered import prepare_track
 from longtrack.loads.models import LOADS
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.layered import layered_evaluator
+from longtrack.studies.config import ConfigError
+from longtrack.studies.grid import solve_range
+from longtrack.studies.kinds import prepare_config
+from longtrack.studies.settings import study_settings
+
+ROOT = Path(__file__).resolve().parents[1]
 
 EA = 2.1e11 * 2 * 7687e-6
 MAXIMA = ("u_static_max", "u_dyn_amp_max", "u_total_max", "N_static_max", "N_total_max",
@@ -19,7 +31,7 @@ MAXIMA = ("u_static_max", "u_dyn_amp_max", "u_total_max", "N_static_max", "N_tot
 
 
 def _cases(*, speed_kmh=60.0, length=0.75, k=6e6, c=9033.0, mass=653.3, fastening=6.67e7,
-           fastening_damping=2e4, sleeper_mass=533.3, theta0=4844.0, dtheta=4800.0):
+           fastening_damping=2e4, sleeper_mass=320 / 0.6, theta0=4844.0, dtheta=4800.0):
     speed = np.asarray(speed_kmh, dtype=float) / 3.6
     return Cases(speed=speed, youngs_modulus=2.1e11, rail_area=2 * 7687e-6,
                  mass_per_length=mass, foundation_stiffness=k, foundation_damping=c,
@@ -244,3 +256,71 @@ def test_a_sleeper_layer_as_heavy_as_the_track_is_refused_naming_both():
         _cases(sleeper_mass=653.3)
     with pytest.raises(ValueError, match="sleeper_layer_mass"):
         _cases(sleeper_mass=0.0)
+
+
+def test_the_command_line_solves_the_two_layer_track_and_refuses_its_flags_elsewhere(capsys):
+    """`solve --foundation two_layer --json` gives the library's two-layer maxima for the paper's
+    case with the fastening defaults; its flags with another foundation, and a sleeper layer
+    as heavy as the track, are one line naming the flags (exit 2)."""
+    assert main(["solve", "--foundation", "two_layer", "--fastening-stiffness", "1e8",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    case = _cases(fastening=1e8)
+    expected = summarise_closed(case, LOADS["uniform"].build(185.0, None))
+    assert out["status"] == "ok" and out["foundation"] == "two_layer"
+    assert out["fastening_stiffness_N_m2"] == 1e8
+    assert out["sleeper_layer_mass_kg_m"] == pytest.approx(320 / 0.6, rel=1e-15)
+    for name, key in (("u_total_max", "u_total_max_m"),
+                      ("sleeper_u_total_max", "sleeper_u_total_max_m"),
+                      ("fastening_force_max", "fastening_force_max_N_m")):
+        assert out[key] == pytest.approx(expected[name][0], rel=1e-12), key
+    assert main(["solve", "--fastening-stiffness", "1e8"]) == 2
+    assert "--fastening-stiffness goes with --foundation two_layer" in capsys.readouterr().err
+    assert main(["solve", "--foundation", "two_layer", "--sleeper-layer-mass", "700"]) == 2
+    err = capsys.readouterr().err
+    assert "--sleeper-layer-mass 700 kg/m must be below --mass 653.3 kg/m" in err
+    assert err.count("\n") == 1
+
+
+def _config(**study):
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["studies"] = {"layers": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                                    "Ls_m": [0.75], "mass": ["rails_and_sleepers"], **study}}
+    config["report"] = {}
+    return config
+
+
+@pytest.mark.parametrize("study, message", [
+    ({"kf_N_m2": [1e8]}, "studies.layers.kf_N_m2: goes with foundation: two_layer, not "
+                         "'uniform'"),
+    ({"fastening": {"stiffness_N_m2": 1e8}}, "studies.layers.fastening: goes with foundation: "
+                                             "two_layer"),
+    ({"foundation": "two_layer", "mass": ["rails_only"]},
+     "studies.layers.ms_kg_m (or fastening.sleeper_layer_mass_kg_m): a sleeper layer of 533.333 "
+     "kg/m is not below the mass of variant 'rails_only' (120 kg/m)"),
+    ({"foundation": "two_layer", "kf_N_m2": [-1.0]}, "kf_N_m2"),
+    ({"foundation": "two_layer", "fastening": {"damping_Ns_m2": -5}}, "damping_Ns_m2"),
+])
+def test_a_two_layer_mistake_in_the_config_is_one_line_naming_the_key(study, message):
+    with pytest.raises(ConfigError, match=re.escape(message)):
+        prepare_config(_config(**study), ROOT / "config" / "schema.yaml")
+
+
+def test_a_two_layer_study_has_the_layers_columns_and_the_library_numbers():
+    """A two-layer study's rows (its k_f axis, the fastening section's damping) are the closed
+    form's for the same cases; editing the fastening section changes no one-layer study's
+    settings."""
+    config = prepare_config(_config(foundation="two_layer", kf_N_m2=[5e7, 2e8],
+                                    fastening={"damping_Ns_m2": 1e4}),
+                            ROOT / "config" / "schema.yaml")
+    settings = study_settings(config, "layers")
+    rows = solve_range(settings, 0, 2, "layers")
+    assert rows["status"].tolist() == ["ok", "ok"]
+    assert rows["kf"].tolist() == [5e7, 2e8] and rows["cf"].tolist() == [1e4, 1e4]
+    case = _cases(fastening=np.array([5e7, 2e8]), fastening_damping=1e4)
+    expected = summarise_closed(case, LOADS["uniform"].build(185.0, None))
+    for name in ("u_total_max", "sleeper_u_total_max", "ballast_force_max"):
+        assert rows[name].to_numpy() == pytest.approx(expected[name], rel=1e-12), name
+    config["studies"]["plain"] = {**config["studies"]["layers"], "foundation": "uniform"}
+    del config["studies"]["plain"]["kf_N_m2"], config["studies"]["plain"]["fastening"]
+    assert "fastening" not in study_settings(config, "plain")

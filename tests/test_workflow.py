@@ -66,6 +66,12 @@ SMALL_STUDIES = {
     "map_wheel_track": {"speed_kmh": [60, 160, 300], "k_kN_m2": [6000], "c_Ns_m2": [9033],
                         "Ls_m": [0.1, 0.75, 5.0], "mass": ["rails_and_sleepers"],
                         "load_law": "wheel_track"},
+    "fig2_two_layer": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                       "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10},
+                       "mass": ["rails_and_sleepers"], "foundation": "two_layer"},
+    "map_two_layer": {"speed_kmh": [50, 300], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                      "Ls_m": [0.5, 1.0], "mass": ["rails_and_sleepers"],
+                      "foundation": "two_layer"},
     "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
               "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
 }
@@ -217,7 +223,7 @@ class _Images(html.parser.HTMLParser):
 SECTIONS = ["What was computed and why", "The model", "The paper's figures reproduced",
             "Unstated inputs bounded", "Numerics exposed", "Critical speed", "Beyond the paper",
             "Wheels at their own phase", "The varying load a real wheel makes",
-            "The track's resistance as the code defines it",
+            "The track's resistance as the code defines it", "Is one layer enough?",
             "Paper versus reproduction", "Studies", "Provenance"]
 
 
@@ -296,7 +302,8 @@ def test_html_report_parses_and_names_every_figure(small_run):
                               ("fig1", "fig2", "peak_bounds", "convergence", "dynamic_factor",
                                "map_displacement", "map_force", "loads", "phased", "cancellation",
                                "rms", "rms_wheel_track", "wheel_track_load", "fig2_laws",
-                               "significance_map", "passage_approach")]
+                               "significance_map", "passage_approach", "fig2_layers",
+                               "map_layers")]
     assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
     for section in SECTIONS:
         assert any(section in heading for heading in parser.headings), section

@@ -29,6 +29,7 @@ from longtrack.report.analysis import (
     phased_peak_records,
 )
 from longtrack.report.curves import curve_keys, same_curve
+from longtrack.report.layered import layer_claim
 from longtrack.report.verdicts import ABOUT, NEGLIGIBLE, SIGNIFICANT, UNCHANGED
 from longtrack.report.wheel_track_claims import (
     wheel_track_random_profile_claim,
@@ -346,6 +347,7 @@ CLAIMS: tuple[Claim, ...] = (
     Claim(wheel_track_random_profile_claim, ("fig2", "rms_wheel_track")),
     Claim(elastic_claim, ("fig2",)),
     Claim(bilinear_claim, ("bilinear", "linear_twin")),
+    Claim(layer_claim, ("fig2", "fig2_two_layer")),
 )
 
 

@@ -51,24 +51,28 @@ def layer_peak_records(fig2: pd.DataFrame, two_layer: pd.DataFrame) -> pd.DataFr
                 row[f"one_{variant}_u"] = float(match["peak_u"].iloc[0])
                 row[f"ratio_{variant}"] = record.peak_u / float(match["peak_u"].iloc[0])
         speed = float(two_layer["speed_kmh"].iloc[0])
-        row["sleeper_Ls"] = float(sleeper_resonant_length(speed, two_layer)[0])
+        row["sleeper_Ls"] = float(sleeper_resonant_length(speed, two_layer))
         rows.append(row)
     return pd.DataFrame(rows)
 
 
 def layer_peaks(fig2: pd.DataFrame, two_layer: pd.DataFrame) -> pd.DataFrame:
-    """:func:`layer_peak_records` for the report: mm and m, labelled."""
+    """:func:`layer_peak_records` for the report: mm and m, labelled (a peak L_s at an end of
+    the range is no peak inside it)."""
     records = layer_peak_records(fig2, two_layer)
-    table = {"c [N·s/m²]": records["c"], "two-layer peak L_s [m]": records["peak_Ls"],
-             "two-layer peak max|u| [mm]": records["peak_u"] * 1e3}
+    inside = f"none in {two_layer['Ls'].min():g}–{two_layer['Ls'].max():g} m"
+
+    def where(values):
+        return [inside if np.isnan(value) else f"{value:.3f}" for value in values]
+
+    table = {"c [N·s/m²]": records["c"], "two layers: peak L_s [m]": where(records["peak_Ls"]),
+             "two layers: peak max|u| [mm]": records["peak_u"] * 1e3}
     for column in records.columns:
         if column.startswith("one_") and column.endswith("_u"):
             variant = column[4:-2]
             label = variant.replace("_", " ")
-            table[f"one layer ({label}) peak L_s [m]"] = records[f"one_{variant}_Ls"]
-            table[f"one layer ({label}) peak max|u| [mm]"] = records[column] * 1e3
-            table[f"two / one layer ({label})"] = records[f"ratio_{variant}"]
-    table["sleeper resonance L_s = 2πv/ω_s [m]"] = records["sleeper_Ls"]
+            table[f"one layer, {label}: peak max|u| [mm]"] = records[column] * 1e3
+            table[f"two / one layer, {label}"] = records[f"ratio_{variant}"]
     return pd.DataFrame(table)
 
 
@@ -94,40 +98,52 @@ def one_layer_error(one_layer: pd.DataFrame, two_layer: pd.DataFrame,
 
 def layer_claim(config: dict, roles: dict[str, pd.DataFrame]) -> dict:
     """The paper's track as one mass on one foundation, re-judged against the two-layer track:
-    its Fig. 2 peak and, over speed × L_s, the largest error of the one-layer maxima."""
+    its Fig. 2 peak and, over speed × L_s, the largest error of the one-layer maxima and where
+    it lies."""
     records = layer_peak_records(roles["fig2"], roles["fig2_two_layer"])
-    ratios = records[[column for column in records if column.startswith("ratio_")]]
-    worst = float(np.nanmax(np.abs(ratios.to_numpy() - 1)))
+    variants = [variant for variant in ("rails_and_sleepers", "rails_only")
+                if f"ratio_{variant}" in records]
     two = roles["fig2_two_layer"].iloc[0]
-    ours = "; ".join(
-        f"c = {row.c:.0f} N·s/m²: two-layer peak {row.peak_u * 1e3:.3g} mm at L_s = "
-        f"{row.peak_Ls:.2f} m" + "".join(
-            f", ×{getattr(row, f'ratio_{variant}'):.2f} the one-layer "
-            f"{variant.replace('_', ' ')} peak"
-            for variant in ("rails_and_sleepers", "rails_only")
-            if f"ratio_{variant}" in records)
+    peaks = "; ".join(
+        f"c = {row.c:.0f} N·s/m²: two-layer peak {row.peak_u * 1e3:.3g} mm "
+        + (f"at L_s = {row.peak_Ls:.2f} m" if np.isfinite(row.peak_Ls)
+           else "(no peak inside the L_s range)") + "".join(
+            f", ×{getattr(row, f'ratio_{variant}'):.2f} "
+            f"({getattr(row, f'ratio_{variant}') - 1:+.0%}) the one-layer "
+            f"{variant.replace('_', ' ')} peak" for variant in variants)
         for row in records.itertuples())
-    error = ""
+    worst = {variant: float(np.nanmax(np.abs(records[f"ratio_{variant}"] - 1)))
+             for variant in variants}
+    where = ""
     if "map_two_layer" in roles and "map" in roles:
         errors = one_layer_error(roles["map"], roles["map_two_layer"])
-        by_variant = errors.groupby("mass_variant")["error"].agg(lambda e: e.abs().max())
-        error = "; over speed × L_s the one-layer max|u| is off by up to " + ", ".join(
-            f"{value:.0%} ({name.replace('_', ' ')})" for name, value in by_variant.items())
-        worst = max(worst, float(by_variant.max()))
-    changed = worst > UNCHANGED
+        parts = []
+        for variant, group in errors.groupby("mass_variant"):
+            row = group.loc[group["error"].abs().idxmax()]
+            worst[variant] = max(worst.get(variant, 0.0), abs(float(row["error"])))
+            parts.append(f"{row['error']:+.0%} ({variant.replace('_', ' ')}, at "
+                         f"{row['speed_kmh']:.0f} km/h, L_s = {row['Ls']:.2f} m)")
+        where = ("; over speed × L_s the one-layer max|u| is off by up to "
+                 + " and ".join(parts))
+    best = min(worst, key=worst.get)
+    changed = min(worst.values()) > UNCHANGED
+    resonance = sleeper_frequency(roles["fig2_two_layer"])[0]
     return {
-        "claim": "the track is one mass on one visco-elastic foundation (implicit in the model; "
-                 "the paper's further investigations name the multilayer track)",
+        "claim": "the track is one mass on one foundation (implicit)",
         "inputs": f"the Fig. 2 cases on the two-layer track: fastenings k_f = "
                   f"{two['kf'] / 1e6:.3g} MN/m², c_f = {two['cf']:g} N·s/m², a sleeper layer "
                   f"of m_s = {two['ms']:.1f} kg/m of m = {two['m']:.1f} kg/m on the paper's k, c",
-        "ours": ours + error,
-        "brief": f"the Fig. 2 peak ×{ratios.min().min():.2f}–{ratios.max().max():.2f} on two "
-                 f"layers; one-layer error up to {worst:.0%}",
+        "ours": peaks + where,
+        "brief": ", ".join(f"{variant.replace('_and_', '+').replace('_', ' ')} ≤{value:.0%} off"
+                           for variant, value in worst.items()),
         "verdict": "disagree" if changed else "agree",
-        "why": "the sleeper layer on its two springs has its own resonance "
-               f"(ω_s = {sleeper_frequency(roles['fig2_two_layer'])[0]:.0f} rad/s) in the "
-               "band of the varying load, and the rail alone is far lighter than rails and "
-               "sleepers together: one mass on one spring misplaces and mis-sizes the peak"
-               if changed else "the two-layer peaks are within 10 % of the one-layer ones",
+        "why": (f"even the better variant ({best.replace('_', ' ')}) is off by "
+                f"{worst[best]:.0%} somewhere: the sleeper layer on its two springs has its own "
+                f"frequency (ω_s = {resonance:.0f} rad/s), below which the sleepers move with "
+                "the rail and above which they lag behind it, leaving the rail nearly alone on "
+                "its fastenings; one mass on one spring has neither" if changed else
+                f"the {best.replace('_', ' ')} variant stays within {UNCHANGED:.0%} of the "
+                "two-layer track; the other variant does not")
+               + (f"; the rails alone are far lighter than the track that moves "
+                  f"(off by up to {worst['rails_only']:.0%})" if "rails_only" in worst else ""),
     }

@@ -7,10 +7,15 @@ import numpy as np
 import pandas as pd
 
 from longtrack.report.curves import curves, other_axes, same_curve
-from longtrack.report.layered import one_layer_error, sleeper_resonant_length
+from longtrack.report.layered import (
+    layer_peak_records,
+    one_layer_error,
+    sleeper_resonant_length,
+)
 from longtrack.report.plots import MM, _pyplot
 
-__all__ = ["figure_fig2_layers", "figure_layer_error_map"]
+__all__ = ["figure_fig2_layers", "figure_layer_error_map", "draw_fig2_layers",
+           "draw_map_layers"]
 
 
 def figure_fig2_layers(fig2: pd.DataFrame, two_layer: pd.DataFrame):
@@ -34,7 +39,7 @@ def figure_fig2_layers(fig2: pd.DataFrame, two_layer: pd.DataFrame):
                 axes.plot(one["Ls"], one["u_total_max"] * MM, color=colour, lw=0.9, ls=style,
                           label=f"one layer, {variant.replace('_', ' ')} (m = "
                                 f"{one['m'].iloc[0]:.1f} kg/m)")
-    resonance = float(sleeper_resonant_length(two_layer["speed_kmh"].iloc[0], two_layer)[0])
+    resonance = float(sleeper_resonant_length(two_layer["speed_kmh"].iloc[0], two_layer))
     if two_layer["Ls"].min() <= resonance <= two_layer["Ls"].max():
         axes.axvline(resonance, color="grey", ls="-.", lw=1.0)
         axes.annotate("sleeper layer: ω = ω_s", (resonance, 0.02), rotation=90, fontsize=7,
@@ -59,9 +64,9 @@ def figure_layer_error_map(one_layer: pd.DataFrame, two_layer: pd.DataFrame):
     plt = _pyplot()
     figure, panels = plt.subplots(1, len(variants), figsize=(7.2, 3.4), constrained_layout=True,
                                   squeeze=False)
-    bound = max(float(errors["error"].abs().max()), 1e-12)
     for axes, variant in zip(panels[0], variants, strict=True):
         subset = errors[errors["mass_variant"] == variant]
+        bound = max(float(subset["error"].abs().max()), 1e-12)  # each panel its own scale
         table = subset.pivot_table(index="Ls", columns="speed_kmh", values="error")
         mesh = axes.pcolormesh(table.columns, table.index, table.to_numpy() * 100,
                                shading="nearest", cmap="RdBu_r", vmin=-bound * 100,
@@ -77,3 +82,40 @@ def figure_layer_error_map(one_layer: pd.DataFrame, two_layer: pd.DataFrame):
                        f"{subset['m'].iloc[0]:.1f} kg/m)", fontsize=7)
         axes.legend(loc="upper left", fontsize=6)
     return figure
+
+
+def draw_fig2_layers(tables, params):
+    """The report's figure ``fig2_layers`` (:data:`~longtrack.report.figures.FIGURES`) and its
+    caption."""
+    one, two = tables["one_layer"], tables["two_layer"]
+    records = layer_peak_records(one, two)
+    ratios = {variant: records[f"ratio_{variant}"] for variant in ("rails_and_sleepers",
+                                                                   "rails_only")
+              if f"ratio_{variant}" in records}
+    first = two.iloc[0]
+    caption = ("Fig. 2 on the track as two layers (solid): the rails (m − m_s = "
+               f"{first['m'] - first['ms']:.1f} kg/m) on fastenings (k_f = "
+               f"{first['kf'] / 1e6:.3g} MN/m², c_f = {first['cf']:g} N·s/m²) on a sleeper layer "
+               f"(m_s = {first['ms']:.1f} kg/m) on the paper's k, c; against the paper's one "
+               "layer (dashed: rails and sleepers, dotted: rails only). The two-layer peak is "
+               + "; ".join(f"{values.min():.2f}–{values.max():.2f}× the one-layer "
+                           f"{variant.replace('_', ' ')} peak"
+                           for variant, values in ratios.items())
+               + ". The rails-only variant has no sleeper layer to split: on two layers the "
+               "rails and the sleepers both move, each on its own spring, so one two-layer curve "
+               "per damping stands beside both of the paper's variants.")
+    return figure_fig2_layers(one, two), caption
+
+
+def draw_map_layers(tables, params):
+    """The report's figure ``map_layers`` and its caption."""
+    errors = one_layer_error(tables["one_layer"], tables["two_layer"])
+    worst = errors.groupby("mass_variant")["error"].agg(lambda e: e.abs().max())
+    caption = ("The one-layer model's error of max|u| if the two-layer track is the track, over "
+               "speed and L_s (c, k as in the map; each panel one of the paper's mass variants "
+               "against the same two-layer rows): up to "
+               + ", ".join(f"{value:.0%} ({name.replace('_', ' ')})"
+                           for name, value in worst.items())
+               + ". Dash-dotted: L_s = 2πv/ω_s, where the varying load meets the sleeper "
+               "layer's frequency ω_s = √((k_f + k)/m_s).")
+    return figure_layer_error_map(tables["one_layer"], tables["two_layer"]), caption

@@ -33,6 +33,7 @@ from longtrack.report.analysis import (
     study_table,
 )
 from longtrack.report.claims import claims
+from longtrack.report.layered import layer_claim, layer_peaks
 from longtrack.report.random_profiles import by_load_law, rms_summary
 from longtrack.report.resistance import (
     bilinear_passages_table,
@@ -138,6 +139,10 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                  for role, frame in roles.items() if "load_law" in frame},
         "wheel_track": ({"vehicle": config["vehicle"], "track": config["track_vertical"]}
                         if "fig2_wheel_track" in roles else None),
+        "layers": ({"peaks": layer_peaks(roles["fig2"], roles["fig2_two_layer"]),
+                    "claim": layer_claim(config, roles),
+                    "track": roles["fig2_two_layer"].iloc[0][["kf", "cf", "ms", "m"]].to_dict()}
+                   if {"fig2", "fig2_two_layer"} <= roles.keys() else None),
     }
 
 

@@ -27,6 +27,10 @@ ROLES: dict[str, str] = {
     "fig2_wheel_track": "the Fig. 2 cases under the wheel–track law of the varying load",
     "map_wheel_track": "a grid over speed and L_s under the wheel–track law (where the varying "
                        "part is significant)",
+    "fig2_two_layer": "the Fig. 2 cases on the track as two layers (foundation two_layer), "
+                      "against the one-layer fig2",
+    "map_two_layer": "a grid over speed and L_s on the two-layer track, its points among the "
+                     "map's (the one-layer model's error)",
 }
 
 
