@@ -77,10 +77,10 @@ it (#30: it moved by ≤ 0.05 m, and now moves with the physics).  The periodic 
 columns were extracted again when each level of its chain of resolutions below the finest took
 half the lines of the one above (#31): their estimates moved on purpose (the peak row's creep
 estimate 2.29 % → 2.90 %), their values by the fixed point's stopping noise only (≤ 6.6·10⁻⁹,
-within the 10⁻⁸ of the rule above).  Added since (#33), not changing the others: three rows each of the two-layer studies
-fig2_two_layer and map_two_layer (the one-layer studies' columns and case ids are unchanged: a
-two-layer parameter is a column of two-layer tables only).  The numbers themselves are backed
-by the independent
+within the 10⁻⁸ of the rule above).  Added since (#33), not changing the others: three rows
+each of the two-layer studies fig2_two_layer and map_two_layer (the one-layer studies' columns
+and case ids are unchanged: a two-layer parameter is a column of two-layer tables only).  The
+numbers themselves are backed by the independent
 checks of the other tests (closed form against eq. (10), the plain Fourier series and the
 paper's 4×4 systems, time-domain integration); this file only guards against drift.
 """

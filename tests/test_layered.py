@@ -15,6 +15,7 @@ from timedomain import integrate_two_layers
 from longtrack.cli import main
 from longtrack.core.cases import Cases
 from longtrack.core.layered import prepare_track
+from longtrack.core.maxima import maximise
 from longtrack.loads.models import LOADS
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.layered import layered_evaluator
@@ -324,3 +325,31 @@ def test_a_two_layer_study_has_the_layers_columns_and_the_library_numbers():
     config["studies"]["plain"] = {**config["studies"]["layers"], "foundation": "uniform"}
     del config["studies"]["plain"]["kf_N_m2"], config["studies"]["plain"]["fastening"]
     assert "fastening" not in study_settings(config, "plain")
+
+
+@pytest.mark.parametrize("load_name", ["uniform", "axles_phased"])
+def test_the_maxima_search_misses_no_crest_of_a_dense_grid(load_name):
+    """Each maximum of both layers (rail, sleepers, fastening's deformation and force, ballast)
+    equals, within its own estimate (and 10⁻¹⁰), the same search refined from a dense uniform
+    grid (2¹⁸ points over the train and 60 m behind it, where the sleepers ring): the
+    solver's grid, coarse over the train and fine behind each edge and axle, finds the global
+    crest."""
+    rng = np.random.default_rng(7)
+    load = LOADS[load_name].build(185.0, None)
+    case = _cases(speed_kmh=rng.uniform(30, 300, 4), length=rng.uniform(0.3, 1.2, 4),
+                  fastening=10 ** rng.uniform(7, 8.5, 4))
+    summary = summarise_closed(case, load)
+    assert np.all(summary["status"] == "ok")
+    prepared = prepare_track(case)
+    grid = np.sort(np.concatenate([
+        np.broadcast_to(np.linspace(-92.5 - 60, 92.5, 2**18), (len(case), 2**18)),
+        np.stack([load.search_points(92.5)] * len(case))], axis=1), axis=1)
+    for quantity, name, estimate in (
+            ("rail", "u_total_max", "error_estimate"),
+            ("sleeper", "sleeper_u_total_max", "layer_error_estimate"),
+            ("relative", "fastening_relative_max", "layer_error_estimate"),
+            ("fastening", "fastening_force_max", "layer_error_estimate"),
+            ("ballast", "ballast_force_max", "layer_error_estimate")):
+        evaluate = layered_evaluator(case, prepared.static, prepared.dynamic, load, quantity)
+        dense = maximise(evaluate, grid).value
+        assert np.all(np.abs(summary[name] / dense - 1) <= summary[estimate] + 1e-10), quantity

@@ -2,18 +2,18 @@
 convolved with the rail's and the sleepers' Green's functions, each a sum of three one-layer
 kernels, and the maxima of the rail, the sleeper layer, the fastening and the ballast.
 
-The search grid resolves the root ahead and the slow root behind, and first only those sleeper
-roots whose grid would take at most :data:`FAST_POINTS` points; what the others' terms can add
-to any maximum is bounded: |term| ≤ |θ|·|Σ coefficient·Res_j·r_j^q|·L, L the train's weight of
+The search grid is coarse over the train, resolving the root ahead, the slowest root behind and
+every root needing at most :data:`FAST_POINTS` points over the train; the sleeper layer's fast
+roots are first bounded: |term| ≤ |θ|·|Σ coefficient·Res_j·r_j^q|·L, L the train's weight of
 point loads (2l_t) or the edges' 1/min(|r_j|, |r_j − iκ|) for loads of uniform pieces, the
 terms of several load points piled up by their decay.  Where a bound exceeds its group's
 :data:`MAX_NEGLECTED` of the maximum (the rail's maxima, or the layers'), the case is solved
-again with every root resolved (up to :data:`~longtrack.core.maxima.MAX_SEARCH_POINTS`), and
-is 'unresolved' if it still does; the bounds are part of the estimates.  (The sleepers ring
-behind each edge and axle at √((k_f + k_b)/m_s): at the Fig. 2 speed their terms are below
-10⁻⁴ of the fastening force on a grid of the rail's scales, and a hundred times finer one is
-not needed.)  Behind the train, where three exponentials of the roots behind may
-interfere, the grid runs on until the sleeper roots have decayed (at most l_t), and beyond its
+again with them resolved too, on patches: their terms start at an edge or an axle and decay
+behind it, so a fine grid over :data:`_PATCH_DECAYS` decay lengths behind each holds them, and
+beyond it they are bounded (or, where the patches would cost more, on a fine grid over the
+whole train); a case whose bounds still exceed them is 'unresolved'.  The bounds are part of
+the estimates.  Behind the train, where three exponentials of the roots behind may
+interfere, the grid runs on over the patch behind the rear edge (at most l_t), and beyond its
 end every quantity is bounded by the sum of its terms' moduli there (each decays further).
 """
 
@@ -32,7 +32,7 @@ __all__ = ["summarise_layered", "layered_evaluator", "FAST_POINTS", "LAYERED_EST
            "MAX_NEGLECTED", "QUANTITIES"]
 
 #: Most search points per case a sleeper root may ask for on the first pass (bounded beyond).
-FAST_POINTS = 2**8
+FAST_POINTS = 2**12
 #: Largest bound, relative to its maximum, of what unresolved roots may add to a maximum, by
 #: estimate: the rail's to the closed form's own accuracy, the layers' to the spectral
 #: solver's default tolerance.
@@ -43,7 +43,9 @@ LAYERED_ESTIMATES = ("error_estimate", "force_error_estimate", "cancellation_est
                      "layer_error_estimate")
 _MIN_POINTS = 64
 _SPACING = 0.5
-_TAIL_DECAYS = 6.0
+#: Decay lengths of the slowest resolved sleeper root a patch behind each edge or axle spans
+#: (its terms beyond are below e⁻²⁵ ≈ 1.4·10⁻¹¹ of their start, and bounded).
+_PATCH_DECAYS = 25.0
 _BLOCK_VALUES = 2**17
 
 #: Each quantity as coefficients of (u, u', w, w') for the constant part and for the varying
@@ -179,35 +181,69 @@ def _pile_up(positions, decay) -> np.ndarray:
 
 
 def _resolution(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots, load,
-                fast_points: int):
-    """(points per case, tail behind the train [m], resolved (n, 4) per part): the grid
-    resolves every root needing at most *fast_points* points, and the slow ones in any case."""
+                fast_points: int) -> dict:
+    """The search grid of each case: ``coarse`` points over the train and ``patch`` points
+    over ``length`` [m] behind each of the load's breakpoints (0: no patches), with
+    ``resolved`` (n, 4) per part and ``decay`` [1/m], the slowest decay of a resolved sleeper
+    root.  The coarse grid resolves the root ahead and the slow root behind; a sleeper root
+    needing at most *fast_points* points over the train is resolved too, on patches: its terms
+    start at an edge or an axle and decay behind it, so a patch of :data:`_PATCH_DECAYS` decay
+    lengths holds them (beyond, they are bounded); where the patches would take more points
+    than the train at their spacing, the patch is the whole train (``length`` = 0)."""
     phase = load.phase_wavenumber(cases.imperfection_wavenumber)
     resolved = {}
-    scale = np.zeros(len(cases))
+    coarse = np.zeros(len(cases))
+    fine = np.zeros(len(cases))
     decay = np.full(len(cases), np.inf)
     for part, roots in (("static", static), ("dynamic", dynamic)):
         size = np.abs(roots.roots) + phase[:, None]
-        with np.errstate(over="ignore", invalid="ignore"):
-            needed = 4 * cases.half_length[:, None] * size / _SPACING
-        slow = np.argsort(np.abs(roots.roots[:, 1:]), axis=1)[:, :1] + 1
-        keep = needed <= fast_points
-        keep[:, 0] = True
-        np.put_along_axis(keep, slow, True, axis=1)
+        slow = _slow(cases, roots, load)
+        keep = slow | (_needed(cases, roots, load) <= fast_points)
         resolved[part] = keep
-        scale = np.maximum(scale, np.max(np.where(keep, size, 0.0), axis=1))
-        fast = keep.copy()
-        np.put_along_axis(fast, slow, False, axis=1)
-        fast[:, 0] = False
+        coarse = np.maximum(coarse, np.max(np.where(slow, size, 0.0), axis=1))
+        fast = keep & ~slow
+        fine = np.maximum(fine, np.max(np.where(fast, size, 0.0), axis=1))
         decay = np.minimum(decay, np.min(np.where(fast, roots.roots.real, np.inf), axis=1))
-    tail = np.where(np.isfinite(decay), np.minimum(_TAIL_DECAYS / decay, cases.half_length),
-                    0.0)
+    count = len(load.breakpoints(float(cases.half_length[0]))) if len(cases) else 0
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        length = np.where(np.isfinite(decay),
+                          np.minimum(_PATCH_DECAYS / decay, cases.half_length), 0.0)
+        span = 2 * cases.half_length + length
+        patch = np.where(length > 0, _power_of_two(length * fine / _SPACING + 1), 0)
+        whole = _power_of_two(span * np.maximum(coarse, fine) / _SPACING + 1)
+        # patches only where they are cheaper than the train at their spacing
+        patched = count * patch < whole
+        coarse_points = np.where(patched, _power_of_two(span * coarse / _SPACING + 1), whole)
+    patch = np.where(patched, patch, 0)
+    fits = np.isfinite(coarse_points) & (coarse_points + count * patch <= MAX_SEARCH_POINTS)
+    return {"coarse": np.where(fits, coarse_points, 0).astype(np.int64),
+            "patch": np.where(fits, patch, 0).astype(np.int64), "length": length,
+            "resolved": resolved, "decay": decay}
+
+
+def _power_of_two(needed):
+    """The next power of two of *needed* points, at least _MIN_POINTS (inf stays inf)."""
+    needed = np.maximum(np.asarray(needed, dtype=float), _MIN_POINTS)
     with np.errstate(over="ignore", invalid="ignore"):
-        needed = np.maximum(np.ceil((2 * cases.half_length + tail) * scale / _SPACING) + 1,
-                            _MIN_POINTS)
-    fits = np.isfinite(needed) & (needed <= MAX_SEARCH_POINTS)
-    points = np.where(fits, 2 ** np.ceil(np.log2(np.where(fits, needed, 1))), 0)
-    return points.astype(np.int64), tail, resolved
+        return np.where(np.isfinite(needed), 2.0 ** np.ceil(np.log2(
+            np.where(np.isfinite(needed), needed, 1.0))), np.inf)
+
+
+def _patched_grid(cases: Cases, load, coarse: int, patch: int, length) -> np.ndarray:
+    """(n, p) sorted search grid: *coarse* points over [−l_t − length, l_t], *patch* points
+    over [ξ_k − length, ξ_k] behind each breakpoint ξ_k of the load, and the load's search
+    points (:meth:`~longtrack.loads.shapes.LoadDistribution.search_points`)."""
+    half = cases.half_length
+    lower = -half - length
+    parts = [search_grid(lower, half, coarse)]
+    if patch:
+        edges = np.stack([load.breakpoints(h) for h in half])
+        steps = np.linspace(-1.0, 0.0, patch)
+        parts.append((edges[:, :, None] + length[:, None, None] * steps).reshape(len(cases), -1))
+    grid = np.concatenate(parts, axis=1)
+    grid = np.maximum(grid, lower[:, None])
+    search = np.stack([load.search_points(h) for h in half])
+    return np.sort(np.concatenate([grid, search], axis=1), axis=1)
 
 
 def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
@@ -227,22 +263,27 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
     # First with the fast sleeper roots bounded; the rows whose bound is too large again with
     # every root resolved (up to MAX_SEARCH_POINTS), else 'unresolved'.
     for fast_points in (FAST_POINTS, MAX_SEARCH_POINTS):
-        points, tail, resolved = _resolution(sub.subset(solvable), static.subset(solvable),
-                                             dynamic.subset(solvable), load, fast_points)
-        status[ok[solvable[points == 0]]] = STATUS_UNRESOLVED
+        plan = _resolution(sub.subset(solvable), static.subset(solvable),
+                           dynamic.subset(solvable), load, fast_points)
+        sizes = plan["coarse"] + plan["patch"]
+        status[ok[solvable[sizes == 0]]] = STATUS_UNRESOLVED
         retry = []
-        for size in sorted(set(points[points > 0].tolist())):
-            index = np.flatnonzero(points == size)
-            per_block = max(1, _BLOCK_VALUES // int(size))
+        for coarse, patch in sorted({(int(c), int(p)) for c, p, size
+                                     in zip(plan["coarse"], plan["patch"], sizes,
+                                            strict=True) if size > 0}):
+            index = np.flatnonzero((plan["coarse"] == coarse) & (plan["patch"] == patch))
+            points = coarse + patch * len(load.breakpoints(float(sub.half_length[0])))
+            per_block = max(1, _BLOCK_VALUES // points)
             for start in range(0, index.size, per_block):
-                group = solvable[index[start:start + per_block]]
                 local = index[start:start + per_block]
+                group = solvable[local]
                 within = _summarise_block(
                     out, ok[group], sub.subset(group), static.subset(group),
-                    dynamic.subset(group), load, int(size), tail[local],
-                    {part: keep[local] for part, keep in resolved.items()})
+                    dynamic.subset(group), load, (coarse, patch),
+                    {key: value[local] for key, value in plan.items() if key != "resolved"},
+                    {part: keep[local] for part, keep in plan["resolved"].items()})
                 retry.extend(group[~within].tolist())
-        out["cancellation_estimate"][ok[solvable[points > 0]]] = 0.0
+        out["cancellation_estimate"][ok[solvable[sizes > 0]]] = 0.0
         solvable = np.asarray(retry, dtype=np.int64)
         if not solvable.size:
             break
@@ -254,6 +295,24 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
     return out
 
 
+def _slow(cases: Cases, roots: LayeredRoots, load) -> np.ndarray:
+    """(n, 4): the roots the coarse grid resolves: the root ahead, the slowest root behind and
+    every other that takes at most :data:`FAST_POINTS` points over the train (near the sleeper
+    layer's resonance one of its roots is as slow as the rail's)."""
+    slow = _needed(cases, roots, load) <= FAST_POINTS
+    slow[:, 0] = True
+    np.put_along_axis(slow, np.argsort(np.abs(roots.roots[:, 1:]), axis=1)[:, :1] + 1, True,
+                      axis=1)
+    return slow
+
+
+def _needed(cases: Cases, roots: LayeredRoots, load) -> np.ndarray:
+    """(n, 4): the search points each root asks for over the train at the grid's spacing."""
+    size = np.abs(roots.roots) + load.phase_wavenumber(cases.imperfection_wavenumber)[:, None]
+    with np.errstate(over="ignore", invalid="ignore"):
+        return 4 * cases.half_length[:, None] * size / _SPACING
+
+
 def _maxima(evaluate, grid, values, parts):
     """The maxima of |Q₀|, |Q_U| and |Q₀| + |Q_U| (each where *parts* names it: 'static',
     'dynamic', 'total'), *values* (Q₀, Q_U) on the grid."""
@@ -262,12 +321,17 @@ def _maxima(evaluate, grid, values, parts):
                            grid_values=values) for part in parts}
 
 
-def _summarise_block(out, rows, cases, static, dynamic, load, size, tail, resolved):
-    """Fill *out* at *rows* for one block of cases sharing a grid size; returns whether each
-    case's unresolved roots may add no more than :data:`MAX_NEGLECTED` to its maxima."""
+def _summarise_block(out, rows, cases, static, dynamic, load, sizes, plan, resolved):
+    """Fill *out* at *rows* for one block of cases sharing their grids' *sizes* (coarse,
+    patch); returns whether each case's unresolved roots, and its resolved sleeper roots
+    beyond their patches, may add no more than :data:`MAX_NEGLECTED` to its maxima."""
     half = cases.half_length
-    breakpoints = np.stack([load.search_points(h) for h in half])
-    grid = search_grid(-half - tail, half, size, breakpoints)
+    length = plan["length"]
+    grid = _patched_grid(cases, load, *sizes, length)
+    # beyond a patch a resolved sleeper root's terms are at most e^{−decay·length} of their most
+    beyond = (np.exp(-plan["decay"] * length) if sizes[1] else np.zeros(len(cases)))
+    unpatched = {part: ~(keep & ~_slow(cases, roots, load)) for (part, keep), roots
+                 in zip(resolved.items(), (static, dynamic), strict=True)}
     # Every quantity's grid values from one set of the kernels' convolutions.
     on_grid = kernel_convolutions(cases, static, dynamic, load, grid, (0, 1))
     rail = summarise(layered_evaluator(cases, static, dynamic, load), grid,
@@ -300,19 +364,19 @@ def _summarise_block(out, rows, cases, static, dynamic, load, size, tail, resolv
               ("rail", 1, rail["N_total_max"] / cases.axial_stiffness, "force_error_estimate"),
               *((quantity, 0, found[quantity]["total"].value, "layer_error_estimate")
                 for quantity in found))
-    rear = (-half - tail)[:, None]
+    rear = (-half - length)[:, None]
     within = np.ones(len(cases), dtype=bool)
     for quantity, order, maximum, estimate in checks:
         static_w, dynamic_w = QUANTITIES[quantity](cases)
-        neglected = (np.abs(cases.theta0) * _neglected_bound(cases, static, load,
-                                                              resolved["static"], static_w,
-                                                              order)
-                     + np.abs(cases.dtheta) * _neglected_bound(cases, dynamic, load,
-                                                                resolved["dynamic"], dynamic_w,
-                                                                order))
-        beyond = _rear_bound(cases, static, dynamic, load, quantity, order, rear)
+        neglected = sum(np.abs(amplitude) * (
+            _neglected_bound(cases, roots, load, resolved[part], weights, order)
+            + beyond * _neglected_bound(cases, roots, load, unpatched[part], weights, order))
+            for part, roots, weights, amplitude in (
+                ("static", static, static_w, cases.theta0),
+                ("dynamic", dynamic, dynamic_w, cases.dtheta)))
+        outside = _rear_bound(cases, static, dynamic, load, quantity, order, rear)
         scale = np.where(maximum > 0, maximum, 1.0)
-        changes[estimate].append((neglected + np.maximum(beyond - maximum, 0.0)) / scale)
+        changes[estimate].append((neglected + np.maximum(outside - maximum, 0.0)) / scale)
         within &= neglected / scale <= MAX_NEGLECTED[estimate]
     for estimate, parts in changes.items():
         out[estimate][rows] = np.max(parts, axis=0)
