@@ -41,6 +41,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_timedomain.py
 	$(BIN)/python benchmarks/bench_load_law.py
 	$(BIN)/python benchmarks/bench_periodic.py
+	$(BIN)/python benchmarks/bench_layered.py
 	$(BIN)/python benchmarks/bench_cli.py
 
 bench-pipeline: $(STAMP)

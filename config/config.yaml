@@ -108,6 +108,16 @@ studies:
     solver: closed
     foundation: two_layer
     default: true
+  kf_map_two_layer:        # the one-layer Fig. 2 error against two layers over the fastening stiffness
+    speed_kmh: [60]
+    k_kN_m2: [6000]
+    c_Ns_m2: [9033]
+    Ls_m: {start: 0.3, stop: 1.2, num: 31}
+    mass: [rails_and_sleepers]
+    kf_N_m2: [1.0e+7, 2.0e+7, 5.0e+7, 1.0e+8, 2.0e+8, 5.0e+8, 1.0e+9, 2.0e+9, 5.0e+9, 1.0e+10]
+    solver: closed
+    foundation: two_layer
+    default: true
   distributed_phased:      # beyond the paper: the uniform load, each point at its own phase
     speed_kmh: [60]
     k_kN_m2: [6000]

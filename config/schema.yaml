@@ -267,7 +267,7 @@ properties:
     additionalProperties: {type: string}
     description: >
       role -> study name: which study plays which part of the report (roles: fig1, fig2,
-      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded, bilinear, fig2_wheel_track, map_wheel_track, fig2_two_layer, map_two_layer; rms, an irregularity study; longtrack.studies.roles).  A role not
+      fig2_paper_method, critical_speed, fig2_bounds, map, axles, axles_phased, distributed_phased, loaded_unloaded, bilinear, fig2_wheel_track, map_wheel_track, fig2_two_layer, map_two_layer, kf_map_two_layer; rms, an irregularity study; longtrack.studies.roles).  A role not
       named here is played by the study of the same name, if there is one.
   studies:
     type: object

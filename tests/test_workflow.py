@@ -72,6 +72,10 @@ SMALL_STUDIES = {
     "map_two_layer": {"speed_kmh": [50, 300], "k_kN_m2": [6000], "c_Ns_m2": [9033],
                       "Ls_m": [0.5, 1.0], "mass": ["rails_and_sleepers"],
                       "foundation": "two_layer"},
+    "kf_map_two_layer": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033],
+                         "Ls_m": {"start": 0.3, "stop": 1.2, "num": 4},
+                         "mass": ["rails_and_sleepers"], "kf_N_m2": [3e7, 1e9],
+                         "foundation": "two_layer"},
     "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
               "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
 }
@@ -303,7 +307,7 @@ def test_html_report_parses_and_names_every_figure(small_run):
                                "map_displacement", "map_force", "loads", "phased", "cancellation",
                                "rms", "rms_wheel_track", "wheel_track_load", "fig2_laws",
                                "significance_map", "passage_approach", "fig2_layers",
-                               "map_layers")]
+                               "map_layers", "kf_map_layers")]
     assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
     for section in SECTIONS:
         assert any(section in heading for heading in parser.headings), section

@@ -23,7 +23,7 @@ from longtrack.loads.axles import EMU250_LAYOUT
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 from longtrack.report.bilinear_plots import figure_passage_approach
 from longtrack.report.curves import curve_keys
-from longtrack.report.layered_plots import draw_fig2_layers, draw_map_layers
+from longtrack.report.layered_plots import draw_fig2_layers, draw_kf_map_layers, draw_map_layers
 from longtrack.report.plots import (
     discretisation_text,
     figure_cancellation,
@@ -311,6 +311,9 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
                                                   "two_layer": FigureInput("fig2_two_layer")}),
     "map_layers": FigureSpec(draw_map_layers, {"one_layer": FigureInput("map"),
                                                 "two_layer": FigureInput("map_two_layer")}),
+    "kf_map_layers": FigureSpec(draw_kf_map_layers,
+                                {"one_layer": FigureInput("fig2"),
+                                 "two_layer": FigureInput("kf_map_two_layer")}),
     "rms": FigureSpec(partial(_draw_rms, law="contact_spring"),
                       {"rms": FigureInput("rms", "kind",
                                           rows=(("load_law", "contact_spring"),))}),

@@ -28,10 +28,13 @@ def sleeper_frequency(frame: pd.DataFrame) -> np.ndarray:
     return np.sqrt((frame["kf"].to_numpy() + frame["k"].to_numpy()) / frame["ms"].to_numpy())
 
 
-def sleeper_resonant_length(speed_kmh, frame: pd.DataFrame) -> np.ndarray:
+def sleeper_resonant_length(speed_kmh, frame: pd.DataFrame, every: bool = False
+                            ) -> np.ndarray:
     """L_s = 2πv/ω_s [m] at speeds *speed_kmh* [km/h]: where the varying load meets the sleeper
-    layer's frequency (the first row's ω_s)."""
-    return 2 * np.pi * np.asarray(speed_kmh) * M_S_PER_KMH / sleeper_frequency(frame)[0]
+    layer's frequency (the first row's ω_s, or with *every* each row's)."""
+    frequency = sleeper_frequency(frame)
+    return 2 * np.pi * np.asarray(speed_kmh) * M_S_PER_KMH / (frequency if every
+                                                                 else frequency[0])
 
 
 def layer_peak_records(fig2: pd.DataFrame, two_layer: pd.DataFrame) -> pd.DataFrame:
@@ -80,7 +83,8 @@ def one_layer_error(one_layer: pd.DataFrame, two_layer: pd.DataFrame,
                     quantity: str = "u_total_max") -> pd.DataFrame:
     """The one-layer rows at the two-layer study's (v, L_s, c, k) for each mass variant, with
     ``error`` = (one-layer − two-layer)/two-layer of *quantity*: the one-layer model's error
-    if the two-layer track is the track."""
+    if the two-layer track is the track; with the two-layer rows' own columns (k_f, m_s, …),
+    one row per two-layer row."""
     keys = ["speed_kmh", "Ls", "k", "c"]
 
     def keyed(frame):
@@ -90,7 +94,8 @@ def one_layer_error(one_layer: pd.DataFrame, two_layer: pd.DataFrame,
         return frame
 
     ours, theirs = keyed(two_layer), keyed(one_layer)
-    joined = theirs.merge(ours[[f"_{key}" for key in keys] + [quantity]],
+    own = [column for column in ours.columns if column not in theirs.columns]  # k_f, m_s, …
+    joined = theirs.merge(ours[[f"_{key}" for key in keys] + [quantity] + own],
                           on=[f"_{key}" for key in keys], suffixes=("", "_two_layer"))
     joined["error"] = joined[quantity] / joined[f"{quantity}_two_layer"] - 1
     return joined.drop(columns=[f"_{key}" for key in keys])

@@ -15,7 +15,7 @@ from longtrack.report.layered import (
 from longtrack.report.plots import MM, _pyplot
 
 __all__ = ["figure_fig2_layers", "figure_layer_error_map", "draw_fig2_layers",
-           "draw_map_layers"]
+           "draw_map_layers", "draw_kf_map_layers"]
 
 
 def figure_fig2_layers(fig2: pd.DataFrame, two_layer: pd.DataFrame):
@@ -56,9 +56,12 @@ def figure_fig2_layers(fig2: pd.DataFrame, two_layer: pd.DataFrame):
     return figure
 
 
-def figure_layer_error_map(one_layer: pd.DataFrame, two_layer: pd.DataFrame):
-    """(one-layer − two-layer)/two-layer max|u| over (v, L_s), a panel per mass variant of the
-    one-layer map, with the L_s where the varying load meets the sleeper layer's frequency."""
+def figure_layer_error_map(one_layer: pd.DataFrame, two_layer: pd.DataFrame,
+                           along: str = "speed_kmh"):
+    """(one-layer − two-layer)/two-layer max|u| over (*along*, L_s), *along* the train speed
+    ``speed_kmh`` or the fastenings' stiffness ``kf`` (a log axis), a panel per mass variant of
+    the one-layer table, with the L_s where the varying load meets the sleeper layer's
+    frequency."""
     errors = one_layer_error(one_layer, two_layer)
     variants = sorted(errors["mass_variant"].unique())
     plt = _pyplot()
@@ -67,16 +70,28 @@ def figure_layer_error_map(one_layer: pd.DataFrame, two_layer: pd.DataFrame):
     for axes, variant in zip(panels[0], variants, strict=True):
         subset = errors[errors["mass_variant"] == variant]
         bound = max(float(subset["error"].abs().max()), 1e-12)  # each panel its own scale
-        table = subset.pivot_table(index="Ls", columns="speed_kmh", values="error")
-        mesh = axes.pcolormesh(table.columns, table.index, table.to_numpy() * 100,
+        table = subset.pivot_table(index="Ls", columns=along, values="error")
+        scale = 1e-6 if along == "kf" else 1.0  # k_f in MN/m² on the axis
+        mesh = axes.pcolormesh(table.columns * scale, table.index, table.to_numpy() * 100,
                                shading="nearest", cmap="RdBu_r", vmin=-bound * 100,
                                vmax=bound * 100, rasterized=True)
         figure.colorbar(mesh, ax=axes).set_label("one-layer error of max|u| [%]")
-        speeds = np.linspace(table.columns.min(), table.columns.max(), 200)
-        axes.plot(speeds, sleeper_resonant_length(speeds, two_layer), color="black", lw=1.0,
-                  ls="-.", label="L_s = 2πv/ω_s (sleeper layer)")
+        if along == "kf":
+            stiffness = np.geomspace(table.columns.min(), table.columns.max(), 200)
+            first = two_layer.iloc[0]
+            resonance = sleeper_resonant_length(
+                first["speed_kmh"], pd.DataFrame({"kf": stiffness, "k": first["k"],
+                                                  "ms": first["ms"]}), every=True)
+            axes.plot(stiffness * scale, resonance, color="black", lw=1.0, ls="-.",
+                      label="L_s = 2πv/ω_s (sleeper layer)")
+            axes.set_xscale("log")
+            axes.set_xlabel("fastening stiffness k_f [MN/m²]")
+        else:
+            speeds = np.linspace(table.columns.min(), table.columns.max(), 200)
+            axes.plot(speeds, sleeper_resonant_length(speeds, two_layer), color="black",
+                      lw=1.0, ls="-.", label="L_s = 2πv/ω_s (sleeper layer)")
+            axes.set_xlabel("train speed v [km/h]")
         axes.set_ylim(table.index.min(), table.index.max())
-        axes.set_xlabel("train speed v [km/h]")
         axes.set_ylabel("imperfection length L_s [m]")
         axes.set_title(f"one layer: {variant.replace('_', ' ')} (m = "
                        f"{subset['m'].iloc[0]:.1f} kg/m)", fontsize=7)
@@ -105,6 +120,25 @@ def draw_fig2_layers(tables, params):
                "rails and the sleepers both move, each on its own spring, so one two-layer curve "
                "per damping stands beside both of the paper's variants.")
     return figure_fig2_layers(one, two), caption
+
+
+def draw_kf_map_layers(tables, params):
+    """The report's figure ``kf_map_layers`` and its caption."""
+    one, two = tables["one_layer"], tables["two_layer"]
+    errors = one_layer_error(one, two)
+    worst = errors.groupby("mass_variant")["error"].agg(lambda e: e.abs().max())
+    first = two.iloc[0]
+    caption = (f"The one-layer model's error of max|u| against the two-layer track at the "
+               f"Fig. 2 speed ({first['speed_kmh']:g} km/h, c = {first['c']:g} N·s/m²) over the "
+               f"fastenings' stiffness k_f ({two['kf'].min() / 1e6:g}–"
+               f"{two['kf'].max() / 1e6:g} MN/m²; fastenings of 10–40 kN/mm per rail seat every "
+               "0.6 m are 33–133 MN/m²) and L_s: up to "
+               + ", ".join(f"{value:.0%} ({name.replace('_', ' ')})"
+                           for name, value in worst.items())
+               + ". Dash-dotted: L_s = 2πv/ω_s, ω_s = √((k_f + k)/m_s); as k_f grows the "
+               "rails and sleepers move as one and the rails-and-sleepers variant becomes "
+               "exact.")
+    return figure_layer_error_map(one, two, along="kf"), caption
 
 
 def draw_map_layers(tables, params):

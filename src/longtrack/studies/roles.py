@@ -31,6 +31,8 @@ ROLES: dict[str, str] = {
                       "against the one-layer fig2",
     "map_two_layer": "a grid over speed and L_s on the two-layer track, its points among the "
                      "map's (the one-layer model's error)",
+    "kf_map_two_layer": "the Fig. 2 conditions on the two-layer track over the fastenings' "
+                        "stiffness, its L_s among fig2's",
 }
 
 
