@@ -8,6 +8,7 @@ import numpy as np
 
 from longtrack.core.cases import Cases
 from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
+from longtrack.core.layered import prepare_track
 from longtrack.core.model import Imperfection, Track, Train
 from longtrack.core.registry import Registry
 from longtrack.core.solution import SUMMARY_FIELDS, Solution
@@ -124,7 +125,7 @@ def solve_case(cases: Cases, *, solver: str = "closed", load: LoadDistribution |
     method = SOLVERS[solver]
     options = method.options_given(options, **option_values)
     _check_foundation(cases, method)
-    _raise_for_status(cases.status()[0], cases, options)
+    _raise_for_status(prepare_track(cases).status[0], cases, options)
     result = method.single(cases, load or UniformLoad(), xi, options)
     _raise_for_status(result.status, cases, options)
     u0, u, du0, du = result.profiles
@@ -150,8 +151,11 @@ def _raise_for_status(status: str, cases: Cases, options: SolverOptions) -> None
         return
     facts = {
         STATUS_SUPERCRITICAL: f"speed {cases.speed[0]} m/s is not below the critical speed "
-                              f"v_cr = {cases.critical_speed[0]:.1f} m/s (eq. 7): no steady "
-                              "state exists",
+                              + (f"√(EA/m_r) = "
+                                 f"{np.sqrt(cases.axial_stiffness[0] / cases.rail_mass[0]):.1f}"
+                                 " m/s of the rails on their fastenings" if cases.layered[0] else
+                                 f"v_cr = {cases.critical_speed[0]:.1f} m/s (eq. 7)")
+                              + ": no steady state exists",
         STATUS_RESONANT: (f"the loaded stretch under the train (c_L = "
                           f"{cases.loaded_damping[0]:g} N·s/m², c = "
                           f"{cases.foundation_damping[0]:g} outside) is undamped, or so lightly "

@@ -108,7 +108,8 @@ STATUS_TABLE: Registry[Status] = _table(
            "to hold its record of two load periods in its second half",
            "give a longer travel, or more damping", 17),
     Status(STATUS_AT_REST,
-           "v = 0: the bilinear track's solver needs a moving train",
+           "v = 0: the bilinear track's solver and the two-layer track's closed form need a "
+           "moving train",
            "give a speed > 0", 18),
     Status(STATUS_ERROR_ABOVE_TOLERANCE,
            "the RMS response's search over the train did not settle to the study's tolerance",

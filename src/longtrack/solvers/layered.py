@@ -29,6 +29,7 @@ from longtrack.core.statuses import STATUS_OK, STATUS_UNRESOLVED
 from longtrack.loads.shapes import LoadDistribution
 
 __all__ = ["summarise_layered", "layered_evaluator", "FAST_POINTS", "LAYERED_ESTIMATES",
+           "MAX_ESTIMATE",
            "MAX_NEGLECTED", "QUANTITIES"]
 
 #: Most search points per case a sleeper root may ask for on the first pass (bounded beyond).
@@ -38,6 +39,9 @@ FAST_POINTS = 2**12
 #: solver's default tolerance.
 MAX_NEGLECTED = {"error_estimate": 1e-9, "force_error_estimate": 1e-9,
                  "layer_error_estimate": 1e-4}
+#: Largest estimate of an 'ok' row (the spectral solver's default tolerance): beyond it (an
+#: undamped track whose radiated waves beat behind the train, say) the row is 'unresolved'.
+MAX_ESTIMATE = 1e-4
 #: The estimates of a two-layer row (relative), each a column.
 LAYERED_ESTIMATES = ("error_estimate", "force_error_estimate", "cancellation_estimate",
                      "layer_error_estimate")
@@ -288,6 +292,9 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
         if not solvable.size:
             break
     status[ok[solvable]] = STATUS_UNRESOLVED
+    # A row is 'ok' only while every estimate is within MAX_ESTIMATE (NaN never is).
+    worst = np.max([out[name] for name in LAYERED_ESTIMATES], axis=0)
+    status[(status == STATUS_OK) & ~(worst <= MAX_ESTIMATE)] = STATUS_UNRESOLVED
     bad = status != STATUS_OK
     for name in (*SUMMARY_FIELDS, *LAYERED_FIELDS):
         out[name][bad] = np.nan
@@ -376,8 +383,9 @@ def _summarise_block(out, rows, cases, static, dynamic, load, sizes, plan, resol
                 ("dynamic", dynamic, dynamic_w, cases.dtheta)))
         outside = _rear_bound(cases, static, dynamic, load, quantity, order, rear)
         scale = np.where(maximum > 0, maximum, 1.0)
-        changes[estimate].append((neglected + np.maximum(outside - maximum, 0.0)) / scale)
-        within &= neglected / scale <= MAX_NEGLECTED[estimate]
+        missed = (neglected + np.maximum(outside - maximum, 0.0)) / scale
+        changes[estimate].append(missed)
+        within &= missed <= MAX_NEGLECTED[estimate]
     for estimate, parts in changes.items():
         out[estimate][rows] = np.max(parts, axis=0)
     return within
