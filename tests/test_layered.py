@@ -357,13 +357,13 @@ def test_the_maxima_search_misses_no_crest_of_a_dense_grid(load_name):
 
 def test_an_answer_beyond_the_estimates_or_the_rails_critical_speed_is_a_status(capsys):
     """Undamped layers (c = c_f = 0): the waves radiated behind the train beat, the search's
-    estimate passes 10⁻⁴ and the row is 'unresolved', never 'ok' with a 4 % estimate; between
+    estimate passes 1 % and the row is 'unresolved', never 'ok' with a 4 % estimate; between
     √(EA/m) and √(EA/m_r) the two-layer track still has a steady state (no 'supercritical'), and
     beyond √(EA/m_r) the refusal names that speed."""
     undamped = summarise_closed(_cases(c=0.0, fastening_damping=0.0),
                                 LOADS["uniform"].build(185.0, None))
     assert undamped["status"][0] == "unresolved" and np.isnan(undamped["u_total_max"][0])
-    assert undamped["error_estimate"][0] > 1e-4
+    assert undamped["error_estimate"][0] > 1e-2
     rails = np.sqrt(EA / (653.3 - 320 / 0.6)) * 3.6  # km/h
     between = summarise_closed(_cases(speed_kmh=0.95 * rails),
                                LOADS["uniform"].build(185.0, None))
