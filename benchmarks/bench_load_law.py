@@ -12,34 +12,24 @@ figures and writes benchmarks/results/load_law.json.
 from __future__ import annotations
 
 import argparse
-import copy
 import os
-from pathlib import Path
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")  # one core
 
-import yaml  # noqa: E402
-from common import best_of, write_results  # noqa: E402
+from common import bench_study_settings, best_of, write_results  # noqa: E402
 
 from longtrack.studies.grid import solve_range  # noqa: E402
-from longtrack.studies.kinds import prepare_config  # noqa: E402
-from longtrack.studies.settings import study_settings, study_size  # noqa: E402
+from longtrack.studies.settings import study_size  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
 GOAL = 1.10
 
 
 def _settings(law: str, cases: int) -> dict:
-    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     speeds = max(1, cases // (4 * 250))
-    config["studies"] = {"bench": {
+    return bench_study_settings({
         "speed_kmh": {"start": 10, "stop": 300, "num": speeds}, "k_kN_m2": [6000],
         "c_Ns_m2": [9033, 75000], "Ls_m": {"start": 0.3, "stop": 1.2, "num": 250},
-        "mass": ["rails_and_sleepers", "rails_only"], "load_law": law,
-        "chunk_size": 10**7}}
-    config["report"] = {}
-    return study_settings(prepare_config(copy.deepcopy(config),
-                                         ROOT / "config" / "schema.yaml"), "bench")
+        "mass": ["rails_and_sleepers", "rails_only"], "load_law": law})
 
 
 def main() -> None:

@@ -36,6 +36,24 @@ def paper_range_cases(count: int, seed: int = 0) -> Cases:
     )
 
 
+def bench_study_settings(study: dict) -> dict:
+    """The settings of one study *study* (its config keys, chunked as one job) on the repo's
+    config, checked as the pipeline checks it."""
+    import copy
+
+    import yaml
+
+    from longtrack.studies.kinds import prepare_config
+    from longtrack.studies.settings import study_settings
+
+    root = Path(__file__).resolve().parents[1]
+    config = yaml.safe_load((root / "config" / "config.yaml").read_text())
+    config["studies"] = {"bench": {**study, "chunk_size": 10**7}}
+    config["report"] = {}
+    return study_settings(prepare_config(copy.deepcopy(config),
+                                         root / "config" / "schema.yaml"), "bench")
+
+
 def best_of(repeats: int, function):
     """(shortest wall time [s] of *repeats* calls of *function*, the last call's result)."""
     times = []

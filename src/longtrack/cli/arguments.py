@@ -10,7 +10,7 @@ import numpy as np
 
 from longtrack import __version__
 from longtrack.api import SOLVERS
-from longtrack.core.foundations import FOUNDATIONS
+from longtrack.core.foundations import FOUNDATIONS, with_layers
 from longtrack.core.load_laws import (
     DEFAULT_LOAD_LAW,
     LOAD_LAWS,
@@ -74,11 +74,10 @@ def paper_defaults() -> dict:
     """Column → default value of every command-line parameter: the paper's section 5 case, and
     the two-layer track's fastenings and sleepers (:data:`~longtrack.core.layered.
     FASTENING_DEFAULTS`: its parameters are the cases' with a layered --foundation only)."""
-    layered = next(name for name, model in FOUNDATIONS.items() if model.layered)
     columns = complete_columns({parameter.column: np.array([parameter.default])
                                 for parameter in PARAMETERS.values()
                                 if parameter.default is not None},
-                               {**paper_config(), "foundation": layered})
+                               {**paper_config(), "foundation": with_layers()[0]})
     return {column: float(values[0]) for column, values in columns.items()}
 
 

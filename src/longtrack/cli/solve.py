@@ -11,7 +11,7 @@ import numpy as np
 from longtrack.api import SOLVERS, solve_case, solvers_taking, summarise_cases
 from longtrack.cli.arguments import WHEEL_TRACK_FLAGS, declared_flags, paper_defaults
 from longtrack.cli.output import SUMMARY_KEYS, no_answer, print_json, print_table, strict
-from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
+from longtrack.core.foundations import FOUNDATIONS, with_layers, with_loaded_stretch
 from longtrack.core.load_laws import (
     DEFAULT_LOAD_LAW,
     track_from_config,
@@ -111,10 +111,10 @@ def solve_command(args) -> int:
         layer = [parameter.cli_flag for parameter in PARAMETERS.values()
                  if parameter.layered and getattr(args, parameter.column) is not None]
         if layer and not FOUNDATIONS[args.foundation].layered:
-            raise ValueError(f"{layer[0]} goes with --foundation "
-                             f"{' or '.join(n for n, f in FOUNDATIONS.items() if f.layered)}")
+            raise ValueError(f"{layer[0]} goes with --foundation {' or '.join(with_layers())}")
         if FOUNDATIONS[args.foundation].layered:
-            mass, sleepers = (paper_defaults()[column] if getattr(args, column) is None
+            defaults = paper_defaults()
+            mass, sleepers = (defaults[column] if getattr(args, column) is None
                               else getattr(args, column) for column in ("m", "ms"))
             if not sleepers < mass:
                 raise ValueError(f"--sleeper-layer-mass {sleepers:g} kg/m must be below --mass "

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from longtrack.core.layered import LAYERED_FIELDS
 from longtrack.core.registry import Registry
 
-__all__ = ["FoundationModel", "FOUNDATIONS", "with_loaded_stretch"]
+__all__ = ["FoundationModel", "FOUNDATIONS", "with_loaded_stretch", "with_layers"]
 
 
 @dataclass(frozen=True)
@@ -67,3 +67,8 @@ FOUNDATIONS: Registry[FoundationModel] = Registry("foundation", {
 def with_loaded_stretch() -> list[str]:
     """The foundations whose track under the train has a resistance of its own."""
     return [name for name, model in FOUNDATIONS.items() if model.loaded_stretch]
+
+
+def with_layers() -> list[str]:
+    """The foundations whose track has two layers (rail on fastenings on a sleeper layer)."""
+    return [name for name, model in FOUNDATIONS.items() if model.layered]

@@ -137,14 +137,19 @@ def _coefficients(cases: Cases, omega):
     return tuple(np.asarray(column, dtype=float)[:, None] for column in columns)
 
 
+def _factors(cases: Cases, omega, r):
+    """(s, R, F, B) of P = R·(F + B) + F·B at roots *r* (n, p): s = iω − v r,
+    R = −EA r² + m_r s², F = k_f + c_f s, B = m_s s² + c_b s + k_b."""
+    ea, m_r, m_s, k_f, c_f, k_b, c_b, v, w = _coefficients(cases, omega)
+    s = 1j * w - v * r
+    return s, -ea * r**2 + m_r * s**2, k_f + c_f * s, m_s * s**2 + c_b * s + k_b
+
+
 def layered_polynomial(cases: Cases, omega, r):
     """P(r), dP/dr and the transfer numerators F + B, F at roots *r* (n, p), in factored form
     (no expanded coefficients: accurate however far k_f is from k_b)."""
     ea, m_r, m_s, k_f, c_f, k_b, c_b, v, w = _coefficients(cases, omega)
-    s = 1j * w - v * r
-    rail = -ea * r**2 + m_r * s**2
-    fastening = k_f + c_f * s
-    ballast = m_s * s**2 + c_b * s + k_b
+    s, rail, fastening, ballast = _factors(cases, omega, r)
     d_rail = -2 * ea * r - 2 * m_r * v * s
     d_fastening = -c_f * v
     d_ballast = -v * (2 * m_s * s + c_b)
@@ -194,12 +199,8 @@ def _multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def _absorption_key(cases: Cases, omega, roots: np.ndarray) -> np.ndarray:
     """Re(dr/dε) for damping ε added to both interfaces (c_f = c_b = ε → 0⁺): the side an
     undamped root on the imaginary axis moves to (limiting absorption)."""
-    ea, m_r, m_s, k_f, c_f, k_b, c_b, v, w = _coefficients(cases, omega)
-    value, slope, _, _ = layered_polynomial(cases, omega, roots)
-    s = 1j * w - v * roots
-    rail = -ea * roots**2 + m_r * s**2
-    fastening = k_f + c_f * s
-    ballast = m_s * s**2 + c_b * s + k_b
+    _, slope, _, _ = layered_polynomial(cases, omega, roots)
+    s, rail, fastening, ballast = _factors(cases, omega, roots)
     d_epsilon = s * (2 * rail + fastening + ballast)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.real(-d_epsilon / slope)

@@ -83,7 +83,7 @@ def closed_form_evaluator(cases: Cases, static, dynamic, load: LoadDistribution)
     """The closed form's evaluator of u₀ and U: on a uniform track, on the loaded/unloaded one
     (:mod:`longtrack.solvers.segmented`) when every case has a loaded stretch of its own, on
     the two-layer track (:mod:`longtrack.solvers.layered`, the rail) when every case has two
-    layers; *static*, *dynamic* the roots :func:`~longtrack.core.cases.prepare` gave."""
+    layers; *static*, *dynamic* the roots :func:`~longtrack.core.layered.prepare_track` gave."""
     if cases.layered.any():
         return layered_evaluator(cases, static, dynamic, load)
     if cases.segmented.any():

@@ -157,6 +157,8 @@ def _neglected_bound(cases: Cases, roots: LayeredRoots, load, resolved, weights,
     bound = np.zeros(len(cases))
     phase = load.phase_wavenumber(cases.imperfection_wavenumber)
     points = load.axle_positions
+    edges = None if points is not None else np.stack([load.breakpoints(h)
+                                                      for h in cases.half_length])
     for j in range(1, 4):
         r = roots.roots[:, j]
         coefficient = np.abs((weights[0] + weights[1] * r) * roots.rail[:, j]
@@ -166,7 +168,6 @@ def _neglected_bound(cases: Cases, roots: LayeredRoots, load, resolved, weights,
             per_point = 2 * cases.half_length / len(points) * _pile_up(np.asarray(points),
                                                                        r.real)
         else:
-            edges = np.stack([load.breakpoints(h) for h in cases.half_length])
             per_point = _pile_up(edges, r.real) / np.minimum(np.abs(r), np.abs(r - 1j * phase))
         bound += np.where(resolved[:, j], 0.0, coefficient * per_point)
     return bound
@@ -183,26 +184,28 @@ def _pile_up(positions, decay) -> np.ndarray:
 
 def _resolution(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots, load,
                 fast_points: int) -> dict:
-    """The search grid of each case: ``coarse`` points over the train and ``patch`` points
-    over ``length`` [m] behind each of the load's breakpoints (0: no patches), with
-    ``resolved`` (n, 4) per part and ``decay`` [1/m], the slowest decay of a resolved sleeper
-    root.  The coarse grid resolves the root ahead and the slow root behind; a sleeper root
-    needing at most *fast_points* points over the train is resolved too, on patches: its terms
-    start at an edge or an axle and decay behind it, so a patch of :data:`_PATCH_DECAYS` decay
-    lengths holds them (beyond, they are bounded); where the patches would take more points
-    than the train at their spacing, the patch is the whole train (``length`` = 0)."""
-    phase = load.phase_wavenumber(cases.imperfection_wavenumber)
-    resolved = {}
+    """The search grid of each case: ``coarse`` points over [−l_t − ``length``, l_t] and
+    ``patch`` points over ``length`` [m] behind each of the load's breakpoints (0: no
+    patches), with ``resolved`` (n, 4) per part (the roots the grid follows), ``fast`` (n, 4)
+    per part (those of them on the patches) and ``decay`` [1/m], the slowest decay of a fast
+    root.  The coarse grid follows the roots of :func:`_slow`; a sleeper root needing at most
+    *fast_points* points over the train is followed too, on patches: its terms start at an
+    edge or an axle and decay behind it, so a patch of :data:`_PATCH_DECAYS` decay lengths
+    holds them (beyond, they are bounded); where the patches would take more points than the
+    train at their spacing, the coarse grid takes the patches' spacing and there are none."""
+    resolved, fast_roots = {}, {}
     coarse = np.zeros(len(cases))
     fine = np.zeros(len(cases))
     decay = np.full(len(cases), np.inf)
     for part, roots in (("static", static), ("dynamic", dynamic)):
-        size = np.abs(roots.roots) + phase[:, None]
-        slow = _slow(cases, roots, load)
-        keep = slow | (_needed(cases, roots, load) <= fast_points)
+        size = np.abs(roots.roots) + load.phase_wavenumber(cases.imperfection_wavenumber)[:, None]
+        with np.errstate(over="ignore", invalid="ignore"):
+            needed = 4 * cases.half_length[:, None] * size / _SPACING  # points over the train
+        slow = _slow(roots, needed)
+        keep = slow | (needed <= fast_points)
         resolved[part] = keep
         coarse = np.maximum(coarse, np.max(np.where(slow, size, 0.0), axis=1))
-        fast = keep & ~slow
+        fast = fast_roots[part] = keep & ~slow
         fine = np.maximum(fine, np.max(np.where(fast, size, 0.0), axis=1))
         decay = np.minimum(decay, np.min(np.where(fast, roots.roots.real, np.inf), axis=1))
     count = len(load.breakpoints(float(cases.half_length[0]))) if len(cases) else 0
@@ -219,7 +222,7 @@ def _resolution(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots, load,
     fits = np.isfinite(coarse_points) & (coarse_points + count * patch <= MAX_SEARCH_POINTS)
     return {"coarse": np.where(fits, coarse_points, 0).astype(np.int64),
             "patch": np.where(fits, patch, 0).astype(np.int64), "length": length,
-            "resolved": resolved, "decay": decay}
+            "resolved": resolved, "fast": fast_roots, "decay": decay}
 
 
 def _power_of_two(needed):
@@ -281,8 +284,10 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
                 within = _summarise_block(
                     out, ok[group], sub.subset(group), static.subset(group),
                     dynamic.subset(group), load, (coarse, patch),
-                    {key: value[local] for key, value in plan.items() if key != "resolved"},
-                    {part: keep[local] for part, keep in plan["resolved"].items()})
+                    {key: value[local] for key, value in plan.items()
+                     if key not in ("resolved", "fast")},
+                    {part: keep[local] for part, keep in plan["resolved"].items()},
+                    {part: fast[local] for part, fast in plan["fast"].items()})
                 retry.extend(group[~within].tolist())
         out["cancellation_estimate"][ok[solvable[sizes > 0]]] = 0.0
         solvable = np.asarray(retry, dtype=np.int64)
@@ -299,22 +304,15 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
     return out
 
 
-def _slow(cases: Cases, roots: LayeredRoots, load) -> np.ndarray:
+def _slow(roots: LayeredRoots, needed: np.ndarray) -> np.ndarray:
     """(n, 4): the roots the coarse grid resolves: the root ahead, the slowest root behind and
-    every other that takes at most :data:`FAST_POINTS` points over the train (near the sleeper
-    layer's resonance one of its roots is as slow as the rail's)."""
-    slow = _needed(cases, roots, load) <= FAST_POINTS
+    every other that takes at most :data:`FAST_POINTS` points over the train (*needed*; near
+    the sleeper layer's resonance one of its roots is as slow as the rail's)."""
+    slow = needed <= FAST_POINTS
     slow[:, 0] = True
     np.put_along_axis(slow, np.argsort(np.abs(roots.roots[:, 1:]), axis=1)[:, :1] + 1, True,
                       axis=1)
     return slow
-
-
-def _needed(cases: Cases, roots: LayeredRoots, load) -> np.ndarray:
-    """(n, 4): the search points each root asks for over the train at the grid's spacing."""
-    size = np.abs(roots.roots) + load.phase_wavenumber(cases.imperfection_wavenumber)[:, None]
-    with np.errstate(over="ignore", invalid="ignore"):
-        return 4 * cases.half_length[:, None] * size / _SPACING
 
 
 def _maxima(evaluate, grid, values, parts):
@@ -325,17 +323,15 @@ def _maxima(evaluate, grid, values, parts):
                            grid_values=values) for part in parts}
 
 
-def _summarise_block(out, rows, cases, static, dynamic, load, sizes, plan, resolved):
+def _summarise_block(out, rows, cases, static, dynamic, load, sizes, plan, resolved, fast):
     """Fill *out* at *rows* for one block of cases sharing their grids' *sizes* (coarse,
-    patch); returns whether each case's unresolved roots, and its resolved sleeper roots
-    beyond their patches, may add no more than :data:`MAX_NEGLECTED` to its maxima."""
+    patch); returns whether each case's unresolved roots, and its *fast* roots beyond their
+    patches, may add no more than :data:`MAX_NEGLECTED` to its maxima."""
     half = cases.half_length
     length = plan["length"]
     grid = _patched_grid(cases, load, *sizes, length)
     # beyond a patch a resolved sleeper root's terms are at most e^{−decay·length} of their most
     beyond = (np.exp(-plan["decay"] * length) if sizes[1] else np.zeros(len(cases)))
-    unpatched = {part: ~(keep & ~_slow(cases, roots, load)) for (part, keep), roots
-                 in zip(resolved.items(), (static, dynamic), strict=True)}
     # Every quantity's grid values from one set of the kernels' convolutions.
     on_grid = kernel_convolutions(cases, static, dynamic, load, grid, (0, 1))
     rail = summarise(layered_evaluator(cases, static, dynamic, load), grid,
@@ -374,7 +370,7 @@ def _summarise_block(out, rows, cases, static, dynamic, load, sizes, plan, resol
         static_w, dynamic_w = QUANTITIES[quantity](cases)
         neglected = sum(np.abs(amplitude) * (
             _neglected_bound(cases, roots, load, resolved[part], weights, order)
-            + beyond * _neglected_bound(cases, roots, load, unpatched[part], weights, order))
+            + beyond * _neglected_bound(cases, roots, load, ~fast[part], weights, order))
             for part, roots, weights, amplitude in (
                 ("static", static, static_w, cases.theta0),
                 ("dynamic", dynamic, dynamic_w, cases.dtheta)))

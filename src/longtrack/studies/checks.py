@@ -14,7 +14,7 @@ import math
 import numpy as np
 
 from longtrack.api import SOLVERS, solvers_taking
-from longtrack.core.foundations import FOUNDATIONS, with_loaded_stretch
+from longtrack.core.foundations import FOUNDATIONS, with_layers, with_loaded_stretch
 from longtrack.core.load_laws import LOAD_LAWS, track_from_config, vehicle_from_config
 from longtrack.core.parameters import PARAMETERS, axis_parameters, complete_columns
 from longtrack.core.registry import UnknownNameError
@@ -195,9 +195,8 @@ def _check_layers(study: dict, settings: dict, name: str) -> None:
     if not foundation.layered:
         for key in keys:
             if key in study:
-                layered = [n for n, model in FOUNDATIONS.items() if model.layered]
                 raise ConfigError(f"studies.{name}.{key}: goes with foundation: "
-                                  f"{' or '.join(layered)}, not {settings['foundation']!r}")
+                                  f"{' or '.join(with_layers())}, not {settings['foundation']!r}")
         return
     heaviest = float(np.max(settings["axes"]["ms_kg_m"]))
     for variant in map(str, settings["axes"]["mass"]):
