@@ -11,6 +11,7 @@ from accuracy import stated
 
 import longtrack as lt
 import longtrack.solvers.periodic as periodic
+import longtrack.solvers.periodic_chain as periodic_chain
 import longtrack.solvers.periodic_grid as periodic_grid
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
@@ -95,7 +96,7 @@ def test_constant_load_is_the_moving_frame_steady_state_creep_included(model):
                         dtheta=np.zeros(1))
     unloaded, loaded = resistances(case)
     load = LOADS[model].build(185.0, None)
-    reason, state, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64)
+    reason, state, _ = periodic_chain.solve_periodic(case, load, unloaded, loaded, 64)
     steady = bilinear_steady_state(
         axial_stiffness=float(case.axial_stiffness[0]), mass=653.3, speed=60 / 3.6,
         damping=9033.0, half_length=92.5, load=20e3, unloaded=unloaded, loaded=loaded,
@@ -223,8 +224,8 @@ def test_the_grid_grows_where_the_slip_reaches_and_the_answer_does_not_depend_on
     case = fig2_peak_case()
     unloaded, loaded = resistances(case)
     load = LOADS["uniform"].build(185.0, None)
-    _, grown, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64)
-    _, wide, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64, margin=400.0)
+    _, grown, _ = periodic_chain.solve_periodic(case, load, unloaded, loaded, 64)
+    _, wide, _ = periodic_chain.solve_periodic(case, load, unloaded, loaded, 64, margin=400.0)
     assert grown.xi[-1] - 92.5 == pytest.approx(200.0, abs=0.1)
     assert grown.slip_reach[1] > 92.5 + 50
     for name in ("u_total_max", "N_total_max", "residual_creep"):
@@ -240,13 +241,13 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     monkeypatch.setattr(periodic_grid, "MAX_PERIODIC_BYTES", 10**6)
     assert row(case)["status"] == "unresolved"
     monkeypatch.undo()
-    monkeypatch.setattr(periodic, "MAX_MARGIN", 100.0)
+    monkeypatch.setattr(periodic_chain, "MAX_MARGIN", 100.0)
     assert row(case)["status"] == "no_periodic_state"
     monkeypatch.undo()
     solve = periodic.periodic_state
-    monkeypatch.setattr(periodic, "periodic_state",
+    monkeypatch.setattr(periodic_chain, "periodic_state",
                         lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
-    with caplog.at_level("INFO", logger="longtrack.solvers.periodic"):
+    with caplog.at_level("INFO", logger="longtrack.solvers.periodic_chain"):
         out = row(case)
     assert out["status"] == "no_periodic_state" and np.isnan(out["u_total_max"])
     assert ("did not settle at 16 phases, 4 lines, margins 50 m behind and 50 m ahead, even "
@@ -272,28 +273,59 @@ def test_anderson_mixing_solves_a_slow_linear_fixed_point():
     assert np.abs(x - exact).max() <= 1e-6 * np.abs(exact).max()
 
 
-@pytest.mark.parametrize("length", [3.0, 5.0, 20.0])
-def test_a_long_imperfection_is_within_its_estimate_of_finer_lines_or_refused(length,
-                                                                              monkeypatch):
-    """#31: every level of the chain of resolutions held 16 material lines, and once L_s/16
-    passed the grid's 0.25 m cap the two levels the estimate compares were one grid: at
-    L_s = 20 m (k = 10 MN/m², Δθ = 20 kN/m) the row was 'ok' with an estimate of 3·10⁻⁶ and
-    max|u| 22.3 mm against 24.5 mm on 32 lines (24.9 mm by a settled passage).  Each level below
-    the finest now takes half the lines above it: a row is within its estimates of the state
-    on twice the lines, or it is not 'ok'."""
-    case = ballast_case(length=length, loaded=1e7, dtheta=np.full(1, 20000.0))
+def long_imperfection(length: float) -> Cases:
+    """#31's long imperfections: k = k_L = 10 MN/m², Δθ = 20 kN/m = r_max."""
+    return ballast_case(length=length, loaded=1e7, dtheta=np.full(1, 20000.0))
+
+
+def test_a_long_imperfection_is_the_passage_it_settles_to():
+    """#31: at L_s = 20 m every level held 16 material lines and the row was 'ok' with
+    max|u| 22.3 mm (−10 %) and an estimate of 3·10⁻⁶, then refused with 42 % on 16 against 8.
+    Its slip's harmonics must pass the track's own frequency √(k/m) = 23.6·ω, so it is solved on
+    64 lines: against a passage of 2000 m that settled, max|u|, max|N| and the creep within
+    0.5 % (measured: −0.012 %, +0.19 %, +0.010 %), each within the row's estimate."""
+    case = long_imperfection(20.0)
     found = row(case)
-    if found["status"] != "ok":
-        assert found["status"] == "error_above_bound"
-        assert max(found["error_estimate"], found["creep_error_estimate"]) > 0.1
-        return
-    monkeypatch.setattr(periodic, "LINES", 2 * periodic.LINES)
-    reason, finer, _ = periodic.solve_periodic(case, LOADS["uniform"].build(185.0, None),
-                                               *resistances(case), NonlinearOptions().phases)
-    assert reason is None
+    assert found["status"] == "ok"
+    passage = _passage(case, "uniform", 2000.0)
+    assert passage.travel_change < 1e-2 and passage.period_change < 1e-3
+    for value, estimate in (("u_total_max", "error_estimate"),
+                            ("N_total_max", "force_error_estimate"),
+                            ("residual_creep", "creep_error_estimate")):
+        reference = getattr(passage, value)
+        assert found[value] == pytest.approx(reference, rel=stated(5e-3)), value
+        assert abs(found[value] - reference) <= found[estimate] * reference, value
+
+
+def test_an_imperfection_of_metres_is_within_its_estimate_of_twice_its_lines(monkeypatch):
+    """#31: at L_s = 2 m 16 lines against 8 differ by 13 % (the row was refused with 27 %);
+    where the finest two levels differ by over 5 % the lines double, and the estimate then
+    holds the change to half the lines and to half the phases: the row is 'ok' and within
+    its estimates of the state on twice its lines."""
+    case = long_imperfection(2.0)
+    found = row(case)
+    assert found["status"] == "ok"
+    load, phases = LOADS["uniform"].build(185.0, None), NonlinearOptions().phases
+    _, answer, _ = periodic_chain.solve_periodic(case, load, *resistances(case), phases)
+    assert answer.lines == 2 * periodic_grid.LINES
+    monkeypatch.setattr(periodic_grid, "LINES", 2 * answer.lines)
+    reason, finer, _ = periodic_chain.solve_periodic(case, load, *resistances(case), phases)
+    assert reason is None and finer.lines == 2 * answer.lines
     for value, estimate in ESTIMATED:
         assert abs(found[value] - getattr(finer, value)) <= (
             found[estimate] * getattr(finer, value)), value
+
+
+def test_an_imperfection_too_long_for_its_lines_is_refused_naming_them(caplog):
+    """At L_s = 100 m the harmonics must reach 1.25 × 118·ω: 512 lines, more than 64 (on 128
+    the fixed point did not settle at 40 m): 'no_periodic_state', whose advice is the passage,
+    and the log says why, before anything is allocated."""
+    case = long_imperfection(100.0)
+    assert periodic_grid.finest_lines(case) > periodic_grid.MAX_LINES
+    with caplog.at_level("INFO", logger="longtrack.solvers.periodic_chain"):
+        found = row(case)
+    assert found["status"] == "no_periodic_state"
+    assert "512 material lines" in caplog.text and "time_domain" in caplog.text
 
 
 def test_a_singular_harmonic_system_is_a_status_with_its_pivot_never_a_nan(monkeypatch):
@@ -327,14 +359,14 @@ def test_the_fixed_point_iterations_are_a_column():
     case = fig2_peak_case()
     unloaded, loaded = resistances(case)
     load = LOADS["uniform"].build(185.0, None)
-    _, fine, coarse = periodic.solve_periodic(case, load, unloaded, loaded, 64)
+    _, fine, coarser = periodic_chain.solve_periodic(case, load, unloaded, loaded, 64)
     steady = [bilinear_steady_state(
         axial_stiffness=float(case.axial_stiffness[0]), mass=float(case.mass_per_length[0]),
         speed=float(case.speed[0]), damping=float(case.foundation_damping[0]),
         loaded_damping=float(case.loaded_damping[0]), half_length=92.5,
         load=float(case.theta0[0]), unloaded=unloaded, loaded=loaded, step=step)
         for step in (0.25, 0.5)]
-    expected = max(fine.iterations, coarse.iterations, *(s.iterations for s in steady))
+    expected = max(fine.iterations, *(s.iterations for s in (*coarser, *steady)))
     assert row(case)["fixed_point_iterations"] == expected
     assert 1 < expected < 500
 
@@ -373,7 +405,7 @@ def test_the_answer_is_within_its_estimate_of_every_margin():
     unloaded, loaded = resistances(case)
     load = LOADS["uniform"].build(185.0, None)
     for margin in (100.0, 400.0):
-        _, other, _ = periodic.solve_periodic(case, load, unloaded, loaded, 64, margin=margin)
+        _, other, _ = periodic_chain.solve_periodic(case, load, unloaded, loaded, 64, margin=margin)
         for name, estimate in (("u_total_max", "error_estimate"),
                                ("N_total_max", "force_error_estimate"),
                                ("residual_creep", "creep_error_estimate")):

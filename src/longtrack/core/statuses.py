@@ -128,7 +128,9 @@ STATUS_TABLE: Registry[Status] = _table(
            "the bilinear track's periodic state in the moving frame was not found: its fixed point"
            " on the slip did not settle within its iterations, even by continuation in the varying"
            " load (ratcheting that does not settle), or the slip reaches further from the train "
-           "than its grid may grow",
+           "than its grid may grow, or the imperfection is so long that the harmonics its slip "
+           "needs (to a quarter beyond the track's own frequency √(k/m)) take more "
+           "material lines than it may hold",
            "give more damping, or solve it as a passage (nonlinear_method time_domain) to see how "
            "it builds up", 22),
 )

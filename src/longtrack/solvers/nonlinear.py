@@ -3,8 +3,9 @@
 The constant load θ₀ alone has a steady state in the moving frame
 (:func:`longtrack.solvers.bilinear.bilinear_steady_state`).  The load θ₀ + Δθ cos ωt has a
 periodic one there (``nonlinear_method`` 'periodic', the default:
-:func:`longtrack.solvers.periodic.solve_periodic`, at ``phases`` and half as many, whose change
-is the ``grid_change``; ``fixed_point_residual`` what its fixed point on the slip left), or the
+:func:`longtrack.solvers.periodic_chain.solve_periodic`, at ``phases`` on as many material lines as
+it needs, against half the phases and half the lines, whose largest change is the
+``grid_change``; ``fixed_point_residual`` what its fixed point on the slip left), or the
 train is run over the track in the fixed frame (:func:`longtrack.solvers.timedomain.
 integrate_passage`, 'time_domain', the independent reference) for ``travel`` metres and the
 response near it recorded over its last two load periods; the rest of this docstring is
@@ -151,13 +152,11 @@ def _sampling(case: Cases, values: dict, step: float, dx: float) -> float:
                    (dx, values["N_total_max"], values["u_total_max"])))
 
 
-def _margin_change(wide: dict, fine: dict) -> float:
-    """The largest relative change of the periodic state's maxima and creep between its grid
-    and one reaching :data:`~longtrack.solvers.periodic.WIDER` times as far ahead of and behind
-    the train (0 where both are 0)."""
-    return max(abs(wide[name] - fine[name]) / max(abs(wide[name]), abs(fine[name]), 1e-300)
-               for name in ("u_total_max", "u_dyn_amp_max", "N_total_max", "N_tension_max",
-                            "N_compression_max", "residual_creep"))
+def _farthest(fine: dict, others: list[dict]) -> dict:
+    """Each value of the states that differ from *fine* in one resolution each, the one
+    farthest from *fine*'s (so the estimate is the largest change any resolution makes)."""
+    return {name: max((other[name] for other in others), key=lambda value: abs(value - fine[name]))
+            for name in fine}
 
 
 def _change(fine: float, middle: float, coarse: float) -> float:
@@ -202,7 +201,12 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
     from longtrack.solvers.bilinear import MAX_POINTS, steady_points
-    from longtrack.solvers.periodic import solve_periodic, with_wider_margins
+    from longtrack.solvers.periodic_chain import (
+        TOO_LONG,
+        largest_change,
+        solve_periodic,
+        with_wider_margins,
+    )
     from longtrack.solvers.periodic_track import SingularHarmonics
     from longtrack.solvers.timedomain import integrate_passage, passage_problem, time_domain_axles
 
@@ -230,8 +234,8 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
             return STATUS_NO_DECAY, {}
         unloaded, loaded = track_resistances(case)
         try:
-            reason, periodic, rough = solve_periodic(case, load, unloaded, loaded,
-                                                     options.phases)
+            reason, periodic, coarser = solve_periodic(case, load, unloaded, loaded,
+                                                       options.phases)
             wide = None if reason is not None else with_wider_margins(
                 case, load, unloaded, loaded, periodic, options.phases)
         except SingularHarmonics as singular:  # a harmonic at a resonance of the discrete track
@@ -239,20 +243,22 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
             return STATUS_RESONANT, {"smallest_pivot": singular.smallest_pivot}
         if reason is not None:
             _LOG.info("nonlinear: no periodic state: %s", reason)
-            return (STATUS_NO_PERIODIC_STATE if reason in (STATUS_NOT_CONVERGED, "slip_reach")
+            return (STATUS_NO_PERIODIC_STATE if reason in (STATUS_NOT_CONVERGED, "slip_reach",
+                                                           TOO_LONG)
                     else STATUS_UNRESOLVED), {}
         if wide is None or wide.status != STATUS_OK:
             return STATUS_UNRESOLVED if wide is None else STATUS_NO_PERIODIC_STATE, {}
-        narrow, coarse = (_periodic_summary(state, part) for state, part in
-                          ((periodic, static[0]), (rough, static[1])))
-        # The answer is on the widest grid; against the coarse level (half the phases and lines,
-        # the first margins) the grid's and the margins' errors together.
+        narrow = _periodic_summary(periodic, static[0])
+        coarse = _farthest(narrow, [_periodic_summary(state, static[1]) for state in coarser])
+        # The answer is on the widest grid; against the states at half its phases and at half
+        # its lines (or both at once), the grid's and the lines' errors, and the margins'.
         fine = _periodic_summary(wide, static[0])
-        margin = _margin_change(fine, narrow)
+        margin = largest_change(wide, (periodic,))  # the margins' share
         middle, period_change, travel_change, reflection = fine, 0.0, 0.0, 0.0
-        residual = max(residual, periodic.residual, rough.residual, wide.residual)
-        iterations = max(iterations, periodic.iterations, rough.iterations, wide.iterations)
-        pivot = min(periodic.smallest_pivot, rough.smallest_pivot, wide.smallest_pivot)
+        solved = (periodic, *coarser, wide)
+        residual = max(residual, *(state.residual for state in solved))
+        iterations = max(iterations, *(state.iterations for state in solved))
+        pivot = min(state.smallest_pivot for state in solved)
         creep_error = max(_change(narrow["residual_creep"], narrow["residual_creep"],
                                   coarse["residual_creep"]), margin)
         dx = float(periodic.xi[1] - periodic.xi[0])

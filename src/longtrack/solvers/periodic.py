@@ -28,13 +28,13 @@ each material line is marched in *substeps* steps a cell (its history sampled
 samples_per_period·substeps times a load period, the slip's response interpolated linearly
 between the nodes, the closed form's exact); *lines* phases (harmonics up to lines/2 − 1).  The
 maxima over the period are parabola vertices on REFINE·lines phases, at every node and either
-side of the train's ends and axles (where u and N have kinks).  :func:`solve_periodic` climbs a
-chain of resolutions and grows the grid's reach where the slip needs it.
+side of the train's ends and axles (where u and N have kinks).
+:func:`longtrack.solvers.periodic_chain.solve_periodic` climbs a chain of resolutions, grows the
+grid's reach where the slip needs it and takes the lines the case needs.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import math
 from dataclasses import dataclass
@@ -47,12 +47,7 @@ from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.anderson import Anderson
 from longtrack.solvers.periodic_grid import (
-    ANDERSON_DEPTH,
-    FEWEST_LINES,
-    FIRST_MARGIN,
-    LINES,
     MAX_PERIODIC_BYTES,
-    SUBSTEPS,
     PeriodicResolution,
     periodic_problem,
 )
@@ -68,23 +63,14 @@ from longtrack.solvers.periodic_track import (
 from longtrack.solvers.segmented import segmented_evaluator
 
 __all__ = ["PeriodicResolution", "PeriodicState", "periodic_state", "periodic_problem",
-           "MAX_PERIODIC_BYTES", "FIXED_POINT_TOLERANCE", "solve_periodic", "with_wider_margins"]
+           "MAX_PERIODIC_BYTES", "FIXED_POINT_TOLERANCE"]
 
 #: Growth of the fixed point's residual over its best at which the mixing starts again.
 _RESTART = 100.0
 #: How far either side of a kink (train end, axle) its one-sided values are read [m].
 _SIDE = 1e-7
-#: The chain of resolutions starts at this many samples per period.
-_FIRST_PHASES = 16
-#: Largest margin ahead of or behind the train the grid may grow to [m].
-MAX_MARGIN = 1600.0
 #: The fixed point on the slip stops when no slip changes by more than this × max|u|.
 FIXED_POINT_TOLERANCE = 1e-9
-#: How many times further the answer's grid reaches than the chain's (:func:`with_wider_margins`).
-WIDER = 4
-#: The varying load's fractions a level steps through where its fixed point fails from the
-#: level below: each solved from the one before (continuation in Δθ).
-CONTINUATION = (0.25, 0.5, 0.75, 1.0)
 _LOG = logging.getLogger(__name__)
 
 
@@ -145,6 +131,11 @@ class PeriodicState:
     smallest_pivot: float
     residual: float
     status: str
+
+    @property
+    def lines(self) -> int:
+        """Material lines the state was solved on."""
+        return 2 * self.harmonics.shape[0]
 
 
 def _kinks(case: Cases, load: LoadDistribution) -> np.ndarray:
@@ -233,7 +224,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         start = np.zeros((count, nodes), dtype=complex)
         start[:initial.harmonics.shape[0]] = interpolate(xi, initial.xi, initial.harmonics)
         slip, _ = march(start)
-    mixing = Anderson(slip.size, ANDERSON_DEPTH)
+    mixing = Anderson(slip.size, resolution.depth)
     status, taken, residual, best = STATUS_NOT_CONVERGED, 0, math.inf, (math.inf, slip)
     scale = max(float(np.max(np.abs(static))) + float(np.max(np.abs(dynamic))), 1e-300)
     for taken in range(1, max_iterations + 1):  # noqa: B007 - the count is reported
@@ -244,7 +235,7 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
             slip, status = new, STATUS_OK
             break
         if not residual < _RESTART * best[0]:  # the mixing diverges: start it again from the
-            mixing = Anderson(slip.size, ANDERSON_DEPTH)  # best iterate, a plain step first
+            mixing = Anderson(slip.size, resolution.depth)  # best iterate, a plain step first
             slip = best[1]
             continue
         if residual < best[0]:
@@ -291,87 +282,3 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         force_sampling=peak_sampling(force, np.where(force_high >= -force_low, force_high_error,
                                                  force_low_error), nodes),
         iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
-
-
-def _continued(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
-               resolution: PeriodicResolution, initial) -> PeriodicState:
-    """The periodic state at *resolution* from *initial*; where its fixed point does not settle
-    (the Fig. 2 peak with c = 3000 N·s/m² diverged at its first level), from the state of
-    each fraction of Δθ in :data:`CONTINUATION` in turn, the last the case itself."""
-    state = periodic_state(case, load, unloaded, loaded, resolution, initial=initial)
-    for fraction in CONTINUATION if state.status != STATUS_OK else ():
-        part = dataclasses.replace(case, dtheta=case.dtheta * fraction)
-        state = periodic_state(part, load, unloaded, loaded, resolution, initial=initial)
-        if state.status != STATUS_OK:
-            break
-        initial = state
-    return state
-
-
-def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
-                   phases: int, margin: float = FIRST_MARGIN):
-    """The periodic state of one case at *phases* samples per load period of each material
-    line's history (phases/:data:`SUBSTEPS` grid points per L_s; :data:`LINES` lines) and at
-    half the samples and lines (for the estimate): (reason or None, fine, coarse).
-
-    Solved up a chain of resolutions from 16 samples (each level twice the samples and the
-    lines of the one below, the finest :data:`LINES`), each starting from the one below (one
-    march over its displacement), on a grid reaching *margin* [m] ahead of and behind the train
-    at first: where a material point slips in the outer half of either margin, that margin
-    doubles (up to :data:`MAX_MARGIN`) and the level is solved again; a level whose fixed
-    point fails is reached by continuation in Δθ (:func:`_continued`).
-    The reason is why no state was found ('not_converged', 'slip_reach', or a cap's
-    message, checked before anything is allocated), with fine and coarse None; a singular
-    harmonic system raises :class:`~longtrack.solvers.periodic_track.SingularHarmonics`.
-    """
-    half = float(case.half_length[0])
-    ahead = behind = margin
-    levels, state = [], None
-    top = int(math.log2(phases // _FIRST_PHASES))
-    for level in range(top + 1):
-        count = _FIRST_PHASES * 2**level
-        lines = max(FEWEST_LINES, LINES >> (top - level))
-        while True:
-            resolution = PeriodicResolution(count // SUBSTEPS, lines, ahead=ahead,
-                                            behind=behind, substeps=SUBSTEPS)
-            problem = periodic_problem(case, resolution)
-            if problem is not None:
-                return problem, None, None
-            state = _continued(case, load, unloaded, loaded, resolution, state)
-            if state.status != STATUS_OK:
-                _LOG.info("periodic state: the fixed point on the slip did not settle at %d "
-                          "phases, %d lines, margins %g m behind and %g m ahead, even by "
-                          "continuation in the varying load: residual %.1e after %d "
-                          "iterations", count, lines, behind, ahead, state.residual,
-                          state.iterations)
-                return STATUS_NOT_CONVERGED, None, None
-            rear, front = state.slip_reach
-            grow_behind = rear < -half - behind / 2
-            grow_ahead = front > half + ahead / 2
-            if not (grow_behind or grow_ahead):
-                break
-            if max(ahead, behind) >= MAX_MARGIN:
-                return "slip_reach", None, None
-            behind, ahead = (2 * behind if grow_behind else behind,
-                             2 * ahead if grow_ahead else ahead)
-        levels.append(state)
-    return None, levels[-1], levels[-2]
-
-
-def with_wider_margins(case: Cases, load: LoadDistribution, unloaded: Bilinear,
-                       loaded: Bilinear, fine: PeriodicState, phases: int
-                       ) -> PeriodicState | None:
-    """*fine* (the finest level of :func:`solve_periodic` at *phases*) solved again on a grid
-    reaching :data:`WIDER` times as far ahead of and behind the train, from *fine*: the
-    answer, and against *fine* the margins' share of its error (with the grid's alignment to
-    the train's ends, which moves with the span).  They converge unevenly: at the Fig. 2 peak
-    first margins of 50, 100, 200, 400 m give max|u| = 36.44, 36.54, 36.19, 36.20 mm, the slip
-    far inside every one (the slowly decaying harmonics reach them), so one doubling could not
-    tell.  None where that grid is beyond :data:`MAX_PERIODIC_BYTES`."""
-    half = float(case.half_length[0])
-    resolution = PeriodicResolution(phases // SUBSTEPS, LINES,
-                                    ahead=WIDER * (fine.xi[-1] - half),
-                                    behind=WIDER * (-half - fine.xi[0]), substeps=SUBSTEPS)
-    if periodic_problem(case, resolution) is not None:
-        return None  # beyond the memory cap: no estimate, so no answer
-    return _continued(case, load, unloaded, loaded, resolution, fine)

@@ -12,17 +12,23 @@ from longtrack.core.cases import Cases
 from longtrack.solvers.periodic_track import REFINE
 
 __all__ = ["PeriodicResolution", "periodic_problem", "MAX_PERIODIC_BYTES", "ANDERSON_DEPTH",
-           "LINES", "FEWEST_LINES", "SUBSTEPS", "FIRST_MARGIN"]
+           "LINES", "FEWEST_LINES", "MAX_LINES", "SUBSTEPS", "FIRST_MARGIN", "finest_lines",
+           "lines_problem"]
 
 #: Most memory one periodic solve may take [bytes] (known before anything is allocated).
 MAX_PERIODIC_BYTES = 2**31
-#: Iterates the Anderson mixing remembers.
+#: Iterates the Anderson mixing remembers, at least; on more than 16 lines, half the lines (at
+#: L_s = 20 m on 64 lines the fixed point failed within 1500 iterations remembering 8 and 20,
+#: took 688 remembering 28 and 291 remembering 32).
 ANDERSON_DEPTH = 8
-#: Material lines (phases) per period at the finest level: harmonics 0 … 7.  They set the
-#: accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak, 9 % at L_s = 20 m), so
-#: each level below takes half the lines above it, at least FEWEST_LINES, and the estimate sees
-#: them (#31: with 16 lines at every level and the step capped, it compared one grid twice).
-LINES, FEWEST_LINES = 16, 4
+#: Material lines (phases) per period at the finest level, at least: harmonics 0 … 7.  They set
+#: the accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak), so each level below
+#: takes half the lines above it, at least FEWEST_LINES, and the estimate sees them (#31: with
+#: 16 lines at every level and the step capped, it compared one grid twice).  Long
+#: imperfections take more (:func:`finest_lines`), at most MAX_LINES.
+LINES, FEWEST_LINES, MAX_LINES = 16, 4, 64
+#: How far beyond the track's own frequency the finest level's harmonics reach.
+BEYOND_RESONANCE = 1.25
 #: Steps of a material line's march per grid cell: its history is sampled *phases* times per
 #: load period on a grid of phases/SUBSTEPS points per L_s (the march needs the finer
 #: sampling, the equilibrium not: at the bilinear study's peak row 16 grid points per L_s with
@@ -82,10 +88,15 @@ class PeriodicResolution:
         nodes = int(math.ceil(span / step)) + 1
         return span / (nodes - 1), nodes
 
+    @property
+    def depth(self) -> int:
+        """Iterates the fixed point's Anderson mixing remembers (:data:`ANDERSON_DEPTH`)."""
+        return max(ANDERSON_DEPTH, self.lines // 2)
+
     def memory(self, nodes: int) -> int:
         """Bytes a solve on *nodes* grid points takes at most (fields, history, harmonics)."""
         harmonics = self.lines // 2
-        fields = nodes * self.lines * (2 * ANDERSON_DEPTH + 8 + 3 * self.substeps)
+        fields = nodes * self.lines * (2 * self.depth + 8 + 3 * self.substeps)
         return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * REFINE * self.lines
 
 
@@ -99,3 +110,42 @@ def periodic_problem(case: Cases, resolution: PeriodicResolution) -> str | None:
                 f"{resolution.lines} lines, more than {MAX_PERIODIC_BYTES / 2**30:g} GiB; "
                 "lower samples_per_period or lines")
     return None
+
+
+def _resonance(case: Cases) -> float:
+    """ω_r = √(max(k, k_L)/m) [rad/s]: the track's own frequency on its stiffer foundation."""
+    stiffness = max(float(case.foundation_stiffness[0]), float(case.loaded_stiffness[0]))
+    return math.sqrt(stiffness / float(case.mass_per_length[0]))
+
+
+def finest_lines(case: Cases) -> int:
+    """Material lines at the finest level: the fewest, a power of two ≥ :data:`LINES`, whose
+    harmonics reach a quarter beyond the track's own frequency ω_r = √(max(k, k_L)/m):
+    (lines/2 − 1)·ω ≥ :data:`BEYOND_RESONANCE`·ω_r.
+
+    A slip starts and stops abruptly in each period, so its harmonics P_n fall only as 1/n²;
+    below ω_r the track answers each with its static gain, above it with 1/(m n²ω²): the
+    response converges slowly until the harmonics pass ω_r, fast after.  At L_s = 20 m
+    (k = 10 MN/m², ω_r/ω = 23.6) 16, 32 and 64 lines give max|u| = 22.30, 24.49 and
+    24.889 mm, a settled passage 24.892 mm; at L_s = 5 m (ω_r/ω = 5.9) 16 and 32 lines differ
+    by 1.7 %, so the harmonics go a quarter past ω_r; over the Fig. 2 band (ω_r/ω ≤ 1.2) 16
+    lines reach it.  May exceed :data:`MAX_LINES` (:func:`lines_problem` says so)."""
+    harmonic = BEYOND_RESONANCE * _resonance(case) / float(case.omega[0])
+    lines = LINES
+    while lines // 2 - 1 < harmonic:
+        lines *= 2
+    return lines
+
+
+def lines_problem(case: Cases) -> str | None:
+    """Why *case* needs more material lines than :data:`MAX_LINES` (its fixed point is not
+    known to settle beyond: at L_s = 40 m on 128 lines it did not in 1500 iterations), or
+    None."""
+    lines = finest_lines(case)
+    if lines <= MAX_LINES:
+        return None
+    return (f"the imperfection is too long for the periodic state: its harmonics must reach the "
+            f"track's frequency √(k/m) = {_resonance(case):.4g} rad/s and a quarter beyond, "
+            f"{lines} material lines at "
+            f"ω = {float(case.omega[0]):.4g} rad/s, more than {MAX_LINES}; use the passage "
+            "(nonlinear method time_domain)")
