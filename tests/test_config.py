@@ -100,8 +100,8 @@ SEMANTIC_MISTAKES = [
      "studies.loaded_unloaded.foundation: solver 'closed' cannot solve the 'bilinear' "
      "foundation; it solves uniform, loaded_unloaded, two_layer; use solver: nonlinear"),
     ("a passage's travel under the closed form", ("studies", "fig2", "time_domain"),
-     {"travel_m": 800.0}, "studies.fig2.time_domain: goes with the solver of the bilinear track "
-     "(solver: nonlinear), not solver: closed"),
+     {"travel_m": 800.0}, "studies.fig2.time_domain: goes with solver: nonlinear, not solver: "
+     "closed"),
     ("axle positions without axles", ("studies", "fig2", "axle_positions_m"), [-10.0, 10.0],
      "studies.fig2.axle_positions_m: goes with an axle load (axles, axles_phased), not load "
      "'uniform'"),

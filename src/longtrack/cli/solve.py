@@ -28,8 +28,8 @@ from longtrack.core.statuses import (
 from longtrack.core.units import KMH_PER_M_S
 from longtrack.loads.models import LOADS, axle_load_names
 from longtrack.solvers.base import PAPER_DISCRETISATION
-from longtrack.solvers.nonlinear import track_resistances, travel_problem, varies
-from longtrack.solvers.options import NonlinearOptions
+from longtrack.solvers.nonlinear import track_resistances, varies
+from longtrack.solvers.options import NonlinearOptions, travel_problem
 from longtrack.studies.config import paper_config
 from longtrack.studies.settings import train_axles
 

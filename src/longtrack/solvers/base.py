@@ -158,6 +158,19 @@ class SolverOptions:
         return out
 
     @classmethod
+    def sections(cls) -> frozenset[str]:
+        """The config sections its declared fields live in (those of a key path of two or
+        more: ``nonlinear``, ``time_domain``)."""
+        return frozenset(item.metadata["config"][0] for item in cls.declared()
+                         if len(item.metadata["config"]) > 1)
+
+    @classmethod
+    def study_problem(cls, settings) -> tuple[str, str] | None:
+        """(config key path, why) where the options cannot answer a study beside its other
+        *settings* (the passage's travel against the train's length), or None; none here."""
+        return None
+
+    @classmethod
     def not_taken(cls, given, values: dict) -> list:
         """The declared fields among the option names *given* whose ``goes_with`` the option
         *values* (name → value) do not meet: those to refuse, never drop."""

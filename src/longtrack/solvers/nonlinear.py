@@ -55,7 +55,6 @@ from longtrack.core.statuses import (
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import SingleCase, Solver
 from longtrack.solvers.options import (
-    CREEP_WINDOW,
     LOADS_IN_TIME,
     RECORD_PERIODS,
     NonlinearOptions,
@@ -64,7 +63,7 @@ from longtrack.solvers.options import (
 # The heavy parts (Numba's marches, SciPy's banded solver) are imported where they are called,
 # so that importing this module (the command line, the config check) loads neither.
 
-__all__ = ["travel_problem", "reflection_estimate", "NonlinearSolver", "summarise_nonlinear",
+__all__ = ["reflection_estimate", "NonlinearSolver", "summarise_nonlinear",
            "NONLINEAR_ESTIMATES", "varies", "track_resistances"]
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
@@ -186,16 +185,6 @@ def reflection_estimate(case: Cases, behind: float, ahead: float) -> float:
     returned = math.exp(-damping * trip / (2 * mass))
     return returned / (1 - returned) if returned < 1 else math.inf
 
-
-def travel_problem(travel: float, train_length: float) -> str | None:
-    """Why a passage over *travel* [m] cannot give a train *train_length* [m] long its answer,
-    or None: it must run the train past its start by its length and the window behind it where
-    the residual creep is read."""
-    needed = train_length + CREEP_WINDOW
-    if travel > needed:
-        return None
-    return (f"{travel:g} m must be more than the train's length + {CREEP_WINDOW:g} m = "
-            f"{needed:g} m (the residual creep is read {CREEP_WINDOW:g} m behind the train)")
 
 def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                ) -> tuple[str, dict]:

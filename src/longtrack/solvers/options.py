@@ -23,7 +23,7 @@ from longtrack.solvers.base import (
 )
 
 __all__ = ["SpectralOptions", "PaperOptions", "NonlinearOptions", "P1_FORMS",
-           "NONLINEAR_METHODS", "PERIODIC_PHASES", "PASSAGE_LENGTHS"]
+           "NONLINEAR_METHODS", "PERIODIC_PHASES", "PASSAGE_LENGTHS", "travel_problem"]
 
 #: The two forms of P₁ in eq. (19): the one derived from eq. (15), and the one printed.
 P1_FORMS = ("corrected", "printed")
@@ -112,6 +112,17 @@ class PaperOptions(SolverOptions):
         object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
 
 
+def travel_problem(travel: float, train_length: float) -> str | None:
+    """Why a passage over *travel* [m] cannot give a train *train_length* [m] long its answer,
+    or None: it must run the train past its start by its length and the window behind it where
+    the residual creep is read."""
+    needed = train_length + CREEP_WINDOW
+    if travel > needed:
+        return None
+    return (f"{travel:g} m must be more than the train's length + {CREEP_WINDOW:g} m = "
+            f"{needed:g} m (the residual creep is read {CREEP_WINDOW:g} m behind the train)")
+
+
 @dataclass(frozen=True)
 class NonlinearOptions(SolverOptions):
     """The nonlinear solver's options.
@@ -157,3 +168,13 @@ class NonlinearOptions(SolverOptions):
     def __post_init__(self) -> None:
         self.check_declared()
         object.__setattr__(self, "error_bound", check_error_bound(self.error_bound))
+
+    @classmethod
+    def study_problem(cls, settings) -> tuple[str, str] | None:
+        """A passage must run the train past its start by its length and the window behind
+        it where the residual creep is read (:func:`travel_problem`)."""
+        if settings["nonlinear"]["method"] != "time_domain":
+            return None
+        problem = travel_problem(settings["time_domain"]["travel_m"],
+                                 settings["train"]["length_m"])
+        return None if problem is None else ("time_domain.travel_m", problem)

@@ -20,7 +20,6 @@ from longtrack.core.parameters import PARAMETERS, axis_parameters, complete_colu
 from longtrack.core.registry import UnknownNameError
 from longtrack.irregularity.spectra import SPECTRA, Band
 from longtrack.loads.models import LOADS, axle_load_names
-from longtrack.solvers.nonlinear import travel_problem
 from longtrack.studies.config import (
     MAX_NAME_LENGTH,
     ConfigError,
@@ -113,15 +112,6 @@ def _check_load_laws(settings: dict, where: str) -> None:
         raise ConfigError(f"{where} (or the top level): {error}") from None
 
 
-def _check_travel(settings: dict, name: str) -> None:
-    """A passage in the time domain must run the train past its start by its length and the
-    window behind it where the residual creep is read (:func:`travel_problem`)."""
-    problem = travel_problem(settings["time_domain"]["travel_m"], settings["train"]["length_m"])
-    if problem is not None:
-        raise ConfigError(f"studies.{name}.time_domain.travel_m (or "
-                          f"solver.time_domain.travel_m): {problem}")
-
-
 def check_name(key: str, name: str, reserved: tuple[str, ...]) -> None:
     """Study *name* of config section *key* is not one of the *reserved* names (folders of
     ``results/`` the pipeline keeps for itself) and not longer than
@@ -172,17 +162,24 @@ def check_study(config: dict, name: str) -> None:
             able = solvers_taking(load, settings["foundation"])
             raise ConfigError(f"studies.{name}.{refusal[0]}: {refusal[1]}"
                               + (f"; use solver: {' or '.join(able)}" if able else ""))
-    if "travel" in solver.Options.names():
-        if settings["nonlinear"]["method"] == "time_domain":
-            _check_travel(settings, name)
-        _check_options_taken(solver.Options, config["studies"][name], settings, name)
-    else:
-        for key in ("time_domain", "nonlinear"):
-            if key in config["studies"][name]:
-                raise ConfigError(f"studies.{name}.{key}: goes with the solver of the "
-                                  f"bilinear track (solver: nonlinear), not solver: "
-                                  f"{solver.name}")
+    problem = solver.Options.study_problem(settings)
+    if problem is not None:
+        path, why = problem
+        raise ConfigError(f"studies.{name}.{path} (or solver.{path}): {why}")
+    _check_options_taken(solver.Options, config["studies"][name], settings, name)
+    _check_sections(solver, config["studies"][name], name)
     _check_axle_positions(settings, f"studies.{name}")
+
+
+def _check_sections(solver, study: dict, name: str) -> None:
+    """A section of other solvers' declared options (``time_domain:``, ``nonlinear:``) beside
+    a solver that declares none there is refused, naming the solvers that take it."""
+    own = solver.Options.sections()
+    for key in sorted(study):
+        takers = [other.name for other in SOLVERS.values() if key in other.Options.sections()]
+        if takers and key not in own:
+            raise ConfigError(f"studies.{name}.{key}: goes with solver: {' or '.join(takers)}, "
+                              f"not solver: {solver.name}")
 
 
 def _check_layers(study: dict, settings: dict, name: str) -> None:
