@@ -116,16 +116,16 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     lines of the one below, the finest :func:`finest_lines`), each starting from the one below
     (one march over its displacement), on a grid reaching *margin* [m] ahead of and behind the
     train at first (grown by :func:`_level`); a level whose fixed point fails is reached by
-    continuation in Δθ (:func:`_continued`).  Where the finest and the level below differ by
-    more than :data:`LINES_CHANGE`, the lines double (up to :data:`MAX_LINES`, while their
-    fixed points settle) at *phases* and at half of them, so that *coarser* is then the state
-    on half the lines and the state at half the phases, each otherwise the answer's resolution
-    (at L_s = 2 m, Δθ = r_max, 16 lines against 8 differ by 13 %, 32 against 16 by 1.4 %).
+    continuation in Δθ (:func:`_continued`).  Where the finest and the level below (then the
+    state on half its lines) differ by more than :data:`LINES_CHANGE`, the lines double (up
+    to :data:`MAX_LINES`, while their fixed points settle) at *phases* and at half of them,
+    so that *coarser* is then the state on half the lines and the state at half the phases,
+    each otherwise the answer's resolution (at L_s = 2 m, Δθ = r_max, 16 lines against 8
+    differ by 13 %, 32 against 16 by 1.4 %).
 
     The reason is why no state was found ('not_converged', 'slip_reach', :data:`TOO_LONG`, or
     the memory cap's message, checked before anything is allocated), with fine and coarser
-    None; a
-    singular harmonic system raises
+    None; a singular harmonic system raises
     :class:`~longtrack.solvers.periodic_track.SingularHarmonics`.
     """
     too_long = lines_problem(case)
@@ -144,7 +144,8 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
             return reason, None, None
         levels.append(state)
     fine, coarser = levels[-1], (levels[-2],)
-    while largest_change(fine, coarser) > LINES_CHANGE and 2 * fine.lines <= MAX_LINES:
+    # coarser[0]: the level below (half the phases and lines), then the state on half the lines
+    while largest_change(fine, coarser[:1]) > LINES_CHANGE and 2 * fine.lines <= MAX_LINES:
         reason, finer, margins = _level(case, load, unloaded, loaded, phases, 2 * fine.lines,
                                         margins, fine)
         if reason is None:
