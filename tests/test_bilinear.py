@@ -140,9 +140,10 @@ def test_command_line_bilinear_constant_load(capsys):
     assert result["beyond_elastic_limit"] is True and result["status"] == "ok"
     # A varying load: elastic at the paper's case (1.8 mm < 2 mm), so the linear closed form's
     # peak, and no slip left behind, by the periodic state and by a passage.  (The travel
-    # must exceed the train's length + 300 m, as in a study.)
+    # must exceed the train's length + 300 m, as in a study; on a 1 m grid: 3.2e-4 from the
+    # closed form, 3 CPU-s where the default 0.5 m took 10.)
     assert main(["solve", "--foundation", "bilinear", "--nonlinear-method", "time_domain",
-                 "--travel", "500", "--json"]) == 0
+                 "--travel", "500", "--dx", "1.0", "--json"]) == 0
     timed = json.loads(capsys.readouterr().out)
     assert main(["solve", "--foundation", "bilinear", "--json"]) == 0
     periodic = json.loads(capsys.readouterr().out)
