@@ -299,12 +299,17 @@ def test_a_long_imperfection_is_the_passage_it_settles_to():
 
 def test_an_imperfection_of_metres_is_within_its_estimate_of_twice_its_lines(monkeypatch):
     """#31: at L_s = 2 m 16 lines against 8 differ by 13 % (the row was refused with 27 %);
-    where the finest two levels differ by over 5 % the lines double, and the estimate then
-    holds the change to half the lines and to half the phases: the row is 'ok' and within
-    its estimates of the state on twice its lines."""
+    where the finest two levels differ by over half the error bound (5 % by default) the lines
+    double, and the estimate then holds the change to half the lines and to half the phases:
+    the row is 'ok' and within its estimates of the state on twice its lines.  Under a bound
+    of 2 %, which its 32 lines miss, the lines double again and the row is 'ok' within it."""
     case = long_imperfection(2.0)
     found = row(case)
     assert found["status"] == "ok"
+    tight = row(case, error_bound=0.02)
+    assert max(found[estimate] for _, estimate in ESTIMATED) > 0.02
+    assert tight["status"] == "ok"
+    assert max(tight[estimate] for _, estimate in ESTIMATED) <= 0.02
     load, phases = LOADS["uniform"].build(185.0, None), NonlinearOptions().phases
     _, answer, _ = periodic_chain.solve_periodic(case, load, *resistances(case), phases)
     assert answer.lines == 2 * periodic_grid.LINES

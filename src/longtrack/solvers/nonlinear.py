@@ -223,8 +223,10 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
             return STATUS_NO_DECAY, {}
         unloaded, loaded = track_resistances(case)
         try:
+            # the lines double while the estimate they give (twice a change) is over the bound
             reason, periodic, coarser = solve_periodic(case, load, unloaded, loaded,
-                                                       options.phases)
+                                                       options.phases,
+                                                       lines_change=options.error_bound / 2)
             wide = None if reason is not None else with_wider_margins(
                 case, load, unloaded, loaded, periodic, options.phases)
         except SingularHarmonics as singular:  # a harmonic at a resonance of the discrete track

@@ -43,7 +43,8 @@ ESTIMATED = ("u_total_max", "u_dyn_amp_max", "N_total_max", "N_tension_max",
              "N_compression_max", "residual_creep")
 #: The reason given where the case needs more lines than MAX_LINES (:func:`lines_problem`).
 TOO_LONG = "too_long"
-#: The finest level's largest change from the one below beyond which the lines double.
+#: The finest level's largest change from the one below beyond which the lines double, by
+#: default: half the nonlinear solver's default error bound (its estimates are twice a change).
 LINES_CHANGE = 0.05
 _LOG = logging.getLogger(__name__)
 
@@ -106,7 +107,8 @@ def largest_change(fine: PeriodicState, others) -> float:
 
 
 def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
-                   phases: int, margin: float = FIRST_MARGIN):
+                   phases: int, margin: float = FIRST_MARGIN,
+                   lines_change: float = LINES_CHANGE):
     """The periodic state of one case at *phases* samples per load period of each material
     line's history (phases/:data:`SUBSTEPS` grid points per L_s) on as many material lines as
     it needs, and the states that differ from it in one resolution each, for its estimate:
@@ -117,7 +119,7 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     (one march over its displacement), on a grid reaching *margin* [m] ahead of and behind the
     train at first (grown by :func:`_level`); a level whose fixed point fails is reached by
     continuation in Δθ (:func:`_continued`).  Where the finest and the level below (then the
-    state on half its lines) differ by more than :data:`LINES_CHANGE`, the lines double (up
+    state on half its lines) differ by more than *lines_change*, the lines double (up
     to :data:`MAX_LINES`, while their fixed points settle) at *phases* and at half of them,
     so that *coarser* is then the state on half the lines and the state at half the phases,
     each otherwise the answer's resolution (at L_s = 2 m, Δθ = r_max, 16 lines against 8
@@ -145,7 +147,7 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         levels.append(state)
     fine, coarser = levels[-1], (levels[-2],)
     # coarser[0]: the level below (half the phases and lines), then the state on half the lines
-    while largest_change(fine, coarser[:1]) > LINES_CHANGE and 2 * fine.lines <= MAX_LINES:
+    while largest_change(fine, coarser[:1]) > lines_change and 2 * fine.lines <= MAX_LINES:
         reason, finer, margins = _level(case, load, unloaded, loaded, phases, 2 * fine.lines,
                                         margins, fine)
         if reason is None:
