@@ -220,9 +220,10 @@ def _resolution(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots, load,
         coarse_points = np.where(patched, _power_of_two(span * coarse / _SPACING + 1), whole)
     patch = np.where(patched, patch, 0)
     fits = np.isfinite(coarse_points) & (coarse_points + count * patch <= MAX_SEARCH_POINTS)
-    return {"coarse": np.where(fits, coarse_points, 0).astype(np.int64),
-            "patch": np.where(fits, patch, 0).astype(np.int64), "length": length,
-            "resolved": resolved, "fast": fast_roots, "decay": decay}
+    coarse_points, patch = (np.where(fits, points, 0).astype(np.int64)
+                            for points in (coarse_points, patch))
+    return {"coarse": coarse_points, "patch": patch, "points": coarse_points + count * patch,
+            "length": length, "resolved": resolved, "fast": fast_roots, "decay": decay}
 
 
 def _power_of_two(needed):
@@ -269,15 +270,14 @@ def summarise_layered(cases: Cases, load: LoadDistribution) -> dict:
     for fast_points in (FAST_POINTS, MAX_SEARCH_POINTS):
         plan = _resolution(sub.subset(solvable), static.subset(solvable),
                            dynamic.subset(solvable), load, fast_points)
-        sizes = plan["coarse"] + plan["patch"]
+        sizes = plan["points"]
         status[ok[solvable[sizes == 0]]] = STATUS_UNRESOLVED
         retry = []
         for coarse, patch in sorted({(int(c), int(p)) for c, p, size
                                      in zip(plan["coarse"], plan["patch"], sizes,
                                             strict=True) if size > 0}):
             index = np.flatnonzero((plan["coarse"] == coarse) & (plan["patch"] == patch))
-            points = coarse + patch * len(load.breakpoints(float(sub.half_length[0])))
-            per_block = max(1, _BLOCK_VALUES // points)
+            per_block = max(1, _BLOCK_VALUES // int(sizes[index[0]]))
             for start in range(0, index.size, per_block):
                 local = index[start:start + per_block]
                 group = solvable[local]

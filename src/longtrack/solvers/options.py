@@ -173,8 +173,9 @@ class NonlinearOptions(SolverOptions):
     def study_problem(cls, settings) -> tuple[str, str] | None:
         """A passage must run the train past its start by its length and the window behind
         it where the residual creep is read (:func:`travel_problem`)."""
-        if settings["nonlinear"]["method"] != "time_domain":
+        values = cls.settings_values(settings)
+        if values["nonlinear_method"] != "time_domain":
             return None
-        problem = travel_problem(settings["time_domain"]["travel_m"],
-                                 settings["train"]["length_m"])
-        return None if problem is None else ("time_domain.travel_m", problem)
+        problem = travel_problem(values["travel"], settings["train"]["length_m"])
+        path = next(item.metadata["config"] for item in cls.declared() if item.name == "travel")
+        return None if problem is None else (".".join(path), problem)
