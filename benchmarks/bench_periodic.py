@@ -56,7 +56,8 @@ def _config(method: dict) -> dict:
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     study = config["studies"]["bilinear"]
     study["nonlinear"] = method
-    study["time_domain"] = {"travel_m": 1000, "dx_m": 0.5}
+    if method["method"] == "time_domain":  # the passage's own options go with it alone
+        study["time_domain"] = {"travel_m": 1000, "dx_m": 0.5}
     return prepare_config(copy.deepcopy(config), ROOT / "config" / "schema.yaml")
 
 

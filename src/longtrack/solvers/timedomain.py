@@ -60,6 +60,28 @@ def time_domain_axles(load: LoadDistribution, case: Cases):
 
 
 @njit(cache=True)
+def _node_step(u_left, u_node, u_right, u_before, slip, load, stiffness, plastic, viscous,
+               inertia, curvature):  # pragma: no cover - compiled
+    """A node's u [m] one step on and its plastic slip [m]: the bilinear law's resistance at
+    its u (return mapping), then eq. (11)'s explicit central difference from its u and its
+    neighbours' (*u_left*, *u_right*) now and its own u a step before (*u_before*).  Scalars
+    only, so that the compiled march inlines it (an array argument would cost a reference
+    count per call)."""
+    resistance, slip = compiled_return_mapping(u_node, slip, stiffness, plastic)
+    return (load + curvature * (u_right - 2.0 * u_node + u_left) - resistance
+            + inertia * (2.0 * u_node - u_before) + viscous * u_before) / (inertia + viscous), slip
+
+
+@njit(cache=True)
+def _step_all(u, u_old, u_new, slip, stiffness, plastic, viscous, inertia,
+              curvature):  # pragma: no cover - compiled
+    """Every inner node one step on (:func:`_node_step`) with one law and no load."""
+    for i in range(1, u.size - 1):
+        u_new[i], slip[i] = _node_step(u[i - 1], u[i], u[i + 1], u_old[i], slip[i], 0.0,
+                                       stiffness, plastic, viscous, inertia, curvature)
+
+
+@njit(cache=True)
 def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
            stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
            half_length, speed, ramp, record_from, earlier_from, period_steps, window_low,
@@ -79,6 +101,10 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
     inertia = mass / (dt * dt)
     damping_rate = 1.0 / (2.0 * dt)
     curvature = axial_stiffness / (dx * dx)
+    unloaded_stiffness = stiffness + (loaded_stiffness - stiffness) * 0.0
+    unloaded_plastic = plastic + (loaded_plastic - plastic) * 0.0
+    unloaded_viscous = (damping + (loaded_damping - damping) * 0.0) * damping_rate
+    slip_before = np.zeros(nodes)
     for step in range(steps):
         t = step * dt
         centre = speed * t
@@ -94,24 +120,30 @@ def _march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damp
                 point_load[node] += force * (1.0 - part)
             if 1 <= node + 1 < nodes - 1:
                 point_load[node + 1] += force * part
-        for i in range(1, nodes - 1):
+        # Every node is stepped with the unloaded law first (one loop the compiler vectorises),
+        # then the nodes first … last − 1, the only ones the train can cover or an axle load,
+        # again from their slip before the step, with their own law and load.
+        first = min(max(int(math.floor((centre - half_length - x0) / dx)) - 2, 1), nodes - 1)
+        last = min(max(int(math.ceil((centre + half_length - x0) / dx)) + 3, first), nodes - 1)
+        slip_before[:last - first] = slip[first:last]
+        _step_all(u, u_old, u_new, slip, unloaded_stiffness, unloaded_plastic,
+                  unloaded_viscous, inertia, curvature)
+        for i in range(first, last):
             x = x0 + i * dx
             low = max(x - 0.5 * dx, centre - half_length)
             high = min(x + 0.5 * dx, centre + half_length)
             covered = max(high - low, 0.0) / dx
-            k = stiffness + (loaded_stiffness - stiffness) * covered
-            limit = plastic + (loaded_plastic - plastic) * covered
-            c = damping + (loaded_damping - damping) * covered
-            resistance, slip[i] = compiled_return_mapping(u[i], slip[i], k, limit)
             if axles:
                 load = point_load[i]
                 point_load[i] = 0.0
             else:
                 load = weight * (theta0 + varying) * covered
-            viscous = c * damping_rate
-            u_new[i] = (load + curvature * (u[i + 1] - 2.0 * u[i] + u[i - 1]) - resistance
-                        + inertia * (2.0 * u[i] - u_old[i])
-                        + viscous * u_old[i]) / (inertia + viscous)
+            u_new[i], slip[i] = _node_step(
+                u[i - 1], u[i], u[i + 1], u_old[i], slip_before[i - first], load,
+                stiffness + (loaded_stiffness - stiffness) * covered,
+                plastic + (loaded_plastic - plastic) * covered,
+                (damping + (loaded_damping - damping) * covered) * damping_rate, inertia,
+                curvature)
         u_new[0] = 0.0
         u_new[nodes - 1] = 0.0
         u_old, u, u_new = u, u_new, u_old
