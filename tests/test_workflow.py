@@ -506,6 +506,29 @@ def test_the_rules_write_only_where_the_path_table_says():
     assert folders <= set(RESERVED_NAMES)
 
 
+def test_the_import_scan_finds_what_a_parse_of_each_module_finds():
+    """longtrack.workflow scans sources for their longtrack imports (Snakemake walks the graph
+    at every start): for every module of the package and every script, the same modules as
+    Python's own parser finds, in every import statement wherever it stands."""
+    import ast
+
+    from longtrack.workflow import _module_file, _parsed_imports
+
+    files = [*sorted((ROOT / "src" / "longtrack").rglob("*.py")),
+             *sorted((ROOT / "scripts").glob("*.py"))]
+    for path in files:
+        parsed = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                parsed |= {alias.name for alias in node.names
+                           if alias.name.split(".")[0] == "longtrack"}
+            elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("longtrack"):
+                parsed |= {node.module, *(f"{node.module}.{alias.name}" for alias in node.names
+                                          if _module_file(f"{node.module}.{alias.name}"))}
+        assert _parsed_imports(str(path), path.stat().st_mtime_ns) == parsed, path
+    assert len(files) > 80  # the package and its scripts, not an empty folder
+
+
 def test_a_figure_depends_on_the_modules_it_draws_with_and_not_on_the_others(small_run, tmp_path):
     """Rule figure's library input (longtrack.workflow.figure_modules): every longtrack module
     whose code runs while the figure is drawn from the small run's tables is in it, and the

@@ -11,9 +11,9 @@ each table lives, which studies and figures a config asks for, what reruns a job
 
 from __future__ import annotations
 
-import ast
 import functools
 import json
+import re
 from collections.abc import Mapping
 from pathlib import Path
 
@@ -124,22 +124,31 @@ def _imports(path: Path) -> set[str]:
     return _parsed_imports(str(path), path.stat().st_mtime_ns)
 
 
+#: An import statement of a longtrack module, at the start of a line (also indented, inside a
+#: function): ``from longtrack… import names`` (the names in parentheses over several lines or
+#: to the end of the line) or ``import longtrack…[, …]``.  A scan, not a parse: Snakemake walks
+#: the import graph at every start, and parsing the package took 0.45 s of it; the test
+#: suite holds the scan equal to the parse of every module.
+_IMPORT = re.compile(r"^[ \t]*(?:from[ \t]+(longtrack[\w.]*)[ \t]+import[ \t]+(\([^)]*\)|[^\n#]*)"
+                     r"|import[ \t]+(longtrack[^\n#]*))", re.MULTILINE)
+
+
 @functools.cache
 def _parsed_imports(path: str, modified: int) -> frozenset[str]:
-    """:func:`_imports` of the file as it was when last *modified* [ns] (parsed once: every
+    """:func:`_imports` of the file as it was when last *modified* [ns] (scanned once: every
     rule's library inputs walk the same modules)."""
-    tree = ast.parse(Path(path).read_text(), filename=path)
     found = set()
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            found |= {alias.name for alias in node.names if alias.name.split(".")[0]
-                      == "longtrack"}
-        elif (isinstance(node, ast.ImportFrom) and node.module
-              and node.module.split(".")[0] == "longtrack"):
-            found.add(node.module)
-            # `from longtrack.core import cases` names a module
-            found |= {f"{node.module}.{alias.name}" for alias in node.names
-                      if _module_file(f"{node.module}.{alias.name}") is not None}
+    for module, names, imported in _IMPORT.findall(Path(path).read_text()):
+        if imported:  # import longtrack.a [as b], …
+            found |= {name.split()[0] for name in imported.split(",")
+                      if name.split() and name.split()[0].split(".")[0] == "longtrack"}
+            continue
+        found.add(module)
+        # `from longtrack.core import cases` names a module
+        for name in re.sub(r"#[^\n]*|[()\\]", " ", names).split(","):
+            name = name.split()[0] if name.split() else ""
+            if name and _module_file(f"{module}.{name}") is not None:
+                found.add(f"{module}.{name}")
     return frozenset(found)
 
 

@@ -35,7 +35,6 @@ from longtrack.core.wheel_track import (
     wheel_receptance,
 )
 from longtrack.loads.shapes import UniformLoad
-from longtrack.solvers.bilinear import bilinear_steady_state
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.options import NonlinearOptions
 from longtrack.studies.cancellation import (
@@ -120,6 +119,10 @@ def code_load_cases_bilinear(config: Mapping, tables: Mapping[str, pd.DataFrame]
     (u₀ = 0.5 mm, 40 / 60 kN/m), moving-frame steady state at the paper's speed and damping:
     the largest displacement [m] and rail force [N], the stress utilisation, and the residual
     creep [m] the passage leaves behind."""
+    # Imported here, as the passages' march in fig2_bilinear: the Snakefile reads this module's
+    # registry at every start, and SciPy's linalg loads only in the job that builds the table.
+    from longtrack.solvers.bilinear import bilinear_steady_state
+
     track, train = config["track"], config["train"]
     area = float(track["A_m2"])
     rows = []

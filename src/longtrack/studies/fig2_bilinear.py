@@ -12,7 +12,6 @@ from longtrack.api import summarise_cases
 from longtrack.core.statuses import STATUS_OK
 from longtrack.solvers.nonlinear import track_resistances
 from longtrack.solvers.options import NonlinearOptions
-from longtrack.solvers.timedomain import integrate_passage
 from longtrack.studies.grid import cases_from_frame
 
 __all__ = ["fig2_on_bilinear"]
@@ -31,6 +30,9 @@ def fig2_on_bilinear(summary, travels, elastic_limit: float, dx: float = 0.5,
     [m], steps (of the passage), and the periodic state's u_total_max_periodic [m],
     N_total_max_periodic [N], residual_creep_periodic [m], periodic_error_estimate (the
     largest of its estimates) and periodic_status."""
+    # Imported here: the Snakefile imports this module through the experiments' registry at
+    # every start, and the compiled march (Numba) loads only in the job that runs it.
+    from longtrack.solvers.timedomain import integrate_passage
 
     ok = summary[summary["status"] == STATUS_OK]
     light = ok[ok["c"] == ok["c"].min()]
