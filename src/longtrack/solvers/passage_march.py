@@ -1,0 +1,131 @@
+"""The compiled march of the passage in the fixed frame (:func:`longtrack.solvers.timedomain.
+integrate_passage`): explicit central differences of eq. (11) in time and space, each node with
+its own plastic slip, the train's load and loaded law on the cells it covers, and the record of
+the last load periods in the moving frame.  Compiled by Numba (cached on disk)."""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from longtrack.solvers.compiled_law import compiled_return_mapping
+
+__all__ = ["march"]
+
+
+@njit(cache=True)
+def _node_step(u_left, u_node, u_right, u_before, slip, load, stiffness, plastic, viscous,
+               inertia, curvature):  # pragma: no cover - compiled
+    """A node's u [m] one step on and its plastic slip [m]: the bilinear law's resistance at
+    its u (return mapping), then eq. (11)'s explicit central difference from its u and its
+    neighbours' (*u_left*, *u_right*) now and its own u a step before (*u_before*).  Scalars
+    only, so that the compiled march inlines it (an array argument would cost a reference
+    count per call)."""
+    resistance, slip = compiled_return_mapping(u_node, slip, stiffness, plastic)
+    return (load + curvature * (u_right - 2.0 * u_node + u_left) - resistance
+            + inertia * (2.0 * u_node - u_before) + viscous * u_before) / (inertia + viscous), slip
+
+
+@njit(cache=True)
+def _step_all(u, u_old, u_new, slip, stiffness, plastic, viscous, inertia,
+              curvature):  # pragma: no cover - compiled
+    """Every inner node one step on (:func:`_node_step`) with one law and no load."""
+    for i in range(1, u.size - 1):
+        u_new[i], slip[i] = _node_step(u[i - 1], u[i], u[i + 1], u_old[i], slip[i], 0.0,
+                                       stiffness, plastic, viscous, inertia, curvature)
+
+
+@njit(cache=True)
+def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
+           stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
+           half_length, speed, ramp, record_from, earlier_from, period_steps, window_low,
+           axle_offsets, axle_phases, axle_weight, u_high, u_low, force_high, force_low,
+           final, final_slip):  # pragma: no cover - compiled
+    # The record: the first half of its periods from earlier_from (half-way through the
+    # travel), the second half from record_from (the last periods).
+    periods, bins = u_high.shape
+    half_periods = periods // 2
+    u = np.zeros(nodes)
+    u_old = np.zeros(nodes)
+    u_new = np.zeros(nodes)
+    slip = np.zeros(nodes)
+    point_load = np.zeros(nodes)
+    axles = axle_offsets.size
+    # Loop constants: one division per node and step (by the node's own left-hand side).
+    inertia = mass / (dt * dt)
+    damping_rate = 1.0 / (2.0 * dt)
+    curvature = axial_stiffness / (dx * dx)
+    unloaded_stiffness = stiffness + (loaded_stiffness - stiffness) * 0.0
+    unloaded_plastic = plastic + (loaded_plastic - plastic) * 0.0
+    unloaded_viscous = (damping + (loaded_damping - damping) * 0.0) * damping_rate
+    slip_before = np.zeros(nodes)
+    for step in range(steps):
+        t = step * dt
+        centre = speed * t
+        weight = 0.5 * (1.0 - math.cos(math.pi * t / ramp)) if t < ramp else 1.0
+        varying = dtheta * math.cos(omega * t)
+        for j in range(axles):  # each axle's force on the two nodes either side of it
+            where = (centre + axle_offsets[j] - x0) / dx
+            node = int(math.floor(where))
+            part = where - node
+            force = weight * axle_weight * (theta0 + dtheta * math.cos(omega * t
+                                                                       + axle_phases[j])) / dx
+            if 1 <= node < nodes - 1:
+                point_load[node] += force * (1.0 - part)
+            if 1 <= node + 1 < nodes - 1:
+                point_load[node + 1] += force * part
+        # Every node is stepped with the unloaded law first (one loop the compiler vectorises),
+        # then the nodes first … last − 1, the only ones the train can cover or an axle load,
+        # again from their slip before the step, with their own law and load.
+        first = min(max(int(math.floor((centre - half_length - x0) / dx)) - 2, 1), nodes - 1)
+        last = min(max(int(math.ceil((centre + half_length - x0) / dx)) + 3, first), nodes - 1)
+        slip_before[:last - first] = slip[first:last]
+        _step_all(u, u_old, u_new, slip, unloaded_stiffness, unloaded_plastic,
+                  unloaded_viscous, inertia, curvature)
+        for i in range(first, last):
+            x = x0 + i * dx
+            low = max(x - 0.5 * dx, centre - half_length)
+            high = min(x + 0.5 * dx, centre + half_length)
+            covered = max(high - low, 0.0) / dx
+            if axles:
+                load = point_load[i]
+                point_load[i] = 0.0
+            else:
+                load = weight * (theta0 + varying) * covered
+            u_new[i], slip[i] = _node_step(
+                u[i - 1], u[i], u[i + 1], u_old[i], slip_before[i - first], load,
+                stiffness + (loaded_stiffness - stiffness) * covered,
+                plastic + (loaded_plastic - plastic) * covered,
+                (damping + (loaded_damping - damping) * covered) * damping_rate, inertia,
+                curvature)
+        u_new[0] = 0.0
+        u_new[nodes - 1] = 0.0
+        u_old, u, u_new = u, u_new, u_old
+        if step >= record_from:
+            period = half_periods + min((step - record_from) // period_steps,
+                                        half_periods - 1)
+        elif earlier_from <= step < earlier_from + half_periods * period_steps:
+            period = (step - earlier_from) // period_steps
+        else:
+            period = -1
+        if period >= 0:
+            shift = speed * (t + dt)
+            for i in range(1, nodes - 1):
+                b = int(round((x0 + i * dx - shift - window_low) / dx))
+                if 0 <= b < bins:
+                    value = u[i]
+                    u_high[period, b] = max(u_high[period, b], value)
+                    u_low[period, b] = min(u_low[period, b], value)
+                # N on the cell i … i + 1, at its midpoint: never straddles an axle's jump in
+                # N by more than that one cell, whose value lies between the two sides'.
+                b = int(round((x0 + (i + 0.5) * dx - shift - window_low) / dx))
+                if 0 <= b < bins:
+                    force = axial_stiffness * (u[i + 1] - u[i]) / dx
+                    force_high[period, b] = max(force_high[period, b], force)
+                    force_low[period, b] = min(force_low[period, b], force)
+    shift = speed * steps * dt
+    for i in range(nodes):
+        b = int(round((x0 + i * dx - shift - window_low) / dx))
+        if 0 <= b < bins:
+            final[b] = u[i]
+            final_slip[b] = slip[i]
