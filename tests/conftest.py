@@ -16,13 +16,21 @@ import pytest  # noqa: E402
 import yaml  # noqa: E402
 
 
+#: Fixtures that run a workflow once for the tests that read it → the worker group of those
+#: tests (a fixture is built once per worker that runs a test needing it).
+SHARED_RUNS = {"small_run": "workflow", "baseline": "robustness_baseline"}
+
+
 def pytest_collection_modifyitems(items):
-    """Under pytest-xdist (``make test``: two workers), every test of the small workflow run,
-    and every test that runs Snakemake in the repository itself, goes to one worker: the
-    session fixture is built once, and no two Snakemake processes share a working directory."""
+    """Under pytest-xdist (``make test``: two workers), the tests of each shared workflow run
+    (:data:`SHARED_RUNS`) go to one worker, so that the run is made once; the other tests spread
+    over both (each Snakemake run that writes does so in a copy of the workflow of its own; in
+    the repository itself the tests only dry-run and lint, which take no lock and write no
+    results)."""
     for item in items:
-        if "small_run" in item.fixturenames or item.path.name == "test_workflow.py":
-            item.add_marker(pytest.mark.xdist_group("workflow"))
+        for fixture, group in SHARED_RUNS.items():
+            if fixture in item.fixturenames:
+                item.add_marker(pytest.mark.xdist_group(group))
 
 
 @pytest.fixture(scope="session")
@@ -37,6 +45,6 @@ def small_run(tmp_path_factory):
     config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
     config["chunk_size"] = 40  # few jobs: each job's start-up is most of a small study's time
     (directory / "config" / "config.yaml").write_text(yaml.safe_dump(config))
-    snakemake(directory, "--profile", "profiles/default")
-    snakemake(directory, "results/extra/summary.parquet")
+    # rule all and, on request, the study that is not a default one: one Snakemake start
+    snakemake(directory, "--profile", "profiles/default", "all", "results/extra/summary.parquet")
     return directory

@@ -14,7 +14,7 @@ from test_workflow import ROOT, copy_workflow
 
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 TINY = {"speed_kmh": [60, 120], "k_kN_m2": [6000], "c_Ns_m2": [9033, 75000],
-        "Ls_m": [0.5, 0.9], "mass": ["rails_only", "rails_and_sleepers"], "chunk_size": 5}
+        "Ls_m": [0.5, 0.9], "mass": ["rails_only", "rails_and_sleepers"], "chunk_size": 8}
 
 
 def _cluster_up() -> bool:
