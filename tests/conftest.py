@@ -15,7 +15,6 @@ sys.path.insert(0, str(Path(__file__).parent))
 import pytest  # noqa: E402
 import yaml  # noqa: E402
 
-
 #: Fixtures that run a workflow once for the tests that read it → the worker group of those
 #: tests (a fixture is built once per worker that runs a test needing it).
 SHARED_RUNS = {"small_run": "workflow", "baseline": "robustness_baseline"}

@@ -533,7 +533,8 @@ def test_a_figure_depends_on_the_modules_it_draws_with_and_not_on_the_others(sma
     """Rule figure's library input (longtrack.workflow.figure_modules): every longtrack module
     whose code runs while the figure is drawn from the small run's tables is in it, and the
     plot modules only other figures draw with are not (editing one reruns only those)."""
-    import sys
+    import cProfile
+    import pstats
 
     from longtrack.report.figures import FIGURES, draw, figure_tables
     from longtrack.workflow import drawable_figures, figure_inputs, figure_modules, report_roles
@@ -548,17 +549,14 @@ def test_a_figure_depends_on_the_modules_it_draws_with_and_not_on_the_others(sma
     for name in drawable_figures(roles):
         paths = {key: small_run / path for key, path in figure_inputs(name, roles).items()}
         tables = figure_tables(name, {key: pd.read_parquet(path) for key, path in paths.items()})
-        ran = set()
-
-        def called(frame, event, argument, ran=ran):  # Python calls only, no line events
-            if "/longtrack/" in frame.f_code.co_filename:
-                ran.add(frame.f_code.co_filename)
-
-        sys.settrace(called)
+        profile = cProfile.Profile()  # every function called, recorded in C
+        profile.enable()
         try:
             draw(name, tables, FIGURES[name].params(config), tmp_path / f"{name}.svg")
         finally:
-            sys.settrace(None)
+            profile.disable()
+        ran = {filename for filename, _, _ in pstats.Stats(profile).stats
+               if "/longtrack/" in filename}
         library = set(figure_modules(name, script))
         assert ran <= library, (name, ran - library)
         narrower += bool(plot_modules - library)
