@@ -112,6 +112,10 @@ def _chunks(directory):
 
 @pytest.mark.parametrize("how", ["SIGINT", "SIGKILL of the process group"])
 def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how):
+    """Killed mid-run and run again, the study is the uninterrupted run's bit for bit: run a
+    second time, on 1 core then 2, in chunks of 2 cases where the baseline took 3 on 2 cores,
+    with some chunks from before the kill: a second run of the study gives its numbers again,
+    whatever its chunking and cores."""
     _workflow(tmp_path, chunk_size=2)  # 8 jobs: the kill lands mid-run however fast they are
     # A shell that runs the suite in the background ignores SIGINT, and its children inherit
     # that: give Snakemake the default disposition, as an interactive user's would be.
@@ -146,13 +150,6 @@ def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how)
                            capture_output=True, text=True)
     assert rerun.returncode == 0, rerun.stderr[-2000:]
     assert len(_chunks(tmp_path)) == 8
-    pd.testing.assert_frame_equal(_numbers(tmp_path), baseline, check_exact=True)
-
-
-def test_same_config_same_numbers_twice(tmp_path, baseline):
-    _workflow(tmp_path, chunk_size=3)
-    subprocess.run(_snakemake(tmp_path, "--cores", "1"), cwd=tmp_path, check=True,
-                   capture_output=True)
     pd.testing.assert_frame_equal(_numbers(tmp_path), baseline, check_exact=True)
 
 
