@@ -207,9 +207,16 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         return march_linear + np.concatenate([between, part[:, -1:]], axis=1)
 
     def march(harmonics):
-        out = np.empty((marched.size, lines))
-        reach = march_lines(samples(on_march_points(harmonics), march_shift, lines),
-                             march_stiffness, plastic, out)
+        points = on_march_points(harmonics)
+        # Ahead of the foremost point where some line could slip (|k·u| ≤ r_max however the
+        # harmonics add up: |W_0| + 2 Σ|W_n|, with a margin far beyond their rounding) no line
+        # has slipped: the lines are marched from there, the same numbers for less work.
+        bound = np.abs(points[0]) + 2 * np.abs(points[1:]).sum(axis=0)
+        could = np.flatnonzero(march_stiffness * bound * (1 + 1e-9) > plastic)
+        front = int(could[-1]) + 1 if could.size else 0
+        out = np.zeros((marched.size, lines))
+        reach = march_lines(samples(points[:, :front], march_shift[:, :front], lines),
+                            march_stiffness[:front], plastic[:front], out[:front])
         return out[::substeps], reach
 
     def displacement(slip):
