@@ -198,25 +198,36 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     march_linear[0], march_linear[1] = march_static[0], march_dynamic[0] / 2
     weight = np.arange(substeps) / substeps
 
-    def on_march_points(harmonics):
-        """u's harmonics where the lines are marched: the closed form's exactly, the slip's
-        response linearly between the nodes."""
-        part = harmonics - linear
+    def modulus_bound(values):  # |u| ≤ |W_0| + 2 Σ|W_n| however the harmonics add up
+        return np.abs(values[0]) + 2 * np.abs(values[1:]).sum(axis=0)
+
+    march_bound = modulus_bound(march_linear)
+
+    def on_march_points(harmonics, size):
+        """u's harmonics at the first *size* points where the lines are marched: the closed
+        form's exactly, the slip's response linearly between the nodes (the nodes a point
+        after them too, so that every point is made as on the whole grid)."""
+        used = min(-(-(size - 1) // substeps) + 2, nodes)
+        part = harmonics[:, :used] - linear[:, :used]
         between = (part[:, :-1, None] * (1 - weight) + part[:, 1:, None] * weight).reshape(
             count, -1)
-        return march_linear + np.concatenate([between, part[:, -1:]], axis=1)
+        return (march_linear[:, :size]
+                + np.concatenate([between, part[:, -1:]], axis=1)[:, :size])
 
     def march(harmonics):
-        points = on_march_points(harmonics)
-        # Ahead of the foremost point where some line could slip (|k·u| ≤ r_max however the
-        # harmonics add up: |W_0| + 2 Σ|W_n|, with a margin far beyond their rounding) no line
-        # has slipped: the lines are marched from there, the same numbers for less work.
-        bound = np.abs(points[0]) + 2 * np.abs(points[1:]).sum(axis=0)
+        # Ahead of the foremost point where some line could slip, no line has slipped: the
+        # lines are marched from there, the same numbers for less work.  |k·u| ≤ r_max there
+        # by the moduli of the closed form's harmonics and of the slip's response at the
+        # nodes either side (interpolated), with a margin far beyond their rounding.
+        nodal = modulus_bound(harmonics - linear)
+        bound = march_bound + np.concatenate([
+            (nodal[:-1, None] * (1 - weight) + nodal[1:, None] * weight).ravel(), nodal[-1:]])
         could = np.flatnonzero(march_stiffness * bound * (1 + 1e-9) > plastic)
         front = int(could[-1]) + 1 if could.size else 0
         out = np.zeros((marched.size, lines))
-        reach = march_lines(samples(points[:, :front], march_shift[:, :front], lines),
-                            march_stiffness[:front], plastic[:front], out[:front])
+        reach = march_lines(samples(on_march_points(harmonics, front), march_shift[:, :front],
+                                    lines), march_stiffness[:front], plastic[:front],
+                            out[:front])
         return out[::substeps], reach
 
     def displacement(slip):
