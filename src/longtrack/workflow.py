@@ -137,18 +137,18 @@ _IMPORT = re.compile(r"^[ \t]*(?:from[ \t]+(longtrack[\w.]*)[ \t]+import[ \t]+(\
 def _parsed_imports(path: str, modified: int) -> frozenset[str]:
     """:func:`_imports` of the file as it was when last *modified* [ns] (scanned once: every
     rule's library inputs walk the same modules)."""
+    def named(listed: str) -> list[str]:  # "a as b, c" → ["a", "c"]
+        return [name.split()[0] for name in listed.split(",") if name.split()]
+
     found = set()
     for module, names, imported in _IMPORT.findall(Path(path).read_text()):
         if imported:  # import longtrack.a [as b], …
-            found |= {name.split()[0] for name in imported.split(",")
-                      if name.split() and name.split()[0].split(".")[0] == "longtrack"}
+            found |= {name for name in named(imported) if name.split(".")[0] == "longtrack"}
             continue
         found.add(module)
         # `from longtrack.core import cases` names a module
-        for name in re.sub(r"#[^\n]*|[()\\]", " ", names).split(","):
-            name = name.split()[0] if name.split() else ""
-            if name and _module_file(f"{module}.{name}") is not None:
-                found.add(f"{module}.{name}")
+        found |= {f"{module}.{name}" for name in named(re.sub(r"#[^\n]*|[()\\]", " ", names))
+                  if _module_file(f"{module}.{name}") is not None}
     return frozenset(found)
 
 

@@ -27,6 +27,16 @@ def _node_step(u_left, u_node, u_right, u_before, slip, load, stiffness, plastic
 
 
 @njit(cache=True)
+def _cell_law(covered, stiffness, loaded_stiffness, plastic, loaded_plastic, damping,
+              loaded_damping, damping_rate):  # pragma: no cover - compiled
+    """A node's k [N/m²], r_max [N/m] and viscous term c/(2·dt) [N·s/m³] when the train covers
+    the fraction *covered* of its cell (0 outside the train, 1 under it)."""
+    return (stiffness + (loaded_stiffness - stiffness) * covered,
+            plastic + (loaded_plastic - plastic) * covered,
+            (damping + (loaded_damping - damping) * covered) * damping_rate)
+
+
+@njit(cache=True)
 def _step_all(u, u_old, u_new, slip, stiffness, plastic, viscous, inertia,
               curvature):  # pragma: no cover - compiled
     """Every inner node one step on (:func:`_node_step`) with one law and no load."""
@@ -37,10 +47,10 @@ def _step_all(u, u_old, u_new, slip, stiffness, plastic, viscous, inertia,
 
 @njit(cache=True)
 def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
-           stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
-           half_length, speed, ramp, record_from, earlier_from, period_steps, window_low,
-           axle_offsets, axle_phases, axle_weight, u_high, u_low, force_high, force_low,
-           final, final_slip):  # pragma: no cover - compiled
+          stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
+          half_length, speed, ramp, record_from, earlier_from, period_steps, window_low,
+          axle_offsets, axle_phases, axle_weight, u_high, u_low, force_high, force_low,
+          final, final_slip):  # pragma: no cover - compiled
     # The record: the first half of its periods from earlier_from (half-way through the
     # travel), the second half from record_from (the last periods).
     periods, bins = u_high.shape
@@ -51,13 +61,14 @@ def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_dampi
     slip = np.zeros(nodes)
     point_load = np.zeros(nodes)
     axles = axle_offsets.size
-    # Loop constants: one division per node and step (by the node's own left-hand side).
+    # Loop constants: one division per node update (by the node's own left-hand side).
     inertia = mass / (dt * dt)
     damping_rate = 1.0 / (2.0 * dt)
     curvature = axial_stiffness / (dx * dx)
-    unloaded_stiffness = stiffness + (loaded_stiffness - stiffness) * 0.0
-    unloaded_plastic = plastic + (loaded_plastic - plastic) * 0.0
-    unloaded_viscous = (damping + (loaded_damping - damping) * 0.0) * damping_rate
+    # The law of the cells the train does not cover, as the cell's own formula gives it.
+    unloaded_stiffness, unloaded_plastic, unloaded_viscous = _cell_law(
+        0.0, stiffness, loaded_stiffness, plastic, loaded_plastic, damping, loaded_damping,
+        damping_rate)
     slip_before = np.zeros(nodes)
     for step in range(steps):
         t = step * dt
@@ -92,12 +103,12 @@ def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_dampi
                 point_load[i] = 0.0
             else:
                 load = weight * (theta0 + varying) * covered
-            u_new[i], slip[i] = _node_step(
-                u[i - 1], u[i], u[i + 1], u_old[i], slip_before[i - first], load,
-                stiffness + (loaded_stiffness - stiffness) * covered,
-                plastic + (loaded_plastic - plastic) * covered,
-                (damping + (loaded_damping - damping) * covered) * damping_rate, inertia,
-                curvature)
+            k, limit, viscous = _cell_law(covered, stiffness, loaded_stiffness, plastic,
+                                          loaded_plastic, damping, loaded_damping,
+                                          damping_rate)
+            u_new[i], slip[i] = _node_step(u[i - 1], u[i], u[i + 1], u_old[i],
+                                           slip_before[i - first], load, k, limit, viscous,
+                                           inertia, curvature)
         u_new[0] = 0.0
         u_new[nodes - 1] = 0.0
         u_old, u, u_new = u, u_new, u_old

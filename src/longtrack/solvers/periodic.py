@@ -201,31 +201,33 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     def modulus_bound(values):  # |u| ≤ |W_0| + 2 Σ|W_n| however the harmonics add up
         return np.abs(values[0]) + 2 * np.abs(values[1:]).sum(axis=0)
 
+    def between_nodes(values):
+        """*values* at the nodes (last axis) linearly at the march points between them."""
+        between = values[..., :-1, None] * (1 - weight) + values[..., 1:, None] * weight
+        return np.concatenate([between.reshape(*values.shape[:-1], -1), values[..., -1:]],
+                              axis=-1)
+
     march_bound = modulus_bound(march_linear)
 
-    def on_march_points(harmonics, size):
-        """u's harmonics at the first *size* points where the lines are marched: the closed
-        form's exactly, the slip's response linearly between the nodes (the nodes a point
-        after them too, so that every point is made as on the whole grid)."""
+    def on_march_points(part, size):
+        """u's harmonics at the first *size* points where the lines are marched, from the slip's
+        response *part* at the nodes: the closed form's exactly, the slip's response linearly
+        between the nodes (the nodes a point after them too, so that every point is made as
+        on the whole grid)."""
         used = min(-(-(size - 1) // substeps) + 2, nodes)
-        part = harmonics[:, :used] - linear[:, :used]
-        between = (part[:, :-1, None] * (1 - weight) + part[:, 1:, None] * weight).reshape(
-            count, -1)
-        return (march_linear[:, :size]
-                + np.concatenate([between, part[:, -1:]], axis=1)[:, :size])
+        return march_linear[:, :size] + between_nodes(part[:, :used])[:, :size]
 
     def march(harmonics):
         # Ahead of the foremost point where some line could slip, no line has slipped: the
         # lines are marched from there, the same numbers for less work.  |k·u| ≤ r_max there
         # by the moduli of the closed form's harmonics and of the slip's response at the
         # nodes either side (interpolated), with a margin far beyond their rounding.
-        nodal = modulus_bound(harmonics - linear)
-        bound = march_bound + np.concatenate([
-            (nodal[:-1, None] * (1 - weight) + nodal[1:, None] * weight).ravel(), nodal[-1:]])
+        part = harmonics - linear
+        bound = march_bound + between_nodes(modulus_bound(part))
         could = np.flatnonzero(march_stiffness * bound * (1 + 1e-9) > plastic)
         front = int(could[-1]) + 1 if could.size else 0
         out = np.zeros((marched.size, lines))
-        reach = march_lines(samples(on_march_points(harmonics, front), march_shift[:, :front],
+        reach = march_lines(samples(on_march_points(part, front), march_shift[:, :front],
                                     lines), march_stiffness[:front], plastic[:front],
                             out[:front])
         return out[::substeps], reach

@@ -285,10 +285,10 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
     u_low, force_low = np.full((2, 2 * record_periods, bins), np.inf)
     final, final_slip = np.zeros((2, bins))
     march(-half - behind, dx, nodes, steps, dt, ea, mass, float(case.foundation_damping[0]),
-           float(case.loaded_damping[0]), stiffness, loaded_stiffness, plastic, loaded_plastic,
-           float(case.theta0[0]), float(case.dtheta[0]), omega, half, speed,
-           ramp, record_from, earlier_from, period_steps, -half - window, offsets, phases,
-           axle_weight, u_high, u_low, force_high, force_low, final, final_slip)
+          float(case.loaded_damping[0]), stiffness, loaded_stiffness, plastic, loaded_plastic,
+          float(case.theta0[0]), float(case.dtheta[0]), omega, half, speed,
+          ramp, record_from, earlier_from, period_steps, -half - window, offsets, phases,
+          axle_weight, u_high, u_low, force_high, force_low, final, final_slip)
     earlier = np.maximum(u_high[:record_periods], -u_low[:record_periods]).max()
     u_high, u_low = u_high[record_periods:], u_low[record_periods:]
     force_high, force_low = force_high[record_periods:], force_low[record_periods:]
