@@ -143,7 +143,7 @@ def test_batch_maxima_never_miss_a_peak_over_the_papers_ranges():
         assert summary["u_total_max"][i] <= brute * (1 + 1e-6)  # 5 mm is close already
 
 
-def _near_equal_peaks(xi, orders):
+def _near_equal_peaks(xi, orders, static=True, dynamic=True):
     """B(ξ) = (1 + 10⁻³ ξ/100)(1.5 + 0.5 cos kξ), k = 2π/0.7317 rad/m, on 0–100 m: 137 peaks
     whose heights rise by 10⁻³ from first to last, far less than a grid sampling them at
     0.5/k spacing loses (up to ≈ 1 %): which grid sample is highest is set by where the grid

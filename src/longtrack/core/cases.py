@@ -178,8 +178,16 @@ class Cases:
         return self.speed.shape[0]
 
     def subset(self, index) -> Cases:
-        """The cases selected by *index* (boolean mask or integer array)."""
-        return Cases(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
+        """The cases selected by *index* (boolean mask or integer array): the arrays were
+        checked when these cases were made, so the selection is not checked again (a search
+        subsets its cases many times)."""
+        index = np.asarray(index)
+        if index.ndim != 1:
+            raise ValueError("a subset of cases is selected by a 1-D mask or index array")
+        picked = object.__new__(Cases)
+        for name in _FIELD_NAMES:
+            object.__setattr__(picked, name, getattr(self, name)[index])
+        return picked
 
     @property
     def segmented(self) -> np.ndarray:
@@ -220,6 +228,10 @@ class Cases:
     def status(self) -> np.ndarray:
         """Per-case status: 'ok', 'supercritical' (v ≥ v_cr) or 'resonant' (undamped, ω = ω_c)."""
         return prepare(self).status
+
+
+#: The fields of :class:`Cases`, in order.
+_FIELD_NAMES = tuple(f.name for f in fields(Cases))
 
 
 @dataclass(frozen=True)

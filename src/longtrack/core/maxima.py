@@ -13,15 +13,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["Maximum", "maximise", "search_grid", "MAX_SEARCH_POINTS"]
+__all__ = ["Maximum", "maximise", "search_grid", "scaled_parts", "MAX_SEARCH_POINTS"]
 
 #: Most search points per case of a closed form: the shortest length scale of a case must be
 #: resolved over the train with at most this many (bounds its work and memory before anything
 #: is allocated).
 MAX_SEARCH_POINTS = 2**20
 
-#: evaluate(ξ, orders) → [(d^q a/dξ^q, d^q B/dξ^q) for q in orders], ξ of shape (n, p).
-Evaluator = Callable[[np.ndarray, tuple[int, ...]], list[tuple[np.ndarray, np.ndarray]]]
+#: evaluate(ξ, orders, static=True, dynamic=True) → [(d^q a/dξ^q, d^q B/dξ^q) for q in orders],
+#: ξ of shape (n, p); a part not asked for (``static=False`` or ``dynamic=False``) may be None,
+#: so that a search of one part does not pay for the other.
+Evaluator = Callable[..., list[tuple[np.ndarray | None, np.ndarray | None]]]
 
 _NEWTON_STEPS = 4
 #: Local maxima of the grid refined per case, at least.
@@ -44,6 +46,14 @@ class Maximum:
     change: np.ndarray
 
 
+def scaled_parts(cases, orders, constant, varying) -> list[tuple]:
+    """[(θ₀·Re a_q, Δθ·B_q) for q in orders] of the responses *constant* a_q and *varying* B_q
+    to unit loads (lists per order, or None where a part was not asked for: None again)."""
+    theta0, dtheta = cases.theta0[:, None], cases.dtheta[:, None]
+    return [(None if constant is None else theta0 * constant[i].real,
+             None if varying is None else dtheta * varying[i]) for i in range(len(orders))]
+
+
 def search_grid(lower, upper, points: int, breakpoints=None) -> np.ndarray:
     """(n, points + len(breakpoints)) sorted search grid over [lower, upper] per case, holding the
     breakpoints (edges, axles) of the load where the functions have kinks or jumps
@@ -59,7 +69,7 @@ def search_grid(lower, upper, points: int, breakpoints=None) -> np.ndarray:
 def _value(a0, b0, static: bool, dynamic: bool, signed=None):
     """f = |a| + |B| (either part may be left out); with *signed* (±1 per case, shape (n, 1))
     f = signed·a + |B|, the largest value of one sign of a + Re(B e^{iωt})."""
-    f = np.zeros(np.shape(a0))
+    f = np.zeros(np.shape(b0 if a0 is None else a0))
     if signed is not None:
         f += signed * np.real(a0)
     elif static:
@@ -69,9 +79,16 @@ def _value(a0, b0, static: bool, dynamic: bool, signed=None):
     return f
 
 
+def _parts(static: bool, dynamic: bool, signed) -> dict:
+    """The parts of a search's function an evaluator must give: a (constant) where it is
+    counted or signed, B (varying) where it is counted."""
+    return {"static": static or signed is not None, "dynamic": dynamic}
+
+
 def _objective(evaluate: Evaluator, xi, order, static: bool, dynamic: bool, signed=None):
     """f, f', f'' of f = |a⁽ᵠ⁾| + |B⁽ᵠ⁾| (q = order), or signed·a⁽ᵠ⁾ + |B⁽ᵠ⁾|."""
-    (a0, b0), (a1, b1), (a2, b2) = evaluate(xi, (order, order + 1, order + 2))
+    (a0, b0), (a1, b1), (a2, b2) = evaluate(xi, (order, order + 1, order + 2),
+                                            **_parts(static, dynamic, signed))
     f = np.zeros(xi.shape)
     df = np.zeros(xi.shape)
     d2f = np.zeros(xi.shape)
@@ -195,7 +212,7 @@ def maximise(
     signed·a⁽ᵠ⁾ + |B⁽ᵠ⁾| instead: the largest value of a⁽ᵠ⁾ + Re(B⁽ᵠ⁾e^{iωt}) of that sign.
     """
     if grid_values is None:
-        (grid_values,) = evaluate(grid, (order,))
+        (grid_values,) = evaluate(grid, (order,), **_parts(static, dynamic, signed))
     if signed is not None:
         signed = np.asarray(signed, dtype=float)[:, None]
     f = _value(*grid_values, static, dynamic, signed)

@@ -36,7 +36,8 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
     Parameters
     ----------
     evaluate : callable
-        evaluate(ξ, orders) → [(d^q u₀/dξ^q, d^q U/dξ^q) for q in orders] [m^{1−q}].
+        evaluate(ξ, orders, static=True, dynamic=True) → [(d^q u₀/dξ^q, d^q U/dξ^q) for q in
+        orders] [m^{1−q}] (:data:`~longtrack.core.maxima.Evaluator`).
     grid : ndarray (n, p)
         ξ [m] resolving the profiles over the region that holds their maxima.
     axial_stiffness : ndarray (n,)
@@ -55,7 +56,8 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
         estimate of the maximisation error.
     """
     if dynamic_only:
-        (values,) = evaluate(grid, (0,)) if grid_values is None else grid_values[:1]
+        (values,) = (evaluate(grid, (0,), static=False) if grid_values is None
+                     else grid_values[:1])
         dynamic = maximise(evaluate, grid, static=False, dynamic=True, grid_values=values)
         return {"u_dyn_amp_max": dynamic.value,
                 "max_search_change": dynamic.change / np.where(dynamic.value > 0,
@@ -69,7 +71,7 @@ def summarise(evaluate: Evaluator, grid: np.ndarray, axial_stiffness: np.ndarray
     force_total = maximise(evaluate, grid, order=1, grid_values=slopes)
     # The largest tension (N > 0) and compression: the sign of N₀ where |N| peaks has
     # N_total_max; the other sign needs its own search.
-    (at_peak, _), = evaluate(force_total.location[:, None], (1,))
+    (at_peak, _), = evaluate(force_total.location[:, None], (1,), dynamic=False)
     peak_sign = np.where(np.real(at_peak[:, 0]) >= 0, 1.0, -1.0)
     other = maximise(evaluate, grid, order=1, grid_values=slopes, signed=-peak_sign)
     other_value = np.maximum(axial_stiffness * other.value, 0.0)

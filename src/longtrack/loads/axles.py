@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from longtrack.loads.shapes import LoadDistribution, point_loads
+from longtrack.loads.shapes import LoadDistribution, point_load_convolver
 
 __all__ = ["EMU250_LAYOUT", "emu250_axle_positions", "axle_layout", "AxleLoads"]
 
@@ -90,8 +90,11 @@ class AxleLoads(LoadDistribution):
         return self._weight(half_length) * transform
 
     def green_convolution(self, roots, half_length, xi, orders):
-        return point_loads(roots, np.asarray(self.positions), None,
-                            self._weight(half_length), xi, orders)
+        return self.green_convolver(roots, half_length)(xi, orders)
+
+    def green_convolver(self, roots, half_length):
+        return point_load_convolver(roots, np.asarray(self.positions), None,
+                                    self._weight(half_length))
 
     def breakpoints(self, half_length):
         return np.concatenate([[-half_length], np.asarray(self.positions), [half_length]])

@@ -9,7 +9,7 @@ import numpy as np
 
 from longtrack.core.cases import Roots
 from longtrack.loads.axles import AxleLoads
-from longtrack.loads.shapes import LoadDistribution, UniformLoad, point_loads
+from longtrack.loads.shapes import LoadDistribution, UniformLoad, point_load_convolver
 
 __all__ = ["PhasedLoad"]
 
@@ -64,17 +64,24 @@ class PhasedLoad(LoadDistribution):
     def green_convolution(self, roots, half_length, xi, orders):
         return self.base.green_convolution(roots, half_length, xi, orders)
 
+    def green_convolver(self, roots, half_length):
+        return self.base.green_convolver(roots, half_length)
+
     def dynamic_fourier_transform(self, wavenumber, half_length, kappa):
         # Wavenumbers Ω (m,), κ per case (n,): ĝ(Ω − κ) of shape (n, m).
         shifted = np.asarray(wavenumber)[None, :] - np.asarray(kappa, dtype=float)[:, None]
         return self.base.fourier_transform(shifted, half_length)
 
-    def dynamic_green_convolution(self, roots, half_length, kappa, xi, orders):
+    def dynamic_green_convolver(self, roots, half_length, kappa):
         if isinstance(self.base, AxleLoads):
             positions = np.asarray(self.base.positions)
             phase = np.exp(1j * np.asarray(kappa)[:, None] * positions)
-            return point_loads(roots, positions, phase, self.base._weight(half_length), xi,
-                                orders)
+            return point_load_convolver(roots, positions, phase, self.base._weight(half_length))
+        return super().dynamic_green_convolver(roots, half_length, kappa)
+
+    def dynamic_green_convolution(self, roots, half_length, kappa, xi, orders):
+        if isinstance(self.base, AxleLoads):
+            return self.dynamic_green_convolver(roots, half_length, kappa)(xi, orders)
         if isinstance(self.base, UniformLoad):
             half = np.asarray(half_length)[:, None]
             rear = _phased_step(roots, kappa, xi, -half, orders)

@@ -15,7 +15,7 @@ import numpy as np
 
 from longtrack.core.cases import Roots
 
-__all__ = ["LoadDistribution", "UniformLoad", "point_loads", "SampledLoad", "StepLoad"]
+__all__ = ["LoadDistribution", "UniformLoad", "point_load_convolver", "SampledLoad", "StepLoad"]
 
 
 class LoadDistribution:
@@ -39,6 +39,11 @@ class LoadDistribution:
         """
         raise NotImplementedError(f"{type(self).__name__} has no closed form; use 'spectral'")
 
+    def green_convolver(self, roots: Roots, half_length) -> Callable:
+        """convolve(ξ, orders) = :meth:`green_convolution` (roots, half_length, ξ, orders), with
+        what does not depend on ξ worked out once: a search evaluates it many times."""
+        return lambda xi, orders: self.green_convolution(roots, half_length, xi, orders)
+
     def dynamic_fourier_transform(self, wavenumber, half_length, kappa) -> np.ndarray:
         """ĝ_v(Ω) [m] of the varying load's shape at wavenumbers Ω (m,): ĝ itself in phase
         (eq. 13); *kappa* is the imperfection's wavenumber κ = 2π/L_s [rad/m] per case (n,),
@@ -49,6 +54,11 @@ class LoadDistribution:
                                   ) -> list[np.ndarray]:
         """:meth:`green_convolution` for the varying load's shape (the same, in phase)."""
         return self.green_convolution(roots, half_length, xi, orders)
+
+    def dynamic_green_convolver(self, roots: Roots, half_length, kappa) -> Callable:
+        """:meth:`green_convolver` of :meth:`dynamic_green_convolution`."""
+        return lambda xi, orders: self.dynamic_green_convolution(roots, half_length, kappa, xi,
+                                                                 orders)
 
     @property
     def axle_positions(self) -> tuple[float, ...] | None:
@@ -121,10 +131,10 @@ def _green_exponentials(roots: Roots, x: np.ndarray, powers) -> list[np.ndarray]
     return [by_power[power] for power in powers]
 
 
-def point_loads(roots: Roots, positions: np.ndarray, amplitudes, weight, xi, orders
-                 ) -> list[np.ndarray]:
-    """d^q/dξ^q of w·Σ_j A_j·G(ξ − ξ_j) for point loads at *positions* ξ_j (amplitudes A_j per
-    case, shape (n, J), or 1), in O(J + p) per case instead of O(J·p).
+def point_load_convolver(roots: Roots, positions: np.ndarray, amplitudes, weight) -> Callable:
+    """convolve(ξ, orders) → [d^q/dξ^q of w·Σ_j A_j·G(ξ − ξ_j) for q in orders] for point loads
+    at *positions* ξ_j (amplitudes A_j per case, shape (n, J), or 1), in O(J + p) per case
+    instead of O(J·p), the sums over the axles made once for every ξ asked later.
 
     G(ξ − ξ_j) = G(0)·e^{r₋(ξ − ξ_j)} for the axles at or behind ξ and G(0)·e^{r₊(ξ − ξ_j)} for
     those ahead, so the sums over either side obey recurrences over the sorted axles,
@@ -150,21 +160,29 @@ def point_loads(roots: Roots, positions: np.ndarray, amplitudes, weight, xi, ord
     step_right = np.exp(-behind * gaps)
     for j in range(count - 2, -1, -1):
         right[:, j] = amplitude[:, j] + step_right[:, j] * right[:, j + 1]
-    # Axles at or behind each point (x = ξ − ξ_j ≥ 0 counts as ahead of the load, as G does).
-    index = np.searchsorted(at, xi, side="right")
-    behind_sum = np.take_along_axis(np.concatenate([np.zeros((cases, 1)), left], axis=1),
-                                    index, axis=1)
-    ahead_sum = np.take_along_axis(np.concatenate([right, np.zeros((cases, 1))], axis=1),
-                                   index, axis=1)
-    nearest_behind = at[np.maximum(index - 1, 0)]
-    nearest_ahead = at[np.minimum(index, count - 1)]
-    # (clipped where the side holds no axle, so that a fast root's exponential cannot overflow)
-    from_behind = np.where(index > 0, np.exp(ahead * np.maximum(xi - nearest_behind, 0.0)),
-                           0.0) * behind_sum
-    from_ahead = np.where(index < count, np.exp(behind * np.minimum(xi - nearest_ahead, 0.0)),
-                          0.0) * ahead_sum
+    # The sums of the axles behind a point (index 0: none) and ahead of it (index J: none).
+    behind_sums = np.concatenate([np.zeros((cases, 1)), left], axis=1)
+    ahead_sums = np.concatenate([right, np.zeros((cases, 1))], axis=1)
     scale = np.asarray(weight)[:, None] * roots.green_amplitude[:, None]
-    return [scale * (ahead**q * from_behind + behind**q * from_ahead) for q in orders]
+
+    def convolve(xi, orders):
+        # Axles at or behind each point (x = ξ − ξ_j ≥ 0 counts as ahead of the load, as G
+        # does).
+        index = np.searchsorted(at, xi, side="right")
+        behind_sum = np.take_along_axis(behind_sums, index, axis=1)
+        ahead_sum = np.take_along_axis(ahead_sums, index, axis=1)
+        nearest_behind = at[np.maximum(index - 1, 0)]
+        nearest_ahead = at[np.minimum(index, count - 1)]
+        # (clipped where the side holds no axle, so that a fast root's exponential cannot
+        # overflow)
+        from_behind = np.where(index > 0, np.exp(ahead * np.maximum(xi - nearest_behind, 0.0)),
+                               0.0) * behind_sum
+        from_ahead = np.where(index < count,
+                              np.exp(behind * np.minimum(xi - nearest_ahead, 0.0)),
+                              0.0) * ahead_sum
+        return [scale * (ahead**q * from_behind + behind**q * from_ahead) for q in orders]
+
+    return convolve
 
 
 def _primitive_of_green(roots: Roots, x: np.ndarray, orders) -> list[np.ndarray]:

@@ -15,7 +15,7 @@ import numpy as np
 
 from longtrack.core.cases import Cases, Roots, prepare
 from longtrack.core.layered import LAYERED_FIELDS, prepare_track
-from longtrack.core.maxima import MAX_SEARCH_POINTS, search_grid
+from longtrack.core.maxima import MAX_SEARCH_POINTS, scaled_parts, search_grid
 from longtrack.core.solution import SUMMARY_FIELDS, summarise
 from longtrack.core.statuses import (
     STATUS_OK,
@@ -66,15 +66,15 @@ def paper_eq10(xi, theta0, foundation_stiffness, beta, half_length):
 
 
 def closed_evaluator(cases: Cases, static: Roots, dynamic: Roots, load: LoadDistribution):
-    """evaluate(ξ, orders) → [(d^q u₀/dξ^q, d^q U/dξ^q)] for the cases, ξ of shape (n, p)."""
-    theta0 = cases.theta0[:, None]
-    dtheta = cases.dtheta[:, None]
+    """evaluate(ξ, orders, static=True, dynamic=True) → [(d^q u₀/dξ^q, d^q U/dξ^q)] for the
+    cases, ξ of shape (n, p); a part not asked for is None."""
+    constant = load.green_convolver(static, cases.half_length)
+    varying = load.dynamic_green_convolver(dynamic, cases.half_length,
+                                           cases.imperfection_wavenumber)
 
-    def evaluate(xi, orders):
-        u0 = load.green_convolution(static, cases.half_length, xi, orders)
-        u = load.dynamic_green_convolution(dynamic, cases.half_length,
-                                           cases.imperfection_wavenumber, xi, orders)
-        return [(theta0 * a.real, dtheta * b) for a, b in zip(u0, u, strict=True)]
+    def evaluate(xi, orders, static=True, dynamic=True):
+        return scaled_parts(cases, orders, constant(xi, orders) if static else None,
+                            varying(xi, orders) if dynamic else None)
 
     return evaluate
 

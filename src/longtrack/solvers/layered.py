@@ -139,11 +139,12 @@ def layered_evaluator(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots,
     :func:`longtrack.solvers.closed.closed_evaluator` gives u₀ and U on one layer; with
     *kernel* (0–2) only that kernel's terms (:meth:`LayeredRoots.kernels`)."""
     kernels = (0, 1, 2) if kernel is None else (kernel,)
+    roots = static, dynamic
 
-    def evaluate(xi, orders):
+    def evaluate(xi, orders, static=True, dynamic=True):  # both parts, whatever is asked
         needed = sorted(set(orders) | {q + 1 for q in orders})
-        convolutions = kernel_convolutions(cases, static, dynamic, load, xi, needed, kernels)
-        return combine(cases, static, dynamic, convolutions, quantity, orders)
+        convolutions = kernel_convolutions(cases, *roots, load, xi, needed, kernels)
+        return combine(cases, *roots, convolutions, quantity, orders)
 
     return evaluate
 

@@ -141,11 +141,13 @@ def paper_evaluator(case: Cases, load: LoadDistribution, series: PaperSeries):
     undamped = Cases(**{**case.__dict__, "foundation_damping": np.zeros(1)})
     static_roots = characteristic_roots(undamped, np.zeros(1))
     dynamic_roots = characteristic_roots(undamped, undamped.omega)
-    static = closed_evaluator(undamped, static_roots, dynamic_roots, load)
+    closed = closed_evaluator(undamped, static_roots, dynamic_roots, load)
 
-    def evaluate(xi, orders):
-        return [(a, series.evaluate(xi, order))
-                for (a, _), order in zip(static(xi, orders), orders, strict=True)]
+    def evaluate(xi, orders, static=True, dynamic=True):
+        constant = (closed(xi, orders, dynamic=False) if static
+                    else [(None, None)] * len(orders))
+        return [(a, series.evaluate(xi, order) if dynamic else None)
+                for (a, _), order in zip(constant, orders, strict=True)]
 
     return evaluate
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 from longtrack.core.cases import Cases, Roots, characteristic_roots
+from longtrack.core.maxima import scaled_parts
 
 __all__ = ["segmented_response", "loaded_cases", "segmented_evaluator", "matching_terms"]
 
@@ -98,19 +99,16 @@ def segmented_evaluator(cases: Cases, load):
     half = cases.half_length
     kappa = cases.imperfection_wavenumber
 
-    def static_particular(x, orders):
-        return load.green_convolution(static_in, half, x, orders)
+    static_particular = load.green_convolver(static_in, half)
+    dynamic_particular = load.dynamic_green_convolver(dynamic_in, half, kappa)
 
-    def dynamic_particular(x, orders):
-        return load.dynamic_green_convolution(dynamic_in, half, kappa, x, orders)
-
-    theta0 = cases.theta0[:, None]
-    dtheta = cases.dtheta[:, None]
-
-    def evaluate(xi, orders):
-        u0 = segmented_response(static_particular, static_in, static_out, half, xi, orders)
-        u = segmented_response(dynamic_particular, dynamic_in, dynamic_out, half, xi, orders)
-        return [(theta0 * a.real, dtheta * b) for a, b in zip(u0, u, strict=True)]
+    def evaluate(xi, orders, static=True, dynamic=True):
+        return scaled_parts(
+            cases, orders,
+            segmented_response(static_particular, static_in, static_out, half, xi, orders)
+            if static else None,
+            segmented_response(dynamic_particular, dynamic_in, dynamic_out, half, xi, orders)
+            if dynamic else None)
 
     return evaluate
 

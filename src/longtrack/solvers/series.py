@@ -175,9 +175,11 @@ class SpectralSeries:
             self._run_cache[order] = (runs(self.static), runs(self.dynamic))
         return self._run_cache[order]
 
-    def evaluate(self, xi, orders) -> list[tuple[np.ndarray, np.ndarray]]:
+    def evaluate(self, xi, orders, static=True, dynamic=True
+                 ) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(d^q u₀/dξ^q, d^q U/dξ^q) at ξ [m] of shape (n_cases, p)] by direct summation,
-        :data:`_POINTS_PER_PRODUCT` points at a time (memory: cases × √(2n+1) × those points).
+        :data:`_POINTS_PER_PRODUCT` points at a time (memory: cases × √(2n+1) × those points);
+        both parts whatever *static* and *dynamic* ask (they share the exponentials).
 
         The modes are taken in runs of B ≈ √(2n+1): Ω_{bB+j} = Ω_{bB} + (Ω_j − Ω_0), so that
         e^{iξΩ_p} = e^{iξΩ_{bB}}·e^{iξ(Ω_j − Ω_0)} takes 2√(2n+1) exponentials per point instead
