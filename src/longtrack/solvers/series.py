@@ -119,11 +119,12 @@ class SpectralSeries:
                                               carried.singular)
         return cls(discretisation, static, dynamic, evaluator)
 
-    def _with_exact(self, xi, orders, parts):
+    def _with_exact(self, xi, orders, parts, static=True, dynamic=True):
         if self.exact is None:
             return parts
-        return [(a + c, b + d) for (a, b), (c, d) in zip(parts, self.exact(xi, orders),
-                                                         strict=True)]
+        exact = self.exact(xi, orders, static=static, dynamic=dynamic)
+        return [(None if a is None else a + c, None if b is None else b + d)
+                for (a, b), (c, d) in zip(parts, exact, strict=True)]
 
     @property
     def grid(self) -> np.ndarray:
@@ -179,7 +180,7 @@ class SpectralSeries:
                  ) -> list[tuple[np.ndarray, np.ndarray]]:
         """[(d^q u₀/dξ^q, d^q U/dξ^q) at ξ [m] of shape (n_cases, p)] by direct summation,
         :data:`_POINTS_PER_PRODUCT` points at a time (memory: cases × √(2n+1) × those points);
-        both parts whatever *static* and *dynamic* ask (they share the exponentials).
+        a part *static* or *dynamic* does not ask for is None.
 
         The modes are taken in runs of B ≈ √(2n+1): Ω_{bB+j} = Ω_{bB} + (Ω_j − Ω_0), so that
         e^{iξΩ_p} = e^{iξΩ_{bB}}·e^{iξ(Ω_j − Ω_0)} takes 2√(2n+1) exponentials per point instead
@@ -194,18 +195,21 @@ class SpectralSeries:
         # depend on how many others are evaluated with it (chunking, candidate counts).
         padded = -(-points // _POINTS_PER_PRODUCT) * _POINTS_PER_PRODUCT
         xi_padded = np.concatenate([xi, np.repeat(xi[:, -1:], padded - points, axis=1)], axis=1)
-        out = [(np.empty((xi.shape[0], padded)), np.empty((xi.shape[0], padded), dtype=complex))
-               for _ in orders]
+        shape = (xi.shape[0], padded)
+        out = [(np.empty(shape) if static else None,
+                np.empty(shape, dtype=complex) if dynamic else None) for _ in orders]
         for start in range(0, padded, _POINTS_PER_PRODUCT):
             block = slice(start, start + _POINTS_PER_PRODUCT)
             at = xi_padded[:, block, None]
             starts = np.exp(1j * at * coarse).transpose(0, 2, 1)  # (n, outer, p)
             steps = np.exp(1j * at * fine).transpose(0, 2, 1)     # (n, B, p)
-            for (static, dynamic), (static_runs, dynamic_runs) in zip(out, runs, strict=True):
-                static[:, block] = np.sum(starts * (static_runs @ steps), axis=1).real
-                dynamic[:, block] = np.sum(starts * (dynamic_runs @ steps), axis=1)
-        out = [(static[:, :points], dynamic[:, :points]) for static, dynamic in out]
-        return self._with_exact(xi, orders, out)
+            for (constant, varying), (static_runs, dynamic_runs) in zip(out, runs, strict=True):
+                if constant is not None:
+                    constant[:, block] = np.sum(starts * (static_runs @ steps), axis=1).real
+                if varying is not None:
+                    varying[:, block] = np.sum(starts * (dynamic_runs @ steps), axis=1)
+        out = [tuple(None if part is None else part[:, :points] for part in pair) for pair in out]
+        return self._with_exact(xi, orders, out, static, dynamic)
 
 
 def tail_bound(cases: Cases, load: LoadDistribution, disc: Discretisation,
