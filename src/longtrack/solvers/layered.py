@@ -87,16 +87,13 @@ def _linear(cases: Cases, rail=None, sleeper=None):
 
 
 def kernel_convolutions(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots,
-                        load: LoadDistribution, xi, orders, kernels=(0, 1, 2),
-                        parts=("static", "dynamic")) -> dict:
+                        load: LoadDistribution, xi, orders, kernels=(0, 1, 2)) -> dict:
     """{(part, j): {q: d^q/dξ^q (K_j * load)} for q in *orders*} at *xi* (n, p), part 'static' (the
-    constant load's shape, ω = 0) or 'dynamic' (the varying load's), each of *parts*, per unit
-    load: every quantity of either layer is a combination of these (:func:`combine`)."""
+    constant load's shape, ω = 0) or 'dynamic' (the varying load's), per unit load: every
+    quantity of either layer is a combination of these (:func:`combine`)."""
     half = cases.half_length
     out = {}
     for part, roots in (("static", static), ("dynamic", dynamic)):
-        if part not in parts:
-            continue
         units = roots.kernels()
         for j in kernels:
             if part == "static":
@@ -113,15 +110,12 @@ def combine(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots, convoluti
     """[(d^q Q₀/dξ^q, d^q Q_U/dξ^q) for q in *orders*] of a :data:`QUANTITIES` entry from the
     kernels' convolutions (which must hold the orders q and q + 1), times θ₀ and Δθ: with
     Q = w₀u + w₁u' + w₂w + w₃w',
-    Q⁽ᵠ⁾ = Σ_j [(w₀g_j^u + w₂g_j^w)·K_j⁽ᵠ⁾ + (w₁g_j^u + w₃g_j^w)·K_j⁽ᵠ⁺¹⁾]; a part the
-    convolutions do not hold is None."""
+    Q⁽ᵠ⁾ = Σ_j [(w₀g_j^u + w₂g_j^w)·K_j⁽ᵠ⁾ + (w₁g_j^u + w₃g_j^w)·K_j⁽ᵠ⁺¹⁾]."""
     coefficients = QUANTITIES[quantity](cases)
     kernels = sorted({j for _, j in convolutions})
-    out = {"static": [None] * len(orders), "dynamic": [None] * len(orders)}
+    out = {}
     for part, roots, weights, load in (("static", static, coefficients[0], cases.theta0),
                                        ("dynamic", dynamic, coefficients[1], cases.dtheta)):
-        if (part, kernels[0]) not in convolutions:
-            continue
         rail, sleeper = roots.weights("rail"), roots.weights("sleeper")
         value = (weights[0][:, None] * rail + weights[2][:, None] * sleeper)
         slope = (weights[1][:, None] * rail + weights[3][:, None] * sleeper)
@@ -135,8 +129,7 @@ def combine(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots, convoluti
                     total = total + slope[:, j:j + 1] * by_order[q + 1]
             totals.append(load[:, None] * total)
         out[part] = totals
-    return [(None if a is None else a.real, b)
-            for a, b in zip(out["static"], out["dynamic"], strict=True)]
+    return [(a.real, b) for a, b in zip(out["static"], out["dynamic"], strict=True)]
 
 
 def layered_evaluator(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots,
@@ -148,10 +141,9 @@ def layered_evaluator(cases: Cases, static: LayeredRoots, dynamic: LayeredRoots,
     kernels = (0, 1, 2) if kernel is None else (kernel,)
     roots = static, dynamic
 
-    def evaluate(xi, orders, static=True, dynamic=True):
+    def evaluate(xi, orders, static=True, dynamic=True):  # both parts, whatever is asked
         needed = sorted(set(orders) | {q + 1 for q in orders})
-        parts = [part for part, asked in (("static", static), ("dynamic", dynamic)) if asked]
-        convolutions = kernel_convolutions(cases, *roots, load, xi, needed, kernels, parts)
+        convolutions = kernel_convolutions(cases, *roots, load, xi, needed, kernels)
         return combine(cases, *roots, convolutions, quantity, orders)
 
     return evaluate
