@@ -2,7 +2,9 @@
 longtrack.report.figures.FIGURES): each table is read once, and one start-up of Python, pandas
 and matplotlib serves all the figures."""
 
+import json
 import logging
+import sys
 from pathlib import Path
 
 import pandas as pd
@@ -32,3 +34,8 @@ for name, svg, caption, data in zip(params.figures, output.svg, output.caption, 
     write_text(data, figure_data(tables, {key: units[path] for key, path in paths.items()})
                .to_csv(index=False))
     logging.info("figure %s written", name)
+# What the figures were drawn with: every library module this job loaded (the rule's library
+# input must hold them all, tests/test_workflow.py).
+logging.info("library modules loaded: %s", json.dumps(sorted(
+    module.__file__ for module in list(sys.modules.values())
+    if "/longtrack/" in (getattr(module, "__file__", None) or ""))))

@@ -75,8 +75,10 @@ def test_no_nan_in_an_ok_row(monkeypatch):
         grid.solve_chunk(study_settings(_settings(), "s"), 0, "s")
 
 
-SLOW = {"speed_kmh": [60, 120], "k_kN_m2": [5000, 6000], "c_Ns_m2": [20000, 75000],
-        "Ls_m": [0.5, 1.0], "mass": ["rails_only"], "solver": "paper", "chunk_size": 2}
+# 8 cases of the paper's own solver (about 0.4 CPU-s each): a job's solve lasts long enough
+# for a kill to land inside one.
+SLOW = {"speed_kmh": [60, 120], "k_kN_m2": [5000], "c_Ns_m2": [20000, 75000],
+        "Ls_m": [0.5, 1.0], "mass": ["rails_only"], "solver": "paper", "chunk_size": 1}
 
 
 def _workflow(directory, chunk_size):
@@ -96,7 +98,7 @@ def _numbers(directory):
 
 @pytest.fixture(scope="module")
 def baseline(tmp_path_factory):
-    """An uninterrupted run with 2 cores and chunks of 3 cases."""
+    """An uninterrupted run with 2 cores and chunks of 3 cases (3 chunks)."""
     directory = tmp_path_factory.mktemp("baseline")
     _workflow(directory, chunk_size=3)
     subprocess.run(_snakemake(directory, "--cores", "2"), cwd=directory, check=True,
@@ -113,10 +115,10 @@ def _chunks(directory):
 @pytest.mark.parametrize("how", ["SIGINT", "SIGKILL of the process group"])
 def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how):
     """Killed mid-run and run again, the study is the uninterrupted run's bit for bit: run a
-    second time, on 1 core then 2, in chunks of 2 cases where the baseline took 3 on 2 cores,
+    second time, on 1 core then 2, in chunks of 1 case where the baseline took 3 on 2 cores,
     with some chunks from before the kill: a second run of the study gives its numbers again,
     whatever its chunking and cores."""
-    _workflow(tmp_path, chunk_size=2)  # 8 jobs: the kill lands mid-run however fast they are
+    _workflow(tmp_path, chunk_size=1)  # 8 jobs: the kill lands mid-run however fast they are
     # A shell that runs the suite in the background ignores SIGINT, and its children inherit
     # that: give Snakemake the default disposition, as an interactive user's would be.
     process = subprocess.Popen(_snakemake(tmp_path, "--cores", "1"), cwd=tmp_path,

@@ -530,40 +530,20 @@ def test_the_import_scan_finds_what_a_parse_of_each_module_finds():
     assert len(files) > 80  # the package and its scripts, not an empty folder
 
 
-_DRAW_ALL = """
-import json, sys
-import pandas as pd
-from longtrack.report.figures import draw, figure_data, figure_tables
-from longtrack.studies.tables import table_units
-for name, (paths, params) in json.loads(sys.argv[1]).items():
-    tables = figure_tables(name, {key: pd.read_parquet(path) for key, path in paths.items()})
-    draw(name, tables, params, f"{sys.argv[2]}/{name}.svg")
-    figure_data(tables, {key: table_units(path) for key, path in paths.items()})
-print(json.dumps(sorted(module.__file__ for module in list(sys.modules.values())
-                        if "/longtrack/" in (getattr(module, "__file__", None) or ""))))
-"""
-
-
-def test_the_figures_depend_on_every_module_they_are_drawn_with(small_run, tmp_path):
+def test_the_figures_depend_on_every_module_they_are_drawn_with(small_run):
     """Rule figures' library input (longtrack.workflow.script_modules of its script): every
-    longtrack module loaded in a fresh Python that imports what the script imports and draws
-    every figure from the small run's tables is in it, those imported only while a figure is
-    drawn among them, so that editing any of them redraws the figures."""
-    from longtrack.report.figures import FIGURES
-    from longtrack.workflow import drawable_figures, figure_inputs, report_roles, script_modules
+    longtrack module the small run's figures job loaded (its log lists them) is in it, those
+    imported only while a figure is drawn among them, so that editing any of them redraws the
+    figures."""
+    from longtrack.studies.paths import PATHS
+    from longtrack.workflow import script_modules
 
-    config = yaml.safe_load((small_run / "results" / "report" / "config_used.yaml").read_text())
-    roles = report_roles(config)
-    figures = {name: ({key: str(small_run / path) for key, path in
-                       figure_inputs(name, roles).items()}, FIGURES[name].params(config))
-               for name in drawable_figures(roles)}
-    process = subprocess.run([sys.executable, "-c", _DRAW_ALL, json.dumps(figures),
-                              str(tmp_path)], capture_output=True, text=True, check=True)
-    loaded = set(json.loads(process.stdout))
+    log = (small_run / PATHS["log_figures"]).read_text()
+    loaded = set(json.loads(re.search(r"library modules loaded: (\[.*\])", log).group(1)))
     library = set(script_modules(ROOT / "scripts" / "figure.py"))
     assert str(ROOT / "src" / "longtrack" / "report" / "log_labels.py") in loaded  # lazily
+    assert str(ROOT / "src" / "longtrack" / "report" / "plots.py") in loaded
     assert loaded <= library, loaded - library
-    assert len(list(tmp_path.glob("*.svg"))) == len(figures) > 10
 
 
 @pytest.mark.parametrize("figure, axis, value", [
