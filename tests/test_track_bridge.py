@@ -66,6 +66,35 @@ def test_an_end_that_stays_elastic_is_its_closed_form():
     assert np.all(state.plastic_slip == 0.0)
 
 
+@pytest.mark.parametrize("device_stiffness", [2e7, 1e8, 1e9])
+def test_an_expansion_device_of_stiffness_k_d_holds_the_ends_by_hand(device_stiffness):
+    """Derived by hand: each elastic side of the cut, heated by ΔT, is u = ∓v·e^{−β|x − x_d|}
+    (β = √(k/(E·A))), its end force E·A·(β·v − α·ΔT) the device's compression −k_d·2v, so
+    v = E·A·α·ΔT/(E·A·β + 2·k_d) (α·ΔT/β at k_d = 0, the free end); to 1e-6 on 0.05 m, the
+    device's force k_d·2v balancing the rail's at the cut."""
+    model = TrackBridge((RIGID_DECK,), rail_temperature_change=5.0, expansion_devices=(300.0,),
+                        expansion_device_stiffness=device_stiffness)
+    axial, strain = model.rail_axial_stiffness, model.rail_expansion_coefficient * 5.0
+    beta = math.sqrt(model.resistance.stiffness / axial)
+    expected = axial * strain / (axial * beta + 2 * device_stiffness)
+    state = solve_thermal(model, spacing=0.05)
+    left, right = _cut_at(state, 300.0)
+    assert state.displacement[left] == pytest.approx(expected, rel=stated(1e-6))
+    assert state.displacement[right] == pytest.approx(-expected, rel=stated(1e-6))
+    assert np.all(state.plastic_slip == 0.0)
+    free = solve_thermal(TrackBridge((RIGID_DECK,), rail_temperature_change=5.0,
+                                     expansion_devices=(300.0,)), spacing=0.05)
+    assert state.displacement[left] < free.displacement[_cut_at(free, 300.0)[0]]
+
+
+@pytest.mark.parametrize("stiffness", [-1.0, math.inf, math.nan, "stiff"])
+def test_a_bad_expansion_device_stiffness_is_refused_naming_it(stiffness):
+    with pytest.raises(ValueError, match="track_bridge.expansion_device_stiffness must be a "
+                                         "finite number >= 0 N/m"):
+        TrackBridge((RIGID_DECK,), expansion_devices=(300.0,),
+                    expansion_device_stiffness=stiffness)
+
+
 def _continuous_elastic(model: TrackBridge, x_rail, x_slope, x_deck):
     """The continuous equations of one deck with a fixed bearing of stiffness K at its left
     end on an elastic resistance k, solved without a mesh: on the embankments

@@ -189,7 +189,10 @@ class TrackBridge:
         Under the train (default 60 kN/m at 2 mm).
     expansion_devices : tuple of float
         x [m] of each rail expansion device, each at a deck end (x = 0 at the left
-        embankment's far end): the rail is cut there and each side ends free.
+        embankment's far end): the rail is cut there.
+    expansion_device_stiffness : float
+        k_d [N/m], the longitudinal stiffness of each device between the rail's two ends
+        (both rails together; default 0: each side ends free).
     vertical_load : float
         The train's vertical load on a deck [N/m] (default 80 kN/m, LM71 as UIC 774-3
         simplifies it), bending the decks that have a flexural rigidity.
@@ -205,6 +208,7 @@ class TrackBridge:
     loaded_resistance: Bilinear = field(
         default_factory=lambda: CODE_RESISTANCE["ballast_loaded"])
     expansion_devices: tuple[float, ...] = ()
+    expansion_device_stiffness: float = 0.0
     vertical_load: float = 80e3
 
     def __post_init__(self) -> None:
@@ -225,6 +229,10 @@ class TrackBridge:
         if not (isinstance(self.vertical_load, (int, float)) and 0.0 <= self.vertical_load <= 1e6):
             raise ValueError("track_bridge.vertical_load must be within 0–10⁶ N/m, got "
                              f"{self.vertical_load!r}")
+        if not (isinstance(self.expansion_device_stiffness, (int, float))
+                and 0.0 <= self.expansion_device_stiffness < math.inf):
+            raise ValueError("track_bridge.expansion_device_stiffness must be a finite number "
+                             f">= 0 N/m, got {self.expansion_device_stiffness!r}")
         object.__setattr__(self, "expansion_devices", tuple(self.expansion_devices))
         ends = sorted({end for pair in self.deck_ends() for end in pair})
         for position in self.expansion_devices:

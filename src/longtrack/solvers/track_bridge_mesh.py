@@ -35,6 +35,8 @@ class BridgeMesh:
         Per spring, its rail unknown and the unknown it rests on (−1: the ground).
     spring_length : ndarray
         Per spring, the length of track it stands for [m].
+    cuts : list of tuple
+        Per rail expansion device, its two rail unknowns (the left side's end, the right's).
     """
 
     x: np.ndarray
@@ -44,6 +46,7 @@ class BridgeMesh:
     spring_rail: np.ndarray
     spring_support: np.ndarray
     spring_length: np.ndarray
+    cuts: list
 
     @property
     def unknowns(self) -> int:
@@ -72,10 +75,12 @@ def bridge_mesh(model: TrackBridge, spacing: float) -> BridgeMesh:
     nodes, the rail's node doubled where an expansion device cuts it; ValueError beyond
     :data:`MAX_NODES` (before anything is allocated)."""
     edges, counts, cut = mesh_plan(model, spacing)
-    coordinates, segment_nodes, elements, element_segment = [], [], [], []
+    coordinates, segment_nodes, elements, element_segment, cuts = [], [], [], [], []
     for segment, (left, right, count) in enumerate(zip(edges[:-1], edges[1:], counts,
                                                        strict=True)):
         shared = segment > 0 and not cut[segment - 1]
+        if segment > 0 and cut[segment - 1]:
+            cuts.append((len(coordinates) - 1, len(coordinates)))
         first = len(coordinates) - 1 if shared else len(coordinates)
         coordinates.extend(np.linspace(left, right, count + 1)[1 if shared else 0:])
         nodes = np.arange(first, first + count + 1)
@@ -99,12 +104,13 @@ def bridge_mesh(model: TrackBridge, spacing: float) -> BridgeMesh:
     keys = np.array(rail) * (x.size + 10**9) + (np.array(support) + 1)
     _, first_of, inverse = np.unique(keys, return_index=True, return_inverse=True)
     return BridgeMesh(x, elements, deck_nodes, offsets, np.array(rail)[first_of],
-                      np.array(support)[first_of], np.bincount(inverse, weights=length))
+                      np.array(support)[first_of], np.bincount(inverse, weights=length), cuts)
 
 
 def bars(mesh: BridgeMesh, model: TrackBridge):
-    """(rows, cols, values) of the bars' stiffness and the thermal load vector at full
-    temperature change, and each fixed bearing as (unknown, stiffness)."""
+    """(rows, cols, values) of the bars' and the rail expansion devices' stiffness and the
+    thermal load vector at full temperature change, and each fixed bearing as (unknown,
+    stiffness)."""
     rows, cols, values = [], [], []
     load = np.zeros(mesh.unknowns)
     bearings = []
@@ -123,6 +129,10 @@ def bars(mesh: BridgeMesh, model: TrackBridge):
     first, second = mesh.elements.T
     bar(first, second, mesh.x[second] - mesh.x[first], model.rail_axial_stiffness,
         model.rail_expansion_coefficient * model.rail_temperature_change)
+    if mesh.cuts and model.expansion_device_stiffness > 0:
+        # a device: a spring of k_d between the rail's two ends (a bar of E·A/l = k_d, l = 1)
+        ends = np.array(mesh.cuts).T
+        bar(ends[0], ends[1], np.ones(len(mesh.cuts)), model.expansion_device_stiffness, 0.0)
     for deck, nodes, offset in zip(model.decks, mesh.deck_nodes, mesh.deck_offsets,
                                    strict=True):
         left = offset + np.arange(nodes.size - 1)
