@@ -2,6 +2,7 @@
 closed form at the end of continuous welded rail, against a mesh-free solution of the
 continuous equations written here, and in its reciprocal limits."""
 
+import dataclasses
 import math
 import re
 
@@ -348,6 +349,16 @@ def test_a_mirrored_bridge_travelled_the_other_way_has_the_same_envelopes():
     for name in ("relative_displacement", "deck_displacement", "bearing_force"):
         one, other = getattr(left, name), getattr(right, name)
         assert abs(other.value) == pytest.approx(abs(one.value), rel=1e-9), name
+    # The code's checks read the model: the deck's limit under braking is 30 mm only where
+    # rail expansion devices stand at both ends of the bridge (UIC 774-3), 5 mm otherwise.
+    both = dataclasses.replace(_heated_deck("left"), expansion_devices=(300.0, 360.0))
+    one = dataclasses.replace(_heated_deck("left"), expansion_devices=(300.0,))
+    for model, limit in ((_heated_deck("left"), 5e-3), (one, 5e-3), (both, 30e-3)):
+        (deck_check,) = [check for check in left.checks(model)
+                         if check["name"] == "deck_displacement_braking"]
+        assert deck_check["limit"] == limit
+        assert deck_check["utilisation"] == pytest.approx(abs(left.deck_displacement.value)
+                                                          / limit, rel=1e-12)
     assert left.positions == right.positions == 2 * (60 // 5 + 300 // 5 + 1)
     assert left.combined["compression"].value < left.thermal["compression"].value < 0
 
@@ -400,12 +411,44 @@ def test_the_bridge_command_gives_the_envelopes_with_their_checks(capsys):
     assert checks["relative_displacement_braking"]["limit"] == 4e-3
 
 
+def test_the_bridge_command_and_a_study_take_expansion_devices(capsys):
+    """``--expansion-devices both --device-stiffness K_D`` and a study's ``expansion_devices:
+    both``: the library's bridge with devices at both deck ends holding the rail with k_d,
+    its deck checked against 30 mm (5 mm without)."""
+    import json
+
+    from longtrack.cli import main
+    from longtrack.solvers.track_bridge_train import estimated_envelope
+    from longtrack.studies.kinds import STUDY_KINDS
+
+    assert main(["bridge", "--json", "--spacing", "1.0", "--expansion-devices", "both",
+                 "--device-stiffness", "5e7"]) == 0
+    output = json.loads(capsys.readouterr().out)
+    model = dataclasses.replace(_heated_deck(), expansion_devices=(300.0, 360.0),
+                                expansion_device_stiffness=5e7)
+    expected = estimated_envelope(model, spacing=1.0)
+    assert output["rail_stress_tension_max_Pa_combined"] == \
+        expected.envelope.combined["tension"].value
+    assert output["expansion_devices"] == "both"
+    assert output["expansion_device_stiffness_N_m"] == 5e7
+    checks = {check["name"]: check for check in output["limits"]}
+    assert checks["deck_displacement_braking"]["limit"] == 30e-3
+    kind = STUDY_KINDS["bridges"]
+    for devices, limit in (("both", 30e-3), ("none", 5e-3)):
+        table = kind.table(kind.settings(_bridges_config(deck_length_m=[60.0],
+                                                         expansion_devices=devices), "spans"))
+        row = table.iloc[0]
+        assert row["utilisation_deck_displacement_braking"] == pytest.approx(
+            row["deck_end_displacement_max"] / limit, rel=1e-12)
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--embankment", "50"], "--embankment must be 100 m or more"),
     (["--deck-dT", "300"], "--deck-dT must be within ±100 K"),
     (["--load-case", "traction", "--braking", "1e4"], "--braking goes with --load-case braking"),
     (["--train-length", "400"], "shorter than the train (400 m)"),
-    (["--positions", "10"], "--positions must be within (0, 5] m")])
+    (["--positions", "10"], "--positions must be within (0, 5] m"),
+    (["--device-stiffness", "1e8"], "--device-stiffness goes with --expansion-devices")])
 def test_the_bridge_command_refuses_a_bad_value_in_one_line(capsys, argv, message):
     from longtrack.cli import main
 
@@ -526,7 +569,9 @@ def test_a_bridges_study_is_a_row_per_bridge_with_units():
     ({"train_length_m": 400.0}, "bridges.spans.embankment_m: 300 m is shorter than "
                                 "train_length_m (400 m)"),
     ({"embankment_m": 5000.0, "spacing_m": 0.05}, "bridges.spans.spacing_m 0.05 m gives "
-                                                  "201201 nodes over 10060 m; at most 200000")])
+                                                  "201201 nodes over 10060 m; at most 200000"),
+    ({"expansion_device_stiffness_N_m": 1e8}, "bridges.spans.expansion_device_stiffness_N_m "
+                                              "goes with expansion_devices left, right or both")])
 def test_a_bad_bridges_study_is_refused_naming_its_key(study, message):
     from longtrack.studies.config import ConfigError
 

@@ -249,7 +249,7 @@ def _stiffness_or_rigid(text: str) -> float:
 
 def _add_bridge_command(commands) -> None:
     """``longtrack bridge``: one track–bridge case of UIC 774-3's staged analysis (SI flags)."""
-    from longtrack.core.bridge import RESISTANCE_PRESETS, STEEL_EXPANSION
+    from longtrack.core.bridge import DEVICE_PLACES, RESISTANCE_PRESETS, STEEL_EXPANSION
 
     bridge = commands.add_parser(
         "bridge", help="the track across one deck (UIC 774-3): temperature, then the train at "
@@ -272,6 +272,10 @@ def _add_bridge_command(commands) -> None:
     add("--deck-bearing", type=_number("nonnegative"), default=0.0, metavar="E_BOT",
         help="from the deck's neutral axis down to its bearings [m] (0)")
     add("--rail-dT", type=_number("any"), default=0.0, help="ΔT_r of the rails [K] (0)")
+    add("--expansion-devices", choices=DEVICE_PLACES, default="none",
+        help="rail expansion devices at the deck's ends, the rail cut there (none)")
+    add("--device-stiffness", type=_number("nonnegative"), default=0.0, metavar="K_D",
+        help="each device's longitudinal stiffness between the rail's ends [N/m] (0: free)")
     add("--load-case", choices=("braking", "traction"), default="braking",
         help="the train's horizontal load: braking 20 kN/m over the train (at most 6000 kN) "
              "or traction 33 kN/m at its head (at most 1000 kN) (braking)")

@@ -6,7 +6,7 @@ from __future__ import annotations
 import sys
 
 from longtrack.cli.output import no_answer, print_json, print_table
-from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge
+from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge, bridge_end_devices
 from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK
 from longtrack.solvers.track_bridge_train import envelope_value, estimated_envelope
 
@@ -26,12 +26,17 @@ def _model(args) -> TrackBridge:
     unloaded, loaded = RESISTANCE_PRESETS[args.resistance]
     if (args.deck_top or args.deck_bearing) and args.deck_EI is None:
         raise ValueError("--deck-top and --deck-bearing go with --deck-EI")
+    if args.device_stiffness and args.expansion_devices == "none":
+        raise ValueError("--device-stiffness goes with --expansion-devices left, right or both")
     deck = Deck(args.deck_length, args.deck_EA, args.deck_alpha, args.deck_dT,
                 args.fixed_bearing, args.bearing_stiffness, args.deck_EI, args.deck_top,
                 args.deck_bearing)
     return TrackBridge((deck,), rail_temperature_change=args.rail_dT,
                        embankment_length=args.embankment, resistance=unloaded,
-                       loaded_resistance=loaded)
+                       loaded_resistance=loaded,
+                       expansion_devices=bridge_end_devices(args.expansion_devices,
+                                                            args.embankment, (deck,)),
+                       expansion_device_stiffness=args.device_stiffness)
 
 
 def bridge_command(args) -> int:
@@ -55,10 +60,12 @@ def bridge_command(args) -> int:
         return 2
     envelope = result.envelope
     worst = envelope.combined["compression"]
-    checks = envelope.checks(bending=args.deck_EI is not None)
+    checks = envelope.checks(model)
     output = {
         "deck_length_m": args.deck_length, "bearing_stiffness_N_m": args.bearing_stiffness,
         "load_case": args.load_case, "resistance": args.resistance,
+        "expansion_devices": args.expansion_devices,
+        "expansion_device_stiffness_N_m": args.device_stiffness,
         **{key: abs(envelope_value(envelope, name)) for name, key in _KEYS.items()},
         "deck_top_displacement_max_m_bending": (None if args.deck_EI is None else
                                                 abs(envelope.bending_displacement.value)),

@@ -255,14 +255,15 @@ class TrainEnvelope:
     positions: int
     status: str
 
-    def checks(self, bending: bool) -> list[dict]:
-        """The code's checks of these envelopes (:func:`~longtrack.core.bridge.bridge_checks`),
-        the bending one where the decks bend (*bending*)."""
+    def checks(self, model: TrackBridge) -> list[dict]:
+        """The code's checks of these envelopes of *model*
+        (:func:`~longtrack.core.bridge.bridge_checks`): the deck's limit 30 mm where rail
+        expansion devices stand at both ends of the bridge, the bending one where its decks
+        bend."""
         return bridge_checks(-self.combined["compression"].value,
                              self.combined["tension"].value, self.relative_displacement.value,
-                             self.deck_displacement.value,
-                             bending_displacement=self.bending_displacement.value if bending
-                             else None)
+                             self.deck_displacement.value, model.devices_at_both_ends,
+                             self.bending_displacement.value if model.decks_bend else None)
 
 
 def _stress_extremes(stress, x, head, direction, best) -> dict:

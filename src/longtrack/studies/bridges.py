@@ -8,7 +8,7 @@ import itertools
 
 import pandas as pd
 
-from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge
+from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge, bridge_end_devices
 from longtrack.solvers.track_bridge_mesh import mesh_plan
 from longtrack.solvers.track_bridge_train import ENVELOPES, envelope_value, estimated_envelope
 from longtrack.studies.config import ConfigError, axis_values
@@ -63,8 +63,9 @@ def bridge_settings(config: dict, name: str) -> dict:
     axes = {key: (list(study[key]) if key == "resistance"
                   else axis_values(study[key], "bridges", name, key).tolist())
             for key in BRIDGE_AXES}
-    constants = ("deck_EA_N", "deck_alpha_per_K", "fixed_bearing", "train_length_m",
-                 "embankment_m", "spacing_m", "position_step_m", "tolerance")
+    constants = ("deck_EA_N", "deck_alpha_per_K", "fixed_bearing", "expansion_devices",
+                 "expansion_device_stiffness_N_m", "train_length_m", "embankment_m",
+                 "spacing_m", "position_step_m", "tolerance")
     return {"name": name, "axes": axes, **{key: study[key] for key in constants},
             "max_cases": int(config["max_cases"])}
 
@@ -78,9 +79,14 @@ def bridge_models(settings: dict):
         deck = Deck(point["deck_length_m"], settings["deck_EA_N"],
                     settings["deck_alpha_per_K"], point["deck_dT_K"], settings["fixed_bearing"],
                     point["bearing_stiffness_N_m"])
+        devices = bridge_end_devices(settings["expansion_devices"], settings["embankment_m"],
+                                     (deck,))
         yield point, TrackBridge((deck,), rail_temperature_change=point["rail_dT_K"],
                                  embankment_length=settings["embankment_m"],
-                                 resistance=unloaded, loaded_resistance=loaded)
+                                 resistance=unloaded, loaded_resistance=loaded,
+                                 expansion_devices=devices,
+                                 expansion_device_stiffness=settings[
+                                     "expansion_device_stiffness_N_m"])
 
 
 def check_bridges(config: dict, name: str) -> None:
@@ -103,6 +109,9 @@ def check_bridges(config: dict, name: str) -> None:
     braking = [value for value in settings["axes"]["braking_N_m"] if not 0 < value <= 1e6]
     if braking:
         raise ConfigError(f"{where}.braking_N_m: {braking[0]!r} is outside (0, 10⁶] N/m")
+    if settings["expansion_device_stiffness_N_m"] and settings["expansion_devices"] == "none":
+        raise ConfigError(f"{where}.expansion_device_stiffness_N_m goes with expansion_devices "
+                          "left, right or both")
     if settings["embankment_m"] < settings["train_length_m"]:
         raise ConfigError(f"{where}.embankment_m: {settings['embankment_m']:g} m is shorter "
                           f"than train_length_m ({settings['train_length_m']:g} m): the train "
@@ -141,7 +150,7 @@ def bridge_table(settings: dict) -> pd.DataFrame:
             row[f"{column}_estimate"] = result.estimates[name]
         row["worst_position"] = envelope.combined["compression"].head
         row["positions"] = envelope.positions
-        for check in envelope.checks(bending=False):
+        for check in envelope.checks(model):
             row[f"check_{check['name']}"] = bool(check["pass"])
             row[f"utilisation_{check['name']}"] = check["utilisation"]
         row["status"] = result.status
