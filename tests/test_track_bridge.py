@@ -102,9 +102,11 @@ def _continuous_elastic(model: TrackBridge, x_rail, x_slope, x_deck):
     E·A·u'' = k·u (u = A·sinh(βx)/sinh(βE) and its mirror, held at the far ends); on the deck
     E·A·u'' = k·(u − w) and E_d·A_d·w'' = −k·(u − w), so c = E·A·u + E_d·A_d·w is linear and
     s = u − w = b₁e^{γξ} + b₂e^{−γξ}, γ² = k(1/(E·A) + 1/(E_d·A_d)); u, u' continuous at the
-    deck ends, E_d·A_d·(w' − α_d·ΔT_d) = K·w at the bearing and w' = α_d·ΔT_d at the free end.
+    deck ends, E_d·A_d·(w' − α_d·ΔT_d) = K·w at the bearing (K = 0: a deck without one) and
+    w' = α_d·ΔT_d at the free end.
     Returns u at *x_rail*, u' at *x_slope*, w at *x_deck* and the bearing's force K·w."""
     (deck,) = model.decks
+    bearing_stiffness = deck.bearing_stiffness if deck.fixed_ends else 0.0
     axial, deck_axial, k = model.rail_axial_stiffness, deck.axial_stiffness, \
         model.resistance.stiffness
     embankment, length = model.embankment_length, deck.length
@@ -130,7 +132,7 @@ def _continuous_elastic(model: TrackBridge, x_rail, x_slope, x_deck):
         u1 - [0, 1, 0, 0, 0, 0],                       # u(E + L) = B
         du0 - [beta * coth, 0, 0, 0, 0, 0],            # u' continuous at E
         du1 + [0, beta * coth, 0, 0, 0, 0],            # u' continuous at E + L
-        deck_axial * dw0 - deck.bearing_stiffness * w0,  # the bearing
+        deck_axial * dw0 - bearing_stiffness * w0,     # the bearing
         dw1,                                           # the free end
     ])
     rhs = np.array([0, 0, 0, 0, deck_axial * strain, strain])
@@ -150,7 +152,7 @@ def _continuous_elastic(model: TrackBridge, x_rail, x_slope, x_deck):
         return value
 
     w = np.array([deck_rows(xi - embankment)[2] @ constants for xi in x_deck])
-    return rail(x_rail, False), rail(x_slope, True), w, deck.bearing_stiffness * w[0]
+    return rail(x_rail, False), rail(x_slope, True), w, bearing_stiffness * w[0]
 
 
 def test_a_heated_deck_on_an_elastic_track_is_the_mesh_free_solution():
@@ -172,6 +174,48 @@ def test_a_heated_deck_on_an_elastic_track_is_the_mesh_free_solution():
         np.abs(force_exact))
     assert state.bearing_forces[0][0] == pytest.approx(bearing, rel=tolerance)
     assert np.max(np.abs(w_exact)) > 1e-3  # the deck does move
+
+
+def test_a_deck_without_a_fixed_bearing_on_an_elastic_track_is_the_mesh_free_solution():
+    """A 60 m deck on movable bearings only, heated by 20 K, held by the elastic track alone:
+    rail and deck displacements and the rail force equal the continuous equations' exact
+    solution with no bearing (K = 0) to 1e-4 on 0.25 m elements; the deck expands about its
+    middle."""
+    deck = Deck(60.0, 210e9 * 0.74, temperature_change=20.0, fixed_bearing=None)
+    model = TrackBridge((deck,), resistance=Bilinear(1e12, 1e5))  # k = 10⁷ N/m², elastic
+    state = solve_thermal(model, spacing=0.25, steps=1)
+    x_deck, w = state.deck_displacement(0)
+    u_exact, slope_exact, w_exact, bearing = _continuous_elastic(model, state.mesh.x,
+                                                                 state.x_middle, x_deck)
+    tolerance = stated(1e-4)
+    u = state.displacement[:state.mesh.x.size]
+    assert np.max(np.abs(u - u_exact)) <= tolerance * np.max(np.abs(u_exact))
+    assert np.max(np.abs(w - w_exact)) <= tolerance * np.max(np.abs(w_exact))
+    force_exact = model.rail_axial_stiffness * slope_exact
+    assert np.max(np.abs(state.rail_force - force_exact)) <= tolerance * np.max(
+        np.abs(force_exact))
+    assert bearing == 0.0 and state.bearing_forces == [(None, None)]
+    assert w_exact[0] == pytest.approx(-w_exact[-1], rel=1e-9) and w_exact[-1] > 1e-3
+
+
+def test_a_deck_without_a_fixed_bearing_is_held_by_the_track_alone():
+    """A heated deck on movable bearings only under a braking train, the code's ballast
+    slipping: its bearing envelope is 0, and though the bridge is symmetric about its middle
+    (the two directions' extremes mirror images of one size) the estimates bound the change
+    to elements of 0.25 m; its bending is refused.  (That the ground then carries the whole
+    train's load: test_the_train_load_is_carried_by_the_ground_and_the_bearing.)"""
+    from longtrack.solvers.track_bridge_train import estimated_envelope, train_envelope
+
+    model = _heated_deck(None)
+    estimated = estimated_envelope(model, spacing=0.5)
+    assert estimated.status == "ok" and estimated.envelope.bearing_force.value == 0.0
+    finer = train_envelope(model, spacing=0.25, load_steps=(20, 8))
+    for name in ("deck_displacement", "relative_displacement"):
+        change = abs(abs(getattr(finer, name).value)
+                     - abs(getattr(estimated.envelope, name).value))
+        assert change <= estimated.estimates[name], name
+    with pytest.raises(ValueError, match="without a fixed bearing is solved without its bend"):
+        Deck(60.0, 1e11, fixed_bearing=None, flexural_rigidity=1e12)
 
 
 def test_a_deck_without_track_resistance_expands_freely():
@@ -222,8 +266,9 @@ def test_a_bad_track_bridge_is_refused_before_any_work():
         TrackBridge((deck,), expansion_devices=(310.0,))
     with pytest.raises(ValueError, match="at most 200000"):
         bridge_mesh(TrackBridge((deck,)), 1e-3)
-    with pytest.raises(ValueError, match="fixed_bearing None is not solved yet"):
-        solve_thermal(TrackBridge((Deck(60.0, 1e11, fixed_bearing=None),)))
+    with pytest.raises(ValueError, match="deck.fixed_bearing must be 'left', 'right', 'both' "
+                                         "or None"):
+        Deck(60.0, 1e11, fixed_bearing="middle")
 
 
 # The train's stage (solvers/track_bridge_train.py).
@@ -291,15 +336,17 @@ def _heated_deck(fixed="left"):
                              bearing_stiffness=600e6),))
 
 
-@pytest.mark.parametrize("case", ["braking", "traction"])
-def test_the_train_load_is_carried_by_the_ground_and_the_bearing(case):
+@pytest.mark.parametrize("case, fixed", [("braking", "left"), ("traction", "left"),
+                                         ("braking", None)])
+def test_the_train_load_is_carried_by_the_ground_and_the_bearing(case, fixed):
     """Over a heated deck with the track slipping, the train's horizontal load equals what
-    the ground's springs and the bearing take beyond the temperature stage, to 10⁻⁹."""
+    the ground's springs and the bearing take beyond the temperature stage, to 10⁻⁹; a deck
+    on movable bearings only (no fixed one) passes all of it to the ground."""
     from longtrack.core.resistance import CODE_LOAD_CASES
     from longtrack.solvers.track_bridge import bridge_system
     from longtrack.solvers.track_bridge_train import TrainLoad, solve_position
 
-    model = _heated_deck()
+    model = _heated_deck(fixed)
     system = bridge_system(model)
     thermal = solve_thermal(model, system=system)
     train = TrainLoad(400.0, 1, 300.0, case)
@@ -320,7 +367,8 @@ def test_the_train_load_is_carried_by_the_ground_and_the_bearing(case):
         ends = np.isin(state.mesh.spring_rail, (0, state.mesh.x.size - 1))
         ground = (state.mesh.spring_support < 0) & ~ends  # an end's spring goes to its hold
         holds = state.rail_force[0] - state.rail_force[-1]
-        return float(np.sum(force[ground])) + holds + state.bearing_forces[0][0]
+        bearing = state.bearing_forces[0][0]
+        return float(np.sum(force[ground])) + holds + (0.0 if bearing is None else bearing)
 
     x = state.mesh.x[state.mesh.spring_rail]
     under = (x >= 100.0) & (x <= 400.0)

@@ -168,6 +168,9 @@ class Deck:
                              f"{self.fixed_bearing!r}")
         if self.flexural_rigidity is not None:
             _positive("deck", flexural_rigidity=self.flexural_rigidity)
+            if self.fixed_bearing is None:
+                raise ValueError("deck.flexural_rigidity: a deck without a fixed bearing is "
+                                 "solved without its bending (give no flexural rigidity)")
         for name in ("top_eccentricity", "bearing_eccentricity"):
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and 0.0 <= value <= 20.0):

@@ -212,8 +212,14 @@ class BridgeSystem:
                             np.concatenate([spring, coupled, -coupled, -coupled]))
                 right = np.empty(places.size)
                 right[places] = residual[free]
-                displacement[free] -= solve_banded((self.band, self.band), matrix, right,
-                                                   check_finite=False)[places]
+                try:
+                    change = solve_banded((self.band, self.band), matrix, right,
+                                          check_finite=False)[places]
+                except np.linalg.LinAlgError:  # a deck without a bearing, all of it slipping
+                    return settled, slip, iterations, STATUS_NOT_CONVERGED
+                if not np.all(np.isfinite(change)):
+                    return settled, slip, iterations, STATUS_NOT_CONVERGED
+                displacement[free] -= change
             else:
                 return settled, slip, iterations, STATUS_NOT_CONVERGED
             slip = trial_slip
@@ -250,14 +256,10 @@ class BridgeSystem:
 
 
 def bridge_system(model: TrackBridge, spacing: float = 0.5) -> BridgeSystem:
-    """The :class:`BridgeSystem` of *model* on nodes every ≤ *spacing* [m].  A deck with no
-    fixed bearing is refused (held by the track alone, it needs a solver for a floating bar:
-    not yet)."""
+    """The :class:`BridgeSystem` of *model* on nodes every ≤ *spacing* [m] (a deck with no
+    fixed bearing is held by the track alone)."""
     from scipy.sparse import coo_matrix
 
-    if any(not deck.fixed_ends for deck in model.decks):
-        raise ValueError("a deck with fixed_bearing None is not solved yet: give it a fixed "
-                         "bearing ('left', 'right' or 'both')")
     mesh = bridge_mesh(model, spacing)
     (rows, cols, values), thermal, bearings = bars(mesh, model)
     size = mesh.unknowns

@@ -327,8 +327,11 @@ def train_envelope(model: TrackBridge, train_length: float = 300.0, case: str = 
             forces = np.array([np.nan if force is None else force
                                for pair in state.bearing_forces for force in pair])
             known = ~np.isnan(forces)
-            bearing = _largest(forces[known], deck_x[known], head, direction, bearing)
+            if known.any():
+                bearing = _largest(forces[known], deck_x[known], head, direction, bearing)
     nan = math.nan
+    if bearing is None:  # no deck has a fixed bearing: none carries a force
+        bearing = Extreme(0.0, nan, nan, 0)
     return TrainEnvelope(_stress_extremes(thermal.additional_stress, x_middle, nan, 0, {}),
                          braking, combined, relative, deck, bearing, bent, count, status)
 
@@ -355,8 +358,8 @@ class EstimatedEnvelope:
     envelope : TrainEnvelope
         On the finer mesh and load steps.
     estimates : dict of str to float
-        Per name of :data:`ENVELOPES`, |value − the value on elements twice as long with half
-        the load steps| [SI], the estimate of the value's error.
+        Per name of :data:`ENVELOPES`, ||value| − |the value on elements twice as long with
+        half the load steps|| [SI], the estimate of the magnitude's error.
     status : str
         The first of the two envelopes' statuses that is not ok (an estimate from an
         unsettled solve bounds nothing), else ``STATUS_ERROR_ABOVE_BOUND`` where an estimate
@@ -380,7 +383,9 @@ def estimated_envelope(model: TrackBridge, train_length: float = 300.0,
         raise ValueError(f"tolerance must be within (0, 1), got {tolerance!r}")
     fine = train_envelope(model, train_length, case, step, spacing, (10, 4), load)
     coarse = train_envelope(model, train_length, case, step, 2 * spacing, (5, 2), load)
-    estimates = {name: abs(envelope_value(fine, name) - envelope_value(coarse, name))
+    # Magnitudes compared: where a bridge is symmetric, its two directions' extremes are
+    # mirror images of one size, and which sign a mesh picks is rounding.
+    estimates = {name: abs(abs(envelope_value(fine, name)) - abs(envelope_value(coarse, name)))
                  for name in ENVELOPES}
     groups = {}
     for name in ENVELOPES:
