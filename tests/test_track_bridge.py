@@ -490,13 +490,39 @@ def test_the_bridge_command_and_a_study_take_expansion_devices(capsys):
             row["deck_end_displacement_max"] / limit, rel=1e-12)
 
 
+def test_the_bridge_command_and_a_study_take_a_deck_without_a_fixed_bearing(capsys):
+    """``--fixed-bearing none`` and a study's ``fixed_bearing: none``: the library's deck on
+    movable bearings only, its bearing force 0, the row ok."""
+    import json
+
+    from longtrack.cli import main
+    from longtrack.solvers.track_bridge_train import estimated_envelope
+    from longtrack.studies.kinds import STUDY_KINDS
+
+    assert main(["bridge", "--json", "--spacing", "1.0", "--fixed-bearing", "none"]) == 0
+    output = json.loads(capsys.readouterr().out)
+    expected = estimated_envelope(_heated_deck(None), spacing=1.0)
+    assert output["rail_stress_compression_max_Pa_combined"] == \
+        -expected.envelope.combined["compression"].value
+    assert output["deck_end_displacement_max_m"] == \
+        abs(expected.envelope.deck_displacement.value)
+    assert output["bearing_force_max_N_combined"] == 0.0 and output["status"] == "ok"
+    kind = STUDY_KINDS["bridges"]
+    row = kind.table(kind.settings(_bridges_config(fixed_bearing="none"), "spans")).iloc[0]
+    assert row["rail_stress_compression_max_combined"] == \
+        output["rail_stress_compression_max_Pa_combined"]
+    assert row["bearing_force_max_combined"] == 0.0 and row["status"] == "ok"
+
+
 @pytest.mark.parametrize("argv, message", [
     (["--embankment", "50"], "--embankment must be 100 m or more"),
     (["--deck-dT", "300"], "--deck-dT must be within ±100 K"),
     (["--load-case", "traction", "--braking", "1e4"], "--braking goes with --load-case braking"),
     (["--train-length", "400"], "shorter than the train (400 m)"),
     (["--positions", "10"], "--positions must be within (0, 5] m"),
-    (["--device-stiffness", "1e8"], "--device-stiffness goes with --expansion-devices")])
+    (["--device-stiffness", "1e8"], "--device-stiffness goes with --expansion-devices"),
+    (["--fixed-bearing", "none", "--deck-EI", "1e12"], "--deck-EI: a deck without a fixed "
+                                                       "bearing is solved without its bending")])
 def test_the_bridge_command_refuses_a_bad_value_in_one_line(capsys, argv, message):
     from longtrack.cli import main
 

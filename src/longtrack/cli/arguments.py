@@ -258,8 +258,9 @@ def _add_bridge_command(commands) -> None:
     add("--deck-length", type=_number("positive"), default=60.0, help="L_d [m] (60)")
     add("--bearing-stiffness", type=_stiffness_or_rigid, default=600e6,
         help="K of the fixed bearing with its pier [N/m], or inf for a rigid one (6e8)")
-    add("--fixed-bearing", choices=("left", "right", "both"), default="left",
-        help="which end of the deck the fixed bearing holds (left)")
+    add("--fixed-bearing", choices=("left", "right", "both", "none"), default="left",
+        help="which end of the deck the fixed bearing holds; none: movable bearings only, the "
+             "deck held by the track alone (left)")
     add("--deck-EA", type=_number("positive"), default=210e9 * 0.74,
         help="E_d·A_d of the deck [N] (1.554e11: steel, 0.74 m²)")
     add("--deck-alpha", type=_number("positive"), default=STEEL_EXPANSION,

@@ -54,7 +54,8 @@ def bridge_command(args) -> int:
                            ("track_bridge.rail_temperature_change", "--rail-dT"),
                            ("position step", "--positions"), ("spacing", "--spacing"),
                            ("deck.top_eccentricity", "--deck-top"),
-                           ("deck.bearing_eccentricity", "--deck-bearing")):
+                           ("deck.bearing_eccentricity", "--deck-bearing"),
+                           ("deck.flexural_rigidity", "--deck-EI")):
             message = message.replace(name, flag)
         print(f"longtrack bridge: error: {message}", file=sys.stderr)
         return 2

@@ -125,7 +125,8 @@ class Deck:
         ΔT_d [K], uniform over the deck (±100 K at most).
     fixed_bearing : str or None
         "left", "right", "both" (a fixed bearing at each end, each of stiffness K) or None
-        (the deck then rests on movable bearings only and is held by the track alone).
+        ("none" alike: the deck then rests on movable bearings only and is held by the track
+        alone).
     bearing_stiffness : float
         K [N/m] of a fixed bearing, with its pier and foundation (> 0; ``math.inf`` for a
         rigid one).
@@ -163,6 +164,8 @@ class Deck:
         if abs(self.temperature_change) > 100.0:
             raise ValueError("deck.temperature_change must be within ±100 K, got "
                              f"{self.temperature_change!r}")
+        if self.fixed_bearing == "none":
+            object.__setattr__(self, "fixed_bearing", None)
         if self.fixed_bearing not in (*_SIDES, "both", None):
             raise ValueError("deck.fixed_bearing must be 'left', 'right', 'both' or None, got "
                              f"{self.fixed_bearing!r}")
