@@ -192,12 +192,12 @@ irregularity:
     band: [D1, D2, short]
     short_wave_band_m: [0.3, 3.0]   # the paper's L_s range reaches down to 0.3 m
 
-# Track–bridge interaction as UIC 774-3 computes it (#34): one deck between two embankments,
-# the temperature stage and a braking train at every position in both directions.  Not built
-# by `make report` yet (no report section); `snakemake results/bridges/deck_lengths.parquet`.
+# Track–bridge interaction as UIC 774-3 computes it (#34): one steel deck between two
+# embankments, the temperature stage and a braking train at every position in both
+# directions; the report's section "Track–bridge interaction" (role track_bridge).
 bridges:
-  deck_lengths:
-    default: false
-    deck_length_m: [30, 60, 90]
-    bearing_stiffness_N_m: [6.0e+8]
+  track_bridge:
+    deck_length_m: [30, 60, 90, 120]
+    bearing_stiffness_N_m: [3.0e+8, 1.2e+9]
     deck_dT_K: [35]
+    spacing_m: 1.0        # elements [m]; the estimates compare 2 m

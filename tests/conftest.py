@@ -35,12 +35,20 @@ def pytest_collection_modifyitems(items):
 @pytest.fixture(scope="session")
 def small_run(tmp_path_factory):
     """The workflow with small versions of every default study, run once for all tests."""
-    from test_workflow import ROOT, SMALL_IRREGULARITY, SMALL_STUDIES, copy_workflow, snakemake
+    from test_workflow import (
+        ROOT,
+        SMALL_BRIDGES,
+        SMALL_IRREGULARITY,
+        SMALL_STUDIES,
+        copy_workflow,
+        snakemake,
+    )
     directory = tmp_path_factory.mktemp("workflow")
     copy_workflow(directory)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = SMALL_STUDIES
     config["irregularity"] = SMALL_IRREGULARITY
+    config["bridges"] = SMALL_BRIDGES
     config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
     config["chunk_size"] = 40  # few jobs: each job's start-up is most of a small study's time
     (directory / "config" / "config.yaml").write_text(yaml.safe_dump(config))

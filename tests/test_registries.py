@@ -395,6 +395,7 @@ def test_a_toy_study_kind_is_checked_made_and_built_by_registration_alone(tmp_pa
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = {"fig1": config["studies"]["fig1"]}
     config["irregularity"] = {}
+    config["bridges"] = {}
     config["constant_load"] = {"mine": {"speed_kmh": [0, 100, 200]},
                                "spare": {"speed_kmh": [50], "default": False}}
     config_path = tmp_path / "config" / "config.yaml"

@@ -662,3 +662,35 @@ def test_a_bridges_study_beyond_max_cases_is_refused_before_any_work():
     config["max_cases"] = 500
     with pytest.raises(ConfigError, match="600 bridges is more than max_cases = 500"):
         check_bridges(config, "spans")
+
+
+def test_the_reports_bridge_summary_counts_what_the_table_says():
+    """The report's track–bridge prose (report.bridges.bridge_summary) on a table made by
+    hand: per check the ok rows passing it and the largest utilisation among them; per
+    bearing stiffness the longest deck passing all four checks; a row not ok counts in
+    neither."""
+    import pandas as pd
+
+    from longtrack.report.bridges import BRIDGE_CHECKS, bridge_summary
+
+    rows = []
+    for length, stiffness, passes, status in ((30, 1e8, (1, 1, 1, 1), "ok"),
+                                              (60, 1e8, (1, 1, 0, 1), "ok"),
+                                              (90, 1e8, (1, 1, 1, 1), "error_above_bound"),
+                                              (30, 1e9, (1, 1, 1, 1), "ok"),
+                                              (60, 1e9, (1, 1, 1, 1), "ok")):
+        row = {"deck_length": float(length), "bearing_stiffness": stiffness,
+               "deck_temperature_change": 35.0, "braking_load": 2e4, "resistance": "ballasted",
+               "status": status}
+        for (name, _), passed in zip(BRIDGE_CHECKS.items(), passes, strict=True):
+            row[f"check_{name}"] = bool(passed)
+            row[f"utilisation_{name}"] = length / 100 if passed else 1.5
+        rows.append(row)
+    summary = bridge_summary(pd.DataFrame(rows))
+    assert (summary["rows"], summary["ok_rows"]) == (5, 4)
+    assert summary["longest_passing"] == {1e8: 30.0, 1e9: 60.0}
+    relative = summary["checks"]["relative_displacement_braking"]
+    assert (relative["passed"], relative["largest_utilisation"]) == (3, 1.5)
+    stress = summary["checks"]["rail_stress_compression_combined"]
+    assert (stress["passed"], stress["largest_utilisation"]) == (4, 0.6)
+    assert summary["lengths"] == [30.0, 60.0, 90.0]

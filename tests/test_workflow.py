@@ -81,6 +81,9 @@ SMALL_STUDIES = {
               "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
 }
 
+# Two bridges of the report's track–bridge section (its figure, its checks in the prose).
+SMALL_BRIDGES = {"track_bridge": {"deck_length_m": [30, 120], "bearing_stiffness_N_m": [3.0e+8],
+                                  "deck_dT_K": [35], "spacing_m": 1.0}}
 SMALL_IRREGULARITY = {
     "rms": {"speed_kmh": [60, 300], "k_kN_m2": [6000], "c_Ns_m2": [9033],
             "mass": ["rails_and_sleepers"], "spectrum": ["german_low", "fra_5"],
@@ -229,7 +232,8 @@ SECTIONS = ["What was computed and why", "The model", "The paper's figures repro
             "Unstated inputs bounded", "Numerics exposed", "Critical speed", "Beyond the paper",
             "Wheels at their own phase", "The varying load a real wheel makes",
             "The track's resistance as the code defines it", "Is one layer enough?",
-            "Paper versus reproduction", "Studies", "Provenance"]
+            "Track–bridge interaction (UIC 774-3)", "Paper versus reproduction", "Studies",
+            "Provenance"]
 
 
 def test_the_html_report_opens_with_the_claims_and_contents_that_link_every_section(small_run):
@@ -308,11 +312,34 @@ def test_html_report_parses_and_names_every_figure(small_run):
                                "map_displacement", "map_force", "loads", "phased", "cancellation",
                                "rms", "rms_wheel_track", "wheel_track_load", "fig2_laws",
                                "significance_map", "passage_approach", "fig2_layers",
-                               "map_layers", "kf_map_layers")]
+                               "map_layers", "kf_map_layers", "bridges")]
     assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
     for section in SECTIONS:
         assert any(section in heading for heading in parser.headings), section
     assert "http" not in text.split("<body>")[0]  # nothing fetched from a network
+
+
+def test_the_track_bridge_section_gives_its_tables_checks(small_run):
+    """The report's section "Track–bridge interaction" says what the small run's bridges
+    table holds: its rows, its ok rows, each check's passes and the longest deck passing every
+    check per bearing stiffness (report.bridges.bridge_summary of the table, tested by hand
+    in test_track_bridge.py), and draws the table's figure."""
+    from longtrack.report.bridges import bridge_summary
+
+    table = pd.read_parquet(small_run / "results" / "bridges" / "track_bridge.parquet")
+    summary = bridge_summary(table)
+    text = (small_run / "results" / "report" / "report.html").read_text()
+    section = " ".join(text.split('<section id="track-bridge">', 1)[1].split("</section>", 1)[0]
+                       .split())
+    assert f"Of {summary['rows']} bridges" in section
+    assert f"{summary['ok_rows']} are <em>ok</em>" in section
+    for check in summary["checks"].values():
+        assert f"{check['meaning']}: {check['passed']} of {summary['ok_rows']} pass" in \
+            html.unescape(section)
+    for stiffness, length in summary["longest_passing"].items():
+        shown = "none of these" if length is None else f"{length:g} m"
+        assert f"K = {stiffness / 1e6:g} MN/m: {shown}" in section
+    assert 'id="figure-bridges"' in section and summary["rows"] == 2
 
 
 def test_pdf_report_has_pages_and_sections(small_run):
@@ -380,6 +407,7 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = {"paper_figure_two": SMALL_STUDIES["fig2"]}
     config.pop("irregularity")
+    config.pop("bridges")
     config["report"] = {"fig2": "paper_figure_two"}
     config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
     config["mass_variants_kg_m"] = {"rails_and_sleepers": 653.3, "rails_only": 120.0}

@@ -22,6 +22,7 @@ from longtrack.core.statuses import STATUS_CONTACT_LOSS
 from longtrack.loads.axles import EMU250_LAYOUT
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 from longtrack.report.bilinear_plots import figure_passage_approach
+from longtrack.report.bridges import figure_bridges
 from longtrack.report.curves import curve_keys
 from longtrack.report.layered_plots import draw_fig2_layers, draw_kf_map_layers, draw_map_layers
 from longtrack.report.plots import (
@@ -225,6 +226,19 @@ def _draw_passage_approach(tables, params):
     return figure_passage_approach(table), caption
 
 
+def _draw_bridges(tables, params):
+    table = tables["table"]
+    lengths = ", ".join(f"{value:g}" for value in sorted(table["deck_length"].unique()))
+    caption = ("Track–bridge interaction as UIC 774-3 computes it: one deck "
+               f"({lengths} m) between two embankments on the code's ballast, heated by "
+               f"{', '.join(f'{v:g}' for v in sorted(table['deck_temperature_change'].unique()))}"
+               " K, then a braking train at every position in both directions; left, the "
+               "largest additional rail stresses (temperature and braking combined), right, "
+               "the largest rail–support displacement from the braking, each per fixed-bearing "
+               "stiffness K, against the code's limits (dotted); open markers: rows not ok.")
+    return figure_bridges(table), caption
+
+
 def _law_params(config: Mapping) -> dict:
     imperfection = config["imperfection"]
     axles = train_axles({"axle_positions_m": None, "train": config["train"]})
@@ -314,6 +328,7 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
     "kf_map_layers": FigureSpec(draw_kf_map_layers,
                                 {"one_layer": FigureInput("fig2"),
                                  "two_layer": FigureInput("kf_map_two_layer")}),
+    "bridges": FigureSpec(_draw_bridges, {"table": FigureInput("track_bridge", "kind")}),
     "rms": FigureSpec(partial(_draw_rms, law="contact_spring"),
                       {"rms": FigureInput("rms", "kind",
                                           rows=(("load_law", "contact_spring"),))}),

@@ -32,6 +32,7 @@ from longtrack.report.analysis import (
     phased_peaks,
     study_table,
 )
+from longtrack.report.bridges import bridge_summary
 from longtrack.report.claims import claims
 from longtrack.report.layered import layer_claim, layer_peaks
 from longtrack.report.random_profiles import by_load_law, rms_summary
@@ -132,6 +133,8 @@ def report_context(*, config: dict, summaries: dict[str, pd.DataFrame],
                               if "bilinear_passages" in experiments else None),
         "fig2_bilinear": (fig2_bilinear_table(experiments["fig2_bilinear"])
                           if "fig2_bilinear" in experiments else None),
+        "track_bridge": (bridge_summary(kind_tables["track_bridge"], _bridge_study(config))
+                         if "track_bridge" in kind_tables else None),
         "rms_summary": rms_summary(laws["rms"]) if "rms" in laws else None,
         "rms_wheel_track": (_rms_wheel_track(laws["rms_wheel_track"])
                             if "rms_wheel_track" in laws else None),
@@ -220,6 +223,13 @@ def _numbered(template, context: dict) -> str:
         re.findall(r'<figure id="figure-(\w+)"', draft), start=1)}
     return template.render(**context, sections=sections, contents=contents,
                            figure_numbers=figure_numbers)
+
+
+def _bridge_study(config: dict) -> dict:
+    """The config section of the ``bridges:`` study bound to the role ``track_bridge``."""
+    from longtrack.studies.kinds import bind_kind_roles
+
+    return config["bridges"][bind_kind_roles(config, "bridges")["track_bridge"]]
 
 
 def _rms_wheel_track(table: pd.DataFrame) -> dict:

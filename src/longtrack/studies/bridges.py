@@ -48,8 +48,11 @@ _COLUMN_OF = {**{name: f"rail_stress_{name.split('.')[1]}_max_{name.split('.')[0
 _CHECK_NAMES = ("rail_stress_compression_combined", "rail_stress_tension_combined",
                 "relative_displacement_braking", "deck_displacement_braking")
 
-#: The report binds no ``bridges:`` study yet.
-BRIDGE_ROLES: dict[str, str] = {}
+#: The report's roles a ``bridges:`` study may take.
+BRIDGE_ROLES: dict[str, str] = {
+    "track_bridge": "track–bridge cases over deck length × fixed-bearing stiffness: the "
+                    "code's checks (UIC 774-3)",
+}
 
 
 def bridge_settings(config: dict, name: str) -> dict:

@@ -1,0 +1,90 @@
+"""The report's track–bridge section (UIC 774-3, #34): the ``bridges:`` study bound to the role
+``track_bridge`` summarised for the prose and drawn against the code's limits.  Tables in SI;
+N/mm² and mm only on the axes and in the text."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from longtrack.core.bridge import RELATIVE_DISPLACEMENT_LIMIT
+from longtrack.core.resistance import RAIL_STRESS_LIMITS
+from longtrack.core.statuses import STATUS_OK
+from longtrack.report.plots import MM, _pyplot
+
+__all__ = ["bridge_summary", "figure_bridges", "BRIDGE_CHECKS"]
+
+#: The code's checks a bridges table carries: check name → (its value's column, what it is).
+BRIDGE_CHECKS = {
+    "rail_stress_compression_combined": ("rail_stress_compression_max_combined",
+                                         "additional rail compression, combined"),
+    "rail_stress_tension_combined": ("rail_stress_tension_max_combined",
+                                     "additional rail tension, combined"),
+    "relative_displacement_braking": ("relative_displacement_max",
+                                      "rail–support displacement under braking"),
+    "deck_displacement_braking": ("deck_end_displacement_max",
+                                  "deck displacement under braking"),
+}
+_N_MM2 = 1e-6
+
+
+def bridge_summary(table: pd.DataFrame, study: dict | None = None) -> dict:
+    """The numbers the report's prose gives of a bridges table: its rows and ok rows, per check
+    how many ok bridges pass it and the largest utilisation, per bearing stiffness [N/m] the
+    longest deck [m] whose every check passes (None where none does), and the constants of
+    its config section *study* (``bridges.<name>``) the prose names."""
+    study = study or {}
+    ok = table[table["status"] == STATUS_OK]
+    rows = {"rows": len(table), "ok_rows": len(ok)}
+    checks = {name: {"meaning": meaning,
+                     "passed": int(ok[f"check_{name}"].astype(bool).sum()),
+                     "largest_utilisation": float(ok[f"utilisation_{name}"].max())
+                     if len(ok) else None}
+              for name, (_, meaning) in BRIDGE_CHECKS.items()}
+    passing = ok[[f"check_{name}" for name in BRIDGE_CHECKS]].astype(bool).all(axis=1)
+    longest = {}
+    for stiffness, group in ok.groupby("bearing_stiffness"):
+        lengths = group.loc[passing[group.index], "deck_length"]
+        longest[float(stiffness)] = float(lengths.max()) if len(lengths) else None
+    return {**rows, "checks": checks, "longest_passing": longest,
+            "lengths": sorted(map(float, table["deck_length"].unique())),
+            "temperature": sorted(map(float, table["deck_temperature_change"].unique())),
+            "braking": sorted(map(float, table["braking_load"].unique())),
+            "resistance": sorted(map(str, table["resistance"].unique())),
+            **{key: study.get(key) for key in ("fixed_bearing", "embankment_m", "train_length_m",
+                                                "spacing_m", "position_step_m", "tolerance",
+                                                "expansion_devices", "deck_alpha_per_K")}}
+
+
+def figure_bridges(table: pd.DataFrame):
+    """Against the deck length, per fixed-bearing stiffness: the combined additional rail
+    stresses (compression, tension) with the code's 72 and 92 N/mm², and the rail–support
+    displacement under braking with its 4 mm; open markers where a row is not ok."""
+    plt = _pyplot()
+    figure, (stress, relative) = plt.subplots(1, 2, figsize=(7.4, 3.2), constrained_layout=True)
+    for index, (stiffness, group) in enumerate(table.groupby("bearing_stiffness")):
+        group = group.sort_values("deck_length")
+        ok = (group["status"] == STATUS_OK).to_numpy()
+        label = f"K = {stiffness / 1e6:g} MN/m"
+        for axes, column, scale, style in (
+                (stress, "rail_stress_compression_max_combined", _N_MM2, "-"),
+                (stress, "rail_stress_tension_max_combined", _N_MM2, "--"),
+                (relative, "relative_displacement_max", MM, "-")):
+            values = group[column].to_numpy() * scale
+            line, = axes.plot(group["deck_length"], values, style, color=f"C{index}",
+                              label=label if style == "-" else None)
+            axes.plot(group["deck_length"][~ok], values[~ok], "o", mfc="none",
+                      color=line.get_color())
+    for limit, name in ((RAIL_STRESS_LIMITS["compression"], "72 N/mm² (compression)"),
+                        (RAIL_STRESS_LIMITS["tension"], "92 N/mm² (tension)")):
+        stress.axhline(limit * _N_MM2, color="#b5341f", lw=0.8, ls=":")
+        stress.annotate(name, (0.02, limit * _N_MM2), xycoords=("axes fraction", "data"),
+                        va="bottom", fontsize=7, color="#b5341f")
+    relative.axhline(RELATIVE_DISPLACEMENT_LIMIT * MM, color="#b5341f", lw=0.8, ls=":")
+    stress.set_ylabel("additional rail stress [N/mm²]\n(solid: compression, dashed: tension)")
+    relative.set_ylabel("rail–support displacement, braking [mm]")
+    for axes in (stress, relative):
+        axes.set_xlabel("deck length [m]")
+        axes.set_ylim(bottom=0)
+        axes.grid(alpha=0.3)
+    stress.legend(fontsize=7)
+    return figure
