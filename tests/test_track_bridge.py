@@ -230,20 +230,24 @@ def test_a_deck_without_track_resistance_expands_freely():
     assert np.max(np.abs(state.additional_stress)) < 1.0  # Pa, against tens of N/mm²
 
 
-def test_a_deck_held_at_both_ends_at_the_rails_temperature_is_the_plain_rail():
-    """ΔT_d = ΔT_r and both bearings rigid: the deck cannot move, so the rail is a continuous
-    welded rail without a bridge (u = 0, N = −E·A·α·ΔT, no additional force), and each bearing
-    holds the deck's restrained force E_d·A_d·α_d·ΔT_d."""
-    deck = Deck(60.0, 210e9 * 0.74, temperature_change=35.0, fixed_bearing="both")
-    model = TrackBridge((deck,), rail_temperature_change=35.0)
+@pytest.mark.parametrize("lengths", [(60.0,), (60.0, 40.0)])
+def test_a_deck_held_at_both_ends_at_the_rails_temperature_is_the_plain_rail(lengths):
+    """ΔT_d = ΔT_r and both bearings rigid, one deck or two in a row: no deck can move, so the
+    rail is a continuous welded rail without a bridge (u = 0, N = −E·A·α·ΔT, no additional
+    force), and each bearing holds its deck's restrained force E_d·A_d·α_d·ΔT_d."""
+    decks = tuple(Deck(length, 210e9 * 0.74, temperature_change=35.0, fixed_bearing="both")
+                  for length in lengths)
+    model = TrackBridge(decks, rail_temperature_change=35.0)
     state = solve_thermal(model)
     assert np.max(np.abs(state.displacement)) < 1e-15
     restrained = model.rail_axial_stiffness * 1.2e-5 * 35.0
     assert state.rail_force == pytest.approx(np.full_like(state.rail_force, -restrained),
                                              rel=1e-12)
     assert np.max(np.abs(state.additional_force)) <= 1e-9 * restrained
-    held = deck.axial_stiffness * 1.2e-5 * 35.0
-    assert state.bearing_forces[0] == pytest.approx((-held, held), rel=1e-9)
+    assert len(state.bearing_forces) == len(decks)
+    for deck, forces in zip(decks, state.bearing_forces, strict=True):
+        held = deck.axial_stiffness * 1.2e-5 * 35.0
+        assert forces == pytest.approx((-held, held), rel=1e-9)
 
 
 @pytest.mark.parametrize("change, message", [
@@ -337,16 +341,20 @@ def _heated_deck(fixed="left"):
 
 
 @pytest.mark.parametrize("case, fixed", [("braking", "left"), ("traction", "left"),
-                                         ("braking", None)])
+                                         ("braking", None), ("braking", "two decks")])
 def test_the_train_load_is_carried_by_the_ground_and_the_bearing(case, fixed):
     """Over a heated deck with the track slipping, the train's horizontal load equals what
-    the ground's springs and the bearing take beyond the temperature stage, to 10⁻⁹; a deck
-    on movable bearings only (no fixed one) passes all of it to the ground."""
+    the ground's springs and the bearings take beyond the temperature stage, to 10⁻⁹; a deck
+    on movable bearings only (no fixed one) passes all of it to the ground; two decks in a row
+    (40 m fixed at its left end, 30 m at its right) share it with their two bearings."""
     from longtrack.core.resistance import CODE_LOAD_CASES
     from longtrack.solvers.track_bridge import bridge_system
     from longtrack.solvers.track_bridge_train import TrainLoad, solve_position
 
-    model = _heated_deck(fixed)
+    model = _heated_deck(fixed) if fixed != "two decks" else TrackBridge((
+        Deck(40.0, 210e9 * 0.74, temperature_change=35.0, bearing_stiffness=600e6),
+        Deck(30.0, 210e9 * 0.74, temperature_change=35.0, fixed_bearing="right",
+             bearing_stiffness=900e6)))
     system = bridge_system(model)
     thermal = solve_thermal(model, system=system)
     train = TrainLoad(400.0, 1, 300.0, case)
@@ -367,8 +375,9 @@ def test_the_train_load_is_carried_by_the_ground_and_the_bearing(case, fixed):
         ends = np.isin(state.mesh.spring_rail, (0, state.mesh.x.size - 1))
         ground = (state.mesh.spring_support < 0) & ~ends  # an end's spring goes to its hold
         holds = state.rail_force[0] - state.rail_force[-1]
-        bearing = state.bearing_forces[0][0]
-        return float(np.sum(force[ground])) + holds + (0.0 if bearing is None else bearing)
+        bearings = [bearing for pair in state.bearing_forces for bearing in pair
+                    if bearing is not None]
+        return float(np.sum(force[ground])) + holds + sum(bearings)
 
     x = state.mesh.x[state.mesh.spring_rail]
     under = (x >= 100.0) & (x <= 400.0)
