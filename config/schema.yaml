@@ -210,6 +210,7 @@ $defs:
       deck_EA_N: {type: number, exclusiveMinimum: 0, default: 1.554e+11, description: "deck E_d·A_d [N] (steel, 0.74 m²)"}
       deck_alpha_per_K: {type: number, exclusiveMinimum: 0, maximum: 1.0e-4, default: 1.2e-5, description: "deck expansion coefficient α_d [1/K]"}
       fixed_bearing: {enum: [left, right, both, none], default: left, description: "which end the fixed bearing holds (none: movable bearings only, the deck held by the track alone)"}
+      deck_count: {type: integer, minimum: 1, maximum: 20, default: 1, description: "that many such decks in a row, each on its own bearings"}
       expansion_devices: {enum: [none, left, right, both], default: none, description: "rail expansion devices at the deck's ends (the rail cut there)"}
       expansion_device_stiffness_N_m: {type: number, minimum: 0, maximum: 1.0e+15, default: 0.0, description: "each device's longitudinal stiffness k_d between the rail's ends [N/m] (0: free ends)"}
       train_length_m: {type: number, exclusiveMinimum: 0, maximum: 1000, default: 300.0, description: "train length L_t [m]"}

@@ -499,6 +499,39 @@ def test_the_bridge_command_and_a_study_take_expansion_devices(capsys):
             row["deck_end_displacement_max"] / limit, rel=1e-12)
 
 
+def test_the_bridge_command_and_a_study_take_several_decks(capsys):
+    """``--decks 2`` and a study's ``deck_count: 2``: the library's two equal decks in a row,
+    each on its own fixed bearing; expansion devices go at the ends of the bridge, not between
+    its decks."""
+    import json
+
+    from longtrack.cli import main
+    from longtrack.core.bridge import bridge_end_devices
+    from longtrack.solvers.track_bridge_train import estimated_envelope
+    from longtrack.studies.kinds import STUDY_KINDS
+
+    argv = ["bridge", "--json", "--spacing", "1.0", "--deck-length", "30", "--decks", "2"]
+    assert main(argv) == 0
+    output = json.loads(capsys.readouterr().out)
+    deck = Deck(30.0, 210e9 * 0.74, temperature_change=35.0, bearing_stiffness=600e6)
+    expected = estimated_envelope(TrackBridge((deck, deck)), spacing=1.0)
+    assert bridge_end_devices("both", 300.0, (deck, deck)) == (300.0, 360.0)
+    assert bridge_end_devices("right", 300.0, (deck, deck)) == (360.0,)
+    assert output["rail_stress_compression_max_Pa_combined"] == \
+        -expected.envelope.combined["compression"].value
+    assert output["bearing_force_max_N_combined"] == abs(expected.envelope.bearing_force.value)
+    assert output["decks"] == 2
+    kind = STUDY_KINDS["bridges"]
+    row = kind.table(kind.settings(_bridges_config(deck_length_m=[30.0], deck_count=2),
+                                   "spans")).iloc[0]
+    assert row["rail_stress_compression_max_combined"] == \
+        output["rail_stress_compression_max_Pa_combined"]
+    with pytest.raises(SystemExit) as refused:
+        main(["bridge", "--decks", "0"])
+    assert refused.value.code == 2
+    assert "--decks: must be a whole number of decks, 1–20" in capsys.readouterr().err
+
+
 def test_the_bridge_command_and_a_study_take_a_deck_without_a_fixed_bearing(capsys):
     """``--fixed-bearing none`` and a study's ``fixed_bearing: none``: the library's deck on
     movable bearings only, its bearing force 0, the row ok."""

@@ -54,6 +54,13 @@ def _number(sign: str):
     return parse
 
 
+def _deck_count(text: str) -> int:
+    """An argparse type: a number of decks, 1–20."""
+    if not (text.isdigit() and 1 <= int(text) <= 20):
+        raise argparse.ArgumentTypeError(f"must be a whole number of decks, 1–20, got {text!r}")
+    return int(text)
+
+
 def _positions(text: str) -> tuple[float, ...]:
     """An argparse type: comma-separated finite axle positions [m]."""
     try:
@@ -256,6 +263,8 @@ def _add_bridge_command(commands) -> None:
                        "every position in both directions; envelopes and the code's checks")
     add = bridge.add_argument
     add("--deck-length", type=_number("positive"), default=60.0, help="L_d [m] (60)")
+    add("--decks", type=_deck_count, default=1, metavar="N",
+        help="N such decks in a row, each on its own bearings (1)")
     add("--bearing-stiffness", type=_stiffness_or_rigid, default=600e6,
         help="K of the fixed bearing with its pier [N/m], or inf for a rigid one (6e8)")
     add("--fixed-bearing", choices=("left", "right", "both", "none"), default="left",

@@ -31,11 +31,12 @@ def _model(args) -> TrackBridge:
     deck = Deck(args.deck_length, args.deck_EA, args.deck_alpha, args.deck_dT,
                 args.fixed_bearing, args.bearing_stiffness, args.deck_EI, args.deck_top,
                 args.deck_bearing)
-    return TrackBridge((deck,), rail_temperature_change=args.rail_dT,
+    decks = (deck,) * args.decks
+    return TrackBridge(decks, rail_temperature_change=args.rail_dT,
                        embankment_length=args.embankment, resistance=unloaded,
                        loaded_resistance=loaded,
                        expansion_devices=bridge_end_devices(args.expansion_devices,
-                                                            args.embankment, (deck,)),
+                                                            args.embankment, decks),
                        expansion_device_stiffness=args.device_stiffness)
 
 
@@ -63,7 +64,8 @@ def bridge_command(args) -> int:
     worst = envelope.combined["compression"]
     checks = envelope.checks(model)
     output = {
-        "deck_length_m": args.deck_length, "bearing_stiffness_N_m": args.bearing_stiffness,
+        "deck_length_m": args.deck_length, "decks": args.decks,
+        "bearing_stiffness_N_m": args.bearing_stiffness,
         "load_case": args.load_case, "resistance": args.resistance,
         "expansion_devices": args.expansion_devices,
         "expansion_device_stiffness_N_m": args.device_stiffness,
@@ -81,7 +83,7 @@ def bridge_command(args) -> int:
     if result.status != STATUS_OK:
         return no_answer("bridge", result.status, "an envelope's estimate exceeds its "
                          "tolerance or a position did not settle: give a smaller --spacing")
-    rows = [("deck", f"{args.deck_length:g} m, ΔT_d {args.deck_dT:g} K", ""),
+    rows = [("deck", f"{args.decks} × {args.deck_length:g} m, ΔT_d {args.deck_dT:g} K", ""),
             ("positions (both directions)", f"{envelope.positions}", "")]
     for name, key in _STRESS_KEYS.items():
         rows.append((f"rail stress, {name.replace('.', ' ')}", f"{output[key] / 1e6:.2f}",

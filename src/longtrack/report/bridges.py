@@ -52,7 +52,8 @@ def bridge_summary(table: pd.DataFrame, study: dict | None = None) -> dict:
             "resistance": sorted(map(str, table["resistance"].unique())),
             **{key: study.get(key) for key in ("fixed_bearing", "embankment_m", "train_length_m",
                                                 "spacing_m", "position_step_m", "tolerance",
-                                                "expansion_devices", "deck_alpha_per_K")}}
+                                                "expansion_devices", "deck_alpha_per_K",
+                                                "deck_count")}}
 
 
 def figure_bridges(table: pd.DataFrame):

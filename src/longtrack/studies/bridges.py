@@ -66,7 +66,8 @@ def bridge_settings(config: dict, name: str) -> dict:
     axes = {key: (list(study[key]) if key == "resistance"
                   else axis_values(study[key], "bridges", name, key).tolist())
             for key in BRIDGE_AXES}
-    constants = ("deck_EA_N", "deck_alpha_per_K", "fixed_bearing", "expansion_devices",
+    constants = ("deck_EA_N", "deck_alpha_per_K", "fixed_bearing", "deck_count",
+                 "expansion_devices",
                  "expansion_device_stiffness_N_m", "train_length_m", "embankment_m",
                  "spacing_m", "position_step_m", "tolerance")
     return {"name": name, "axes": axes, **{key: study[key] for key in constants},
@@ -82,9 +83,10 @@ def bridge_models(settings: dict):
         deck = Deck(point["deck_length_m"], settings["deck_EA_N"],
                     settings["deck_alpha_per_K"], point["deck_dT_K"], settings["fixed_bearing"],
                     point["bearing_stiffness_N_m"])
+        decks = (deck,) * settings["deck_count"]
         devices = bridge_end_devices(settings["expansion_devices"], settings["embankment_m"],
-                                     (deck,))
-        yield point, TrackBridge((deck,), rail_temperature_change=point["rail_dT_K"],
+                                     decks)
+        yield point, TrackBridge(decks, rail_temperature_change=point["rail_dT_K"],
                                  embankment_length=settings["embankment_m"],
                                  resistance=unloaded, loaded_resistance=loaded,
                                  expansion_devices=devices,
