@@ -618,3 +618,34 @@ def test_a_study_axis_a_figure_does_not_name_is_a_curve_of_its_own(small_run, fi
             assert f"{label}, {PARAMETERS[axis].label} = {shown:g} {unit}" in after, (
                 label, shown, after)
     assert len(after) == len(before) + len(replaced)
+
+
+def test_a_kinds_table_depends_on_every_module_it_runs_and_not_on_the_other_kinds():
+    """Rule study_table's library input for each kind (longtrack.workflow.kind_script_modules):
+    every longtrack module whose code runs while the kind's table is made (recorded by
+    cProfile) is in it, and the other kind's modules are not, so that editing the bridges'
+    model reruns no RMS table and editing the RMS code no bridges table."""
+    import cProfile
+    import pstats
+
+    from longtrack.studies.kinds import STUDY_KINDS, prepare_config
+    from longtrack.workflow import kind_script_modules
+
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["irregularity"] = {"rms": {**SMALL_IRREGULARITY["rms"], "speed_kmh": [160],
+                                      "band": ["short"], "spectrum": ["fra_5"]}}
+    config["bridges"] = {"track_bridge": {"deck_length_m": [30], "spacing_m": 2.0}}
+    prepare_config(config, ROOT / "config" / "schema.yaml")
+    inputs = {}
+    for kind, name in (("irregularity", "rms"), ("bridges", "track_bridge")):
+        profile = cProfile.Profile()
+        profile.enable()
+        STUDY_KINDS[kind].table(STUDY_KINDS[kind].settings(config, name))
+        profile.disable()
+        ran = {file for file, _, _ in pstats.Stats(profile).stats if "/longtrack/" in file}
+        inputs[kind] = set(kind_script_modules(ROOT / "scripts" / "study_table.py", kind))
+        assert ran and ran <= inputs[kind], ran - inputs[kind]
+    source = ROOT / "src" / "longtrack"
+    assert str(source / "core" / "bridge.py") in inputs["bridges"] - inputs["irregularity"]
+    assert str(source / "irregularity" / "rms.py") in inputs["irregularity"] - inputs["bridges"]
+    assert str(source / "studies" / "tables.py") in inputs["irregularity"] & inputs["bridges"]

@@ -25,6 +25,7 @@ from longtrack.studies.roles import bind_roles
 from longtrack.studies.settings import STUDY_SECTIONS, sections_read
 
 __all__ = ["table_path", "study_params", "figure_inputs", "drawable_figures",
+           "kind_script_modules",
            "script_modules", "kind_params", "PATHS", "experiment_inputs", "experiment_params",
            "report_roles"]
 
@@ -168,15 +169,16 @@ def _packages(name: str) -> list[Path]:
     return [_module_file(".".join(parts[:end])) for end in range(1, len(parts))]
 
 
-def script_modules(script: str | Path) -> list[str]:
+def script_modules(script: str | Path, leave_out: frozenset[str] = frozenset()) -> list[str]:
     """Files of every longtrack module *script* imports, directly or through other modules
-    (the ``__init__`` of every package on the way included), sorted."""
+    (the ``__init__`` of every package on the way included), sorted; the modules named in
+    *leave_out* are neither listed nor followed."""
     seen: set[Path] = set()
     pending = list(_imports(Path(script)))
     while pending:
         name = pending.pop()
         path = _module_file(name)
-        if path is None or path in seen:
+        if path is None or path in seen or name in leave_out:
             continue
         seen.add(path)
         pending.extend(_imports(path))
@@ -186,3 +188,14 @@ def script_modules(script: str | Path) -> list[str]:
                 pending.extend(_imports(package))
     return sorted(str(path) for path in seen)
 
+
+
+def kind_script_modules(script: str | Path, kind: str) -> list[str]:
+    """:func:`script_modules` of the script that makes a table of study kind *kind*, without
+    the modules of the other kinds' tables (and what only they import): the kinds' registry
+    imports them all, but a change to the bridges' model cannot change an RMS table."""
+    own = _module_file(STUDY_KINDS[kind].table.__module__)
+    needed = {Path(path) for path in script_modules(own)} | {own}
+    others = {STUDY_KINDS[other].table.__module__ for other in table_kinds() if other != kind}
+    return script_modules(script, frozenset(name for name in others
+                                            if _module_file(name) not in needed))

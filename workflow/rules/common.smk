@@ -20,6 +20,7 @@ from longtrack.workflow import (
     experiment_params,
     figure_inputs,
     kind_params,
+    kind_script_modules,
     report_roles,
     script_modules,
     study_params,
@@ -68,4 +69,10 @@ def library(script):
     """The library modules *script* imports (from the import graph): a change to them reruns
     the rule's jobs, a change elsewhere does not."""
     return script_modules(Path(workflow.basedir) / "scripts" / script)
+
+
+def kind_library(kind):
+    """The library modules rule study_table's script imports for a table of *kind*, without
+    the other kinds' table modules (longtrack.workflow.kind_script_modules)."""
+    return kind_script_modules(Path(workflow.basedir) / "scripts" / "study_table.py", kind)
 

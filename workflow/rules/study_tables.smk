@@ -1,8 +1,9 @@
 # The study kinds made by one job per study (longtrack.studies.kinds.STUDY_KINDS, all but the
-# parameter grid): the irregularity (RMS) studies, one table each.
+# parameter grid): the irregularity (RMS) and the bridges studies, one table each; a change to
+# one kind's modules reruns none of the other kind's tables.
 rule study_table:
     input:
-        library=library("study_table.py"),
+        library=lambda wildcards: kind_library(wildcards.kind),
     output:
         table=PATHS["kind_table"],
     params:
