@@ -506,7 +506,7 @@ def test_the_bridge_command_and_a_study_take_several_decks(capsys):
     import json
 
     from longtrack.cli import main
-    from longtrack.core.bridge import bridge_end_devices
+    from longtrack.core.bridge_inputs import bridge_end_devices
     from longtrack.solvers.track_bridge_train import estimated_envelope
     from longtrack.studies.kinds import STUDY_KINDS
 

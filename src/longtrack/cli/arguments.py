@@ -256,7 +256,8 @@ def _stiffness_or_rigid(text: str) -> float:
 
 def _add_bridge_command(commands) -> None:
     """``longtrack bridge``: one track–bridge case of UIC 774-3's staged analysis (SI flags)."""
-    from longtrack.core.bridge import DEVICE_PLACES, RESISTANCE_PRESETS, STEEL_EXPANSION
+    from longtrack.core.bridge import RESISTANCE_PRESETS, STEEL_EXPANSION
+    from longtrack.core.bridge_inputs import DEVICE_PLACES
 
     bridge = commands.add_parser(
         "bridge", help="the track across one deck (UIC 774-3): temperature, then the train at "

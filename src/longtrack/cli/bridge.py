@@ -6,7 +6,8 @@ from __future__ import annotations
 import sys
 
 from longtrack.cli.output import no_answer, print_json, print_table
-from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge, bridge_end_devices
+from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge
+from longtrack.core.bridge_inputs import bridge_end_devices, named_as_given
 from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK
 from longtrack.solvers.track_bridge_train import envelope_value, estimated_envelope
 
@@ -48,17 +49,7 @@ def bridge_command(args) -> int:
         result = estimated_envelope(model, args.train_length, args.load_case, args.positions,
                                     args.spacing, load=args.braking)
     except ValueError as error:
-        message = str(error)
-        for name, flag in (("deck.length", "--deck-length"), ("deck.temperature_change",
-                                                               "--deck-dT"),
-                           ("track_bridge.embankment_length", "--embankment"),
-                           ("track_bridge.rail_temperature_change", "--rail-dT"),
-                           ("position step", "--positions"), ("spacing", "--spacing"),
-                           ("deck.top_eccentricity", "--deck-top"),
-                           ("deck.bearing_eccentricity", "--deck-bearing"),
-                           ("deck.flexural_rigidity", "--deck-EI")):
-            message = message.replace(name, flag)
-        print(f"longtrack bridge: error: {message}", file=sys.stderr)
+        print(f"longtrack bridge: error: {named_as_given(str(error), 1)}", file=sys.stderr)
         return 2
     envelope = result.envelope
     worst = envelope.combined["compression"]

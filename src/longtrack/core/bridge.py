@@ -19,7 +19,7 @@ from longtrack.core.resistance import CODE_RESISTANCE, RAIL_STRESS_LIMITS, Bilin
 
 __all__ = ["Deck", "TrackBridge", "BreathingEnd", "breathing_end", "RESISTANCE_PRESETS",
            "bridge_checks", "RELATIVE_DISPLACEMENT_LIMIT", "DECK_DISPLACEMENT_LIMITS",
-           "deck_rotation", "BENDING_DISPLACEMENT_LIMIT", "DEVICE_PLACES", "bridge_end_devices",
+           "deck_rotation", "BENDING_DISPLACEMENT_LIMIT",
            "RAIL_EXPANSION",
            "UIC60_RAILS_AREA", "STEEL_EXPANSION", "CONCRETE_EXPANSION"]
 
@@ -51,22 +51,6 @@ RELATIVE_DISPLACEMENT_LIMIT = 4e-3
 DECK_DISPLACEMENT_LIMITS = {"without_devices": 5e-3, "devices_at_both_ends": 30e-3}
 #: ... and on the displacement of a deck's top end from its bending under the vertical load [m].
 BENDING_DISPLACEMENT_LIMIT = 8e-3
-
-
-#: Where rail expansion devices may stand on a bridge of the command line and the study kind:
-#: none, at its left end, at its right end, at both.
-DEVICE_PLACES = ("none", "left", "right", "both")
-
-
-def bridge_end_devices(places: str, embankment_length: float, decks) -> tuple[float, ...]:
-    """x [m] of rail expansion devices at the bridge's ends by *places* (:data:`DEVICE_PLACES`)
-    for *decks* in a row after an embankment of *embankment_length* [m]."""
-    if places not in DEVICE_PLACES:
-        raise ValueError(f"expansion devices must be one of {', '.join(DEVICE_PLACES)}, got "
-                         f"{places!r}")
-    right = embankment_length + sum(deck.length for deck in decks)
-    return {"none": (), "left": (embankment_length,), "right": (right,),
-            "both": (embankment_length, right)}[places]
 
 
 def bridge_checks(compression: float, tension: float, relative_displacement: float,

@@ -8,7 +8,8 @@ import itertools
 
 import pandas as pd
 
-from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge, bridge_end_devices
+from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge
+from longtrack.core.bridge_inputs import bridge_end_devices, named_as_given
 from longtrack.solvers.track_bridge_mesh import mesh_plan
 from longtrack.solvers.track_bridge_train import ENVELOPES, envelope_value, estimated_envelope
 from longtrack.studies.config import ConfigError, axis_values
@@ -25,12 +26,6 @@ BRIDGE_AXES = {
     "braking_N_m": ("braking_load", "N/m"),
     "resistance": ("resistance", "-"),
 }
-#: The model's fields a bad value is refused by, as the config's keys.
-_FIELD_KEYS = {"deck.length": "deck_length_m", "deck.bearing_stiffness": "bearing_stiffness_N_m",
-               "deck.temperature_change": "deck_dT_K", "deck.axial_stiffness": "deck_EA_N",
-               "deck.expansion_coefficient": "deck_alpha_per_K",
-               "track_bridge.rail_temperature_change": "rail_dT_K",
-               "track_bridge.embankment_length": "embankment_m"}
 #: Column → unit of the envelopes (magnitudes) and their estimates.
 _RESULT_UNITS = {
     **{f"rail_stress_{kind}_max_{stage}": "Pa" for stage in ("thermal", "braking", "combined")
@@ -125,10 +120,7 @@ def check_bridges(config: dict, name: str) -> None:
         for _, model in bridge_models(settings):
             mesh_plan(model, settings["spacing_m"])  # its nodes bounded before any job
     except ValueError as error:
-        message = str(error)
-        for field, key in {**_FIELD_KEYS, "spacing": "spacing_m"}.items():
-            message = message.replace(field, f"{where}.{key}", 1)
-        raise ConfigError(message) from None
+        raise ConfigError(named_as_given(str(error), 0, f"{where}.")) from None
 
 
 def bridge_units(settings: dict) -> dict[str, str]:

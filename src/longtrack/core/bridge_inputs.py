@@ -1,0 +1,52 @@
+"""A track–bridge case's inputs at the edges (#34): how the command line and the ``bridges:``
+study name the model's fields, and where their rail expansion devices stand."""
+
+from __future__ import annotations
+
+__all__ = ["BRIDGE_FIELDS", "named_as_given", "DEVICE_PLACES", "bridge_end_devices"]
+
+
+#: The model's fields as a bad value's message names them → (the ``bridges:`` study's config
+#: key, the ``longtrack bridge`` flag): one record, so that the study and the command name the
+#: option the user gave (None where one of them does not take it).
+BRIDGE_FIELDS: dict[str, tuple[str | None, str | None]] = {
+    "deck.length": ("deck_length_m", "--deck-length"),
+    "deck.axial_stiffness": ("deck_EA_N", "--deck-EA"),
+    "deck.expansion_coefficient": ("deck_alpha_per_K", "--deck-alpha"),
+    "deck.temperature_change": ("deck_dT_K", "--deck-dT"),
+    "deck.bearing_stiffness": ("bearing_stiffness_N_m", "--bearing-stiffness"),
+    "deck.flexural_rigidity": (None, "--deck-EI"),
+    "deck.top_eccentricity": (None, "--deck-top"),
+    "deck.bearing_eccentricity": (None, "--deck-bearing"),
+    "track_bridge.rail_temperature_change": ("rail_dT_K", "--rail-dT"),
+    "track_bridge.embankment_length": ("embankment_m", "--embankment"),
+    "track_bridge.expansion_device_stiffness": ("expansion_device_stiffness_N_m",
+                                                "--device-stiffness"),
+    "spacing": ("spacing_m", "--spacing"),
+    "position step": ("position_step_m", "--positions"),
+}
+
+
+def named_as_given(message: str, where: int, prefix: str = "") -> str:
+    """*message* of a bad bridge value with each model field named as the user gave it: by
+    its config key (*where* = 0, after *prefix*, e.g. ``bridges.<name>.``) or its flag (1)."""
+    for name, given in BRIDGE_FIELDS.items():
+        if given[where] is not None:
+            message = message.replace(name, prefix + given[where], 1)
+    return message
+
+
+#: Where rail expansion devices may stand on a bridge of the command line and the study kind:
+#: none, at its left end, at its right end, at both.
+DEVICE_PLACES = ("none", "left", "right", "both")
+
+
+def bridge_end_devices(places: str, embankment_length: float, decks) -> tuple[float, ...]:
+    """x [m] of rail expansion devices at the bridge's ends by *places* (:data:`DEVICE_PLACES`)
+    for *decks* in a row after an embankment of *embankment_length* [m]."""
+    if places not in DEVICE_PLACES:
+        raise ValueError(f"expansion devices must be one of {', '.join(DEVICE_PLACES)}, got "
+                         f"{places!r}")
+    right = embankment_length + sum(deck.length for deck in decks)
+    return {"none": (), "left": (embankment_length,), "right": (right,),
+            "both": (embankment_length, right)}[places]
