@@ -479,11 +479,11 @@ def test_the_bridge_command_and_a_study_take_expansion_devices(capsys):
     from longtrack.studies.kinds import STUDY_KINDS
 
     assert main(["bridge", "--json", "--spacing", "1.0", "--expansion-devices", "both",
-                 "--device-stiffness", "5e7"]) == 0
+                 "--device-stiffness", "5e7", "--train-length", "100"]) == 0
     output = json.loads(capsys.readouterr().out)
     model = dataclasses.replace(_heated_deck(), expansion_devices=(300.0, 360.0),
                                 expansion_device_stiffness=5e7)
-    expected = estimated_envelope(model, spacing=1.0)
+    expected = estimated_envelope(model, train_length=100.0, spacing=1.0)
     assert output["rail_stress_tension_max_Pa_combined"] == \
         expected.envelope.combined["tension"].value
     assert output["expansion_devices"] == "both"
@@ -493,7 +493,8 @@ def test_the_bridge_command_and_a_study_take_expansion_devices(capsys):
     kind = STUDY_KINDS["bridges"]
     for devices, limit in (("both", 30e-3), ("none", 5e-3)):
         table = kind.table(kind.settings(_bridges_config(deck_length_m=[60.0],
-                                                         expansion_devices=devices), "spans"))
+                                                         expansion_devices=devices,
+                                                         train_length_m=100.0), "spans"))
         row = table.iloc[0]
         assert row["utilisation_deck_displacement_braking"] == pytest.approx(
             row["deck_end_displacement_max"] / limit, rel=1e-12)
@@ -510,11 +511,12 @@ def test_the_bridge_command_and_a_study_take_several_decks(capsys):
     from longtrack.solvers.track_bridge_train import estimated_envelope
     from longtrack.studies.kinds import STUDY_KINDS
 
-    argv = ["bridge", "--json", "--spacing", "1.0", "--deck-length", "30", "--decks", "2"]
+    argv = ["bridge", "--json", "--spacing", "1.0", "--deck-length", "30", "--decks", "2",
+            "--train-length", "100"]
     assert main(argv) == 0
     output = json.loads(capsys.readouterr().out)
     deck = Deck(30.0, 210e9 * 0.74, temperature_change=35.0, bearing_stiffness=600e6)
-    expected = estimated_envelope(TrackBridge((deck, deck)), spacing=1.0)
+    expected = estimated_envelope(TrackBridge((deck, deck)), train_length=100.0, spacing=1.0)
     assert bridge_end_devices("both", 300.0, (deck, deck)) == (300.0, 360.0)
     assert bridge_end_devices("right", 300.0, (deck, deck)) == (360.0,)
     assert output["rail_stress_compression_max_Pa_combined"] == \
@@ -522,8 +524,8 @@ def test_the_bridge_command_and_a_study_take_several_decks(capsys):
     assert output["bearing_force_max_N_combined"] == abs(expected.envelope.bearing_force.value)
     assert output["decks"] == 2
     kind = STUDY_KINDS["bridges"]
-    row = kind.table(kind.settings(_bridges_config(deck_length_m=[30.0], deck_count=2),
-                                   "spans")).iloc[0]
+    row = kind.table(kind.settings(_bridges_config(deck_length_m=[30.0], deck_count=2,
+                                                   train_length_m=100.0), "spans")).iloc[0]
     assert row["rail_stress_compression_max_combined"] == \
         output["rail_stress_compression_max_Pa_combined"]
     with pytest.raises(SystemExit) as refused:
@@ -541,16 +543,18 @@ def test_the_bridge_command_and_a_study_take_a_deck_without_a_fixed_bearing(caps
     from longtrack.solvers.track_bridge_train import estimated_envelope
     from longtrack.studies.kinds import STUDY_KINDS
 
-    assert main(["bridge", "--json", "--spacing", "1.0", "--fixed-bearing", "none"]) == 0
+    assert main(["bridge", "--json", "--spacing", "1.0", "--fixed-bearing", "none",
+                 "--train-length", "100"]) == 0
     output = json.loads(capsys.readouterr().out)
-    expected = estimated_envelope(_heated_deck(None), spacing=1.0)
+    expected = estimated_envelope(_heated_deck(None), train_length=100.0, spacing=1.0)
     assert output["rail_stress_compression_max_Pa_combined"] == \
         -expected.envelope.combined["compression"].value
     assert output["deck_end_displacement_max_m"] == \
         abs(expected.envelope.deck_displacement.value)
     assert output["bearing_force_max_N_combined"] == 0.0 and output["status"] == "ok"
     kind = STUDY_KINDS["bridges"]
-    row = kind.table(kind.settings(_bridges_config(fixed_bearing="none"), "spans")).iloc[0]
+    row = kind.table(kind.settings(_bridges_config(fixed_bearing="none", train_length_m=100.0),
+                                   "spans")).iloc[0]
     assert row["rail_stress_compression_max_combined"] == \
         output["rail_stress_compression_max_Pa_combined"]
     assert row["bearing_force_max_combined"] == 0.0 and row["status"] == "ok"
