@@ -568,7 +568,10 @@ def test_the_bridge_command_and_a_study_take_a_deck_without_a_fixed_bearing(caps
     (["--positions", "10"], "--positions must be within (0, 5] m"),
     (["--device-stiffness", "1e8"], "--device-stiffness goes with --expansion-devices"),
     (["--fixed-bearing", "none", "--deck-EI", "1e12"], "--deck-EI: a deck without a fixed "
-                                                       "bearing is solved without its bending")])
+                                                       "bearing is solved without its bending"),
+    (["--decks", "20", "--deck-length", "1000"],
+     "a bridge of 20000 m on elements of 0.5 m with the train every 5 m takes 6.6e+08 "
+     "node-positions, more than 5e+07")])
 def test_the_bridge_command_refuses_a_bad_value_in_one_line(capsys, argv, message):
     from longtrack.cli import main
 
@@ -690,6 +693,8 @@ def test_a_bridges_study_is_a_row_per_bridge_with_units():
                                 "train_length_m (400 m)"),
     ({"embankment_m": 5000.0, "spacing_m": 0.05}, "bridges.spans.spacing_m 0.05 m gives "
                                                   "201201 nodes over 10060 m; at most 200000"),
+    ({"deck_length_m": [1000.0], "deck_count": 20, "spacing_m": 0.5},
+     "a bridge of 20000 m on elements of 0.5 m with the train every 5 m takes 6.6e+08"),
     ({"expansion_device_stiffness_N_m": 1e8}, "bridges.spans.expansion_device_stiffness_N_m "
                                               "goes with expansion_devices left, right or both")])
 def test_a_bad_bridges_study_is_refused_naming_its_key(study, message):

@@ -11,7 +11,8 @@ import numpy as np
 
 from longtrack.core.bridge import TrackBridge
 
-__all__ = ["BridgeMesh", "mesh_plan", "bridge_mesh", "bars", "MAX_NODES"]
+__all__ = ["BridgeMesh", "mesh_plan", "check_work", "bridge_mesh", "bars", "MAX_NODES",
+           "MAX_WORK"]
 
 #: The most rail nodes a case may take (memory and work bounded before allocation).
 MAX_NODES = 200_000
@@ -68,6 +69,29 @@ def mesh_plan(model: TrackBridge, spacing: float) -> tuple[list, list, list]:
         raise ValueError(f"spacing {spacing:g} m gives {sum(counts) + 1} nodes over "
                          f"{model.length:g} m; at most {MAX_NODES} (give a larger spacing)")
     return edges, counts, cut
+
+
+#: The most node-positions (unknowns × train positions, both directions) a staged analysis
+#: may take: about two minutes on one core (2.4 µs each on the benchmark's machine).
+MAX_WORK = 5e7
+
+
+def check_work(model: TrackBridge, spacing: float, train_length: float, step: float) -> None:
+    """ValueError, before anything is solved, where the staged analysis of *model* on elements
+    ≤ *spacing* [m] with the head every *step* [m] would take more than :data:`MAX_WORK`
+    node-positions (a step that is not a number > 0 is refused where the positions are
+    made)."""
+    if not (math.isfinite(step) and step > 0):
+        return
+    edges, counts, cut = mesh_plan(model, spacing)
+    nodes = sum(counts) + 1 + sum(cut) + sum(count + 1 for count in counts[1:-1])  # rail, decks
+    travel = model.bridge_length + train_length
+    work = nodes * 2 * (math.ceil(travel / step) + 1)
+    if work > MAX_WORK:
+        raise ValueError(
+            f"a bridge of {model.bridge_length:g} m on elements of {spacing:g} m with the train "
+            f"every {step:g} m takes {work:.2g} node-positions, more than {MAX_WORK:.0e}: give "
+            "a larger spacing or fewer, shorter decks")
 
 
 def bridge_mesh(model: TrackBridge, spacing: float) -> BridgeMesh:

@@ -31,6 +31,7 @@ from longtrack.solvers.track_bridge import (
     solve_thermal,
     unloaded_law,
 )
+from longtrack.solvers.track_bridge_mesh import check_work
 
 __all__ = ["switch_law", "TrainLoad", "bending", "solve_position", "Extreme", "TrainEnvelope",
            "train_envelope", "positions", "ENVELOPES", "envelope_value", "EstimatedEnvelope",
@@ -381,6 +382,7 @@ def estimated_envelope(model: TrackBridge, train_length: float = 300.0,
     is within *tolerance* of its group's scale."""
     if not (math.isfinite(tolerance) and 0 < tolerance < 1):
         raise ValueError(f"tolerance must be within (0, 1), got {tolerance!r}")
+    check_work(model, spacing, train_length, step)
     fine = train_envelope(model, train_length, case, step, spacing, (10, 4), load)
     coarse = train_envelope(model, train_length, case, step, 2 * spacing, (5, 2), load)
     # Magnitudes compared: where a bridge is symmetric, its two directions' extremes are

@@ -10,7 +10,7 @@ import pandas as pd
 
 from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge
 from longtrack.core.bridge_inputs import bridge_end_devices, named_as_given
-from longtrack.solvers.track_bridge_mesh import mesh_plan
+from longtrack.solvers.track_bridge_mesh import check_work
 from longtrack.solvers.track_bridge_train import ENVELOPES, envelope_value, estimated_envelope
 from longtrack.studies.config import ConfigError, axis_values
 
@@ -118,7 +118,9 @@ def check_bridges(config: dict, name: str) -> None:
                           "must fit on either side of the bridge")
     try:
         for _, model in bridge_models(settings):
-            mesh_plan(model, settings["spacing_m"])  # its nodes bounded before any job
+            # its nodes and its work bounded before any job
+            check_work(model, settings["spacing_m"], settings["train_length_m"],
+                       settings["position_step_m"])
     except ValueError as error:
         raise ConfigError(named_as_given(str(error), 0, f"{where}.")) from None
 
