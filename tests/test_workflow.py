@@ -324,6 +324,7 @@ def test_the_track_bridge_section_gives_its_tables_checks(small_run):
     table holds: its rows, its ok rows, each check's passes and the longest deck passing every
     check per bearing stiffness (report.bridges.bridge_summary of the table, tested by hand
     in test_track_bridge.py), and draws the table's figure."""
+    from longtrack.core.bridge import RESISTANCE_PRESETS, UIC60_RAILS_AREA, breathing_end
     from longtrack.report.bridges import bridge_summary
 
     table = pd.read_parquet(small_run / "results" / "bridges" / "track_bridge.parquet")
@@ -340,6 +341,12 @@ def test_the_track_bridge_section_gives_its_tables_checks(small_run):
         shown = "none of these" if length is None else f"{length:g} m"
         assert f"K = {stiffness / 1e6:g} MN/m: {shown}" in section
     assert 'id="figure-bridges"' in section and summary["rows"] == 2
+    # the breathing rail end, heated 50 K on the code's ballast: its closed form
+    end = breathing_end(210e9 * UIC60_RAILS_AREA, 1.2e-5, 50.0,
+                        RESISTANCE_PRESETS["ballasted"][0])
+    assert (f"on the ballasted resistance the last {end.breathing_length:.1f} m slip and the "
+            f"end moves {end.end_displacement * 1e3:.1f} mm") in section
+    assert round(end.breathing_length, 1) == 78.7  # docs/model.md's number
 
 
 def test_pdf_report_has_pages_and_sections(small_run):

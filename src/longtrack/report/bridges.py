@@ -6,12 +6,19 @@ from __future__ import annotations
 
 import pandas as pd
 
-from longtrack.core.bridge import RELATIVE_DISPLACEMENT_LIMIT
+from longtrack.core.bridge import (
+    RAIL_EXPANSION,
+    RELATIVE_DISPLACEMENT_LIMIT,
+    RESISTANCE_PRESETS,
+    UIC60_RAILS_AREA,
+    breathing_end,
+)
 from longtrack.core.resistance import RAIL_STRESS_LIMITS
 from longtrack.core.statuses import STATUS_OK
 from longtrack.report.plots import MM, _pyplot
 
-__all__ = ["bridge_summary", "figure_bridges", "BRIDGE_CHECKS"]
+__all__ = ["bridge_summary", "figure_bridges", "breathing", "BRIDGE_CHECKS",
+           "BREATHING_TEMPERATURE"]
 
 #: The code's checks a bridges table carries: check name → (its value's column, what it is).
 BRIDGE_CHECKS = {
@@ -25,6 +32,18 @@ BRIDGE_CHECKS = {
                                   "deck displacement under braking"),
 }
 _N_MM2 = 1e-6
+#: The rail temperature change [K] of the section's breathing rail end (heated).
+BREATHING_TEMPERATURE = 50.0
+
+
+def breathing(preset: str) -> dict:
+    """The free end of continuous welded rail (two UIC 60, E = 210 GPa) heated by
+    :data:`BREATHING_TEMPERATURE` on resistance *preset*, in closed form
+    (:func:`~longtrack.core.bridge.breathing_end`): its breathing length [m] and end
+    displacement [m]."""
+    end = breathing_end(210e9 * UIC60_RAILS_AREA, RAIL_EXPANSION, BREATHING_TEMPERATURE,
+                        RESISTANCE_PRESETS[preset][0])
+    return {"length": end.breathing_length, "end_displacement": end.end_displacement}
 
 
 def bridge_summary(table: pd.DataFrame, study: dict | None = None) -> dict:
@@ -50,6 +69,9 @@ def bridge_summary(table: pd.DataFrame, study: dict | None = None) -> dict:
             "temperature": sorted(map(float, table["deck_temperature_change"].unique())),
             "braking": sorted(map(float, table["braking_load"].unique())),
             "resistance": sorted(map(str, table["resistance"].unique())),
+            "breathing": {preset: breathing(preset)
+                          for preset in sorted(map(str, table["resistance"].unique()))},
+            "breathing_temperature": BREATHING_TEMPERATURE,
             **{key: study.get(key) for key in ("fixed_bearing", "embankment_m", "train_length_m",
                                                 "spacing_m", "position_step_m", "tolerance",
                                                 "expansion_devices", "deck_alpha_per_K",
