@@ -270,6 +270,9 @@ def test_a_bad_track_bridge_is_refused_before_any_work():
         TrackBridge((deck,), expansion_devices=(310.0,))
     with pytest.raises(ValueError, match="at most 200000"):
         bridge_mesh(TrackBridge((deck,)), 1e-3)
+    with pytest.raises(ValueError, match="expansion_device_stiffness goes with "
+                                         "track_bridge.expansion_devices"):
+        TrackBridge((deck,), expansion_device_stiffness=1e8)
     with pytest.raises(ValueError, match="deck.fixed_bearing must be 'left', 'right', 'both' "
                                          "or None"):
         Deck(60.0, 1e11, fixed_bearing="middle")
@@ -696,7 +699,7 @@ def test_a_bridges_study_is_a_row_per_bridge_with_units():
     ({"deck_length_m": [1000.0], "deck_count": 20, "spacing_m": 0.5},
      "a bridge of 20000 m on elements of 0.5 m with the train every 5 m takes 6.6e+08"),
     ({"expansion_device_stiffness_N_m": 1e8}, "bridges.spans.expansion_device_stiffness_N_m "
-                                              "goes with expansion_devices left, right or both")])
+                                              "goes with bridges.spans.expansion_devices")])
 def test_a_bad_bridges_study_is_refused_naming_its_key(study, message):
     from longtrack.studies.config import ConfigError
 
@@ -733,7 +736,7 @@ def test_the_reports_bridge_summary_counts_what_the_table_says():
         row = {"deck_length": float(length), "bearing_stiffness": stiffness,
                "deck_temperature_change": 35.0, "braking_load": 2e4, "resistance": "ballasted",
                "status": status}
-        for (name, _), passed in zip(BRIDGE_CHECKS.items(), passes, strict=True):
+        for name, passed in zip(BRIDGE_CHECKS, passes, strict=True):
             row[f"check_{name}"] = bool(passed)
             row[f"utilisation_{name}"] = length / 100 if passed else 1.5
         rows.append(row)

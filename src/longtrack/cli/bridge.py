@@ -27,8 +27,6 @@ def _model(args) -> TrackBridge:
     unloaded, loaded = RESISTANCE_PRESETS[args.resistance]
     if (args.deck_top or args.deck_bearing) and args.deck_EI is None:
         raise ValueError("--deck-top and --deck-bearing go with --deck-EI")
-    if args.device_stiffness and args.expansion_devices == "none":
-        raise ValueError("--device-stiffness goes with --expansion-devices left, right or both")
     deck = Deck(args.deck_length, args.deck_EA, args.deck_alpha, args.deck_dT,
                 args.fixed_bearing, args.bearing_stiffness, args.deck_EI, args.deck_top,
                 args.deck_bearing)

@@ -240,6 +240,9 @@ class TrackBridge:
             raise ValueError("track_bridge.expansion_device_stiffness must be a finite number "
                              f">= 0 N/m, got {self.expansion_device_stiffness!r}")
         object.__setattr__(self, "expansion_devices", tuple(self.expansion_devices))
+        if self.expansion_device_stiffness and not self.expansion_devices:
+            raise ValueError("track_bridge.expansion_device_stiffness goes with "
+                             "track_bridge.expansion_devices (a device at a deck end)")
         ends = sorted({end for pair in self.deck_ends() for end in pair})
         for position in self.expansion_devices:
             if position not in ends:

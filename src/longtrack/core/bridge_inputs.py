@@ -22,6 +22,7 @@ BRIDGE_FIELDS: dict[str, tuple[str | None, str | None]] = {
     "track_bridge.embankment_length": ("embankment_m", "--embankment"),
     "track_bridge.expansion_device_stiffness": ("expansion_device_stiffness_N_m",
                                                 "--device-stiffness"),
+    "track_bridge.expansion_devices": ("expansion_devices", "--expansion-devices"),
     "spacing": ("spacing_m", "--spacing"),
     "position step": ("position_step_m", "--positions"),
 }

@@ -20,16 +20,13 @@ from longtrack.report.plots import MM, _pyplot
 __all__ = ["bridge_summary", "figure_bridges", "breathing", "BRIDGE_CHECKS",
            "BREATHING_TEMPERATURE"]
 
-#: The code's checks a bridges table carries: check name → (its value's column, what it is).
+#: The code's checks a bridges table carries (``check_<name>``, ``utilisation_<name>``), each
+#: with what it checks.
 BRIDGE_CHECKS = {
-    "rail_stress_compression_combined": ("rail_stress_compression_max_combined",
-                                         "additional rail compression, combined"),
-    "rail_stress_tension_combined": ("rail_stress_tension_max_combined",
-                                     "additional rail tension, combined"),
-    "relative_displacement_braking": ("relative_displacement_max",
-                                      "rail–support displacement under braking"),
-    "deck_displacement_braking": ("deck_end_displacement_max",
-                                  "deck displacement under braking"),
+    "rail_stress_compression_combined": "additional rail compression, combined",
+    "rail_stress_tension_combined": "additional rail tension, combined",
+    "relative_displacement_braking": "rail–support displacement under braking",
+    "deck_displacement_braking": "deck displacement under braking",
 }
 _N_MM2 = 1e-6
 #: The rail temperature change [K] of the section's breathing rail end (heated).
@@ -58,7 +55,7 @@ def bridge_summary(table: pd.DataFrame, study: dict | None = None) -> dict:
                      "passed": int(ok[f"check_{name}"].astype(bool).sum()),
                      "largest_utilisation": float(ok[f"utilisation_{name}"].max())
                      if len(ok) else None}
-              for name, (_, meaning) in BRIDGE_CHECKS.items()}
+              for name, meaning in BRIDGE_CHECKS.items()}
     passing = ok[[f"check_{name}" for name in BRIDGE_CHECKS]].astype(bool).all(axis=1)
     longest = {}
     for stiffness, group in ok.groupby("bearing_stiffness"):

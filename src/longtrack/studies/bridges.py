@@ -109,9 +109,6 @@ def check_bridges(config: dict, name: str) -> None:
     braking = [value for value in settings["axes"]["braking_N_m"] if not 0 < value <= 1e6]
     if braking:
         raise ConfigError(f"{where}.braking_N_m: {braking[0]!r} is outside (0, 10⁶] N/m")
-    if settings["expansion_device_stiffness_N_m"] and settings["expansion_devices"] == "none":
-        raise ConfigError(f"{where}.expansion_device_stiffness_N_m goes with expansion_devices "
-                          "left, right or both")
     if settings["embankment_m"] < settings["train_length_m"]:
         raise ConfigError(f"{where}.embankment_m: {settings['embankment_m']:g} m is shorter "
                           f"than train_length_m ({settings['train_length_m']:g} m): the train "
