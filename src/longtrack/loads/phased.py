@@ -77,18 +77,20 @@ class PhasedLoad(LoadDistribution):
             positions = np.asarray(self.base.positions)
             phase = np.exp(1j * np.asarray(kappa)[:, None] * positions)
             return point_load_convolver(roots, positions, phase, self.base._weight(half_length))
-        return super().dynamic_green_convolver(roots, half_length, kappa)
-
-    def dynamic_green_convolution(self, roots, half_length, kappa, xi, orders):
-        if isinstance(self.base, AxleLoads):
-            return self.dynamic_green_convolver(roots, half_length, kappa)(xi, orders)
         if isinstance(self.base, UniformLoad):
             half = np.asarray(half_length)[:, None]
-            rear = _phased_step(roots, kappa, xi, -half, orders)
-            front = _phased_step(roots, kappa, xi, half, orders)
-            return [r - f for r, f in zip(rear, front, strict=True)]
+
+            def convolve(xi, orders):
+                rear = _phased_step(roots, kappa, xi, -half, orders)
+                front = _phased_step(roots, kappa, xi, half, orders)
+                return [r - f for r, f in zip(rear, front, strict=True)]
+
+            return convolve
         raise NotImplementedError(f"{type(self.base).__name__} has no phased closed form; "
                                   "use 'spectral'")
+
+    def dynamic_green_convolution(self, roots, half_length, kappa, xi, orders):
+        return self.dynamic_green_convolver(roots, half_length, kappa)(xi, orders)
 
     def breakpoints(self, half_length):
         return self.base.breakpoints(half_length)
