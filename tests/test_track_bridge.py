@@ -725,7 +725,8 @@ def test_the_reports_bridge_summary_counts_what_the_table_says():
     neither."""
     import pandas as pd
 
-    from longtrack.report.bridges import BRIDGE_CHECKS, bridge_summary
+    from longtrack.report.bridges import bridge_summary
+    from longtrack.studies.bridges import CHECK_NAMES
 
     rows = []
     for length, stiffness, passes, status in ((30, 1e8, (1, 1, 1, 1), "ok"),
@@ -736,7 +737,7 @@ def test_the_reports_bridge_summary_counts_what_the_table_says():
         row = {"deck_length": float(length), "bearing_stiffness": stiffness,
                "deck_temperature_change": 35.0, "braking_load": 2e4, "resistance": "ballasted",
                "status": status}
-        for name, passed in zip(BRIDGE_CHECKS, passes, strict=True):
+        for name, passed in zip(CHECK_NAMES, passes, strict=True):
             row[f"check_{name}"] = bool(passed)
             row[f"utilisation_{name}"] = length / 100 if passed else 1.5
         rows.append(row)

@@ -189,7 +189,6 @@ def script_modules(script: str | Path, leave_out: frozenset[str] = frozenset()) 
     return sorted(str(path) for path in seen)
 
 
-
 def kind_script_modules(script: str | Path, kind: str) -> list[str]:
     """:func:`script_modules` of the script that makes a table of study kind *kind*, without
     the modules of the other kinds' tables (and what only they import): the kinds' registry

@@ -18,8 +18,8 @@ import numpy as np
 from longtrack.core.resistance import CODE_RESISTANCE, RAIL_STRESS_LIMITS, Bilinear
 
 __all__ = ["Deck", "TrackBridge", "BreathingEnd", "breathing_end", "RESISTANCE_PRESETS",
-           "bridge_checks", "RELATIVE_DISPLACEMENT_LIMIT", "DECK_DISPLACEMENT_LIMITS",
-           "deck_rotation", "BENDING_DISPLACEMENT_LIMIT",
+           "bridge_checks", "CHECK_MEANINGS", "RELATIVE_DISPLACEMENT_LIMIT",
+           "DECK_DISPLACEMENT_LIMITS", "deck_rotation", "BENDING_DISPLACEMENT_LIMIT",
            "RAIL_EXPANSION",
            "UIC60_RAILS_AREA", "STEEL_EXPANSION", "CONCRETE_EXPANSION"]
 
@@ -53,27 +53,37 @@ DECK_DISPLACEMENT_LIMITS = {"without_devices": 5e-3, "devices_at_both_ends": 30e
 BENDING_DISPLACEMENT_LIMIT = 8e-3
 
 
+#: UIC 774-3's checks of a track–bridge case by name, each with what it checks (the last only
+#: where the decks bend).
+CHECK_MEANINGS = {
+    "rail_stress_compression_combined": "additional rail compression, combined",
+    "rail_stress_tension_combined": "additional rail tension, combined",
+    "relative_displacement_braking": "rail–support displacement under braking",
+    "deck_displacement_braking": "deck displacement under braking",
+    "deck_top_displacement_bending": "deck top's end displacement from bending",
+}
+
+
 def bridge_checks(compression: float, tension: float, relative_displacement: float,
                   deck_displacement: float, devices_at_both_ends: bool = False,
                   bending_displacement: float | None = None) -> list[dict]:
-    """UIC 774-3's checks of a track–bridge case, each {name, value, limit, utilisation,
-    pass} in SI: the additional rail stress combined (compression and tension magnitudes
-    [Pa] against 72 and 92 N/mm², ballasted track), under braking or traction alone the
-    rail–support relative displacement and the deck's displacement [m] (4 mm; 5 mm, or 30 mm
-    with rail expansion devices at both ends), and where the decks bend the deck top's end
-    displacement from bending (8 mm)."""
+    """UIC 774-3's checks of a track–bridge case (:data:`CHECK_MEANINGS`), each {name, value,
+    limit, utilisation, pass} in SI: the additional rail stress combined (compression and
+    tension magnitudes [Pa] against 72 and 92 N/mm², ballasted track), under braking or
+    traction alone the rail–support relative displacement and the deck's displacement [m]
+    (4 mm; 5 mm, or 30 mm with rail expansion devices at both ends), and where the decks bend
+    the deck top's end displacement from bending (8 mm)."""
     deck_limit = DECK_DISPLACEMENT_LIMITS["devices_at_both_ends" if devices_at_both_ends
                                           else "without_devices"]
+    measured = ((compression, RAIL_STRESS_LIMITS["compression"]),
+                (tension, RAIL_STRESS_LIMITS["tension"]),
+                (relative_displacement, RELATIVE_DISPLACEMENT_LIMIT),
+                (deck_displacement, deck_limit),
+                (bending_displacement, BENDING_DISPLACEMENT_LIMIT))
     checks = []
-    for name, value, limit in (
-            ("rail_stress_compression_combined", compression,
-             RAIL_STRESS_LIMITS["compression"]),
-            ("rail_stress_tension_combined", tension, RAIL_STRESS_LIMITS["tension"]),
-            ("relative_displacement_braking", relative_displacement,
-             RELATIVE_DISPLACEMENT_LIMIT),
-            ("deck_displacement_braking", deck_displacement, deck_limit),
-            *((("deck_top_displacement_bending", bending_displacement,
-                BENDING_DISPLACEMENT_LIMIT),) if bending_displacement is not None else ())):
+    for name, (value, limit) in zip(CHECK_MEANINGS, measured, strict=True):
+        if value is None:  # the decks do not bend
+            continue
         value = abs(float(value))
         checks.append({"name": name, "value": value, "limit": limit,
                        "utilisation": value / limit, "pass": value <= limit})

@@ -7,6 +7,7 @@ from __future__ import annotations
 import pandas as pd
 
 from longtrack.core.bridge import (
+    CHECK_MEANINGS,
     RAIL_EXPANSION,
     RELATIVE_DISPLACEMENT_LIMIT,
     RESISTANCE_PRESETS,
@@ -17,17 +18,8 @@ from longtrack.core.resistance import RAIL_STRESS_LIMITS
 from longtrack.core.statuses import STATUS_OK
 from longtrack.report.plots import MM, _pyplot
 
-__all__ = ["bridge_summary", "figure_bridges", "breathing", "BRIDGE_CHECKS",
-           "BREATHING_TEMPERATURE"]
+__all__ = ["bridge_summary", "figure_bridges", "breathing", "BREATHING_TEMPERATURE"]
 
-#: The code's checks a bridges table carries (``check_<name>``, ``utilisation_<name>``), each
-#: with what it checks.
-BRIDGE_CHECKS = {
-    "rail_stress_compression_combined": "additional rail compression, combined",
-    "rail_stress_tension_combined": "additional rail tension, combined",
-    "relative_displacement_braking": "rail–support displacement under braking",
-    "deck_displacement_braking": "deck displacement under braking",
-}
 _N_MM2 = 1e-6
 #: The rail temperature change [K] of the section's breathing rail end (heated).
 BREATHING_TEMPERATURE = 50.0
@@ -51,12 +43,13 @@ def bridge_summary(table: pd.DataFrame, study: dict | None = None) -> dict:
     study = study or {}
     ok = table[table["status"] == STATUS_OK]
     rows = {"rows": len(table), "ok_rows": len(ok)}
-    checks = {name: {"meaning": meaning,
+    names = [name for name in CHECK_MEANINGS if f"check_{name}" in table]
+    checks = {name: {"meaning": CHECK_MEANINGS[name],
                      "passed": int(ok[f"check_{name}"].astype(bool).sum()),
                      "largest_utilisation": float(ok[f"utilisation_{name}"].max())
                      if len(ok) else None}
-              for name, meaning in BRIDGE_CHECKS.items()}
-    passing = ok[[f"check_{name}" for name in BRIDGE_CHECKS]].astype(bool).all(axis=1)
+              for name in names}
+    passing = ok[[f"check_{name}" for name in names]].astype(bool).all(axis=1)
     longest = {}
     for stiffness, group in ok.groupby("bearing_stiffness"):
         lengths = group.loc[passing[group.index], "deck_length"]

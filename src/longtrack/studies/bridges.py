@@ -8,14 +8,14 @@ import itertools
 
 import pandas as pd
 
-from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge
+from longtrack.core.bridge import CHECK_MEANINGS, RESISTANCE_PRESETS, Deck, TrackBridge
 from longtrack.core.bridge_inputs import bridge_end_devices, named_as_given
 from longtrack.solvers.track_bridge_mesh import check_work
 from longtrack.solvers.track_bridge_train import ENVELOPES, envelope_value, estimated_envelope
 from longtrack.studies.config import ConfigError, axis_values
 
-__all__ = ["BRIDGE_AXES", "BRIDGE_ROLES", "bridge_settings", "check_bridges", "bridge_units",
-           "bridge_table", "bridge_models"]
+__all__ = ["BRIDGE_AXES", "BRIDGE_ROLES", "CHECK_NAMES", "bridge_settings", "check_bridges",
+           "bridge_units", "bridge_table", "bridge_models"]
 
 #: Config axis → (table column, unit): the grid's axes, in the order they vary.
 BRIDGE_AXES = {
@@ -39,9 +39,8 @@ _COLUMN_OF = {**{name: f"rail_stress_{name.split('.')[1]}_max_{name.split('.')[0
               "deck_displacement": "deck_end_displacement_max",
               "bearing_force": "bearing_force_max_combined"}
 
-#: The code's checks a row carries (core.bridge.bridge_checks, the decks not bending).
-_CHECK_NAMES = ("rail_stress_compression_combined", "rail_stress_tension_combined",
-                "relative_displacement_braking", "deck_displacement_braking")
+#: The code's checks a row carries (core.bridge.bridge_checks; the decks do not bend).
+CHECK_NAMES = tuple(name for name in CHECK_MEANINGS if name != "deck_top_displacement_bending")
 
 #: The report's roles a ``bridges:`` study may take.
 BRIDGE_ROLES: dict[str, str] = {
@@ -127,8 +126,8 @@ def bridge_units(settings: dict) -> dict[str, str]:
     return {**{column: unit for column, unit in BRIDGE_AXES.values()}, **_RESULT_UNITS,
             **{f"{column}_estimate": unit for column, unit in _RESULT_UNITS.items()
                if column in _COLUMN_OF.values()},
-            **{f"check_{name}": "-" for name in _CHECK_NAMES},
-            **{f"utilisation_{name}": "-" for name in _CHECK_NAMES}, "status": "-"}
+            **{f"check_{name}": "-" for name in CHECK_NAMES},
+            **{f"utilisation_{name}": "-" for name in CHECK_NAMES}, "status": "-"}
 
 
 def bridge_table(settings: dict) -> pd.DataFrame:
