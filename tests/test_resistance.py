@@ -179,8 +179,7 @@ def test_a_row_without_numbers_is_not_known_to_stay_elastic():
                "N_compression_max": np.array([1e5, np.nan]),
                "N_tension_max": np.array([0.0, np.nan])}
     checks = code_checks(columns, np.array([True, False]))
-    assert bool(checks["beyond_elastic_limit"][0]) is True
-    assert checks["beyond_elastic_limit"].isna().tolist() == [False, True]
+    assert checks["beyond_elastic_limit"].tolist() == [True, None]
     assert np.isnan(checks["rail_stress_max"][1]) and np.isnan(checks["stress_utilisation"][1])
 
 

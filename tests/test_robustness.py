@@ -55,7 +55,7 @@ def _settings(**study_overrides):
 
 def test_strict_turns_missing_steady_states_into_a_failure():
     lenient = grid.solve_chunk(study_settings(_settings(), "s"), 0, "s")
-    assert list(lenient["status"]) == ["ok", "supercritical"]
+    assert lenient["status"].to_pylist() == ["ok", "supercritical"]
     config = _settings()
     config["strict"] = True
     with pytest.raises(ConfigError, match="strict: true.*supercritical.*20000"):

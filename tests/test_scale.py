@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
 import pyarrow.dataset as ds
 import pyarrow.parquet as pq
 import pytest
@@ -28,18 +29,23 @@ SPREAD = {"speed_kmh": {"start": 0, "stop": 300, "num": 7}, "k_kN_m2": [4000, 60
           "mass": ["rails_and_sleepers", "rails_only"]}
 
 
-def _settings(chunk_size, solver="closed", **extra):
+def _config(chunk_size, solver="closed", **extra):
+    """The config of the study 'spread', checked and completed."""
     config = copy.deepcopy(CONFIG)
     config["studies"] = {"spread": {**SPREAD, "solver": solver, **extra}}
     config["chunk_size"] = chunk_size
     prepare_config(config, ROOT / "config" / "schema.yaml")
-    return study_settings(config, "spread")
+    return config
+
+
+def _settings(chunk_size, solver="closed", **extra):
+    return study_settings(_config(chunk_size, solver, **extra), "spread")
 
 
 def _solve_all(settings):
     size = settings["chunk_size"]
     total = int(np.prod([len(v) for v in settings["axes"].values()]))
-    return pd.concat([solve_chunk(settings, i) for i in range(-(-total // size))],
+    return pd.concat([solve_chunk(settings, i).to_pandas() for i in range(-(-total // size))],
                      ignore_index=True)
 
 
@@ -127,3 +133,33 @@ def test_cluster_generic_executor_with_fake_submit(tmp_path):
         lt.Imperfection(0.5, 10e-6, 1.2e9, 0.2)))
     assert summary["u_total_max"].iloc[0] == local["u_total_max"][0]
     shutil.rmtree(tmp_path / ".snakemake", ignore_errors=True)
+
+
+def test_a_chunk_job_solves_and_writes_without_pandas(tmp_path):
+    """A study's chunk is solved and written as its job does it (the prepared config as JSON,
+    :func:`write_chunk`), and checked as the merge does, without importing pandas (half a second
+    of each job's start-up); the file is the one the frame path gives: same schema, same rows."""
+    import json
+
+    from longtrack.studies.grid import solve_range
+
+    settings_json = json.dumps(_config(10))
+    path = tmp_path / "chunk.parquet"
+    script = ("import json, sys\n"
+              "from longtrack.studies.settings import study_settings\n"
+              "from longtrack.studies.tables import chunk_problem, write_chunk\n"
+              f"config = json.loads({settings_json!r})\n"
+              f"settings = study_settings(config, 'spread')\n"
+              f"write_chunk(settings, 1, 'spread', 'f', {str(path)!r})\n"
+              f"assert chunk_problem(settings, 1, 'spread', 'f', {str(path)!r}) is None\n"
+              "print(*sorted({name.split('.')[0] for name in sys.modules} & {'pandas'}))")
+    done = subprocess.run([sys.executable, "-c", script], check=True, capture_output=True,
+                          text=True)
+    assert done.stdout.split() == []
+    table = pq.read_table(path)
+    assert {table.schema.field(name).type for name in ("status", "solver", "mass_variant")} == {
+        pa.large_string()}
+    frame = solve_range(study_settings(json.loads(settings_json), "spread"), 10, 20, "spread")
+    assert len(table) == 10
+    pd.testing.assert_frame_equal(table.to_pandas().astype({"beyond_elastic_limit": "boolean"}),
+                                  frame, check_exact=True)

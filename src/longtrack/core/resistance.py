@@ -178,14 +178,11 @@ def _checks(columns, ok) -> tuple[np.ndarray, dict]:
 def code_checks(columns, ok) -> dict:
     """The :data:`CHECK_FIELDS` of study rows from their summary columns (u_total_max,
     N_total_max, N_tension_max, N_compression_max [m, N]), the rail area A [m²] and the
-    elastic limit u₀ [m]; rows not *ok* get NaN, and an unknown (null) beyond_elastic_limit:
+    elastic limit u₀ [m]; rows not *ok* get NaN, and an unknown (masked) beyond_elastic_limit:
     a row without numbers is not known to stay within the limit."""
-    import pandas as pd
-
     beyond, others = _checks(columns, ok)
-    known = pd.array(beyond, dtype="boolean")
-    known[~np.asarray(ok, dtype=bool)] = pd.NA
-    return {"beyond_elastic_limit": known, **others}
+    return {"beyond_elastic_limit": np.ma.MaskedArray(beyond, mask=~np.asarray(ok, dtype=bool)),
+            **others}
 
 
 def code_check(*, u_total_max: float, N_total_max: float, N_compression_max: float,

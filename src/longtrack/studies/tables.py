@@ -11,13 +11,13 @@ import time
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pyarrow as pa
 import pyarrow.parquet as pq
 
 from longtrack.core.machine import cpu_model, simd_level
+from longtrack.studies.arrow import numbers_of
 from longtrack.studies.config import ConfigError
-from longtrack.studies.grid import solve_chunk, study_cases, study_units
+from longtrack.studies.grid import case_columns, solve_chunk, study_units
 from longtrack.studies.settings import chunk_count, study_size
 
 __all__ = ["ROW_GROUP_ROWS", "StaleChunks", "write_parquet", "config_fingerprint", "chunk_range",
@@ -75,7 +75,7 @@ def write_parquet(table, path, units: dict, metadata: dict | None = None) -> Non
     *metadata*, in the schema metadata; column statistics for every row group."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    if isinstance(table, pd.DataFrame):
+    if not isinstance(table, pa.Table):  # a frame
         table = pa.Table.from_pandas(table, preserve_index=False)
     table = table.cast(_schema_with_units(table.schema, units, metadata))
     temporary = _temporary(path)
@@ -150,7 +150,7 @@ def chunk_problem(settings: dict, index: int, name: str, fingerprint: str, path)
     another config's, another chunk's, or rows that are not the chunk's cases."""
     try:
         metadata = _metadata(path)
-        ids = pq.read_table(path, columns=["case_id"])["case_id"].to_numpy()
+        ids = numbers_of(pq.ParquetFile(path).read(columns=["case_id"])["case_id"])
     except (OSError, pa.ArrowException, KeyError, ValueError) as error:
         return f"unreadable ({type(error).__name__}: {error})"
     first, stop = chunk_range(settings, index)
@@ -160,7 +160,7 @@ def chunk_problem(settings: dict, index: int, name: str, fingerprint: str, path)
              for key, value in expected.items() if metadata.get(key) != value]
     if wrong:
         return "made for " + ", ".join(wrong)
-    if not np.array_equal(ids, study_cases(settings, first, stop)["case_id"].to_numpy()):
+    if not np.array_equal(ids, case_columns(settings, first, stop)["case_id"]):
         return f"its {len(ids)} rows are not the chunk's {stop - first} cases"
     return None
 
