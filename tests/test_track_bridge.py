@@ -11,6 +11,7 @@ import pytest
 from accuracy import stated
 
 from longtrack.core.bridge import Deck, TrackBridge, breathing_end
+from longtrack.core.bridge_inputs import ENVELOPE_COLUMNS, json_key
 from longtrack.core.resistance import Bilinear
 from longtrack.solvers.track_bridge import bridge_mesh, solve_thermal
 
@@ -474,11 +475,13 @@ def test_the_bridge_command_gives_the_envelopes_with_their_checks(capsys):
 def test_the_bridge_command_and_a_study_take_expansion_devices(capsys):
     """``--expansion-devices both --device-stiffness K_D`` and a study's ``expansion_devices:
     both``: the library's bridge with devices at both deck ends holding the rail with k_d,
-    its deck checked against 30 mm (5 mm without)."""
+    its deck checked against 30 mm (5 mm without); the command and the study give every
+    envelope of one bridge alike, under one record (#32)."""
     import json
 
     from longtrack.cli import main
     from longtrack.solvers.track_bridge_train import estimated_envelope
+    from longtrack.studies.bridges import bridge_units
     from longtrack.studies.kinds import STUDY_KINDS
 
     assert main(["bridge", "--json", "--spacing", "1.0", "--expansion-devices", "both",
@@ -495,12 +498,22 @@ def test_the_bridge_command_and_a_study_take_expansion_devices(capsys):
     assert checks["deck_displacement_braking"]["limit"] == 30e-3
     kind = STUDY_KINDS["bridges"]
     for devices, limit in (("both", 30e-3), ("none", 5e-3)):
-        table = kind.table(kind.settings(_bridges_config(deck_length_m=[60.0],
-                                                         expansion_devices=devices,
-                                                         train_length_m=100.0), "spans"))
-        row = table.iloc[0]
+        settings = kind.settings(_bridges_config(deck_length_m=[60.0], expansion_devices=devices,
+                                                 train_length_m=100.0), "spans")
+        row = kind.table(settings).iloc[0]
         assert row["utilisation_deck_displacement_braking"] == pytest.approx(
             row["deck_end_displacement_max"] / limit, rel=1e-12)
+    # The same bridge: the command's JSON and the study's row hold every envelope and its
+    # estimate under one record's column and unit.
+    units = bridge_units(settings)
+    row = kind.table(kind.settings(_bridges_config(
+        deck_length_m=[60.0], expansion_devices="both", expansion_device_stiffness_N_m=5e7,
+        train_length_m=100.0), "spans")).iloc[0]
+    assert len(ENVELOPE_COLUMNS) == 9
+    for column, unit in ENVELOPE_COLUMNS.values():
+        assert units[column] == units[f"{column}_estimate"] == unit
+        assert output[json_key(column, unit)] == row[column], column
+        assert output["estimates"][json_key(column, unit)] == row[f"{column}_estimate"], column
 
 
 def test_the_bridge_command_and_a_study_take_several_decks(capsys):

@@ -7,20 +7,20 @@ import sys
 
 from longtrack.cli.output import no_answer, print_json, print_table
 from longtrack.core.bridge import RESISTANCE_PRESETS, Deck, TrackBridge
-from longtrack.core.bridge_inputs import bridge_end_devices, named_as_given
+from longtrack.core.bridge_inputs import (
+    ENVELOPE_COLUMNS,
+    bridge_end_devices,
+    json_key,
+    named_as_given,
+)
 from longtrack.core.statuses import STATUS_EXIT_CODES, STATUS_OK
 from longtrack.solvers.track_bridge_train import envelope_value, estimated_envelope
 
 __all__ = ["bridge_command"]
 
-#: The JSON's stress keys: envelope name → key (magnitudes, Pa).
-_STRESS_KEYS = {f"{stage}.{kind}": f"rail_stress_{kind}_max_Pa_{stage}"
-                for stage in ("thermal", "braking", "combined")
-                for kind in ("compression", "tension")}
-#: Every envelope's JSON key (magnitudes, SI).
-_KEYS = {**_STRESS_KEYS, "bearing_force": "bearing_force_max_N_combined",
-         "deck_displacement": "deck_end_displacement_max_m",
-         "relative_displacement": "relative_displacement_max_m"}
+#: Every envelope's JSON key (magnitudes, SI), the stresses' first.
+_KEYS = {name: json_key(column, unit) for name, (column, unit) in ENVELOPE_COLUMNS.items()}
+_STRESS_KEYS = {name: key for name, key in _KEYS.items() if "." in name}
 
 
 def _model(args) -> TrackBridge:

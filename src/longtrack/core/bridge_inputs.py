@@ -1,9 +1,30 @@
-"""A track–bridge case's inputs at the edges (#34): how the command line and the ``bridges:``
-study name the model's fields, and where their rail expansion devices stand."""
+"""A track–bridge case at the edges (#34): how the command line and the ``bridges:`` study
+name the model's fields and its envelopes, and where their rail expansion devices stand."""
 
 from __future__ import annotations
 
-__all__ = ["BRIDGE_FIELDS", "named_as_given", "DEVICE_PLACES", "bridge_end_devices"]
+__all__ = ["BRIDGE_FIELDS", "named_as_given", "DEVICE_PLACES", "bridge_end_devices",
+           "ENVELOPE_COLUMNS", "json_key"]
+
+#: The staged analysis's stages, as the envelopes' names and columns end.
+_STAGES = ("thermal", "braking", "combined")
+#: Each envelope of the solver (these are :data:`~longtrack.solvers.track_bridge_train.
+#: ENVELOPES`, in order) → (the ``bridges:`` table's column of its magnitude, its SI unit):
+#: one record, of which the command's JSON keys are made too (:func:`json_key`).
+ENVELOPE_COLUMNS: dict[str, tuple[str, str]] = {
+    **{f"{stage}.{kind}": (f"rail_stress_{kind}_max_{stage}", "Pa")
+       for stage in _STAGES for kind in ("compression", "tension")},
+    "relative_displacement": ("relative_displacement_max", "m"),
+    "deck_displacement": ("deck_end_displacement_max", "m"),
+    "bearing_force": ("bearing_force_max_combined", "N"),
+}
+
+
+def json_key(column: str, unit: str) -> str:
+    """The ``longtrack bridge --json`` key of a table *column* of *unit*: the unit before the
+    column's stage (``rail_stress_compression_max_Pa_thermal``), else after the column."""
+    stem, _, stage = column.rpartition("_")
+    return f"{stem}_{unit}_{stage}" if stage in _STAGES else f"{column}_{unit}"
 
 
 #: The model's fields as a bad value's message names them → (the ``bridges:`` study's config

@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from longtrack.core.bridge import TrackBridge, bridge_checks, deck_rotation
+from longtrack.core.bridge_inputs import ENVELOPE_COLUMNS
 from longtrack.core.resistance import CODE_LOAD_CASES
 from longtrack.core.statuses import STATUS_ERROR_ABOVE_BOUND, STATUS_NOT_CONVERGED, STATUS_OK
 from longtrack.solvers.track_bridge import (
@@ -338,9 +339,7 @@ def train_envelope(model: TrackBridge, train_length: float = 300.0, case: str = 
 
 
 #: The envelopes of a :class:`TrainEnvelope` by name, each an :class:`Extreme`.
-ENVELOPES = ("thermal.compression", "thermal.tension", "braking.compression",
-             "braking.tension", "combined.compression", "combined.tension",
-             "relative_displacement", "deck_displacement", "bearing_force")
+ENVELOPES = tuple(ENVELOPE_COLUMNS)
 
 
 def envelope_value(envelope: TrainEnvelope, name: str) -> float:

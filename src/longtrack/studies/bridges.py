@@ -9,9 +9,9 @@ import itertools
 import pandas as pd
 
 from longtrack.core.bridge import CHECK_MEANINGS, RESISTANCE_PRESETS, Deck, TrackBridge
-from longtrack.core.bridge_inputs import bridge_end_devices, named_as_given
+from longtrack.core.bridge_inputs import ENVELOPE_COLUMNS, bridge_end_devices, named_as_given
 from longtrack.solvers.track_bridge_mesh import check_work
-from longtrack.solvers.track_bridge_train import ENVELOPES, envelope_value, estimated_envelope
+from longtrack.solvers.track_bridge_train import envelope_value, estimated_envelope
 from longtrack.studies.config import ConfigError, axis_values
 
 __all__ = ["BRIDGE_AXES", "BRIDGE_ROLES", "CHECK_NAMES", "bridge_settings", "check_bridges",
@@ -26,18 +26,10 @@ BRIDGE_AXES = {
     "braking_N_m": ("braking_load", "N/m"),
     "resistance": ("resistance", "-"),
 }
-#: Column → unit of the envelopes (magnitudes) and their estimates.
-_RESULT_UNITS = {
-    **{f"rail_stress_{kind}_max_{stage}": "Pa" for stage in ("thermal", "braking", "combined")
-       for kind in ("compression", "tension")},
-    "bearing_force_max_combined": "N", "deck_end_displacement_max": "m",
-    "relative_displacement_max": "m", "worst_position": "m", "positions": "-",
-}
-_COLUMN_OF = {**{name: f"rail_stress_{name.split('.')[1]}_max_{name.split('.')[0]}"
-                 for name in ENVELOPES if "." in name},
-              "relative_displacement": "relative_displacement_max",
-              "deck_displacement": "deck_end_displacement_max",
-              "bearing_force": "bearing_force_max_combined"}
+#: Envelope → its column (magnitudes, :data:`~longtrack.core.bridge_inputs.ENVELOPE_COLUMNS`).
+_COLUMN_OF = {name: column for name, (column, _) in ENVELOPE_COLUMNS.items()}
+#: Column → unit of the envelopes and the worst position (the estimates as their envelopes).
+_RESULT_UNITS = {**dict(ENVELOPE_COLUMNS.values()), "worst_position": "m", "positions": "-"}
 
 #: The code's checks a row carries (core.bridge.bridge_checks; the decks do not bend).
 CHECK_NAMES = tuple(name for name in CHECK_MEANINGS if name != "deck_top_displacement_bending")
