@@ -762,3 +762,62 @@ def test_the_reports_bridge_summary_counts_what_the_table_says():
     stress = summary["checks"]["rail_stress_compression_combined"]
     assert (stress["passed"], stress["largest_utilisation"]) == (4, 0.6)
     assert summary["lengths"] == [30.0, 60.0, 90.0]
+
+
+def test_the_stress_along_the_track_at_the_worst_positions_holds_the_envelopes_extremes():
+    """The report's profiles (#34): the temperature stage and each worst combined position
+    solved again give the envelope's own extremes, the train's alone is the staged state minus
+    the temperature stage's, and the rail is unstressed at the fixed far ends' elements."""
+    from longtrack.solvers.track_bridge_profiles import worst_profiles
+
+    profiles = worst_profiles(_heated_deck(), train_length=100.0, spacing=1.0)
+    envelope = profiles.envelope
+    assert profiles.combined["compression"].min() == envelope.combined["compression"].value
+    assert profiles.combined["tension"].max() == envelope.combined["tension"].value
+    assert profiles.thermal.min() == envelope.thermal["compression"].value
+    for name in ("compression", "tension"):
+        np.testing.assert_array_equal(profiles.braking[name],
+                                      profiles.combined[name] - profiles.thermal)
+        assert profiles.positions[name] == envelope.combined[name]
+        assert abs(profiles.combined[name][0]) < 1e-3 * abs(envelope.combined[name].value)
+    assert profiles.x.size == profiles.thermal.size == 660  # 1 m elements over 300 + 60 + 300 m
+
+
+def test_the_governing_bridge_is_the_most_utilised_ok_row():
+    import pandas as pd
+
+    from longtrack.studies.bridge_profiles import GOVERNING, governing_row
+
+    table = pd.DataFrame({"status": ["ok", "not_converged", "ok", "ok"],
+                          GOVERNING: [0.5, 2.0, 0.9, float("nan")]})
+    assert governing_row(table) == 2
+    table["status"] = "not_converged"
+    assert governing_row(table) == 1
+
+
+def test_the_bridge_profiles_experiment_is_its_studys_governing_bridge():
+    """The experiment reads the bridges study bound to track_bridge: the profiles of its most
+    utilised ok bridge, whose combined compression is that row's table value exactly."""
+    import json
+
+    from longtrack.studies.experiments import EXPERIMENTS
+    from longtrack.studies.kinds import STUDY_KINDS
+    from longtrack.workflow import experiment_inputs, experiment_params, report_roles
+
+    config = _bridges_config(deck_length_m=[30.0, 60.0], train_length_m=100.0)
+    config["bridges"]["spans"]["default"] = True
+    roles = report_roles({**config, "report": {"track_bridge": "spans"}})
+    assert experiment_inputs("bridge_profiles", roles) == {
+        "track_bridge": "results/bridges/spans.parquet"}
+    params = json.loads(experiment_params(config, "bridge_profiles", roles))
+    assert set(params) == {"bridges", "max_cases", "roles"}
+    kind = STUDY_KINDS["bridges"]
+    table = kind.table(kind.settings(config, "spans"))
+    profiles = EXPERIMENTS["bridge_profiles"].build(params, {"track_bridge": table})
+    row = int(profiles["row"].iloc[0])
+    assert row == int(table["utilisation_rail_stress_compression_combined"].idxmax())
+    assert profiles["combined_compression"].min() == \
+        -table["rail_stress_compression_max_combined"].iloc[row]
+    assert profiles["deck_length"].iloc[0] == table["deck_length"].iloc[row]
+    assert (profiles["bridge_start"].iloc[0], profiles["bridge_end"].iloc[0]) == (
+        300.0, 300.0 + table["deck_length"].iloc[row])

@@ -312,7 +312,7 @@ def test_html_report_parses_and_names_every_figure(small_run):
                                "map_displacement", "map_force", "loads", "phased", "cancellation",
                                "rms", "rms_wheel_track", "wheel_track_load", "fig2_laws",
                                "significance_map", "passage_approach", "fig2_layers",
-                               "map_layers", "kf_map_layers", "bridges")]
+                               "map_layers", "kf_map_layers", "bridges", "bridge_profiles")]
     assert all(image["src"].startswith("data:image/svg+xml;base64,") for image in parser.images)
     for section in SECTIONS:
         assert any(section in heading for heading in parser.headings), section
@@ -326,6 +326,7 @@ def test_the_track_bridge_section_gives_its_tables_checks(small_run):
     in test_track_bridge.py), and draws the table's figure."""
     from longtrack.core.bridge import RESISTANCE_PRESETS, UIC60_RAILS_AREA, breathing_end
     from longtrack.report.bridges import bridge_summary
+    from longtrack.studies.paths import PATHS
 
     table = pd.read_parquet(small_run / "results" / "bridges" / "track_bridge.parquet")
     summary = bridge_summary(table)
@@ -341,6 +342,14 @@ def test_the_track_bridge_section_gives_its_tables_checks(small_run):
         shown = "none of these" if length is None else f"{length:g} m"
         assert f"K = {stiffness / 1e6:g} MN/m: {shown}" in section
     assert 'id="figure-bridges"' in section and summary["rows"] == 2
+    # the rail stress along the track of its governing bridge (the longer deck), drawn
+    profiles = pd.read_parquet(small_run / PATHS["experiment"].format(
+        experiment="bridge_profiles"))
+    governing = table.iloc[int(profiles["row"].iloc[0])]
+    assert governing["deck_length"] == 120.0
+    assert profiles["combined_compression"].min() == \
+        -governing["rail_stress_compression_max_combined"]
+    assert 'id="figure-bridge_profiles"' in section and "governing bridge" in section
     # the breathing rail end, heated 50 K on the code's ballast: its closed form
     end = breathing_end(210e9 * UIC60_RAILS_AREA, 1.2e-5, 50.0,
                         RESISTANCE_PRESETS["ballasted"][0])

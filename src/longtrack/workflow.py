@@ -61,23 +61,36 @@ def study_params(config: Mapping, name: str) -> str:
     return kind_params(config, GRID, name)
 
 
+def _kind_of_role(role: str) -> str:
+    """The study kind whose studies play *role* (a parameter study's, or another kind's)."""
+    return next((kind for kind in table_kinds() if role in STUDY_KINDS[kind].roles), GRID)
+
+
 def experiment_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str]:
-    """Role → summary path of every study experiment *name* reads (its required roles and the
-    optional ones that are bound)."""
+    """Role → table path of every study experiment *name* reads (its required roles and the
+    optional ones that are bound; *roles* those of every kind, :func:`report_roles`): a
+    parameter study's summary, another kind's table."""
     experiment = EXPERIMENTS[name]
-    return {role: table_path("summary", roles[role])
+    return {role: (table_path("summary", roles[role]) if _kind_of_role(role) == GRID
+                   else PATHS["kind_table"].format(kind=_kind_of_role(role), name=roles[role]))
             for role in (*experiment.roles, *experiment.optional_roles) if role in roles}
 
 
 def experiment_params(config: Mapping, name: str, roles: Mapping[str, str]) -> str:
     """Canonical JSON of what decides experiment *name*'s table: the config sections it reads,
-    and for each study it reads, that study with the sections of its settings
-    (:data:`~longtrack.studies.settings.STUDY_SECTIONS`) and the role it plays."""
+    and for each study it reads, that study (under its kind's section) with the sections of
+    its kind's settings (:data:`~longtrack.studies.settings.STUDY_SECTIONS` for a parameter
+    study) and the role it plays."""
     read = experiment_inputs(name, roles)
-    sections = (*EXPERIMENTS[name].sections, *(STUDY_SECTIONS if read else ()))
+    kinds = {role: _kind_of_role(role) for role in read}
+    sections = [*EXPERIMENTS[name].sections,
+                *(section for kind in dict.fromkeys(kinds.values())
+                  for section in (STUDY_SECTIONS if kind == GRID else STUDY_KINDS[kind].sections))]
+    studies: dict = {}
+    for role, kind in kinds.items():
+        studies.setdefault(kind, {})[roles[role]] = config[kind][roles[role]]
     return json.dumps({**{section: config[section] for section in sections if section in config},
-                       "studies": {roles[role]: config["studies"][roles[role]] for role in read},
-                       "roles": {role: roles[role] for role in read}}, sort_keys=True)
+                       **studies, "roles": {role: roles[role] for role in read}}, sort_keys=True)
 
 
 def report_roles(config: Mapping) -> dict[str, str]:

@@ -49,8 +49,8 @@ FIGURE_ROLES = report_roles(config)
 FIGURES_DRAWN = drawable_figures(FIGURE_ROLES)
 # Figure -> input key -> the table it reads.
 FIGURE_TABLES = {name: figure_inputs(name, FIGURE_ROLES) for name in FIGURES_DRAWN}
-# The report's experiments whose roles are bound (longtrack.studies.experiments).
-EXPERIMENTS_MADE = made_experiments(ROLES)
+# The report's experiments whose roles (of any kind) are bound (longtrack.studies.experiments).
+EXPERIMENTS_MADE = made_experiments(FIGURE_ROLES)
 # Studies the report reads: the default ones and every one bound to a role.
 REPORTED = list(dict.fromkeys([*DEFAULT_STUDIES, *ROLES.values()]))
 # The study kinds made in one job per study (irregularity, ...): kind -> its studies, the

@@ -4,14 +4,14 @@ rule experiment:
     # The report waits for them; the longest (the Fig. 2 passages) first.
     priority: lambda wildcards: EXPERIMENTS[wildcards.experiment].priority
     input:
-        unpack(lambda wildcards: experiment_inputs(wildcards.experiment, ROLES)),
+        unpack(lambda wildcards: experiment_inputs(wildcards.experiment, FIGURE_ROLES)),
         library=library("experiment.py"),
     output:
         table=PATHS["experiment"],
     params:
         experiment=lambda wildcards: wildcards.experiment,
-        roles=lambda wildcards: list(experiment_inputs(wildcards.experiment, ROLES)),
-        config=lambda wildcards: experiment_params(config, wildcards.experiment, ROLES),
+        roles=lambda wildcards: list(experiment_inputs(wildcards.experiment, FIGURE_ROLES)),
+        config=lambda wildcards: experiment_params(config, wildcards.experiment, FIGURE_ROLES),
     conda:
         "../envs/longtrack.yaml"
     log:

@@ -23,7 +23,8 @@ rule report:
         kind_config=[kind_params(config, kind, name) for kind, role, name in KIND_ROLES],
         figures=FIGURES_DRAWN,
         experiments=EXPERIMENTS_MADE,
-        experiments_config=[experiment_params(config, name, ROLES) for name in EXPERIMENTS_MADE],
+        experiments_config=[experiment_params(config, name, FIGURE_ROLES)
+                            for name in EXPERIMENTS_MADE],
     conda:
         "../envs/longtrack.yaml"
     log:

@@ -18,7 +18,8 @@ from longtrack.core.resistance import RAIL_STRESS_LIMITS
 from longtrack.core.statuses import STATUS_OK
 from longtrack.report.plots import MM, _pyplot
 
-__all__ = ["bridge_summary", "figure_bridges", "breathing", "BREATHING_TEMPERATURE"]
+__all__ = ["bridge_summary", "figure_bridges", "draw_bridge_profiles", "breathing",
+           "BREATHING_TEMPERATURE"]
 
 _N_MM2 = 1e-6
 #: The rail temperature change [K] of the section's breathing rail end (heated).
@@ -101,3 +102,52 @@ def figure_bridges(table: pd.DataFrame):
         axes.grid(alpha=0.3)
     stress.legend(fontsize=7)
     return figure
+
+
+def draw_bridge_profiles(tables, params):
+    """The additional rail stress along the track of the governing bridge (the experiment
+    ``bridge_profiles``), above with the train where the combined compression is largest,
+    below where the combined tension is: the temperature stage's, the braking train's alone
+    and combined, against the code's limits (dotted), combined beyond them in red, the deck
+    shaded and the train a bar; and its caption."""
+    table = tables["profiles"]
+    first = table.iloc[0]
+    plt = _pyplot()
+    figure, panels = plt.subplots(2, 1, figsize=(7.4, 5.4), sharex=True,
+                                  constrained_layout=True)
+    x = table["x"].to_numpy()
+    limits = (-RAIL_STRESS_LIMITS["compression"] * _N_MM2, RAIL_STRESS_LIMITS["tension"] * _N_MM2)
+    for axes, name in zip(panels, ("compression", "tension"), strict=True):
+        combined = table[f"combined_{name}"].to_numpy() * _N_MM2
+        axes.axvspan(first["bridge_start"], first["bridge_end"], color="#e8e8e8", lw=0,
+                     label="deck")
+        axes.plot(x, table["thermal"] * _N_MM2, color="#777777", lw=1.0, label="temperature")
+        axes.plot(x, table[f"braking_{name}"] * _N_MM2, color="#1f4e9c", lw=1.0,
+                  label="braking train alone")
+        axes.plot(x, combined, color="black", lw=1.4, label="combined")
+        beyond = (combined < limits[0]) | (combined > limits[1])
+        axes.plot(x[beyond], combined[beyond], "o", ms=2.5, color="#b5341f",
+                  label="combined beyond the limit" if beyond.any() else None)
+        for limit in limits:
+            axes.axhline(limit, color="#b5341f", lw=0.8, ls=":")
+        head, direction = first[f"head_{name}"], first[f"direction_{name}"]
+        axes.plot([head - direction * first["train_length"], head], [0.92 * limits[1]] * 2,
+                  color="#6a9be0", lw=4, solid_capstyle="butt", label="train")
+        axes.set_ylabel(f"additional rail stress [N/mm²]\n(worst {name})")
+        axes.grid(alpha=0.3)
+    panels[1].set_xlabel("x along the track [m]")
+    panels[0].legend(fontsize=7, ncol=2, loc="lower left")
+    travel = {1: "toward +x", -1: "toward −x"}
+    caption = (
+        "Additional rail stress along the track of the governing bridge of the study (the most "
+        f"utilised in combined compression: a {first['deck_length']:g} m deck on a fixed "
+        f"bearing of K = {first['bearing_stiffness'] / 1e6:g} MN/m; its row is "
+        f"{first['status']}), with the braking train where the combined compression is "
+        f"largest (above: head at x = {first['head_compression']:g} m, travelling "
+        f"{travel[int(first['direction_compression'])]}) and where the combined tension is "
+        f"(below: head at {first['head_tension']:g} m, "
+        f"{travel[int(first['direction_tension'])]}): the temperature stage's, the train's alone "
+        "(the staged state minus the temperature stage's) and combined, against the code's "
+        "72 and 92 N/mm² (dotted; combined beyond them in red); the deck is shaded, the train "
+        "a bar. Compression is negative.")
+    return figure, caption

@@ -22,7 +22,7 @@ from longtrack.core.statuses import STATUS_CONTACT_LOSS
 from longtrack.loads.axles import EMU250_LAYOUT
 from longtrack.report.analysis import contact_loss_amplitude, significance_amplitude
 from longtrack.report.bilinear_plots import figure_passage_approach
-from longtrack.report.bridges import figure_bridges
+from longtrack.report.bridges import draw_bridge_profiles, figure_bridges
 from longtrack.report.curves import curve_keys
 from longtrack.report.layered_plots import draw_fig2_layers, draw_kf_map_layers, draw_map_layers
 from longtrack.report.plots import (
@@ -329,6 +329,8 @@ FIGURES: Registry[FigureSpec] = Registry("figure", {
                                 {"one_layer": FigureInput("fig2"),
                                  "two_layer": FigureInput("kf_map_two_layer")}),
     "bridges": FigureSpec(_draw_bridges, {"table": FigureInput("track_bridge", "kind")}),
+    "bridge_profiles": FigureSpec(draw_bridge_profiles, {
+        "profiles": FigureInput("track_bridge", "experiment:bridge_profiles")}),
     "rms": FigureSpec(partial(_draw_rms, law="contact_spring"),
                       {"rms": FigureInput("rms", "kind",
                                           rows=(("load_law", "contact_spring"),))}),

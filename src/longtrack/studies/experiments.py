@@ -37,6 +37,7 @@ from longtrack.core.wheel_track import (
 from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.options import NonlinearOptions
+from longtrack.studies.bridge_profiles import PROFILE_UNITS, bridge_profiles
 from longtrack.studies.cancellation import (
     MAP_LENGTH,
     PIVOTS_OVER_LS,
@@ -374,6 +375,8 @@ EXPERIMENTS: Registry[Experiment] = Registry("experiment", {
         "periodic_error_estimate": "relative", "periodic_status": "-"},
         roles=("fig2",), sections=("fig2_bilinear", "resistance"), priority=10,
         runtime_min=30),
+    "bridge_profiles": Experiment(bridge_profiles, PROFILE_UNITS, roles=("track_bridge",),
+                                  sections=()),
 })
 
 
