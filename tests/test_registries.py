@@ -378,7 +378,7 @@ def test_a_toy_study_kind_is_checked_made_and_built_by_registration_alone(tmp_pa
     import os
 
     import pyarrow.parquet as pq
-    from test_workflow import SNAKEMAKE, TEST_CORES, copy_workflow
+    from test_workflow import SNAKEMAKE, copy_workflow
 
     copy_workflow(tmp_path)
     toy = tmp_path / "toy"
@@ -402,7 +402,7 @@ def test_a_toy_study_kind_is_checked_made_and_built_by_registration_alone(tmp_pa
     environment = {**os.environ, "PYTHONPATH": str(toy)}
 
     def run(*args):
-        return subprocess.run([*SNAKEMAKE, *TEST_CORES, *args], cwd=tmp_path,
+        return subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=tmp_path,
                               capture_output=True, text=True, env=environment)
 
     config["constant_load"]["mine"]["speed_kmh"] = [-10]

@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 import pytest
 import yaml
-from test_workflow import ROOT, TEST_CORES, copy_workflow
+from test_workflow import ROOT, copy_workflow
 
 import longtrack as lt
 import longtrack.solvers.series as series
@@ -158,7 +158,7 @@ def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how)
 def test_outputs_stay_in_their_study_and_make_clean_removes_only_them(tmp_path, baseline):
     _workflow(tmp_path, chunk_size=4)
     before = {p for p in tmp_path.rglob("*") if p.is_file()}
-    subprocess.run(_snakemake(tmp_path, *TEST_CORES), cwd=tmp_path, check=True,
+    subprocess.run(_snakemake(tmp_path, "--cores", "2"), cwd=tmp_path, check=True,
                    capture_output=True)
     created = {p for p in tmp_path.rglob("*") if p.is_file()} - before
     outside = [p for p in created
@@ -180,7 +180,7 @@ def test_changed_study_touches_nothing_else(tmp_path):
     path = tmp_path / "config" / "config.yaml"
     path.write_text(yaml.safe_dump(config))
     targets = ["results/a/summary.parquet", "results/b/summary.parquet"]
-    run = [sys.executable, "-m", "snakemake", *TEST_CORES, *targets]
+    run = [sys.executable, "-m", "snakemake", "--cores", "2", *targets]
     subprocess.run(run, cwd=tmp_path, check=True, capture_output=True)
     b_files = {p: p.stat().st_mtime_ns for p in (tmp_path / "results" / "b").rglob("*")}
     config["studies"]["a"]["c_Ns_m2"] = [20000]

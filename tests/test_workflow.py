@@ -104,14 +104,8 @@ def copy_workflow(target: Path) -> None:
     shutil.copy(ROOT / "config" / "config.yaml", target / "config" / "config.yaml")
 
 
-#: One core per Snakemake run of a test: the suite's two workers already share the two cores,
-#: and a second core each only makes them contend (measured: the suite's CPU time 8 % less, its
-#: small run as fast); the runs that test the number of cores say theirs.
-TEST_CORES = ("--cores", "1")
-
-
 def snakemake(directory: Path, *args, check=True):
-    process = subprocess.run([*SNAKEMAKE, *TEST_CORES, *args], cwd=directory,
+    process = subprocess.run([*SNAKEMAKE, "--cores", "2", *args], cwd=directory,
                              capture_output=True, text=True)
     if check and process.returncode != 0:
         raise AssertionError(process.stdout[-3000:] + process.stderr[-3000:])
