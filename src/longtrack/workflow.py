@@ -66,13 +66,20 @@ def _kind_of_role(role: str) -> str:
     return next((kind for kind in table_kinds() if role in STUDY_KINDS[kind].roles), GRID)
 
 
+def _role_table(role: str, roles: Mapping[str, str]) -> str:
+    """The table of the study bound to *role*: a parameter study's summary, another kind's
+    table."""
+    kind = _kind_of_role(role)
+    return (table_path("summary", roles[role]) if kind == GRID
+            else PATHS["kind_table"].format(kind=kind, name=roles[role]))
+
+
 def experiment_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str]:
     """Role → table path of every study experiment *name* reads (its required roles and the
     optional ones that are bound; *roles* those of every kind, :func:`report_roles`): a
     parameter study's summary, another kind's table."""
     experiment = EXPERIMENTS[name]
-    return {role: (table_path("summary", roles[role]) if _kind_of_role(role) == GRID
-                   else PATHS["kind_table"].format(kind=_kind_of_role(role), name=roles[role]))
+    return {role: _role_table(role, roles)
             for role in (*experiment.roles, *experiment.optional_roles) if role in roles}
 
 
@@ -110,8 +117,7 @@ def figure_inputs(name: str, roles: Mapping[str, str]) -> dict[str, str] | None:
             if not item.optional:
                 return None
         elif item.table == "kind":
-            kind = next(kind for kind in table_kinds() if item.role in STUDY_KINDS[kind].roles)
-            paths[key] = PATHS["kind_table"].format(kind=kind, name=roles[item.role])
+            paths[key] = _role_table(item.role, roles)
         else:
             paths[key] = table_path(item.table, roles[item.role])
     return paths
