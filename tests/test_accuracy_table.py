@@ -2,6 +2,7 @@
 row's figure as written, and every figure a test asserts through ``accuracy.stated`` has a row."""
 
 import ast
+import functools
 import re
 from pathlib import Path
 
@@ -21,9 +22,13 @@ def _rows() -> list[tuple[str, str, str]]:
     return rows
 
 
+@functools.cache
 def _functions(path: str) -> dict[str, str]:
+    """Each function of the test file at *path* by name: the lines of its definition (read
+    once per file; ``ast.get_source_segment`` splits the whole file again for each)."""
     source = (ROOT / path).read_text()
-    return {node.name: ast.get_source_segment(source, node)
+    lines = source.splitlines(keepends=True)
+    return {node.name: "".join(lines[node.lineno - 1:node.end_lineno])
             for node in ast.walk(ast.parse(source)) if isinstance(node, ast.FunctionDef)}
 
 

@@ -4,7 +4,6 @@ determinism, output hygiene."""
 import copy
 import dataclasses
 import os
-import re
 import signal
 import subprocess
 import sys
@@ -141,17 +140,18 @@ def test_interrupted_run_resumes_without_redoing_chunks(tmp_path, baseline, how)
     assert not (tmp_path / "results" / "slow" / "summary.parquet").exists()
     for path in (tmp_path / "results" / "slow" / "chunks").glob("*.parquet"):
         pd.read_parquet(path)  # every chunk file present is whole
+    # their files as the killed run left them (Snakemake touches an output when it records
+    # the job done): the run again must not write them
+    kept = {name: _chunks(tmp_path)[name] for name in done}
     if how != "SIGINT":  # a killed Snakemake cannot release its lock itself
         subprocess.run(_snakemake(tmp_path, "--unlock"), cwd=tmp_path, check=True,
                        capture_output=True)
-    plan = subprocess.run(_snakemake(tmp_path, "-n"), cwd=tmp_path, capture_output=True,
-                          text=True, check=True).stdout
-    planned = set(re.findall(r"output: results/slow/chunks/(\d+\.parquet)", plan))
-    assert planned and not planned & set(done), "completed chunks must not be redone"
     rerun = subprocess.run(_snakemake(tmp_path, "--cores", "2"), cwd=tmp_path,
                            capture_output=True, text=True)
     assert rerun.returncode == 0, rerun.stderr[-2000:]
-    assert len(_chunks(tmp_path)) == 8
+    after = _chunks(tmp_path)
+    assert len(after) == 8
+    assert {name: after[name] for name in kept} == kept, "completed chunks must not be redone"
     pd.testing.assert_frame_equal(_numbers(tmp_path), baseline, check_exact=True)
 
 

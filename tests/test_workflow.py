@@ -59,7 +59,7 @@ SMALL_STUDIES = {
                  "Ls_m": [0.4, 0.5], "mass": ["rails_only"], "solver": "nonlinear",
                  "load": ["uniform", "axles_phased"],
                  "foundation": "bilinear", "loaded_track": {"k_kN_m2": 30000},
-                 "chunk_size": 1},
+                 "chunk_size": 2},
     "fig2_wheel_track": {"speed_kmh": [60], "k_kN_m2": [6000], "c_Ns_m2": [9033, 75000],
                          "Ls_m": {"start": 0.3, "stop": 1.2, "num": 10},
                          "mass": ["rails_and_sleepers", "rails_only"],
@@ -80,6 +80,10 @@ SMALL_STUDIES = {
     "extra": {"speed_kmh": [100, 20000], "k_kN_m2": [5000], "c_Ns_m2": [20000],
               "Ls_m": [0.6], "mass": ["rails_only"], "default": False},
 }
+
+# The Fig. 2 peak cases on the bilinear track: a short passage on a coarse grid, the periodic
+# state on 32 phases (half the default's time).
+SMALL_FIG2_BILINEAR = {"travel_m": [30.0], "dx_m": 1.0, "phases": 32}
 
 # Two bridges of the report's track–bridge section (its figure, its checks in the prose).
 SMALL_BRIDGES = {"track_bridge": {"deck_length_m": [30, 120], "bearing_stiffness_N_m": [3.0e+8],
@@ -149,7 +153,7 @@ def test_non_default_study_builds_on_request_with_status(small_run):
 
 
 def test_bilinear_study_is_the_library_solver_and_reaches_the_report(small_run):
-    """The bilinear study through Snakemake (four chunks): each row equals the nonlinear
+    """The bilinear study through Snakemake (two chunks): each row equals the nonlinear
     solver's for that case, bit for bit; the creep column is in metres; the report shows the
     comparison with the loaded/unloaded rows and the claim."""
     from longtrack.solvers.options import NonlinearOptions
@@ -403,7 +407,7 @@ def test_an_edit_outside_the_studies_reruns_no_study_chunk(small_run, tmp_path, 
     config_path = directory / "config" / "config.yaml"
     config = yaml.safe_load(config_path.read_text())
     if edit == "fig2_bilinear":
-        config["fig2_bilinear"] = {"travel_m": [40.0], "dx_m": 1.0}
+        config["fig2_bilinear"] = {**SMALL_FIG2_BILINEAR, "travel_m": [40.0]}
         expected = {"experiment", "figures", "report", "all"}  # its figure reads it
     elif edit == "irregularity":
         config["irregularity"]["rms"]["speed_kmh"] = [60, 200]
@@ -421,11 +425,12 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     (no report code knows 'rails_and_sleepers'), end to end."""
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    config["studies"] = {"paper_figure_two": SMALL_STUDIES["fig2"]}
+    # one damping: the experiments on the peak cases (passages, convergence) take half as long
+    config["studies"] = {"paper_figure_two": {**SMALL_STUDIES["fig2"], "c_Ns_m2": [9033]}}
     config.pop("irregularity")
     config.pop("bridges")
     config["report"] = {"fig2": "paper_figure_two"}
-    config["fig2_bilinear"] = {"travel_m": [30.0], "dx_m": 1.0}
+    config["fig2_bilinear"] = SMALL_FIG2_BILINEAR
     config["mass_variants_kg_m"] = {"rails_and_sleepers": 653.3, "rails_only": 120.0}
     text = yaml.safe_dump(config).replace("rails_and_sleepers", "heavy_sleepers")
     assert "rails_and_sleepers" not in text and "rails_only" in text

@@ -3,6 +3,8 @@ schema (one short message per mistake), axes expanded."""
 
 from __future__ import annotations
 
+import copy
+import functools
 import math
 import re
 from pathlib import Path
@@ -23,7 +25,7 @@ from longtrack.solvers.options import NonlinearOptions
 
 __all__ = ["ConfigError", "paper_config", "complete_config", "RESERVED_NAMES", "MAX_NAME_LENGTH",
            "MAX_AXIS_VALUES",
-           "check_values", "axis_values"]
+           "load_schema", "check_values", "fill_defaults", "axis_values"]
 
 
 class ConfigError(ValueError):
@@ -106,16 +108,51 @@ def _integer_keys(schema, definitions=None) -> set[str]:
     return found
 
 
+@functools.cache
+def _schema_text(path: str, modified_ns: int) -> dict:
+    import yaml
+
+    # libyaml's loader where PyYAML has it: the same document as yaml.SafeLoader, 20× faster
+    # (every Snakemake start and every config test reads the schema).
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(Path(path).read_text(encoding="utf-8"), Loader=loader)
+
+
+def load_schema(schema: str | Path) -> dict:
+    """The config schema at *schema*, read once per version of the file (a copy: the caller
+    may change it)."""
+    path = Path(schema).resolve()
+    return copy.deepcopy(_schema_text(str(path), path.stat().st_mtime_ns))
+
+
+def fill_defaults(config: dict, schema: str | Path) -> None:
+    """Validate *config* against *schema*, in place filling every key the schema gives a
+    default and the config leaves out (as ``snakemake.utils.validate`` does, with a copy of
+    each default, so no two configs share one).  Raises ``jsonschema.ValidationError``."""
+    from jsonschema import Draft202012Validator, validators
+
+    properties = Draft202012Validator.VALIDATORS["properties"]
+
+    def set_defaults(validator, subschemas, instance, schema):
+        if isinstance(instance, dict):
+            for name, subschema in subschemas.items():
+                if "default" in subschema:
+                    instance.setdefault(name, copy.deepcopy(subschema["default"]))
+        yield from properties(validator, subschemas, instance, schema)
+
+    filling = validators.extend(Draft202012Validator, {"properties": set_defaults})
+    filling(load_schema(schema)).validate(config)
+
+
 def check_values(config: dict, schema: str | Path) -> None:
     """Check a config against *schema* before anything reads it, with one short message per
     mistake: key path, value, what is allowed.  Beyond the schema: keys YAML did not read as
     text (``on:``, ``yes:``, ``123:``), NaN and infinities, numbers YAML read as text
     (``2.1e11``), whole numbers written with a decimal point.  Raises :class:`ConfigError`."""
     import jsonschema
-    import yaml
     from jsonschema.exceptions import best_match
 
-    rules = yaml.safe_load(Path(schema).read_text())
+    rules = load_schema(schema)
     integers = _integer_keys(rules)
 
     def walk(node, path):

@@ -34,7 +34,13 @@ from longtrack.studies.bridges import (
     check_bridges,
 )
 from longtrack.studies.checks import check_irregularity, check_name, check_study
-from longtrack.studies.config import RESERVED_NAMES, ConfigError, check_values, complete_config
+from longtrack.studies.config import (
+    RESERVED_NAMES,
+    ConfigError,
+    check_values,
+    complete_config,
+    fill_defaults,
+)
 from longtrack.studies.grid import study_units
 from longtrack.studies.irregularity import (
     IRREGULARITY_ROLES,
@@ -158,13 +164,10 @@ def check_config(config: dict) -> None:
 
 def prepare_config(config: dict, schema: str | Path) -> dict:
     """A config as the workflow sees it, in place: its values checked (:func:`check_values`),
-    validated against *schema* with its defaults filled in (``snakemake.utils.validate``, as
-    the Snakefile does), the paper's values completed, and checked (:func:`check_config`).
-    Returns *config*."""
-    from snakemake.utils import validate
-
+    validated against *schema* with its defaults filled in (:func:`fill_defaults`), the
+    paper's values completed, and checked (:func:`check_config`).  Returns *config*."""
     check_values(config, schema)
-    validate(config, str(schema))
+    fill_defaults(config, schema)
     complete_config(config)
     check_config(config)
     return config
