@@ -321,6 +321,34 @@ properties:
         description: "how far the train runs [m]; the slip builds up with it"
       dx_m: {type: number, minimum: 0.05, maximum: 5, default: 1.0, description: "grid spacing of the passages [m]"}
       phases: {enum: [32, 64, 128, 256, 512], default: 64, description: "the periodic state's samples per load period"}
+  cancellation:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "the cancellation map (experiment cancellation): each axle at its own phase against the same axles in phase, over the bogie geometry in imperfection lengths, at the Fig. 2 study's lightest damping and L_s = 0.75 m"
+    properties:
+      wheelbase_over_Ls: {$ref: "#/$defs/positive_axis", default: {start: 0.5, stop: 8.0, step: 0.25}, description: "the bogie wheelbase a over L_s [-]"}
+      pivot_over_Ls: {$ref: "#/$defs/positive_axis", default: {start: 20.0, stop: 32.0, step: 0.5}, description: "the bogie pivot spacing b over L_s [-]"}
+  convergence:
+    type: object
+    default: {}
+    additionalProperties: false
+    description: "the error of the paper's discretisation at the Fig. 2 peak L_s (experiment convergence)"
+    properties:
+      periods_m:
+        type: array
+        minItems: 1
+        maxItems: 40
+        items: {type: number, minimum: 10, maximum: 10000}
+        default: [300, 400, 500, 600, 780, 1000, 1500, 2000, 3000, 5000, 8000]
+        description: "periods λ [m], each at the paper's mode density (1000 modes per 780 m)"
+      modes:
+        type: array
+        minItems: 1
+        maxItems: 40
+        items: {type: integer, minimum: 1, maximum: 16000}
+        default: [125, 250, 500, 1000, 2000, 4000, 8000]
+        description: "numbers of modes n at the paper's λ = 780 m"
   bridges:
     type: object
     default: {}

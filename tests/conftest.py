@@ -38,6 +38,7 @@ def small_run(tmp_path_factory):
     from test_workflow import (
         ROOT,
         SMALL_BRIDGES,
+        SMALL_EXPERIMENTS,
         SMALL_FIG2_BILINEAR,
         SMALL_IRREGULARITY,
         SMALL_STUDIES,
@@ -51,6 +52,7 @@ def small_run(tmp_path_factory):
     config["irregularity"] = SMALL_IRREGULARITY
     config["bridges"] = SMALL_BRIDGES
     config["fig2_bilinear"] = SMALL_FIG2_BILINEAR
+    config |= SMALL_EXPERIMENTS
     config["chunk_size"] = 40  # few jobs: each job's start-up is most of a small study's time
     (directory / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     # rule all and, on request, the study that is not a default one: one Snakemake start

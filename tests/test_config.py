@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 import yaml
 
+from longtrack.studies.cancellation import cancellation_axes
 from longtrack.studies.config import ConfigError, axis_values
 from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings, study_size
@@ -81,6 +82,12 @@ def test_schema_rejects_with_key_path(what, path, value, key):
 
 
 SEMANTIC_MISTAKES = [
+    ("cancellation axis reversed", ("cancellation", "pivot_over_Ls"),
+     {"start": 30, "stop": 20, "step": 1},
+     "cancellation.pivot_over_Ls: start (30.0) must not exceed stop (20.0)"),
+    ("cancellation map too large", ("cancellation", "wheelbase_over_Ls"),
+     {"start": 0.5, "stop": 200.5, "step": 0.5},
+     "cancellation: 401 wheelbases × 25 pivot spacings = 10025 cells; at most 10000"),
     ("start above stop", ("studies", "fig2", "Ls_m"), {"start": 1.2, "stop": 0.3, "num": 5},
      "studies.fig2.Ls_m: start (1.2) must not exceed stop (0.3)"),
     ("unknown mass variant", ("studies", "fig2", "mass"), ["concrete"],
@@ -151,6 +158,22 @@ SEMANTIC_MISTAKES = [
 def test_semantic_checks_name_the_key(what, path, value, message):
     with pytest.raises(ConfigError, match="^" + re.escape(message)):
         checked(with_change(path, value))
+
+
+def test_the_report_s_maps_of_the_paper_s_discretisation_and_cancellation_are_config():
+    """By default the sweeps and the map the report has always drawn (λ 300 … 8000 m, n 125 …
+    8000; a/L_s 0.5 … 8 by 0.25, b/L_s 20 … 32 by 0.5: 775 cells); a map of 10⁴ cells is
+    taken (about a minute), 401 × 25 refused above."""
+    config = checked(BASE)
+    assert config["convergence"] == {
+        "periods_m": [300, 400, 500, 600, 780, 1000, 1500, 2000, 3000, 5000, 8000],
+        "modes": [125, 250, 500, 1000, 2000, 4000, 8000]}
+    wheelbases, pivots = cancellation_axes(config["cancellation"])
+    assert list(wheelbases) == [0.5 + 0.25 * i for i in range(31)]
+    assert list(pivots) == [20.0 + 0.5 * i for i in range(25)]
+    largest = with_change(("cancellation", "wheelbase_over_Ls"),
+                          {"start": 0.5, "stop": 200.0, "step": 0.5})
+    assert cancellation_axes(checked(largest)["cancellation"])[0].size == 400
 
 
 def test_axis_forms():

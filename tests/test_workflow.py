@@ -84,6 +84,10 @@ SMALL_STUDIES = {
 # The Fig. 2 peak cases on the bilinear track: a short passage on a coarse grid, the periodic
 # state on 32 phases (half the default's time).
 SMALL_FIG2_BILINEAR = {"travel_m": [30.0], "dx_m": 1.0, "phases": 32}
+# The report's sweep of the paper's discretisation and its cancellation map, a few points each.
+SMALL_EXPERIMENTS = {"convergence": {"periods_m": [500, 780, 1500], "modes": [250, 1000, 4000]},
+                     "cancellation": {"wheelbase_over_Ls": [0.5, 1.0, 1.5, 2.0],
+                                      "pivot_over_Ls": [20.0, 20.5, 21.0]}}
 
 # Two bridges of the report's track–bridge section (its figure, its checks in the prose).
 SMALL_BRIDGES = {"track_bridge": {"deck_length_m": [30, 120], "bearing_stiffness_N_m": [3.0e+8],
@@ -431,6 +435,7 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     config.pop("bridges")
     config["report"] = {"fig2": "paper_figure_two"}
     config["fig2_bilinear"] = SMALL_FIG2_BILINEAR
+    config |= SMALL_EXPERIMENTS
     config["mass_variants_kg_m"] = {"rails_and_sleepers": 653.3, "rails_only": 120.0}
     text = yaml.safe_dump(config).replace("rails_and_sleepers", "heavy_sleepers")
     assert "rails_and_sleepers" not in text and "rails_only" in text

@@ -54,8 +54,10 @@ def _blas() -> str:
     from threadpoolctl import threadpool_info
 
     blas = [info for info in threadpool_info() if info.get("user_api") == "blas"]
-    numpy_libraries = str(Path(np.__file__).parent) + ".libs"
-    own = [info for info in blas if str(info.get("filepath", "")).startswith(numpy_libraries)]
+    # by real paths: an environment reached through a symbolic link names NumPy by the link
+    numpy_libraries = Path(np.__file__).resolve().parent.with_name("numpy.libs")
+    own = [info for info in blas
+           if Path(info.get("filepath", "")).resolve().is_relative_to(numpy_libraries)]
     return "; ".join(f"{info.get('internal_api', '?')} {info.get('version', '?')} "
                      f"({info.get('architecture', '?')} kernels)"
                      for info in own or blas) or "not found"

@@ -10,16 +10,30 @@ from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.loads.axles import AxleLoads, axle_layout
 from longtrack.loads.phased import PhasedLoad
 from longtrack.solvers.closed import summarise_closed
+from longtrack.studies.config import ConfigError, axis_values
 
-__all__ = ["cancellation_map", "study_cancellation", "MAP_LENGTH", "WHEELBASES_OVER_LS",
-           "PIVOTS_OVER_LS"]
+__all__ = ["cancellation_map", "study_cancellation", "cancellation_axes", "MAP_LENGTH",
+           "MAX_MAP_CELLS"]
 
-#: The report's cancellation map: at the paper's reported Fig. 2 peak L_s [m], bogie
-#: wheelbases a/L_s = 0.5 … 8 and pivot spacings b/L_s = 20 … 32 (the assumed EMU-250's
-#: bogies lie inside).
+#: The report's cancellation map is at the paper's reported Fig. 2 peak L_s [m]; its bogie
+#: geometry is config ``cancellation`` (by default wheelbases a/L_s = 0.5 … 8 and pivot
+#: spacings b/L_s = 20 … 32: the assumed EMU-250's bogies lie inside).
 MAP_LENGTH = PAPER_PEAK_LS
-WHEELBASES_OVER_LS = tuple(0.5 + 0.25 * i for i in range(31))
-PIVOTS_OVER_LS = tuple(20.0 + 0.5 * i for i in range(25))
+#: The largest map (wheelbases × pivot spacings): two closed-form maxima each, about 5 ms.
+MAX_MAP_CELLS = 10_000
+
+
+def cancellation_axes(section: dict) -> tuple[np.ndarray, np.ndarray]:
+    """The map's a/L_s and b/L_s [–] from config section ``cancellation``, refused (naming the
+    key) where an axis is empty or reversed or the map has more than :data:`MAX_MAP_CELLS`
+    cells."""
+    axes = tuple(axis_values(section[key], "cancellation", key)
+                 for key in ("wheelbase_over_Ls", "pivot_over_Ls"))
+    cells = axes[0].size * axes[1].size
+    if cells > MAX_MAP_CELLS:
+        raise ConfigError(f"cancellation: {axes[0].size} wheelbases × {axes[1].size} pivot "
+                          f"spacings = {cells} cells; at most {MAX_MAP_CELLS}")
+    return axes
 
 
 def cancellation_map(case, train_length: float, cars: int, wheelbase_ratios,

@@ -14,12 +14,7 @@ from longtrack.core.paper_statements import PAPER_PEAK_LS
 from longtrack.solvers.base import PAPER_DISCRETISATION, Discretisation
 from longtrack.studies.grid import at_imperfection_length, cases_from_frame, study_cases
 
-__all__ = ["discretisation_errors", "fig2_cases", "SWEEP_PERIODS_M", "SWEEP_MODES"]
-
-#: The report's sweeps of the paper's discretisation: periods λ [m] (at its mode density) and
-#: numbers of modes n (at its λ = 780 m).
-SWEEP_PERIODS_M = (300, 400, 500, 600, 780, 1000, 1500, 2000, 3000, 5000, 8000)
-SWEEP_MODES = (125, 250, 500, 1000, 2000, 4000, 8000)
+__all__ = ["discretisation_errors", "fig2_cases"]
 
 
 def discretisation_errors(cases: Cases, labels: list[str], periods, modes) -> pd.DataFrame:

@@ -38,18 +38,8 @@ from longtrack.loads.shapes import UniformLoad
 from longtrack.solvers.closed import summarise_closed
 from longtrack.solvers.options import NonlinearOptions
 from longtrack.studies.bridge_profiles import PROFILE_UNITS, bridge_profiles
-from longtrack.studies.cancellation import (
-    MAP_LENGTH,
-    PIVOTS_OVER_LS,
-    WHEELBASES_OVER_LS,
-    study_cancellation,
-)
-from longtrack.studies.convergence import (
-    SWEEP_MODES,
-    SWEEP_PERIODS_M,
-    discretisation_errors,
-    fig2_cases,
-)
+from longtrack.studies.cancellation import MAP_LENGTH, cancellation_axes, study_cancellation
+from longtrack.studies.convergence import discretisation_errors, fig2_cases
 from longtrack.studies.fig2_bilinear import fig2_on_bilinear
 from longtrack.studies.grid import cases_from_frame, solve_row
 from longtrack.studies.settings import study_load, study_settings
@@ -316,16 +306,19 @@ def _fig2_study(config: Mapping) -> dict:
 
 
 def _convergence(config, tables) -> pd.DataFrame:
-    """The error of the paper's discretisation against λ and n at the Fig. 2 peak L_s."""
-    return discretisation_errors(*fig2_cases(_fig2_study(config)), SWEEP_PERIODS_M,
-                                 SWEEP_MODES)
+    """The error of the paper's discretisation against λ and n (config ``convergence``) at the
+    Fig. 2 peak L_s."""
+    section = config["convergence"]
+    return discretisation_errors(*fig2_cases(_fig2_study(config)), section["periods_m"],
+                                 section["modes"])
 
 
 def _cancellation(config, tables) -> pd.DataFrame:
     """How much of the varying part survives each axle's own phase, over the bogie geometry
-    in imperfection lengths (the Fig. 2 study's lightest damping, L_s = MAP_LENGTH)."""
-    return study_cancellation(_fig2_study(config), MAP_LENGTH, WHEELBASES_OVER_LS,
-                              PIVOTS_OVER_LS)
+    in imperfection lengths (config ``cancellation``; the Fig. 2 study's lightest damping,
+    L_s = MAP_LENGTH)."""
+    return study_cancellation(_fig2_study(config), MAP_LENGTH,
+                              *cancellation_axes(config["cancellation"]))
 
 
 def _fig2_bilinear(config, tables) -> pd.DataFrame:
@@ -362,10 +355,12 @@ EXPERIMENTS: Registry[Experiment] = Registry("experiment", {
         roles=("fig2_wheel_track",), sections=("vehicle", "track_vertical")),
     "convergence": Experiment(_convergence, {"period": "m", "error": "relative",
                                              "estimate": "relative"},
-                              roles=("fig2",), sections=(), mem_mb=2000, runtime_min=15),
+                              roles=("fig2",), sections=("convergence",), mem_mb=2000,
+                              runtime_min=15),
     "cancellation": Experiment(_cancellation, {
         "wheelbase": "m", "pivot_spacing": "m", "ratio": "-", "k": "N/m^2", "c": "N*s/m^2",
-        "m": "kg/m", "Ls": "m", "speed_kmh": "km/h"}, roles=("fig2",), sections=()),
+        "m": "kg/m", "Ls": "m", "speed_kmh": "km/h"}, roles=("fig2",),
+        sections=("cancellation",)),
     # The longest job of the report (its passages): started as soon as it can.
     "fig2_bilinear": Experiment(_fig2_bilinear, {
         "mass_variant": "-", "m": "kg/m", "c": "N*s/m^2", "Ls": "m", "travel": "m",

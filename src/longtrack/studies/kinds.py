@@ -33,6 +33,7 @@ from longtrack.studies.bridges import (
     bridge_units,
     check_bridges,
 )
+from longtrack.studies.cancellation import cancellation_axes
 from longtrack.studies.checks import check_irregularity, check_name, check_study
 from longtrack.studies.config import (
     RESERVED_NAMES,
@@ -138,7 +139,8 @@ def bind_kind_roles(config: dict, key: str) -> dict[str, str]:
 
 def check_config(config: dict) -> None:
     """Checks of a whole config the schema cannot make: every study of every kind (its own
-    ``check``), names (not reserved, not shared between kinds) and the report's roles.
+    ``check``), names (not reserved, not shared between kinds), the report's roles and the
+    cancellation map's size.
     Raises :class:`ConfigError` naming the key path."""
     reserved = tuple(dict.fromkeys((*RESERVED_NAMES, *STUDY_KINDS)))
     kind_of: dict[str, str] = {}
@@ -160,6 +162,8 @@ def check_config(config: dict) -> None:
             bind_kind_roles(config, key)
         except ValueError as error:
             raise ConfigError(str(error)) from None
+    if "cancellation" in config:  # filled in from the schema
+        cancellation_axes(config["cancellation"])
 
 
 def prepare_config(config: dict, schema: str | Path) -> dict:
