@@ -108,11 +108,13 @@ echo "fake-$$-$RANDOM"
 
 
 def test_cluster_generic_executor_with_fake_submit(tmp_path):
+    """A study of one job through the generic cluster executor (a fake submit command): its
+    table is the library's.  Chunks and their merge on a cluster: tests/test_slurm.py."""
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
     config["studies"] = {"tiny": {"speed_kmh": [60, 120], "k_kN_m2": [6000],
                                   "c_Ns_m2": [9033, 75000], "Ls_m": [0.5, 0.9],
-                                  "mass": ["rails_only"], "chunk_size": 4}}
+                                  "mass": ["rails_only"]}}
     (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
     submit = tmp_path / "fake_submit.sh"
     submit.write_text(FAKE_SUBMIT)
@@ -127,7 +129,7 @@ def test_cluster_generic_executor_with_fake_submit(tmp_path):
     assert process.returncode == 0, process.stdout[-3000:] + process.stderr[-3000:]
     summary = pd.read_parquet(tmp_path / "results" / "tiny" / "summary.parquet")
     assert len(summary) == 8 and (summary["status"] == "ok").all()
-    assert len(list((tmp_path / "results" / "tiny" / "chunks").glob("*.parquet"))) == 2
+    assert "with external jobid 'fake-" in process.stderr
     local = lt.summarise_cases(lt.Cases.from_model(
         lt.Track(2.1e11, 0.015374, 120.0, 6e6, 9033.0), lt.PAPER_TRAIN, 60 / 3.6,
         lt.Imperfection(0.5, 10e-6, 1.2e9, 0.2)))
