@@ -18,18 +18,27 @@ import yaml  # noqa: E402
 #: Fixtures that run a workflow once for the tests that read it → the worker group of those
 #: tests (a fixture is built once per worker that runs a test needing it).
 SHARED_RUNS = {"small_run": "workflow", "baseline": "robustness_baseline"}
+#: Tests that mostly wait (for a scheduler's status checks) → the group they join, at its
+#: head.  pytest-xdist hands out the largest groups first: the small run's to one worker, the
+#: robustness baseline's to the other, so the real SLURM's waits (some 20 s of its 28) fall
+#: while the small run's Snakemake keeps both cores busy, not beside a one-core test.
+WAITING = {"tests/test_slurm.py::": "robustness_baseline"}
 
 
 def pytest_collection_modifyitems(items):
     """Under pytest-xdist (``make test``: two workers), the tests of each shared workflow run
-    (:data:`SHARED_RUNS`) go to one worker, so that the run is made once; the other tests spread
-    over both (each Snakemake run that writes does so in a copy of the workflow of its own; in
-    the repository itself the tests only dry-run and lint, which take no lock and write no
-    results)."""
+    (:data:`SHARED_RUNS`) go to one worker, so that the run is made once, and the waiting tests
+    (:data:`WAITING`) first of theirs; the other tests spread over both (each Snakemake run
+    that writes does so in a copy of the workflow of its own; in the repository itself the
+    tests only dry-run and lint, which take no lock and write no results)."""
     for item in items:
         for fixture, group in SHARED_RUNS.items():
             if fixture in item.fixturenames:
                 item.add_marker(pytest.mark.xdist_group(group))
+        for prefix, group in WAITING.items():
+            if item.nodeid.startswith(prefix):
+                item.add_marker(pytest.mark.xdist_group(group))
+    items.sort(key=lambda item: not any(item.nodeid.startswith(prefix) for prefix in WAITING))
 
 
 @pytest.fixture(scope="session")
