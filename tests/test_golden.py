@@ -216,11 +216,12 @@ def _cancellation() -> pd.DataFrame:
 
 
 def _fig2_bilinear() -> pd.DataFrame:
-    """The Fig. 2 peak cases on the bilinear track after a short travel on a coarse grid."""
+    """The Fig. 2 peak cases on the bilinear track after a short travel on a coarse grid, their
+    periodic states on 32 phases (half the default's time)."""
     settings = study_settings(CONFIG, "fig2")
     summary = solve_range(settings, 0, study_size(settings), "fig2")
     return fig2_on_bilinear(summary, [40.0], float(CONFIG["resistance"]["elastic_limit_m"]),
-                            1.0)
+                            1.0, phases=32)
 
 
 def _experiment(name: str):
