@@ -25,6 +25,29 @@ SHARED_RUNS = {"small_run": "workflow", "baseline": "robustness_baseline"}
 WAITING = {"tests/test_slurm.py::": "robustness_baseline"}
 
 
+def pytest_configure(config):
+    """Under pytest-xdist, in the controller before its workers start: Numba's compiled marches
+    compiled once (or loaded from its cache), so that the workers and the Snakemake jobs the
+    tests start load them from the cache.  In a fresh clone the cache is cold, and each of the
+    first processes to march would compile its own at once (6.5 of 8.5 CPU-s for one tiny
+    case, measured; 2 CPU-s in all once cached)."""
+    if hasattr(config, "workerinput") or not config.getoption("numprocesses", default=None):
+        return
+    import dataclasses
+
+    import numpy as np
+
+    import longtrack as lt
+    from longtrack.solvers.options import NonlinearOptions
+
+    case = lt.Cases.from_model(lt.Track(2.1e11, 0.015374, 120.0, 1e7, 9033.0), lt.PAPER_TRAIN,
+                               60 / 3.6, lt.Imperfection(0.5, 10e-6, 1.2e9, 0.2))
+    case = dataclasses.replace(case, loaded_stiffness=np.full(1, 3e7))
+    for options in (NonlinearOptions(), NonlinearOptions(nonlinear_method="time_domain",
+                                                         travel=100.0, grid_spacing=1.0)):
+        lt.summarise_cases(case, "nonlinear", options=options)  # the periodic state, a passage
+
+
 def pytest_collection_modifyitems(items):
     """Under pytest-xdist (``make test``: two workers), the tests of each shared workflow run
     (:data:`SHARED_RUNS`) go to one worker, so that the run is made once, and the waiting tests
