@@ -15,7 +15,7 @@ import pytest
 import yaml
 
 from longtrack.studies.cancellation import cancellation_axes
-from longtrack.studies.config import ConfigError, axis_values
+from longtrack.studies.config import ConfigError, axis_values, load_schema
 from longtrack.studies.kinds import prepare_config
 from longtrack.studies.settings import study_settings, study_size
 
@@ -174,6 +174,18 @@ def test_the_report_s_maps_of_the_paper_s_discretisation_and_cancellation_are_co
     largest = with_change(("cancellation", "wheelbase_over_Ls"),
                           {"start": 0.5, "stop": 200.0, "step": 0.5})
     assert cancellation_axes(checked(largest)["cancellation"])[0].size == 400
+
+
+def test_the_schema_is_read_as_yaml_reads_it_and_its_defaults_are_not_shared():
+    """load_schema (libyaml, once per version of the file) gives yaml.safe_load's document; a
+    default filled into one config is a copy: changing it changes no other config."""
+    assert load_schema(SCHEMA) == yaml.safe_load(Path(SCHEMA).read_text())
+    first, second = checked(BASE), checked(BASE)
+    first["convergence"]["modes"].append(16000)
+    first["fig2_bilinear"]["travel_m"][0] = 1.0
+    assert second["convergence"]["modes"] == [125, 250, 500, 1000, 2000, 4000, 8000]
+    assert second["fig2_bilinear"]["travel_m"] == [200.0, 600.0, 1200.0]
+    assert checked(BASE)["convergence"]["modes"][-1] == 8000
 
 
 def test_axis_forms():

@@ -109,11 +109,12 @@ def _integer_keys(schema, definitions=None) -> set[str]:
 
 
 @functools.cache
-def _schema_text(path: str, modified_ns: int) -> dict:
+def _parsed_schema(path: str, modified_ns: int) -> dict:
+    """The schema file at *path* as parsed once per modification time [ns]."""
     import yaml
 
-    # libyaml's loader where PyYAML has it: the same document as yaml.SafeLoader, 20× faster
-    # (every Snakemake start and every config test reads the schema).
+    # libyaml's loader where PyYAML has it: the same document as yaml.SafeLoader (tested),
+    # 9 ms for the schema against 79 (every Snakemake start and every config test reads it)
     loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
     return yaml.load(Path(path).read_text(encoding="utf-8"), Loader=loader)
 
@@ -122,7 +123,7 @@ def load_schema(schema: str | Path) -> dict:
     """The config schema at *schema*, read once per version of the file (a copy: the caller
     may change it)."""
     path = Path(schema).resolve()
-    return copy.deepcopy(_schema_text(str(path), path.stat().st_mtime_ns))
+    return copy.deepcopy(_parsed_schema(str(path), path.stat().st_mtime_ns))
 
 
 def fill_defaults(config: dict, schema: str | Path) -> None:
