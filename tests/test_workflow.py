@@ -429,7 +429,7 @@ def test_a_renamed_fig2_study_bound_by_role_still_gives_fig2_and_its_claims(tmp_
     (no report code knows 'rails_and_sleepers'), end to end."""
     copy_workflow(tmp_path)
     config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-    # one damping: the experiments on the peak cases (passages, convergence) take half as long
+    # one damping: the convergence sweep of the peak cases takes half as long
     config["studies"] = {"paper_figure_two": {**SMALL_STUDIES["fig2"], "c_Ns_m2": [9033]}}
     config.pop("irregularity")
     config.pop("bridges")

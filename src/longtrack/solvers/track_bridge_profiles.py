@@ -13,6 +13,7 @@ import numpy as np
 from longtrack.core.bridge import TrackBridge
 from longtrack.solvers.track_bridge import bridge_system, solve_thermal
 from longtrack.solvers.track_bridge_train import (
+    LOAD_STEPS,
     Extreme,
     TrainEnvelope,
     TrainLoad,
@@ -60,15 +61,15 @@ def worst_profiles(model: TrackBridge, train_length: float = 300.0, case: str = 
     staged analysis of :func:`~longtrack.solvers.track_bridge_train.train_envelope` with its
     arguments, then the temperature stage and each worst position solved again (the same
     mesh, laws and load steps, so that each profile's extreme is its envelope's)."""
-    envelope = train_envelope(model, train_length, case, step, spacing, (10, 4), load)
+    envelope = train_envelope(model, train_length, case, step, spacing, LOAD_STEPS, load)
     system = bridge_system(model, spacing)
-    thermal = solve_thermal(model, steps=10, system=system)
+    thermal = solve_thermal(model, steps=LOAD_STEPS[0], system=system)
     braking, combined, positions = {}, {}, {}
     for name in WORST:
         worst: Extreme = envelope.combined[name]
         state = solve_position(system, thermal,
                                TrainLoad(worst.head, worst.direction, train_length, case, load),
-                               4)
+                               LOAD_STEPS[1])
         combined[name] = state.additional_stress
         braking[name] = state.additional_stress - thermal.additional_stress
         positions[name] = worst

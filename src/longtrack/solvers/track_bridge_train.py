@@ -36,10 +36,12 @@ from longtrack.solvers.track_bridge_mesh import check_work
 
 __all__ = ["switch_law", "TrainLoad", "bending", "solve_position", "Extreme", "TrainEnvelope",
            "train_envelope", "positions", "ENVELOPES", "envelope_value", "EstimatedEnvelope",
-           "estimated_envelope"]
+           "estimated_envelope", "LOAD_STEPS"]
 
 #: The code's horizontal load cases this stage takes (core.resistance.CODE_LOAD_CASES).
 LOAD_CASES = ("braking", "traction")
+#: The load steps of the temperature stage and of each train position (halved on the coarse mesh).
+LOAD_STEPS = (10, 4)
 
 
 def switch_law(relative, slip, stiffness, resistance, new_stiffness, new_resistance):
@@ -286,7 +288,7 @@ def _largest(value, x, head, direction, best):
 
 
 def train_envelope(model: TrackBridge, train_length: float = 300.0, case: str = "braking",
-                   step: float = 5.0, spacing: float = 0.5, load_steps: tuple = (10, 4),
+                   step: float = 5.0, spacing: float = 0.5, load_steps: tuple = LOAD_STEPS,
                    load: float | None = None, keep_force: bool = True) -> TrainEnvelope:
     """The staged analysis of *model*: the temperature stage, then the train (*case*, a
     train *train_length* metres long) at every position ≤ *step* metres apart in both
@@ -331,10 +333,9 @@ def train_envelope(model: TrackBridge, train_length: float = 300.0, case: str = 
             known = ~np.isnan(forces)
             if known.any():
                 bearing = _largest(forces[known], deck_x[known], head, direction, bearing)
-    nan = math.nan
     if bearing is None:  # no deck has a fixed bearing: none carries a force
-        bearing = Extreme(0.0, nan, nan, 0)
-    return TrainEnvelope(_stress_extremes(thermal.additional_stress, x_middle, nan, 0, {}),
+        bearing = Extreme(0.0, math.nan, math.nan, 0)
+    return TrainEnvelope(_stress_extremes(thermal.additional_stress, x_middle, math.nan, 0, {}),
                          braking, combined, relative, deck, bearing, bent, count, status)
 
 
@@ -376,24 +377,24 @@ def estimated_envelope(model: TrackBridge, train_length: float = 300.0,
                        case: str = "braking", step: float = 5.0, spacing: float = 0.5,
                        tolerance: float = 0.05, load: float | None = None
                        ) -> EstimatedEnvelope:
-    """:func:`train_envelope` on elements ≤ *spacing* [m] with (10, 4) load steps, and its
-    error estimates against elements twice as long with (5, 2); ok only where every estimate
-    is within *tolerance* of its group's scale."""
+    """:func:`train_envelope` on elements ≤ *spacing* [m] with :data:`LOAD_STEPS`, its estimates
+    against elements twice as long with half the steps; ok only where each is within *tolerance*
+    of its group's scale."""
     if not (math.isfinite(tolerance) and 0 < tolerance < 1):
         raise ValueError(f"tolerance must be within (0, 1), got {tolerance!r}")
     check_work(model, spacing, train_length, step)
-    fine = train_envelope(model, train_length, case, step, spacing, (10, 4), load)
-    coarse = train_envelope(model, train_length, case, step, 2 * spacing, (5, 2), load)
+    fine = train_envelope(model, train_length, case, step, spacing, LOAD_STEPS, load)
+    coarse = train_envelope(model, train_length, case, step, 2 * spacing,
+                            tuple(steps // 2 for steps in LOAD_STEPS), load)
     # Magnitudes compared: where a bridge is symmetric, its two directions' extremes are
     # mirror images of one size, and which sign a mesh picks is rounding.
     estimates = {name: abs(abs(envelope_value(fine, name)) - abs(envelope_value(coarse, name)))
                  for name in ENVELOPES}
-    groups = {}
+    group = {name: "stress" if "." in name else name for name in ENVELOPES}
+    scale = {}
     for name in ENVELOPES:
-        group = "stress" if "." in name else name
-        groups[group] = max(groups.get(group, 0.0), abs(envelope_value(fine, name)))
-    within = all(estimates[name] <= tolerance * groups["stress" if "." in name else name]
-                 for name in ENVELOPES)
+        scale[group[name]] = max(scale.get(group[name], 0.0), abs(envelope_value(fine, name)))
+    within = all(estimates[name] <= tolerance * scale[group[name]] for name in ENVELOPES)
     unsettled = [envelope.status for envelope in (fine, coarse) if envelope.status != STATUS_OK]
     status = unsettled[0] if unsettled else STATUS_OK if within else STATUS_ERROR_ABOVE_BOUND
     return EstimatedEnvelope(fine, estimates, status)
