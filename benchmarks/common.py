@@ -86,8 +86,11 @@ def machine_reference(repeats: int = 3) -> dict[str, float]:
     """The machine's speed, measured now: the shortest CPU time [s] of a fixed NumPy workload
     and of a fixed compiled (Numba) loop, each over *repeats* runs (compilation excluded).  A
     benchmark's figure over these is comparable between machines; a ratio against a baseline
-    measured in the same run needs neither."""
+    measured in the same run needs neither.  The NumPy workload runs on one BLAS thread whatever
+    the benchmark uses: on two threads a small product's CPU time counts the threads' spinning
+    (0.38 against 0.20 CPU-s here), which depends on the load beside it, not on the machine."""
     from numba import njit
+    from threadpoolctl import threadpool_limits
 
     @njit(cache=False)
     def recurrence(n):  # a first-order recurrence: latency-bound, as the marches are
@@ -106,7 +109,9 @@ def machine_reference(repeats: int = 3) -> dict[str, float]:
             times.append(time.process_time() - start)
         return min(times)
 
-    return {"numpy_reference_cpu_seconds": round(cpu_of(_numpy_workload), 3),
+    with threadpool_limits(limits=1):
+        numpy_seconds = cpu_of(_numpy_workload)
+    return {"numpy_reference_cpu_seconds": round(numpy_seconds, 3),
             "numba_reference_cpu_seconds": round(cpu_of(lambda: recurrence(200_000_000)), 3)}
 
 
