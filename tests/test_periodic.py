@@ -4,6 +4,7 @@ slipping cases against the time-domain passage, the estimates against the true e
 transparent ends, the statuses and the caps."""
 
 import dataclasses
+import math
 
 import numpy as np
 import pytest
@@ -232,9 +233,73 @@ def test_the_grid_grows_where_the_slip_reaches_and_the_answer_does_not_depend_on
         assert getattr(grown, name) == pytest.approx(getattr(wide, name), rel=1e-2), name
 
 
+def test_newton_krylov_reaches_the_fixed_point_the_mixing_reaches(monkeypatch):
+    """The Fig. 2 peak on the bilinear track, its mixing stopped after three steps at every
+    level so that Newton–Krylov finds each state from there: the same fixed point as the
+    mixing's own (both to the residual 1e-9), max|u|, max|N| and the creep within 1e-8
+    (measured ≤ 2.1e-9)."""
+    case = fig2_peak_case()
+    mixed = row(case, phases=32)
+    solve = periodic.periodic_state
+    monkeypatch.setattr(periodic_chain, "periodic_state",
+                        lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
+    newton = row(case, phases=32)
+    assert mixed["status"] == newton["status"] == "ok"
+    assert newton["fixed_point_iterations"] > 3
+    for name in ("u_total_max", "N_total_max", "residual_creep"):
+        assert newton[name] == pytest.approx(mixed[name], rel=stated(1e-8)), name
+
+
+def _settled_limit(case) -> tuple[float, float]:
+    """max|u| and the residual creep [m] the passage from rest tends to as it runs on: its
+    max|u| after 500, 1000 and 2000 m (two passages: each records the response half-way too)
+    approach a limit geometrically, L − A·q^(travel/500 m), so q solves
+    (u₂₀₀₀ − u₁₀₀₀)/(u₁₀₀₀ − u₅₀₀) = q(1 + q) and L = u₂₀₀₀ + A·q⁴; the creep after 1000 and
+    2000 m is extrapolated with the same q."""
+    short, long = (_passage(case, "uniform", travel) for travel in (1000.0, 2000.0))
+    assert short.period_change < 1e-3 and long.period_change < 1e-3
+    early = short.earlier_u_max
+    first, second = short.u_total_max - early, long.u_total_max - short.u_total_max
+    ratio = second / first
+    q = (math.sqrt(1 + 4 * ratio) - 1) / 2
+    assert 0 < q < 0.5  # settling, and fast enough for the extrapolation to be a small step
+    limit = long.u_total_max + first / (q * (1 - q)) * q**4
+    creep_step = long.residual_creep - short.residual_creep
+    return limit, long.residual_creep + creep_step * q**2 / (1 - q**2)
+
+
+@pytest.mark.parametrize("name", ["braking at twice the resistance", "Fig. 2 peak, c = 1000"])
+def test_where_the_mixing_stalls_newton_finds_the_state_the_passage_creeps_to(name):
+    """Two cases of #31 whose fixed point the Anderson mixing (and the continuation in Δθ) could
+    not find, answered now by Newton–Krylov on the slip: braking at twice the track's
+    resistance (θ₀ = 40 kN/m on r_max = 20 kN/m, L_s = 0.75 m: the rail creeps 348 mm), and
+    the paper's Fig. 2 peak with c = 1000 N·s/m² (creep 47 mm).  Against the time-domain
+    passage (an independent method: explicit differences in the fixed frame, from rest),
+    extrapolated to the state it tends to (:func:`_settled_limit`: after 2000 m its max|u| and
+    creep are still 0.60 % and 1.3 % short of it braking, 0.14 % and 0.40 % at c = 1000):
+    max|u| and the creep within 0.5 % (measured on 32 phases: 0.13 %, 0.15 % braking; 0.31 %,
+    0.46 % at c = 1000), each within the row's own estimate (1.7 %, 0.62 %; 1.4 %, 1.4 %)."""
+    if name.startswith("braking"):
+        case = dataclasses.replace(ballast_case(0.75, stiffness=1e7, loaded=1e7),
+                                   theta0=np.array([40000.0]))
+    else:
+        damping = np.array([1000.0])
+        case = dataclasses.replace(fig2_peak_case(), foundation_damping=damping,
+                                   loaded_damping=damping)
+    out = row(case, phases=32)
+    assert out["status"] == "ok"
+    displacement, creep = _settled_limit(case)
+    for value, reference, estimate in (
+            (out["u_total_max"], displacement, out["error_estimate"]),
+            (out["residual_creep"], creep, out["creep_error_estimate"])):
+        assert value == pytest.approx(reference, rel=stated(5e-3))
+        assert abs(value - reference) <= estimate * abs(value)
+
+
 def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     """The caps are checked before anything is allocated ('unresolved'); a fixed point that
-    does not settle, or slip that reaches beyond the largest margin, is 'no_periodic_state',
+    does not settle (three steps of the mixing, no Newton–Krylov), or slip that reaches beyond
+    the largest margin, is 'no_periodic_state',
     and the job's log says at which resolution and with what residual (#31: it said only
     'not_converged')."""
     case = fig2_peak_case()
@@ -247,6 +312,7 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     solve = periodic.periodic_state
     monkeypatch.setattr(periodic_chain, "periodic_state",
                         lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
+    monkeypatch.setattr(periodic, "NEWTON_EVALUATIONS", 0)
     with caplog.at_level("INFO", logger="longtrack.solvers.periodic_chain"):
         out = row(case)
     assert out["status"] == "no_periodic_state" and np.isnan(out["u_total_max"])
@@ -376,10 +442,12 @@ def test_the_fixed_point_iterations_are_a_column():
     assert 1 < expected < 500
 
 
-def test_a_fixed_point_that_diverges_is_reached_by_continuation_in_the_varying_load():
+def test_a_fixed_point_that_diverges_is_reached_by_continuation_in_the_varying_load(
+        monkeypatch):
     """#31: the Fig. 2 peak with c = 3000 N·s/m² (L_s = 1.08 m, k = 6 MN/m², 60 km/h) was
     'no_periodic_state': its fixed point on the slip diverged at the first level.  Stepping
-    Δθ through 1/4, 1/2, 3/4 of itself, each from the last, the row is 'ok' and meets the
+    Δθ through 1/4, 1/2, 3/4 of itself, each from the last (or, since, by Newton–Krylov where
+    the mixing stalls: its first level alone is then 'ok'), the row is 'ok' and meets the
     tester's independent settled passage (43.04 mm, creep 41.04 mm, its last 1000 m unchanged
     to 1e-5) within its own estimates (8.2 %, 6.5 %), and within 1 % (measured +0.81 %,
     +0.85 % on the grid reaching 200 m either side; −0.24 %, −0.26 % on the chain's 50 m: the
@@ -395,7 +463,9 @@ def test_a_fixed_point_that_diverges_is_reached_by_continuation_in_the_varying_l
     unloaded, loaded = resistances(case)
     load = LOADS["uniform"].build(185.0, None)
     first = periodic.PeriodicResolution(4, 4, substeps=4)
-    assert solve(case, load, unloaded, loaded, first).status == "not_converged"  # without it
+    assert solve(case, load, unloaded, loaded, first).status == "ok"  # by Newton–Krylov
+    monkeypatch.setattr(periodic, "NEWTON_EVALUATIONS", 0)  # the mixing alone, no continuation
+    assert solve(case, load, unloaded, loaded, first).status == "not_converged"
 
 
 def test_the_answer_is_within_its_estimate_of_every_margin():

@@ -71,6 +71,12 @@ _RESTART = 100.0
 _SIDE = 1e-7
 #: The fixed point on the slip stops when no slip changes by more than this × max|u|.
 FIXED_POINT_TOLERANCE = 1e-9
+#: Anderson steps without halving its best residual after which Newton–Krylov takes over.
+_STALL = 100
+#: Most evaluations of the map Newton–Krylov may make (bounds a case's work).
+NEWTON_EVALUATIONS = 2000
+#: Most Newton steps (each some LGMRES products and a line search).
+_NEWTON_STEPS = 100
 _LOG = logging.getLogger(__name__)
 
 
@@ -104,7 +110,8 @@ class PeriodicState:
     harmonics : ndarray (harmonic, node)
         W_n of u on *xi* [m] (u = Σ W_n e^{inωt} over n = −(lines/2 − 1) … lines/2 − 1).
     iterations : int
-        Iterations of the fixed point on the slip.
+        Evaluations of the fixed point's map on the slip (Anderson's steps, then any
+        Newton–Krylov's).
     smallest_pivot : float
         Smallest pivot of the harmonic systems relative to their largest diagonal term [–].
     residual : float
@@ -244,23 +251,10 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         start = np.zeros((count, nodes), dtype=complex)
         start[:initial.harmonics.shape[0]] = interpolate(xi, initial.xi, initial.harmonics)
         slip, _ = march(start)
-    mixing = Anderson(slip.size, resolution.depth)
-    status, taken, residual, best = STATUS_NOT_CONVERGED, 0, math.inf, (math.inf, slip)
     scale = max(float(np.max(np.abs(static))) + float(np.max(np.abs(dynamic))), 1e-300)
-    for taken in range(1, max_iterations + 1):  # noqa: B007 - the count is reported
-        new, reach = mapped(slip)
-        difference = new - slip
-        residual = float(np.max(np.abs(difference))) / scale
-        if residual <= tolerance:
-            slip, status = new, STATUS_OK
-            break
-        if not residual < _RESTART * best[0]:  # the mixing diverges: start it again from the
-            mixing = Anderson(slip.size, resolution.depth)  # best iterate, a plain step first
-            slip = best[1]
-            continue
-        if residual < best[0]:
-            best = (residual, new)
-        slip = mixing.step(new.ravel(), difference.ravel()).reshape(nodes, lines)
+    slip, reach, residual, taken = _fixed_point(mapped, slip, scale, tolerance, max_iterations,
+                                         resolution.depth)
+    status = STATUS_OK if residual <= tolerance else STATUS_NOT_CONVERGED
     harmonics = displacement(slip)
     slip_part = harmonics - linear
     slip_slope = np.gradient(slip_part, h, axis=1, edge_order=2)
@@ -302,3 +296,66 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         force_sampling=peak_sampling(force, np.where(force_high >= -force_low, force_high_error,
                                                  force_low_error), nodes),
         iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
+
+
+def _fixed_point(mapped, slip: np.ndarray, scale: float, tolerance: float, max_iterations: int,
+                 depth: int) -> tuple[np.ndarray, tuple[int, int], float, int]:
+    """The slip u_p = G(u_p) (*mapped*: march ← displacement ← slip) from *slip*, to
+    max|G(u_p) − u_p| ≤ *tolerance* × *scale*: (slip, the march's reach in it, that residual
+    relative to *scale*, evaluations of G).
+
+    Anderson mixing first (restarted from its best iterate where it diverges); where it stalls
+    (its best residual not halved in :data:`_STALL` steps) or runs out of *max_iterations*,
+    Newton–Krylov on F(u_p) = G(u_p) − u_p from its best iterate (SciPy's ``newton_krylov``,
+    LGMRES on finite-difference Jacobian products, Armijo line search; at most
+    :data:`NEWTON_EVALUATIONS` evaluations of G), the same residual's test.  The map is
+    piecewise linear (each step of a line elastic or slipping), so where the mixing's
+    contraction fails (braking at twice the resistance: residual 0.11 after 500 steps) Newton's
+    steps still find its fixed point — a periodic state the passage is seen to creep to
+    (tests/test_periodic.py)."""
+    mixing = Anderson(slip.size, depth)
+    residual, best, halved = math.inf, (math.inf, slip, (-1, -1)), 0
+    for taken in range(1, max_iterations + 1):
+        new, reach = mapped(slip)
+        difference = new - slip
+        residual = float(np.max(np.abs(difference))) / scale
+        if residual <= tolerance:
+            return new, reach, residual, taken
+        if not residual < _RESTART * best[0]:  # the mixing diverges: start it again from the
+            mixing = Anderson(slip.size, depth)  # best iterate, a plain step first
+            slip = best[1]
+            continue
+        if residual < best[0]:
+            halved = taken if residual < best[0] / 2 else halved
+            best = (residual, new, reach)
+        if taken - halved > _STALL:
+            break
+        slip = mixing.step(new.ravel(), difference.ravel()).reshape(slip.shape)
+    if not NEWTON_EVALUATIONS:
+        return best[1], best[2], best[0], taken
+    from scipy.optimize import NoConvergence, newton_krylov
+
+    evaluations = [taken]
+
+    def remainder(flat):
+        if evaluations[0] >= taken + NEWTON_EVALUATIONS:
+            raise _OutOfEvaluations(flat)
+        evaluations[0] += 1
+        values = flat.reshape(slip.shape)
+        return (mapped(values)[0] - values).ravel() / scale
+
+    try:
+        found = newton_krylov(remainder, best[1].ravel(), f_tol=tolerance, method="lgmres",
+                              line_search="armijo", maxiter=_NEWTON_STEPS)
+    except (NoConvergence, _OutOfEvaluations) as stopped:
+        found = stopped.args[0]
+    found = found.reshape(slip.shape)
+    new, reach = mapped(found)
+    residual = float(np.max(np.abs(new - found))) / scale
+    if residual > best[0]:
+        return best[1], best[2], best[0], evaluations[0] + 1
+    return new, reach, residual, evaluations[0] + 1
+
+
+class _OutOfEvaluations(Exception):
+    """Newton–Krylov has used its evaluations of the map (args[0]: the iterate it was at)."""
