@@ -233,6 +233,13 @@ def test_the_grid_grows_where_the_slip_reaches_and_the_answer_does_not_depend_on
         assert getattr(grown, name) == pytest.approx(getattr(wide, name), rel=1e-2), name
 
 
+def _mix_three_steps(monkeypatch) -> None:
+    """Every periodic state the chain solves takes three steps of the mixing at most."""
+    solve = periodic.periodic_state
+    monkeypatch.setattr(periodic_chain, "periodic_state",
+                        lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
+
+
 def test_newton_krylov_reaches_the_fixed_point_the_mixing_reaches(monkeypatch):
     """The Fig. 2 peak on the bilinear track, its mixing stopped after three steps at every
     level so that Newton–Krylov finds each state from there: the same fixed point as the
@@ -240,9 +247,7 @@ def test_newton_krylov_reaches_the_fixed_point_the_mixing_reaches(monkeypatch):
     (measured ≤ 2.1e-9)."""
     case = fig2_peak_case()
     mixed = row(case, phases=32)
-    solve = periodic.periodic_state
-    monkeypatch.setattr(periodic_chain, "periodic_state",
-                        lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
+    _mix_three_steps(monkeypatch)
     newton = row(case, phases=32)
     assert mixed["status"] == newton["status"] == "ok"
     assert newton["fixed_point_iterations"] > 3
@@ -309,9 +314,7 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     monkeypatch.setattr(periodic_chain, "MAX_MARGIN", 100.0)
     assert row(case)["status"] == "no_periodic_state"
     monkeypatch.undo()
-    solve = periodic.periodic_state
-    monkeypatch.setattr(periodic_chain, "periodic_state",
-                        lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
+    _mix_three_steps(monkeypatch)
     monkeypatch.setattr(periodic, "NEWTON_EVALUATIONS", 0)
     with caplog.at_level("INFO", logger="longtrack.solvers.periodic_chain"):
         out = row(case)

@@ -182,14 +182,21 @@ def contact_receptance(vehicle: Vehicle) -> float:
     return 1.0 / vehicle.contact_stiffness
 
 
+def _support_layers(omega, track: VerticalTrack):
+    """The support's two layers per metre of rail at ω [rad/s], in real and imaginary parts
+    [N/m²]: the pad K_p = (k_p + iωc_p)/d and the sleeper on its ballast K_b − m_s'·ω²
+    (module docstring)."""
+    spacing = track.sleeper_spacing
+    return (track.pad_stiffness / spacing, omega * (track.pad_damping / spacing),
+            track.ballast_stiffness / spacing - (track.sleeper_mass / spacing) * omega ** 2,
+            omega * (track.ballast_damping / spacing))
+
+
 def support_stiffness(omega, track: VerticalTrack):
     """s(ω) [N/m²], the pad–sleeper–ballast support per metre of rail (complex)."""
-    omega = np.asarray(omega, dtype=float)
-    spacing = track.sleeper_spacing
-    pad = (track.pad_stiffness + 1j * omega * track.pad_damping) / spacing
-    ballast = (track.ballast_stiffness + 1j * omega * track.ballast_damping) / spacing
-    sleeper = ballast - track.sleeper_mass / spacing * omega ** 2
-    return _series(pad, sleeper)
+    pad_real, pad_imag, sleeper_real, sleeper_imag = _support_layers(
+        np.asarray(omega, dtype=float), track)
+    return _series(pad_real + 1j * pad_imag, sleeper_real + 1j * sleeper_imag)
 
 
 def rail_receptance(omega, track: VerticalTrack):
@@ -227,15 +234,12 @@ def _moving_sum(omega, speed, scale, panels: int, track: VerticalTrack):
 
     The integrand 1/(R + K_p·S/(K_p + S)), R = EI·k⁴ − m_r·Ω², S = K_b − m_s'·Ω² (module
     docstring), is evaluated as (K_p + S)/(R·(K_p + S) + K_p·S) in real and imaginary parts:
-    one division, no complex temporaries (a fifth of the complex form's time, the same value
-    to rounding)."""
+    one division, no complex temporaries (20 000 cases 1.56 → 1.14 CPU-s, the same values to
+    5e-16)."""
     tangent, cosine_squared, weights = _panel_rule(panels)
     wavenumber = scale * tangent
     frequency = omega - wavenumber * speed
-    spacing = track.sleeper_spacing
-    pad_real, pad_imag = track.pad_stiffness / spacing, frequency * (track.pad_damping / spacing)
-    sleeper_real = track.ballast_stiffness / spacing - (track.sleeper_mass / spacing) * frequency**2
-    sleeper_imag = frequency * (track.ballast_damping / spacing)
+    pad_real, pad_imag, sleeper_real, sleeper_imag = _support_layers(frequency, track)
     beam = track.rail_bending_stiffness * wavenumber**4 - track.rail_mass * frequency**2
     sum_real, sum_imag = pad_real + sleeper_real, pad_imag + sleeper_imag
     below_real = beam * sum_real + (pad_real * sleeper_real - pad_imag * sleeper_imag)
