@@ -260,8 +260,9 @@ def _settled_limit(case) -> tuple[float, float]:
     max|u| after 500, 1000 and 2000 m (two passages: each records the response half-way too)
     approach a limit geometrically, L − A·q^(travel/500 m), so q solves
     (u₂₀₀₀ − u₁₀₀₀)/(u₁₀₀₀ − u₅₀₀) = q(1 + q) and L = u₂₀₀₀ + A·q⁴; the creep after 1000 and
-    2000 m is extrapolated with the same q."""
-    short, long = (_passage(case, "uniform", travel) for travel in (1000.0, 2000.0))
+    2000 m is extrapolated with the same q.  On 1 m cells: 0.5 m moves max|u| and the creep
+    after 2000 m by ≤ 4·10⁻⁴ at a third of the cost."""
+    short, long = (_passage(case, "uniform", travel, dx=1.0) for travel in (1000.0, 2000.0))
     assert short.period_change < 1e-3 and long.period_change < 1e-3
     early = short.earlier_u_max
     first, second = short.u_total_max - early, long.u_total_max - short.u_total_max
@@ -282,8 +283,8 @@ def test_where_the_mixing_stalls_newton_finds_the_state_the_passage_creeps_to(na
     passage (an independent method: explicit differences in the fixed frame, from rest),
     extrapolated to the state it tends to (:func:`_settled_limit`: after 2000 m its max|u| and
     creep are still 0.60 % and 1.3 % short of it braking, 0.14 % and 0.40 % at c = 1000):
-    max|u| and the creep within 0.5 % (measured on 32 phases: 0.13 %, 0.15 % braking; 0.31 %,
-    0.46 % at c = 1000), each within the row's own estimate (1.7 %, 0.62 %; 1.4 %, 1.4 %)."""
+    max|u| and the creep within 0.5 % (measured on 32 phases: 0.16 %, 0.18 % braking; 0.32 %,
+    0.48 % at c = 1000), each within the row's own estimate (1.7 %, 0.62 %; 1.4 %, 1.4 %)."""
     if name.startswith("braking"):
         case = dataclasses.replace(ballast_case(0.75, stiffness=1e7, loaded=1e7),
                                    theta0=np.array([40000.0]))
