@@ -10,6 +10,7 @@ from pathlib import Path
 import pandas as pd
 
 from longtrack.report.figures import draw, figure_data, figure_tables
+from longtrack.studies.arrow import frame_csv
 from longtrack.studies.tables import table_units
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
@@ -19,10 +20,10 @@ read = {path: pd.read_parquet(path) for path in snakemake.input.tables}  # noqa:
 units = {path: table_units(path) for path in read}
 
 
-def write_text(path: str, text: str) -> None:
-    """*text* into *path* through a temporary file, so that no half-written file remains."""
+def write_bytes(path: str, data: bytes) -> None:
+    """*data* into *path* through a temporary file, so that no half-written file remains."""
     temporary = Path(path).with_name(f".{Path(path).name}.tmp")
-    temporary.write_text(text, encoding="utf-8")
+    temporary.write_bytes(data)
     temporary.replace(path)
 
 
@@ -30,9 +31,9 @@ for name, svg, caption, data in zip(params.figures, output.svg, output.caption, 
                                     strict=True):
     paths = params.tables[name]
     tables = figure_tables(name, {key: read[path].copy() for key, path in paths.items()})
-    write_text(caption, draw(name, tables, params.figure[name], svg) + "\n")
-    write_text(data, figure_data(tables, {key: units[path] for key, path in paths.items()})
-               .to_csv(index=False))
+    write_bytes(caption, (draw(name, tables, params.figure[name], svg) + "\n").encode())
+    write_bytes(data, frame_csv(figure_data(tables, {key: units[path]
+                                                     for key, path in paths.items()})))
     logging.info("figure %s written", name)
 # What the figures were drawn with: every library module this job loaded (the rule's library
 # input must hold them all, tests/test_workflow.py).

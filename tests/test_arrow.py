@@ -1,13 +1,16 @@
 """The study tables' Arrow arrays made from NumPy buffers are the ones pyarrow makes itself."""
 
+import io
+
 import numpy as np
+import pandas as pd
 import pyarrow as pa
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
-from longtrack.studies.arrow import arrow_array, numbers_of
+from longtrack.studies.arrow import arrow_array, frame_csv, numbers_of
 
 _NUMBERS = st.one_of(
     hnp.arrays(np.float64, st.integers(0, 40), elements=st.floats(allow_nan=True)),
@@ -72,3 +75,27 @@ def test_a_chunked_column_of_slices_gives_back_its_numbers(parts, start):
 def test_a_column_with_nulls_has_no_numbers():
     with pytest.raises(ValueError, match="1 nulls"):
         numbers_of(pa.chunked_array([pa.array([1.0, None])]))
+
+
+@settings(max_examples=100, deadline=None)
+@given(hnp.arrays(np.float64, st.integers(1, 30), elements=st.floats(allow_nan=False)),
+       st.data())
+def test_a_frames_csv_reads_back_as_the_frame_exactly(numbers, data):
+    """frame_csv (the figures' and the report's CSVs): every finite float read back by pandas
+    to the same value exactly, 64-bit ids above 2⁶³ whole and unknown ones empty, text with
+    commas and quotes intact, booleans as booleans, the header the column names."""
+    size = len(numbers)
+    ids = data.draw(hnp.arrays(np.uint64, size, elements=st.integers(2**63, 2**64 - 1)))
+    known = data.draw(hnp.arrays(np.bool_, size))
+    frame = pd.DataFrame({
+        "u_total_max [m]": numbers,
+        "case_id": pd.Series(ids, dtype="UInt64").where(known),
+        "label": [f'case {i}, "{i}"' for i in range(size)],
+        "ok": known})
+    text = frame_csv(frame)
+    assert text.splitlines()[0] == b'"u_total_max [m]","case_id","label","ok"'
+    back = pd.read_csv(io.BytesIO(text), dtype={"case_id": "UInt64"})
+    assert np.array_equal(back["u_total_max [m]"].to_numpy(), numbers)  # == on floats: exact
+    assert back["case_id"].equals(frame["case_id"])
+    assert back["label"].tolist() == frame["label"].tolist()
+    assert back["ok"].tolist() == known.tolist()

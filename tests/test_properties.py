@@ -79,3 +79,61 @@ def test_response_decays_far_from_the_train(p):
     u0_far, u_far, _, _ = _profile(cases, np.array([-far, far]))
     peak = np.max(np.abs(u0_near) + np.abs(u_near))
     assert np.all(np.abs(u0_far) + np.abs(u_far) <= 1e-9 * peak)
+
+
+def _harmonic_field(seed: int, lines: int, points: int) -> np.ndarray:
+    """Harmonics (lines/2, points) of a response peaking somewhere along the track and decaying
+    away from it, its higher harmonics smaller, with the ties a screen could stumble on: a run
+    of equal points and a point a rounding away from its neighbour."""
+    rng = np.random.default_rng(seed)
+    count = lines // 2
+    decay = np.exp(-np.abs(np.arange(points) - rng.integers(points)) / rng.uniform(1.0, 60.0))
+    falloff = rng.uniform(0.05, 1.0) ** np.arange(count)
+    harmonics = (rng.normal(size=(count, points)) + 1j * rng.normal(size=(count, points))
+                 ) * decay * falloff[:, None]
+    harmonics[0] = harmonics[0].real + rng.normal(scale=3.0) * decay
+    run = rng.integers(points)
+    harmonics[:, run:run + 5] = harmonics[:, run:run + 1]
+    twin = rng.integers(points - 1)
+    harmonics[:, twin + 1] = harmonics[:, twin] * (1 + 2 * np.finfo(float).eps)
+    return harmonics
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.sampled_from([8, 16, 32, 64]), st.integers(3, 300))
+def test_the_periods_largest_extrema_are_those_of_every_point_refined(seed, lines, points):
+    """The periodic state's maxima over the period, refined only where the screen lets them lie
+    (periodic_track.extremes), are bit for bit those of every point refined: the largest max,
+    −min and range, where the envelope peaks, and its neighbours and correction there; and each
+    point the screen leaves out has, evaluated directly on 4096 phases (cosines, no FFT), a max,
+    −min and range below the largest refined ones."""
+    from longtrack.solvers.periodic_track import (
+        REFINE,
+        SCREEN,
+        _contenders,
+        _on_phases,
+        _vertex_extremes,
+        extremes,
+    )
+
+    harmonics = _harmonic_field(seed, lines, points)
+    (high, high_error), (low, low_error) = extremes(harmonics, lines)
+    (all_high, all_high_error), (all_low, all_low_error) = _vertex_extremes(
+        _on_phases(harmonics, REFINE * lines))
+    envelope, all_envelope = np.maximum(high, -low), np.maximum(all_high, -all_low)
+    at = int(np.argmax(all_envelope))
+    assert int(np.argmax(envelope)) == at
+    near = slice(max(at - 1, 0), at + 2)
+    assert np.array_equal(envelope[near], all_envelope[near])
+    assert high_error[at] == all_high_error[at] and low_error[at] == all_low_error[at]
+    for mine, every in ((high, all_high), (-low, -all_low), (high - low, all_high - all_low)):
+        assert mine.max() == every.max()
+    left_out = ~_contenders(harmonics, _on_phases(harmonics, SCREEN * lines))
+    psi = 2 * np.pi * np.arange(4096) / 4096
+    orders = np.arange(harmonics.shape[0])
+    waves = np.exp(1j * orders[:, None] * psi[None, :])
+    direct = harmonics[0].real[:, None] + 2 * np.real(harmonics[1:].T @ waves[1:])
+    true_high, true_low = direct.max(axis=1), direct.min(axis=1)
+    assert np.all(true_high[left_out] < high.max())
+    assert np.all(-true_low[left_out] < (-low).max())
+    assert np.all((true_high - true_low)[left_out] < (high - low).max())

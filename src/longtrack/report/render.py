@@ -45,6 +45,7 @@ from longtrack.report.resistance import (
     fig2_bilinear_table,
     loaded_unloaded_peaks,
 )
+from longtrack.studies.arrow import frame_csv
 from longtrack.studies.config import paper_config
 
 __all__ = ["render_report", "report_context", "provenance", "PACKAGES"]
@@ -180,7 +181,7 @@ def _write_data(tables: dict[str, pd.DataFrame], folder: Path, files: dict[str, 
     shutil.rmtree(temporary, ignore_errors=True)
     temporary.mkdir(parents=True)
     for name, frame in tables.items():
-        frame.to_csv(temporary / f"{name}.csv", index=False)
+        (temporary / f"{name}.csv").write_bytes(frame_csv(frame))
     for name, path in files.items():
         shutil.copyfile(path, temporary / f"{name}.csv")
     shutil.rmtree(folder, ignore_errors=True)

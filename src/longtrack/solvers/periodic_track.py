@@ -17,6 +17,8 @@ __all__ = ["march_lines", "Track", "samples", "harmonics_of", "extremes", "inter
 
 #: Phases per line on which the maxima over the period are taken.
 REFINE = 16
+#: Phases per line on which the points where those maxima may lie are found.
+SCREEN = 2
 #: Smallest pivot of a harmonic system, relative to its largest diagonal term, that the
 #: unpivoted factorisation accepts: below it round-off is amplified by more than 10¹⁰ (the
 #: answers would keep fewer than 6 digits), and at 0 the system is singular (a NaN).
@@ -156,28 +158,76 @@ def harmonics_of(samples: np.ndarray, shift: np.ndarray, harmonics: int) -> np.n
     return spectrum.T * np.conj(shift)
 
 
-def extremes(harmonics: np.ndarray, lines: int) -> tuple[np.ndarray, np.ndarray]:
-    """(max, its correction) and (min, its correction) over the period at each point of
-    Σ W_n e^{inωt}: on REFINE·lines phases, each sampled extremum carried to the vertex of the
-    parabola through it and its two neighbours (the error of a sampled extremum, ~(Δφ)²/8 of
-    the amplitude, to ~(Δφ)⁴; the correction, what the vertex added, bounds it)."""
-    refined = REFINE * lines
-    spectrum = np.zeros((harmonics.shape[1], refined // 2 + 1), dtype=complex)
+def _on_phases(harmonics: np.ndarray, phases: int) -> np.ndarray:
+    """Σ W_n e^{inψ} (harmonics (n, point)) on *phases* equally spaced ψ per point (point, ψ)."""
+    spectrum = np.zeros((harmonics.shape[1], phases // 2 + 1), dtype=complex)
     spectrum[:, :harmonics.shape[0]] = harmonics.T
-    values = np.fft.irfft(spectrum * refined, n=refined, axis=1)
+    return np.fft.irfft(spectrum * phases, n=phases, axis=1)
+
+
+def _vertex_extremes(values: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """[(max, its correction), (min, its correction)] per row of periodic samples *values*, each
+    sampled extremum carried to the vertex of the parabola through it and its neighbours."""
     out = []
+    rows = np.arange(values.shape[0])
     for sign in (1.0, -1.0):
         at = np.argmax(sign * values, axis=1)
-        rows = np.arange(values.shape[0])
         middle = values[rows, at]
-        before, after = values[rows, at - 1], values[rows, (at + 1) % refined]
+        before, after = values[rows, at - 1], values[rows, (at + 1) % values.shape[1]]
         curvature = before - 2 * middle + after
         with np.errstate(divide="ignore", invalid="ignore"):
             vertex = np.where(curvature != 0, middle - 0.125 * (after - before) ** 2 / curvature,
                               middle)
         refined_value = np.maximum(sign * vertex, sign * middle) * sign
         out.append((refined_value, np.abs(refined_value - middle)))
-    return out[0], out[1]
+    return out
+
+
+def _contenders(harmonics: np.ndarray, coarse: np.ndarray) -> np.ndarray:
+    """The points (bool per point) where the largest max, the largest −min or the largest range
+    over the period of Σ W_n e^{inψ} may lie, and their neighbours, from the samples *coarse*
+    (point, ψ): a point is left out only where a bound on its own extremum (the sampled one
+    plus the most the function can rise between samples, ⅛ (Δψ)² max|f''| with
+    max|f''| ≤ 2 Σ n²|W_n|, or |W_0| + 2 Σ |W_n| whichever is less) lies below what another
+    point's samples already reach, by 10⁻⁶ of the largest value, far beyond the vertices'
+    rounding."""
+    orders = np.arange(harmonics.shape[0])[:, None]
+    moduli = np.abs(harmonics)
+    reach = 2 * moduli[1:].sum(axis=0)
+    rise = 0.125 * (2 * np.pi / coarse.shape[1]) ** 2 * 2 * (orders**2 * moduli).sum(axis=0)
+    high, low = coarse.max(axis=1), coarse.min(axis=1)
+    high_bound = np.minimum(high + rise, harmonics[0].real + reach)
+    low_bound = np.maximum(low - rise, harmonics[0].real - reach)
+    slack = 1e-6 * max(float(np.max(np.abs(coarse), initial=0.0)), 1e-300)
+    may = ((high_bound >= high.max(initial=-np.inf) - slack)
+           | (-low_bound >= (-low).max(initial=-np.inf) - slack)
+           | (high_bound - low_bound >= (high - low).max(initial=-np.inf) - slack))
+    may[1:] |= may[:-1].copy()
+    may[:-1] |= may[1:].copy()
+    return may
+
+
+def extremes(harmonics: np.ndarray, lines: int) -> tuple[np.ndarray, np.ndarray]:
+    """(max, its correction) and (min, its correction) over the period at each point of
+    Σ W_n e^{inωt}: on REFINE·lines phases, each sampled extremum carried to the vertex of the
+    parabola through it and its two neighbours (the error of a sampled extremum, ~(Δφ)²/8 of
+    the amplitude, to ~(Δφ)⁴; the correction, what the vertex added, bounds it).
+
+    Only the largest of them over the points are asked for (the largest max, −min and range,
+    and at the largest the neighbours' values): the fine phases are taken where those may lie
+    (:func:`_contenders`, from :data:`SCREEN` phases per line), elsewhere the extrema on the
+    coarse phases (each within the largest, uncorrected) — a sixth of the work on the
+    bilinear study's grids, the same largest values as every point refined."""
+    coarse = _on_phases(harmonics, SCREEN * lines)
+    contenders = _contenders(harmonics, coarse)
+    (high, high_error), (low, low_error) = (
+        (extremum, np.zeros_like(extremum)) for extremum in (coarse.max(axis=1),
+                                                              coarse.min(axis=1)))
+    (fine_high, fine_high_error), (fine_low, fine_low_error) = _vertex_extremes(
+        _on_phases(harmonics[:, contenders], REFINE * lines))
+    high[contenders], high_error[contenders] = fine_high, fine_high_error
+    low[contenders], low_error[contenders] = fine_low, fine_low_error
+    return (high, high_error), (low, low_error)
 
 
 def interpolate(points: np.ndarray, xi: np.ndarray, harmonics: np.ndarray) -> np.ndarray:
