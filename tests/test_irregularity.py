@@ -12,6 +12,7 @@ from longtrack.core.cases import Cases
 from longtrack.core.model import PAPER_TRACK, PAPER_TRAIN, varying_load_amplitude
 from longtrack.irregularity.rms import (
     rms_response,
+    rms_responses,
     superposed_response,
     synthesise_profile,
     transfer,
@@ -211,6 +212,34 @@ def test_quadrature_and_search_estimates_are_honest():
                         band("short", SHORT), PER_PROFILE, tolerance=1e-5)
     assert both.u_rms_max[1] / both.u_rms_max[0] == pytest.approx(
         math.sqrt(1.080e-6 / 4.032e-7), rel=1e-12)
+
+
+def test_laws_on_one_quadrature_give_each_the_answer_it_has_alone():
+    """rms_responses (the RMS table's laws of one case, their transfer function computed once):
+    each law's maxima and where are those of the law alone to rounding (10⁻¹² relative), its
+    estimates (relative changes themselves) to 10⁻¹³, its nodes and status the same, also
+    where the laws settle at different doublings (a law rising with ω needs more wavenumbers
+    than the constant one)."""
+    load = LOADS["axles_phased"].build(185.0, None)
+    spectra = [SPECTRA["german_low"], SPECTRA["fra_5"]]
+    case, wavelengths = _case(60.0), band("short", SHORT)
+
+    def rising(omega):
+        return PER_PROFILE * (1 + (omega / 40.0) ** 2)
+
+    laws = [PER_PROFILE, rising]
+    together = rms_responses(case, load, spectra, wavelengths, laws, tolerance=1e-4)
+    alone = [rms_response(case, load, spectra, wavelengths, law, tolerance=1e-4)
+             for law in laws]
+    assert together[0].nodes != together[1].nodes
+    for shared, single in zip(together, alone, strict=True):
+        assert (shared.status, shared.nodes) == (single.status, single.nodes) == (
+            "ok", single.nodes)
+        for name in ("u_rms_max", "xi_u_rms_max", "N_rms_max", "xi_N_rms_max"):
+            np.testing.assert_allclose(getattr(shared, name), getattr(single, name), rtol=1e-12)
+        for name in ("quadrature_error_estimate", "search_error_estimate"):
+            np.testing.assert_allclose(getattr(shared, name), getattr(single, name), rtol=0,
+                                       atol=1e-13)
 
 
 def test_distributed_phased_is_quasi_static_deep_inside():

@@ -73,8 +73,8 @@ def rms_command(args) -> int:
         settings["imperfection"]["contact_stiffness_N_m"] = args.contact_stiffness
         settings["vehicle"]["contact_stiffness_N_m"] = args.contact_stiffness
         settings["train"]["length_m"] = float(cases.half_length[0]) * 2
-        [row] = rms_rows(cases, load, LOAD_LAWS[args.load_law], settings, [args.spectrum],
-                         wavelengths, args.tol, args.peak_factor)
+        [[row]] = rms_rows(cases, load, [LOAD_LAWS[args.load_law]], settings, [args.spectrum],
+                           wavelengths, args.tol, args.peak_factor)
     except ValueError as error:
         print(f"longtrack rms: error: {error}", file=sys.stderr)
         return 2

@@ -36,9 +36,9 @@ from longtrack.core.statuses import (
 from longtrack.irregularity.spectra import Band, Spectrum
 from longtrack.loads.shapes import LoadDistribution
 
-__all__ = ["Spectrum", "Band", "rms_response", "band_rms", "RmsResult", "synthesise_profile",
-           "superposed_response", "transfer", "RMS_STATUSES", "DEFAULT_PEAK_FACTOR", "MAX_NODES",
-           "MAX_GRID_POINTS", "MAX_TERMS"]
+__all__ = ["Spectrum", "Band", "rms_response", "rms_responses", "band_rms", "RmsResult",
+           "synthesise_profile", "superposed_response", "transfer", "RMS_STATUSES",
+           "DEFAULT_PEAK_FACTOR", "MAX_NODES", "MAX_GRID_POINTS", "MAX_TERMS", "RMS_CASE_FIELDS"]
 
 #: Gauss–Legendre points per panel of the wavenumber quadrature.
 _ORDER = 8
@@ -85,13 +85,16 @@ def _per_profile(load_per_profile, omega: np.ndarray) -> np.ndarray:
     return np.full(np.shape(omega), float(load_per_profile))
 
 
+#: The fields of a case the RMS response reads (its ω, κ and Δθ are the quadrature's).
+RMS_CASE_FIELDS = ("speed", "youngs_modulus", "rail_area", "mass_per_length",
+                   "foundation_stiffness", "foundation_damping", "half_length", "theta0")
+
+
 def _at_wavenumbers(case: Cases, wavenumbers: np.ndarray, load_per_profile) -> Cases:
     """The case repeated at each wavenumber Ω [rad/m]: κ = Ω, ω = Ωv, Δθ = *load_per_profile*
     (a constant or a law of ω)."""
     count = wavenumbers.size
-    fields = {name: np.repeat(getattr(case, name), count) for name in (
-        "speed", "youngs_modulus", "rail_area", "mass_per_length", "foundation_stiffness",
-        "foundation_damping", "half_length", "theta0")}
+    fields = {name: np.repeat(getattr(case, name), count) for name in RMS_CASE_FIELDS}
     omega = wavenumbers * case.speed[0]
     return Cases(**fields, dtheta=_per_profile(load_per_profile, omega), omega=omega,
                  imperfection_wavenumber=wavenumbers)
@@ -138,20 +141,28 @@ def _grid(case: Cases, load: LoadDistribution, lower: float, upper: float, break
     return np.linspace(-half, half, points)
 
 
-def _variances(case, load, spectra, edges, grid, load_per_profile):
-    """var u(ξ) [m²] and var N(ξ) [N²] per spectrum on *grid* for the panels *edges*."""
+def _variances(case, load, spectra, edges, grid, laws):
+    """var u(ξ) [m²] and var N(ξ) [N²] per law of *laws* and spectrum (law, spectrum, ξ) on
+    *grid* for the panels *edges*: the transfer per unit Δθ computed once for all the laws,
+    each weighted by its |Δθ per metre of profile|² (only the law's magnitude enters |H|)."""
     nodes, weights = _nodes(edges)
     density = np.stack([spectrum.density(nodes) for spectrum in spectra]) * weights[None, :]
+    per_profile = np.stack([_per_profile(law, nodes * case.speed[0]) for law in laws])
+    if not np.all(np.isfinite(per_profile)):
+        raise ValueError("the load law's Δθ per metre of profile amplitude is not finite over "
+                         "the band: check the law's inputs")
+    laws_density = np.concatenate([density * part[None, :] ** 2 for part in per_profile])
     axial = float(case.axial_stiffness[0])
-    var_u = np.zeros((len(spectra), grid.size))
-    var_n = np.zeros((len(spectra), grid.size))
+    var_u = np.zeros((len(laws) * len(spectra), grid.size))
+    var_n = np.zeros((len(laws) * len(spectra), grid.size))
     per_block = max(1, _BLOCK_VALUES // grid.size)
     for start in range(0, nodes.size, per_block):
         block = slice(start, start + per_block)
-        value, slope = transfer(case, load, nodes[block], grid, load_per_profile)
-        var_u += density[:, block] @ np.abs(value) ** 2
-        var_n += density[:, block] @ (axial**2 * np.abs(slope) ** 2)
-    return var_u, var_n, nodes.size
+        value, slope = transfer(case, load, nodes[block], grid, 1.0)
+        var_u += laws_density[:, block] @ np.abs(value) ** 2
+        var_n += laws_density[:, block] @ (axial**2 * np.abs(slope) ** 2)
+    shape = (len(laws), len(spectra), grid.size)
+    return var_u.reshape(shape), var_n.reshape(shape), nodes.size
 
 
 @dataclass(frozen=True)
@@ -229,6 +240,17 @@ def rms_response(case: Cases, load: LoadDistribution, spectra: Sequence[Spectrum
     tolerance : float
         Relative tolerance of the RMS maxima (quadrature and ξ search) [–].
     """
+    return rms_responses(case, load, spectra, wavelengths, [load_per_profile],
+                         tolerance=tolerance)[0]
+
+
+def rms_responses(case: Cases, load: LoadDistribution, spectra: Sequence[Spectrum],
+                  wavelengths: Band, laws: Sequence, *, tolerance: float = 1e-3
+                  ) -> list[RmsResult]:
+    """:func:`rms_response` of one case under each of *laws* (each a ``load_per_profile``),
+    on one quadrature: the transfer function, most of the work, is evaluated once per
+    wavenumber for them all, and each law's result is the one of the first doubling at which
+    its own maxima settle, as it would be alone."""
     if len(case) != 1:
         raise ValueError(f"rms_response takes one case, got {len(case)}")
     if getattr(load, "in_phase", True):
@@ -247,31 +269,38 @@ def rms_response(case: Cases, load: LoadDistribution, spectra: Sequence[Spectrum
         return RmsResult(profile, empty, empty, empty, empty, empty, empty, nodes, status)
 
     if case.effective_stiffness[0] <= 0:
-        return failed(STATUS_SUPERCRITICAL)
+        return [failed(STATUS_SUPERCRITICAL) for _ in laws]
     breaks = [_resonance(case)]
     uniform = _grid(case, load, lower, upper, breaks)
     if uniform is None:
-        return failed(STATUS_UNRESOLVED)
+        return [failed(STATUS_UNRESOLVED) for _ in laws]
     grid, coarse = _with_breakpoints(uniform, load, float(case.half_length[0]))
     panels, previous, nodes, terms = _FIRST_PANELS, None, 0, 0
     pieces = len(load.axle_positions) if load.axle_positions is not None else 2
-    while True:
+    results: list[RmsResult | None] = [None] * len(laws)
+    while any(result is None for result in results):
         edges = _panel_edges(lower, upper, panels, breaks)
         terms += (edges.size - 1) * _ORDER * grid.size * pieces
         if (edges.size - 1) * _ORDER > MAX_NODES or terms > MAX_TERMS:
-            return failed(STATUS_UNRESOLVED, nodes)
-        var_u, var_n, nodes = _variances(case, load, spectra, edges, grid, load_per_profile)
-        u = _maxima(var_u, grid, coarse)
-        n = _maxima(var_n, grid, coarse)
-        if previous is not None:
-            quadrature = np.maximum(_relative(u[0], previous[0]), _relative(n[0], previous[1]))
+            return [failed(STATUS_UNRESOLVED, nodes) if result is None else result
+                    for result in results]
+        var_u, var_n, nodes = _variances(case, load, spectra, edges, grid, laws)
+        maxima = [(_maxima(u, grid, coarse), _maxima(n, grid, coarse))
+                  for u, n in zip(var_u, var_n, strict=True)]
+        for index, (u, n) in enumerate(maxima):
+            if previous is None or results[index] is not None:
+                continue
+            quadrature = np.maximum(_relative(u[0], previous[index][0][0]),
+                                    _relative(n[0], previous[index][1][0]))
             if np.all(quadrature <= tolerance):
-                break
-        previous = (u[0], n[0])
+                search = np.maximum(u[2], n[2])
+                status = (STATUS_OK if np.all(search <= tolerance)
+                          else STATUS_ERROR_ABOVE_TOLERANCE)
+                results[index] = RmsResult(profile, u[0], u[1], n[0], n[1], quadrature, search,
+                                           nodes, status)
+        previous = maxima
         panels *= 2
-    search = np.maximum(u[2], n[2])
-    status = STATUS_OK if np.all(search <= tolerance) else STATUS_ERROR_ABOVE_TOLERANCE
-    return RmsResult(profile, u[0], u[1], n[0], n[1], quadrature, search, nodes, status)
+    return results
 
 
 def band_rms(spectra: Sequence[Spectrum], wavelengths: Band, speed: float, magnitude, *,

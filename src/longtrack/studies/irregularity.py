@@ -12,7 +12,7 @@ import pandas as pd
 from longtrack.core.load_laws import DEFAULT_LOAD_LAW, LOAD_LAWS, static_axle_load
 from longtrack.core.parameters import cases_from_columns, complete_columns, parameter_units
 from longtrack.core.statuses import STATUS_CONTACT_LOSS
-from longtrack.irregularity.rms import band_rms, rms_response
+from longtrack.irregularity.rms import RMS_CASE_FIELDS, band_rms, rms_responses
 from longtrack.irregularity.spectra import SPECTRA, band
 from longtrack.loads.models import LOADS
 from longtrack.studies.config import ConfigError, axis_values
@@ -81,45 +81,63 @@ def rms_table(settings: dict) -> pd.DataFrame:
 
     *settings* as :func:`irregularity_settings` makes them: ``axes`` (speed_kmh,
     k_kN_m2, c_Ns_m2, mass, load, band), ``spectra``, ``short_wave_band_m``, ``peak_factor``,
-    ``tolerance`` and the config's track, train, imperfection and mass variants.
+    ``tolerance`` and the config's track, train, imperfection and mass variants.  The load
+    laws of one track, speed and band share its quadrature (:func:`rms_rows`); the rows come
+    law by law.
     """
 
     axes = settings["axes"]
+    laws = [LOAD_LAWS[name] for name in axes["load_law"]]
     rows = []
-    for load_name, law_name in itertools.product(axes["load"], axes["load_law"]):
+    for load_name in axes["load"]:
         load = LOADS[load_name].build(float(settings["train"]["length_m"]),
                                       settings.get("axle_positions_m"))
-        law = LOAD_LAWS[law_name]
+        by_law: list[list[dict]] = [[] for _ in laws]
         for mass, k, c, speed_kmh, band_name in itertools.product(
                 axes["mass"], axes["k_kN_m2"], axes["c_Ns_m2"], axes["speed_kmh"],
                 axes["band"]):
-            columns = complete_columns({
+            columns = [complete_columns({
                 "speed_kmh": np.array([speed_kmh]), "k": np.array([k * 1e3]),
                 "c": np.array([c]), "mass_variant": np.array([mass]),
                 "load": np.array([load_name]), "load_law": np.array([law_name]),
-                "Ls": np.array([1.0])}, settings)
-            case = cases_from_columns(columns)
-            common = {name: values[0] for name, values in columns.items()
-                      if name not in _NOT_RMS_COLUMNS}
+                "Ls": np.array([1.0])}, settings) for law_name in axes["load_law"]]
+            cases = [cases_from_columns(law_columns) for law_columns in columns]
+            if any(not np.array_equal(getattr(case, field), getattr(cases[0], field))
+                   for case in cases for field in RMS_CASE_FIELDS):
+                raise ValueError(f"the load laws {', '.join(axes['load_law'])} make different "
+                                 f"tracks of one RMS case: they cannot share its quadrature")
             wavelengths = band(band_name, settings["short_wave_band_m"])
-            rows += [{**common, "band": band_name, **row} for row in rms_rows(
-                case, load, law, settings, settings["spectra"], wavelengths,
-                settings["tolerance"], settings["peak_factor"])]
+            made = rms_rows(cases[0], load, laws, settings, settings["spectra"], wavelengths,
+                            settings["tolerance"], settings["peak_factor"])
+            for law_rows, law_made, law_columns in zip(by_law, made, columns, strict=True):
+                common = {name: values[0] for name, values in law_columns.items()
+                          if name not in _NOT_RMS_COLUMNS}
+                law_rows += [{**common, "band": band_name, **row} for row in law_made]
+        rows += [row for law_rows in by_law for row in law_rows]
     return pd.DataFrame(rows)
 
 
-def rms_rows(case, load, law, settings, spectrum_names, wavelengths, tolerance: float,
-             peak_factor: float) -> list[dict]:
+def rms_rows(case, load, laws, settings, spectrum_names, wavelengths, tolerance: float,
+             peak_factor: float) -> list[list[dict]]:
     """The RMS response of one *case* (one speed, track and mass) under *load* over one band
-    (*wavelengths*), per spectrum of *spectrum_names*, under the load law *law* read with
-    *settings*: one row each (SI units, the irregularity table's columns from band_shortest
-    on; a spectrum whose axle loses contact is 'contact_loss', without response numbers).
-    The one place an RMS row is made: the study table and ``longtrack rms``."""
+    (*wavelengths*), per load law of *laws* read with *settings* and per spectrum of
+    *spectrum_names*, the laws on one quadrature (:func:`~longtrack.irregularity.rms.
+    rms_responses`): per law, one row per spectrum (SI units, the irregularity table's columns
+    from band_shortest on; a spectrum whose axle loses contact is 'contact_loss', without
+    response numbers).  The one place an RMS row is made: the study table and
+    ``longtrack rms``."""
     spectra = [SPECTRA[name] for name in spectrum_names]
     speed = float(case.speed[0])
-    result = rms_response(case, load, spectra, wavelengths,
-                          partial(law.per_amplitude, speed=speed, settings=settings),
-                          tolerance=tolerance)
+    results = rms_responses(case, load, spectra, wavelengths,
+                            [partial(law.per_amplitude, speed=speed, settings=settings)
+                             for law in laws], tolerance=tolerance)
+    return [_law_rows(law, result, settings, spectrum_names, spectra, wavelengths, speed,
+                      tolerance, peak_factor) for law, result in zip(laws, results, strict=True)]
+
+
+def _law_rows(law, result, settings, spectrum_names, spectra, wavelengths, speed: float,
+              tolerance: float, peak_factor: float) -> list[dict]:
+    """The rows of :func:`rms_rows` of one law, from its RMS *result*."""
     per_profile = band_load_per_profile(law, settings, wavelengths, speed)
     force, force_estimate, lost = axle_force_rms(law, settings, spectra, wavelengths, speed,
                                                  tolerance=tolerance, peak_factor=peak_factor)
