@@ -209,10 +209,16 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         return np.abs(values[0]) + 2 * np.abs(values[1:]).sum(axis=0)
 
     def between_nodes(values):
-        """*values* at the nodes (last axis) linearly at the march points between them."""
-        between = values[..., :-1, None] * (1 - weight) + values[..., 1:, None] * weight
-        return np.concatenate([between.reshape(*values.shape[:-1], -1), values[..., -1:]],
-                              axis=-1)
+        """*values* at the nodes (last axis) linearly at the march points between them: each
+        node's value and, *weight* of the way on, the change to the next added (a node's own
+        value exactly), written in place."""
+        spans = values.shape[-1] - 1
+        out = np.empty((*values.shape[:-1], spans * substeps + 1), dtype=values.dtype)
+        within = out[..., :-1].reshape(*values.shape[:-1], spans, substeps)
+        np.multiply((values[..., 1:] - values[..., :-1])[..., None], weight, out=within)
+        within += values[..., :-1, None]
+        out[..., -1] = values[..., -1]
+        return out
 
     march_bound = modulus_bound(march_linear)
 
