@@ -216,8 +216,9 @@ def extremes(harmonics: np.ndarray, lines: int) -> tuple[np.ndarray, np.ndarray]
     Only the largest of them over the points are asked for (the largest max, −min and range,
     and at the largest the neighbours' values): the fine phases are taken where those may lie
     (:func:`_contenders`, from :data:`SCREEN` phases per line), elsewhere the extrema on the
-    coarse phases (each within the largest, uncorrected) — a sixth of the work on the
-    bilinear study's grids, the same largest values as every point refined."""
+    coarse phases (each within the largest, uncorrected): the same largest values as every
+    point refined, for the screen's eighth of that work and the fine phases at 2.5 % of the
+    points (12 of the bilinear study's cases, measured)."""
     coarse = _on_phases(harmonics, SCREEN * lines)
     contenders = _contenders(harmonics, coarse)
     (high, high_error), (low, low_error) = (
