@@ -195,6 +195,22 @@ def test_each_status_reaches_the_command_line_as_its_status(argv, status, capsys
     assert out["N_total_max_N"] is None
 
 
+def test_no_periodic_state_says_which_of_its_causes_and_its_numbers(capsys):
+    """#31: the line for 'no_periodic_state' listed its three possible causes; it now quotes
+    the one the solver found, with its numbers (an imperfection of 100 m needs 512 material
+    lines, more than the 64 the state may hold: refused before anything is allocated), then
+    what to change."""
+    from longtrack.core.statuses import STATUS_ADVICE, STATUS_EXIT_CODES
+
+    argv = ["solve", "--foundation", "bilinear", "--k", "1e7", "--dtheta", "20000",
+            "--Ls", "100"]
+    assert main(argv) == STATUS_EXIT_CODES["no_periodic_state"]
+    [line] = capsys.readouterr().err.strip().splitlines()
+    assert "(status 'no_periodic_state'): the imperfection is too long" in line
+    assert "512 material lines" in line and "ratcheting" not in line
+    assert line.endswith(STATUS_ADVICE["no_periodic_state"])
+
+
 def test_every_status_has_an_exit_code_of_its_own():
     from longtrack.core.statuses import STATUS_EXIT_CODES, STATUSES
     assert set(STATUS_EXIT_CODES) == set(STATUSES)

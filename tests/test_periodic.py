@@ -17,6 +17,7 @@ import longtrack.solvers.periodic_grid as periodic_grid
 from longtrack.api import summarise_cases
 from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
+from longtrack.core.statuses import REASON_LOGGER
 from longtrack.loads.models import LOADS
 from longtrack.solvers.anderson import Anderson
 from longtrack.solvers.bilinear import bilinear_steady_state
@@ -313,16 +314,19 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     assert row(case)["status"] == "unresolved"
     monkeypatch.undo()
     monkeypatch.setattr(periodic_chain, "MAX_MARGIN", 100.0)
-    assert row(case)["status"] == "no_periodic_state"
+    with caplog.at_level("INFO", logger=REASON_LOGGER):
+        assert row(case)["status"] == "no_periodic_state"
+    assert "ahead of the train's ends, in the outer half of margins of 100 m" in caplog.text
     monkeypatch.undo()
+    caplog.clear()
     _mix_three_steps(monkeypatch)
     monkeypatch.setattr(periodic, "NEWTON_EVALUATIONS", 0)
-    with caplog.at_level("INFO", logger="longtrack.solvers.periodic_chain"):
+    with caplog.at_level("INFO", logger=REASON_LOGGER):
         out = row(case)
     assert out["status"] == "no_periodic_state" and np.isnan(out["u_total_max"])
     assert ("did not settle at 16 phases, 4 lines, margins 50 m behind and 50 m ahead, even "
             "by continuation in the varying load: residual") in caplog.text
-    assert "after 3 iterations" in caplog.text
+    assert "after 3 evaluations" in caplog.text
 
 
 def test_anderson_mixing_solves_a_slow_linear_fixed_point():
@@ -397,7 +401,7 @@ def test_an_imperfection_too_long_for_its_lines_is_refused_naming_them(caplog):
     and the log says why, before anything is allocated."""
     case = long_imperfection(100.0)
     assert periodic_grid.finest_lines(case) > periodic_grid.MAX_LINES
-    with caplog.at_level("INFO", logger="longtrack.solvers.periodic_chain"):
+    with caplog.at_level("INFO", logger=REASON_LOGGER):
         found = row(case)
     assert found["status"] == "no_periodic_state"
     assert "512 material lines" in caplog.text and "time_domain" in caplog.text

@@ -4,6 +4,8 @@ share."""
 
 from __future__ import annotations
 
+import contextlib
+import logging
 import sys
 
 import numpy as np
@@ -20,6 +22,8 @@ from longtrack.core.load_laws import (
 from longtrack.core.parameters import PARAMETERS, cases_from_columns, complete_columns
 from longtrack.core.resistance import code_check
 from longtrack.core.statuses import (
+    REASON_LOGGER,
+    STATUS_ADVICE,
     STATUS_CONTACT_LOSS,
     STATUS_EXIT_CODES,
     STATUS_OK,
@@ -263,12 +267,34 @@ def _checks(values, area: float, elastic_limit: float, ok: bool) -> dict:
             "stress_utilisation": checks["stress_utilisation"]}
 
 
+@contextlib.contextmanager
+def _reasons():
+    """The messages the solvers give on :data:`REASON_LOGGER` (why a case has its status)
+    while the block runs, in a list."""
+    said: list[str] = []
+
+    class Collect(logging.Handler):
+        def emit(self, record):
+            said.append(record.getMessage())
+
+    logger, handler = logging.getLogger(REASON_LOGGER), Collect(logging.INFO)
+    level = logger.level
+    logger.setLevel(logging.INFO)
+    logger.addHandler(handler)
+    try:
+        yield said
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(level)
+
+
 def _nonlinear(args, cases, load) -> int:
     """The bilinear track (UIC 774-3) through the nonlinear solver: the constant load's
     moving-frame steady state, a varying load's periodic state or passage over --travel."""
     options = NonlinearOptions(**{item.name: getattr(args, item.name)
                                   for item in NonlinearOptions.declared()})
-    summary = summarise_cases(cases, "nonlinear", load=load, options=options)
+    with _reasons() as reasons:
+        summary = summarise_cases(cases, "nonlinear", load=load, options=options)
     value = {name: float(values[0]) for name, values in summary.items() if name != "status"}
     status = str(summary["status"][0])
     limit = float(cases.elastic_limit[0])
@@ -305,8 +331,9 @@ def _nonlinear(args, cases, load) -> int:
     if args.json:
         print_json(result)
         return STATUS_EXIT_CODES[status]
-    if status != STATUS_OK:
-        return no_answer("solve", status, str(CaseStatusError(status)))
+    if status != STATUS_OK:  # the solver's own reason where it gave one, with the advice
+        return no_answer("solve", status, str(CaseStatusError(
+            status, f"{reasons[-1]}; {STATUS_ADVICE[status]}" if reasons else None)))
 
     def shown(key, scale, form):
         return "—" if result[key] is None else format(result[key] * scale, form)

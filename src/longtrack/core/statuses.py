@@ -16,7 +16,7 @@ __all__ = ["Status", "STATUS_TABLE", "STATUS_OK", "STATUS_SUPERCRITICAL", "STATU
            "STATUS_AT_REST", "STATUS_NOT_CONVERGED", "STATUS_CONTACT_LOSS",
            "STATUS_NO_PERIODIC_STATE", "STATUS_ERROR_ABOVE_TOLERANCE", "STATUSES",
            "STATUS_ADVICE", "STATUS_EXIT_CODES", "CaseStatusError", "SupercriticalSpeedError",
-           "ResonanceError", "NoDecayError", "status_error"]
+           "ResonanceError", "NoDecayError", "status_error", "REASON_LOGGER"]
 
 
 #: Each status's name, for the code that sets or tests it.
@@ -34,6 +34,11 @@ STATUS_ERROR_ABOVE_TOLERANCE = "error_above_tolerance"
 STATUS_NOT_CONVERGED = "not_converged"
 STATUS_CONTACT_LOSS = "contact_loss"
 STATUS_NO_PERIODIC_STATE = "no_periodic_state"
+
+#: The logger on which a solver says, in one message, why a case got the status it got where a
+#: status has several causes (which of no_periodic_state's, with its numbers): a job's log
+#: holds it, and the command line's one line quotes it (:mod:`longtrack.cli.solve`).
+REASON_LOGGER = "longtrack.reasons"
 
 
 @dataclass(frozen=True)

@@ -41,6 +41,7 @@ from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
 from longtrack.core.solution import SUMMARY_FIELDS
 from longtrack.core.statuses import (
+    REASON_LOGGER,
     STATUS_AT_REST,
     STATUS_ERROR_ABOVE_BOUND,
     STATUS_NO_DECAY,
@@ -72,6 +73,7 @@ NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", 
                        "creep_error_estimate", "fixed_point_residual", "fixed_point_iterations",
                        "smallest_pivot", "margin_change")
 _LOG = logging.getLogger(__name__)
+_REASONS = logging.getLogger(REASON_LOGGER)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
 #: Track beyond the train's start and end of a passage [m] (reflections come back damped).
@@ -192,6 +194,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
     from longtrack.solvers.bilinear import MAX_POINTS, steady_points
     from longtrack.solvers.periodic_chain import (
         TOO_LONG,
+        WIDER,
         largest_change,
         solve_periodic,
         with_wider_margins,
@@ -237,8 +240,16 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
             return (STATUS_NO_PERIODIC_STATE if reason in (STATUS_NOT_CONVERGED, "slip_reach",
                                                            TOO_LONG)
                     else STATUS_UNRESOLVED), {}
-        if wide is None or wide.status != STATUS_OK:
-            return STATUS_UNRESOLVED if wide is None else STATUS_NO_PERIODIC_STATE, {}
+        if wide is None:
+            _REASONS.info("the periodic state on margins %d times as wide, its margins' "
+                          "estimate, would exceed the memory cap", WIDER)
+            return STATUS_UNRESOLVED, {}
+        if wide.status != STATUS_OK:
+            _REASONS.info("the periodic state's fixed point on the slip settled on its own "
+                          "margins but not on margins %d times as wide (its margins' "
+                          "estimate): residual %.1e of max|u| after %d evaluations", WIDER,
+                          wide.residual, wide.iterations)
+            return STATUS_NO_PERIODIC_STATE, {}
         narrow = _periodic_summary(periodic, static[0])
         coarse = _farthest(narrow, [_periodic_summary(state, static[1]) for state in coarser])
         # The answer is on the widest grid; against the states at half its phases and at half

@@ -12,7 +12,7 @@ import math
 
 from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
-from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
+from longtrack.core.statuses import REASON_LOGGER, STATUS_NOT_CONVERGED, STATUS_OK
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.periodic import PeriodicState, periodic_state
 from longtrack.solvers.periodic_grid import (
@@ -47,6 +47,7 @@ TOO_LONG = "too_long"
 #: default: half the nonlinear solver's default error bound (its estimates are twice a change).
 LINES_CHANGE = 0.05
 _LOG = logging.getLogger(__name__)
+_REASONS = logging.getLogger(REASON_LOGGER)
 
 
 def _continued(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bilinear,
@@ -69,7 +70,7 @@ def _level(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bili
     """The periodic state at *count* phases and *lines* lines from *initial*, on a grid whose
     margins (behind, ahead) [m] double (up to :data:`MAX_MARGIN`), each solve from the last,
     while a material point slips in the outer half of either: (reason or None, state,
-    margins)."""
+    margins, why: the reason in a sentence with its numbers, or None)."""
     half = float(case.half_length[0])
     behind, ahead = margins
     while True:
@@ -77,22 +78,24 @@ def _level(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bili
                                         substeps=SUBSTEPS)
         problem = periodic_problem(case, resolution)
         if problem is not None:
-            return problem, None, margins
+            return problem, None, margins, problem
         state = _continued(case, load, unloaded, loaded, resolution, initial)
         if state.status != STATUS_OK:
-            _LOG.info("periodic state: the fixed point on the slip did not settle at %d "
-                      "phases, %d lines, margins %g m behind and %g m ahead, even by "
-                      "continuation in the varying load: residual %.1e after %d "
-                      "iterations", count, lines, behind, ahead, state.residual,
-                      state.iterations)
-            return STATUS_NOT_CONVERGED, None, margins
+            return STATUS_NOT_CONVERGED, None, margins, (
+                f"the periodic state's fixed point on the slip did not settle at {count} "
+                f"phases, {lines} lines, margins {behind:g} m behind and {ahead:g} m ahead, "
+                f"even by continuation in the varying load: residual {state.residual:.1e} of "
+                f"max|u| after {state.iterations} evaluations")
         rear, front = state.slip_reach
         grow_behind = rear < -half - behind / 2
         grow_ahead = front > half + ahead / 2
         if not (grow_behind or grow_ahead):
-            return None, state, (behind, ahead)
+            return None, state, (behind, ahead), None
         if max(ahead, behind) >= MAX_MARGIN:
-            return "slip_reach", None, margins
+            return "slip_reach", None, margins, (
+                f"the slip reaches {-half - rear:.0f} m behind and {front - half:.0f} m ahead "
+                f"of the train's ends, in the outer half of margins of {MAX_MARGIN:g} m, the "
+                f"most the periodic state's grid may grow to")
         behind, ahead = (2 * behind if grow_behind else behind,
                          2 * ahead if grow_ahead else ahead)
         initial = state
@@ -132,7 +135,7 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     """
     too_long = lines_problem(case)
     if too_long is not None:
-        _LOG.info("periodic state: %s", too_long)
+        _REASONS.info("%s", too_long)
         return TOO_LONG, None, None
     finest = finest_lines(case)
     margins = (margin, margin)
@@ -140,22 +143,23 @@ def solve_periodic(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
     top = int(math.log2(phases // _FIRST_PHASES))
     for level in range(top + 1):
         lines = max(FEWEST_LINES, finest >> (top - level))
-        reason, state, margins = _level(case, load, unloaded, loaded, _FIRST_PHASES * 2**level,
-                                        lines, margins, state)
+        reason, state, margins, why = _level(case, load, unloaded, loaded,
+                                             _FIRST_PHASES * 2**level, lines, margins, state)
         if reason is not None:
+            _REASONS.info("%s", why)
             return reason, None, None
         levels.append(state)
     fine, coarser = levels[-1], (levels[-2],)
     # coarser[0]: the level below (half the phases and lines), then the state on half the lines
     while largest_change(fine, coarser[:1]) > lines_change and 2 * fine.lines <= MAX_LINES:
-        reason, finer, margins = _level(case, load, unloaded, loaded, phases, 2 * fine.lines,
-                                        margins, fine)
+        reason, finer, margins, why = _level(case, load, unloaded, loaded, phases,
+                                             2 * fine.lines, margins, fine)
         if reason is None:
-            reason, half_phases, margins = _level(case, load, unloaded, loaded, phases // 2,
-                                                  2 * fine.lines, margins, coarser[-1])
+            reason, half_phases, margins, why = _level(case, load, unloaded, loaded, phases // 2,
+                                                       2 * fine.lines, margins, coarser[-1])
         if reason is not None:  # the answer stays on the lines it has, judged by its estimate
             _LOG.info("periodic state: not solved on %d lines (%s): the answer is on %d",
-                      2 * fine.lines, reason, fine.lines)
+                      2 * fine.lines, why, fine.lines)
             break
         fine, coarser = finer, (fine, half_phases)
     return None, fine, coarser
