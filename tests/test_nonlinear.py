@@ -4,6 +4,7 @@ the elastic limit against the closed forms, the estimates against the true error
 and the config checks."""
 
 import dataclasses
+import json
 
 import numpy as np
 import pytest
@@ -167,7 +168,9 @@ def test_slipping_track_leaves_creep_and_tight_bound_says_not_periodic():
     """The default bilinear study's peak case (loaded/unloaded slopes, c = 9033 N·s/m²,
     L_s = 0.48 m) slips and settles over 1000 m: 'ok' within the default bound, the creep the
     slip left 300 m behind the train; a bound below its own estimates makes it not 'ok' with
-    NaN numbers but its estimates kept."""
+    NaN numbers but its estimates kept: 'not_periodic', its settling above the bound, on
+    margins long enough for that bound (its echo estimate, 3.9e-3 on 900 m, refused it before
+    the passage ran until #31)."""
     case = paper_case(60.0, 0.48, foundation_stiffness=1e7, loaded_stiffness=3e7,
                       loaded_damping=9033.0)
     settled = dataclasses.replace(FAST, travel=1000.0)
@@ -179,10 +182,10 @@ def test_slipping_track_leaves_creep_and_tight_bound_says_not_periodic():
                     out["creep_error_estimate"][0])
     tight = dataclasses.replace(settled, error_bound=unsettled / 2)
     strict = summarise_cases(case, "nonlinear", options=tight)
-    # Below its own echo estimate too (3.9e-3 at c = 9033): refused before the passage runs.
-    assert strict["status"][0] == "error_above_bound"
+    assert out["reflection_estimate"][0] > tight.error_bound
+    assert strict["status"][0] == "not_periodic"
     assert np.isnan(strict["u_total_max"][0]) and np.isnan(strict["residual_creep"][0])
-    assert strict["reflection_estimate"][0] == out["reflection_estimate"][0]
+    assert strict["reflection_estimate"][0] <= tight.error_bound / 2
 
 
 def test_the_creep_estimate_bounds_the_creep_still_to_come():
@@ -327,3 +330,48 @@ def test_a_load_period_the_passage_cannot_hold_is_not_ok():
                                dataclasses.replace(elastic, length=5.0))
     shorter = dataclasses.replace(shorter, elastic_limit=np.ones(1))
     assert list(summarise_cases(shorter, "nonlinear", options=options)["status"]) == ["ok"]
+
+
+def test_light_damping_gets_the_margins_its_echoes_need():
+    """passage_margin: 900 m where they damp the ends' echoes within the bound (the Fig. 2
+    peak's own c = 9033 N·s/m²); at c = 3000 N·s/m² (0.19 on 900 m: refused before #31) the
+    margin at which the reflection estimate is half the bound, and no more (1 % shorter is
+    above it); infinite on an undamped track, refused beyond MAX_BEYOND."""
+    from longtrack.solvers.nonlinear import MAX_BEYOND, passage_margin, reflection_estimate
+
+    peak = paper_case(60.0, 1.08)
+    assert reflection_estimate(peak, 900.0, 900.0) <= 0.1
+    assert passage_margin(peak, 0.1) == 900.0
+
+    def damped(damping):
+        return dataclasses.replace(peak, foundation_damping=np.full(1, damping),
+                                   loaded_damping=np.full(1, damping))
+
+    light = damped(3000.0)
+    assert reflection_estimate(light, 900.0, 900.0) == pytest.approx(0.19, abs=0.005)
+    margin = passage_margin(light, 0.1)
+    assert 900.0 < margin < MAX_BEYOND
+    assert reflection_estimate(light, margin, margin) <= 0.05
+    assert reflection_estimate(light, 0.99 * margin, 0.99 * margin) > 0.05
+    assert passage_margin(damped(0.0), 0.1) == np.inf
+    assert passage_margin(damped(100.0), 0.1) > MAX_BEYOND
+
+
+def test_the_fig2_peak_with_light_damping_is_answered_by_a_passage_on_longer_margins(capsys):
+    """#31: `solve --foundation bilinear --Ls 1.08 --c 3000 --nonlinear-method time_domain`
+    was refused (reflection estimate 0.19 on 900 m).  On the margins its echoes need, a
+    passage of 2000 m on 1 m cells is 'ok' and within 0.5 % of the tester's own settled
+    passage, max|u| 43.04 mm and residual creep 41.04 mm (measured −0.09 %, −0.27 %), each
+    within the row's estimate."""
+    from longtrack.cli import main
+
+    assert main(["solve", "--foundation", "bilinear", "--Ls", "1.08", "--c", "3000",
+                 "--nonlinear-method", "time_domain", "--travel", "2000", "--dx", "1",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "ok" and out["reflection_estimate"] <= 0.05
+    for found, reference, estimate in ((out["u_total_max_m"], 43.04e-3, out["error_estimate"]),
+                                       (out["residual_creep_m"], 41.04e-3,
+                                        out["creep_error_estimate"])):
+        error = abs(found / reference - 1)
+        assert error <= stated(5e-3) and error <= estimate

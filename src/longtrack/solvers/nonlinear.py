@@ -64,8 +64,8 @@ from longtrack.solvers.options import (
 # The heavy parts (Numba's marches, SciPy's banded solver) are imported where they are called,
 # so that importing this module (the command line, the config check) loads neither.
 
-__all__ = ["reflection_estimate", "NonlinearSolver", "summarise_nonlinear",
-           "NONLINEAR_ESTIMATES", "varies", "track_resistances"]
+__all__ = ["reflection_estimate", "passage_margin", "MAX_BEYOND", "NonlinearSolver",
+           "summarise_nonlinear", "NONLINEAR_ESTIMATES", "varies", "track_resistances"]
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
@@ -76,8 +76,11 @@ _LOG = logging.getLogger(__name__)
 _REASONS = logging.getLogger(REASON_LOGGER)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
-#: Track beyond the train's start and end of a passage [m] (reflections come back damped).
+#: Track beyond the train's start and end of a passage [m] where that damps the ends' echoes
+#: to the error bound; lighter damping gets what it needs (:func:`passage_margin`).
 _BEYOND = 900.0
+#: The most track a passage may have beyond the train's start and end [m].
+MAX_BEYOND = 3000.0
 #: The passage's grids in units of its dx: three, for the grid estimate (:func:`_change`).
 _GRIDS = np.array([1.0, 1.5, 2.0])
 
@@ -188,6 +191,22 @@ def reflection_estimate(case: Cases, behind: float, ahead: float) -> float:
     return returned / (1 - returned) if returned < 1 else math.inf
 
 
+def passage_margin(case: Cases, bound: float) -> float:
+    """The track [m] a passage needs beyond the train's start and end for the ends' echoes to
+    stay within *bound* (:func:`reflection_estimate`): 900 m where that is enough, else where
+    their round trip damps them to half of it (light damping, the Fig. 2 peak at c = 3000
+    N·s/m² with 0.19 on 900 m, answered on a longer grid); infinite for an undamped track."""
+    if reflection_estimate(case, _BEYOND, _BEYOND) <= bound:
+        return _BEYOND
+    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
+    damping = min(float(case.foundation_damping[0]), float(case.loaded_damping[0]))
+    if not damping > 0:
+        return math.inf
+    trip = -math.log(bound / (2 + bound)) * 2 * mass / damping
+    # (a part in 10⁶ more, so that rounding cannot leave the estimate a hair above the bound)
+    return trip * (math.sqrt(ea / mass) + float(case.speed[0])) / 2 * (1 + 1e-6)
+
+
 def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
@@ -271,26 +290,34 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
         period_travel = 2 * math.pi * float(case.speed[0]) / float(case.omega[0])
         if RECORD_PERIODS * period_travel > options.travel / 2:
             return STATUS_NOT_PERIODIC, {}
-        reflection = reflection_estimate(case, _BEYOND, _BEYOND)
+        beyond = min(passage_margin(case, options.error_bound), MAX_BEYOND)
+        reflection = reflection_estimate(case, beyond, beyond)
         if not reflection <= options.error_bound:  # the ends' echoes would swamp the record
+            _REASONS.info("the passage's fixed ends would echo back %.2g of the response even "
+                          "%g m beyond the train's start and end (at most %g): more than the "
+                          "error bound %g", reflection, beyond, MAX_BEYOND, options.error_bound)
             return STATUS_ERROR_ABOVE_BOUND, {"reflection_estimate": reflection}
         unloaded, loaded = track_resistances(case)
         dx = options.grid_spacing
         for spacing in _GRIDS * dx:
-            if passage_problem(case, options.travel, spacing, _BEYOND, _BEYOND,
-                               unloaded.stiffness, loaded.stiffness) is not None:
+            problem = passage_problem(case, options.travel, spacing, beyond, beyond,
+                                      unloaded.stiffness, loaded.stiffness)
+            if problem is not None:
+                _REASONS.info("%s", problem)
                 return STATUS_UNRESOLVED, {}
         passages = [integrate_passage(case, travel=options.travel, load=load, unloaded=unloaded,
-                                      loaded=loaded, dx=spacing, behind=_BEYOND, ahead=_BEYOND)
+                                      loaded=loaded, dx=spacing, behind=beyond, ahead=beyond)
                     for spacing in _GRIDS * dx]
         fine, middle, coarse = (_passage_summary(result, part) for result, part in
                                 zip(passages, (static[0], static[0], static[1]), strict=True))
         period_change = passages[0].period_change
         travel_change = passages[0].travel_change
-        # Twice the change of the slip along the track behind the train: the creep read at
-        # the window's rear end falls short where the response was still building up there
-        # (the default study's peak row: 4.1 mm after 500 m of travel, 5.2 mm after 1000 m).
-        creep_error = 2 * passages[0].creep_change
+        # Twice the change of the slip along the track behind the train (the creep read at
+        # the window's rear end falls short where the response was still building up there:
+        # the default study's peak row, 4.1 mm after 500 m of travel, 5.2 mm after 1000 m),
+        # or what the response still changed over the travel's second half (#31: at c = 3000
+        # the first was 0.21 % and the creep 0.27 % short of the passage settled).
+        creep_error = max(2 * passages[0].creep_change, travel_change)
     grid_u = max(_change(fine[name], middle[name], coarse[name])
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:
