@@ -316,7 +316,8 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     monkeypatch.setattr(periodic_chain, "MAX_MARGIN", 100.0)
     with caplog.at_level("INFO", logger=REASON_LOGGER):
         assert row(case)["status"] == "no_periodic_state"
-    assert "ahead of the train's ends, in the outer half of margins of 100 m" in caplog.text
+    assert "m ahead of its front, in the outer half of margins of 50 m behind and 100 m " \
+           "ahead, as far as the periodic state's grid may grow (100 m)" in caplog.text
     monkeypatch.undo()
     caplog.clear()
     _mix_three_steps(monkeypatch)

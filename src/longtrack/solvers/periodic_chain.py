@@ -92,10 +92,13 @@ def _level(case: Cases, load: LoadDistribution, unloaded: Bilinear, loaded: Bili
         if not (grow_behind or grow_ahead):
             return None, state, (behind, ahead), None
         if max(ahead, behind) >= MAX_MARGIN:
+            reach = [text for grows, text in (
+                (grow_behind, f"{-half - rear:.0f} m behind the train's rear end"),
+                (grow_ahead, f"{front - half:.0f} m ahead of its front")) if grows]
             return "slip_reach", None, margins, (
-                f"the slip reaches {-half - rear:.0f} m behind and {front - half:.0f} m ahead "
-                f"of the train's ends, in the outer half of margins of {MAX_MARGIN:g} m, the "
-                f"most the periodic state's grid may grow to")
+                f"the slip reaches {' and '.join(reach)}, in the outer half of margins of "
+                f"{behind:g} m behind and {ahead:g} m ahead, as far as the periodic state's "
+                f"grid may grow ({MAX_MARGIN:g} m)")
         behind, ahead = (2 * behind if grow_behind else behind,
                          2 * ahead if grow_ahead else ahead)
         initial = state
