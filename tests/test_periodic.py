@@ -357,12 +357,13 @@ def test_a_long_imperfection_is_the_passage_it_settles_to():
     """#31: at L_s = 20 m every level held 16 material lines and the row was 'ok' with
     max|u| 22.3 mm (−10 %) and an estimate of 3·10⁻⁶, then refused with 42 % on 16 against 8.
     Its slip's harmonics must pass the track's own frequency √(k/m) = 23.6·ω, so it is solved on
-    64 lines: against a passage of 2000 m that settled, max|u|, max|N| and the creep within
-    0.5 % (measured: −0.012 %, +0.19 %, +0.010 %), each within the row's estimate."""
+    64 lines: against a passage of 2000 m on 1 m cells that settled, max|u|, max|N| and the
+    creep within 0.5 % (measured: −0.013 %, +0.021 %, +0.010 %; on 0.5 m cells −0.012 %,
+    +0.19 %, +0.010 %, four times the work), each within the row's estimate."""
     case = long_imperfection(20.0)
     found = row(case)
     assert found["status"] == "ok"
-    passage = _passage(case, "uniform", 2000.0)
+    passage = _passage(case, "uniform", 2000.0, dx=1.0)
     assert passage.travel_change < 1e-2 and passage.period_change < 1e-3
     for value, estimate in (("u_total_max", "error_estimate"),
                             ("N_total_max", "force_error_estimate"),
