@@ -358,7 +358,7 @@ def test_a_long_imperfection_is_the_passage_it_settles_to():
     max|u| 22.3 mm (−10 %) and an estimate of 3·10⁻⁶, then refused with 42 % on 16 against 8.
     Its slip's harmonics must pass the track's own frequency √(k/m) = 23.6·ω, so it is solved on
     64 lines: against a passage of 2000 m on 1 m cells that settled, max|u|, max|N| and the
-    creep within 0.5 % (measured: −0.013 %, +0.021 %, +0.010 %; on 0.5 m cells −0.012 %,
+    creep within 0.1 % (measured: −0.013 %, +0.021 %, +0.010 %; on 0.5 m cells −0.012 %,
     +0.19 %, +0.010 %, four times the work), each within the row's estimate."""
     case = long_imperfection(20.0)
     found = row(case)
@@ -369,7 +369,7 @@ def test_a_long_imperfection_is_the_passage_it_settles_to():
                             ("N_total_max", "force_error_estimate"),
                             ("residual_creep", "creep_error_estimate")):
         reference = getattr(passage, value)
-        assert found[value] == pytest.approx(reference, rel=stated(5e-3)), value
+        assert found[value] == pytest.approx(reference, rel=stated(1e-3)), value
         assert abs(found[value] - reference) <= found[estimate] * reference, value
 
 
