@@ -182,13 +182,17 @@ def reflection_estimate(case: Cases, behind: float, ahead: float) -> float:
     been on its way at least t = 2·min(ahead, behind)/(c_w + v) and decays on the way like
     e^{−c t/(2m)} (c the lighter of the damping outside and under the train; dispersion only
     slows it, near the cut-off most).  Every later round trip takes as long again:
-    R/(1 − R), R = e^{−c t/(2m)}; infinite for an undamped track.
+    R/(1 − R), R = e^{−c t/(2m)} = e^{−d·min(ahead, behind)}; infinite for an undamped track.
     """
+    returned = math.exp(-_echo_decay(case) * min(ahead, behind))
+    return returned / (1 - returned) if returned < 1 else math.inf
+
+
+def _echo_decay(case: Cases) -> float:
+    """d = c/(m·(c_w + v)) [1/m]: the ends' echo R = e^{−d·margin} (reflection_estimate)."""
     ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
     damping = min(float(case.foundation_damping[0]), float(case.loaded_damping[0]))
-    trip = 2 * min(ahead, behind) / (math.sqrt(ea / mass) + float(case.speed[0]))
-    returned = math.exp(-damping * trip / (2 * mass))
-    return returned / (1 - returned) if returned < 1 else math.inf
+    return damping / (mass * (math.sqrt(ea / mass) + float(case.speed[0])))
 
 
 def passage_margin(case: Cases, bound: float) -> float:
@@ -198,13 +202,9 @@ def passage_margin(case: Cases, bound: float) -> float:
     N·s/m² with 0.19 on 900 m, answered on a longer grid); infinite for an undamped track."""
     if reflection_estimate(case, _BEYOND, _BEYOND) <= bound:
         return _BEYOND
-    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
-    damping = min(float(case.foundation_damping[0]), float(case.loaded_damping[0]))
-    if not damping > 0:
-        return math.inf
-    trip = -math.log(bound / (2 + bound)) * 2 * mass / damping
+    decay = _echo_decay(case)
     # (a part in 10⁶ more, so that rounding cannot leave the estimate a hair above the bound)
-    return trip * (math.sqrt(ea / mass) + float(case.speed[0])) / 2 * (1 + 1e-6)
+    return -math.log(bound / (2 + bound)) / decay * (1 + 1e-6) if decay > 0 else math.inf
 
 
 def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
