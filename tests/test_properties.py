@@ -128,7 +128,8 @@ def test_the_periods_largest_extrema_are_those_of_every_point_refined(seed, line
     assert high_error[at] == all_high_error[at] and low_error[at] == all_low_error[at]
     for mine, every in ((high, all_high), (-low, -all_low), (high - low, all_high - all_low)):
         assert mine.max() == every.max()
-    left_out = ~_contenders(harmonics, _on_phases(harmonics, SCREEN * lines))
+    coarse = _on_phases(harmonics, SCREEN * lines)
+    left_out = ~_contenders(harmonics, coarse.max(axis=1), coarse.min(axis=1), SCREEN * lines)
     psi = 2 * np.pi * np.arange(4096) / 4096
     orders = np.arange(harmonics.shape[0])
     waves = np.exp(1j * orders[:, None] * psi[None, :])

@@ -183,22 +183,23 @@ def _vertex_extremes(values: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-def _contenders(harmonics: np.ndarray, coarse: np.ndarray) -> np.ndarray:
+def _contenders(harmonics: np.ndarray, high: np.ndarray, low: np.ndarray, phases: int
+                ) -> np.ndarray:
     """The points (bool per point) where the largest max, the largest −min or the largest range
-    over the period of Σ W_n e^{inψ} may lie, and their neighbours, from the samples *coarse*
-    (point, ψ): a point is left out only where a bound on its own extremum (the sampled one
-    plus the most the function can rise between samples, ⅛ (Δψ)² max|f''| with
-    max|f''| ≤ 2 Σ n²|W_n|, or |W_0| + 2 Σ |W_n| whichever is less) lies below what another
-    point's samples already reach, by 10⁻⁶ of the largest value, far beyond the vertices'
-    rounding."""
+    over the period of Σ W_n e^{inψ} may lie, and their neighbours, from the largest *high* and
+    smallest *low* of its samples on *phases* phases: a point is left out only where a bound on
+    its own extremum (the sampled one plus the most the function can rise between samples,
+    ⅛ (Δψ)² max|f''| with max|f''| ≤ 2 Σ n²|W_n|, or |W_0| + 2 Σ |W_n| whichever is less) lies
+    below what another point's samples already reach, by 10⁻⁶ of the largest value, far beyond
+    the vertices' rounding."""
     orders = np.arange(harmonics.shape[0])[:, None]
     moduli = np.abs(harmonics)
     reach = 2 * moduli[1:].sum(axis=0)
-    rise = 0.125 * (2 * np.pi / coarse.shape[1]) ** 2 * 2 * (orders**2 * moduli).sum(axis=0)
-    high, low = coarse.max(axis=1), coarse.min(axis=1)
+    rise = 0.125 * (2 * np.pi / phases) ** 2 * 2 * (orders**2 * moduli).sum(axis=0)
     high_bound = np.minimum(high + rise, harmonics[0].real + reach)
     low_bound = np.maximum(low - rise, harmonics[0].real - reach)
-    slack = 1e-6 * max(float(np.max(np.abs(coarse), initial=0.0)), 1e-300)
+    slack = 1e-6 * max(float(np.max(np.abs(high), initial=0.0)),
+                       float(np.max(np.abs(low), initial=0.0)), 1e-300)
     may = ((high_bound >= high.max(initial=-np.inf) - slack)
            | (-low_bound >= (-low).max(initial=-np.inf) - slack)
            | (high_bound - low_bound >= (high - low).max(initial=-np.inf) - slack))
@@ -220,10 +221,9 @@ def extremes(harmonics: np.ndarray, lines: int) -> tuple[np.ndarray, np.ndarray]
     point refined, for the screen's eighth of that work and the fine phases at 2.5 % of the
     points (12 of the bilinear study's cases, measured)."""
     coarse = _on_phases(harmonics, SCREEN * lines)
-    contenders = _contenders(harmonics, coarse)
-    (high, high_error), (low, low_error) = (
-        (extremum, np.zeros_like(extremum)) for extremum in (coarse.max(axis=1),
-                                                              coarse.min(axis=1)))
+    high, low = coarse.max(axis=1), coarse.min(axis=1)
+    contenders = _contenders(harmonics, high, low, SCREEN * lines)
+    high_error, low_error = np.zeros_like(high), np.zeros_like(low)
     (fine_high, fine_high_error), (fine_low, fine_low_error) = _vertex_extremes(
         _on_phases(harmonics[:, contenders], REFINE * lines))
     high[contenders], high_error[contenders] = fine_high, fine_high_error
