@@ -275,30 +275,32 @@ def rms_responses(case: Cases, load: LoadDistribution, spectra: Sequence[Spectru
     if uniform is None:
         return [failed(STATUS_UNRESOLVED) for _ in laws]
     grid, coarse = _with_breakpoints(uniform, load, float(case.half_length[0]))
-    panels, previous, nodes, terms = _FIRST_PANELS, None, 0, 0
+    panels, nodes, terms = _FIRST_PANELS, 0, 0
     pieces = len(load.axle_positions) if load.axle_positions is not None else 2
     results: list[RmsResult | None] = [None] * len(laws)
-    while any(result is None for result in results):
+    previous = {}  # law → its maxima (u, N) at the doubling before
+    while pending := [index for index, result in enumerate(results) if result is None]:
         edges = _panel_edges(lower, upper, panels, breaks)
         terms += (edges.size - 1) * _ORDER * grid.size * pieces
         if (edges.size - 1) * _ORDER > MAX_NODES or terms > MAX_TERMS:
             return [failed(STATUS_UNRESOLVED, nodes) if result is None else result
                     for result in results]
-        var_u, var_n, nodes = _variances(case, load, spectra, edges, grid, laws)
-        maxima = [(_maxima(u, grid, coarse), _maxima(n, grid, coarse))
-                  for u, n in zip(var_u, var_n, strict=True)]
-        for index, (u, n) in enumerate(maxima):
-            if previous is None or results[index] is not None:
-                continue
-            quadrature = np.maximum(_relative(u[0], previous[index][0][0]),
-                                    _relative(n[0], previous[index][1][0]))
-            if np.all(quadrature <= tolerance):
-                search = np.maximum(u[2], n[2])
-                status = (STATUS_OK if np.all(search <= tolerance)
-                          else STATUS_ERROR_ABOVE_TOLERANCE)
-                results[index] = RmsResult(profile, u[0], u[1], n[0], n[1], quadrature, search,
-                                           nodes, status)
-        previous = maxima
+        # only the laws not yet settled: a settled one's Δθ (a quadrature of its own under
+        # the wheel–track law) is not evaluated again
+        var_u, var_n, nodes = _variances(case, load, spectra, edges, grid,
+                                         [laws[index] for index in pending])
+        for index, law_u, law_n in zip(pending, var_u, var_n, strict=True):
+            u, n = _maxima(law_u, grid, coarse), _maxima(law_n, grid, coarse)
+            if index in previous:
+                quadrature = np.maximum(_relative(u[0], previous[index][0][0]),
+                                        _relative(n[0], previous[index][1][0]))
+                if np.all(quadrature <= tolerance):
+                    search = np.maximum(u[2], n[2])
+                    status = (STATUS_OK if np.all(search <= tolerance)
+                              else STATUS_ERROR_ABOVE_TOLERANCE)
+                    results[index] = RmsResult(profile, u[0], u[1], n[0], n[1], quadrature,
+                                               search, nodes, status)
+            previous[index] = (u, n)
         panels *= 2
     return results
 
