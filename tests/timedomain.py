@@ -9,7 +9,10 @@ import numpy as np
 def _march(*, x, axial_stiffness, mass, stiffness, damping, duration, load, order, courant):
     """Central differences in time from rest, fixed ends: m u_tt + c u_t − EA u_xx + k u =
     load(t) on the grid *x*, u_xx to second or fourth *order*; k and c numbers, or callables
-    of t giving their value at every node.  Returns (u(x, T), T)."""
+    of t giving their value at every node.  Returns (u(x, T), T).
+
+    Each step is u_new = (load + EA·u_xx + (2m/dt² − k)·u + (c/(2dt) − m/dt²)·u_old) /
+    (m/dt² + c/(2dt)), written into buffers kept over the steps."""
     dx = x[1] - x[0]
     wave_speed = np.sqrt(axial_stiffness / mass)
     spectral_radius = (4 if order == 2 else 16 / 3) * wave_speed**2 / dx**2
@@ -18,23 +21,51 @@ def _march(*, x, axial_stiffness, mass, stiffness, damping, duration, load, orde
     dt = 2 * courant / np.sqrt(spectral_radius + np.max(stiffness_at(0.0)) / mass)
     steps = int(np.ceil(duration / dt))
     dt = duration / steps
-    u_old = np.zeros_like(x)
-    u = np.zeros_like(x)
+    u_old, u, u_new = np.zeros_like(x), np.zeros_like(x), np.zeros_like(x)
+    curvature, scratch = np.zeros_like(x), np.zeros_like(x)  # EA·u_xx; 0 on the rim
     rim = order // 2
+    inner = slice(rim, x.size - rim)
+    inertia = mass / dt**2
     for n in range(steps):
-        laplacian = np.zeros_like(u)
         if order == 2:
-            laplacian[1:-1] = (u[2:] - 2 * u[1:-1] + u[:-2]) / dx**2
+            np.add(u[2:], u[:-2], out=curvature[inner])
+            np.multiply(u[inner], 2.0, out=scratch[inner])
+            curvature[inner] -= scratch[inner]
+            curvature[inner] *= axial_stiffness / dx**2
         else:
-            laplacian[2:-2] = (-u[4:] + 16 * u[3:-1] - 30 * u[2:-2] + 16 * u[1:-3]
-                               - u[:-4]) / (12 * dx**2)
+            np.add(u[3:-1], u[1:-3], out=curvature[inner])
+            curvature[inner] *= 16.0
+            np.add(u[4:], u[:-4], out=scratch[inner])
+            curvature[inner] -= scratch[inner]
+            np.multiply(u[inner], 30.0, out=scratch[inner])
+            curvature[inner] -= scratch[inner]
+            curvature[inner] *= axial_stiffness / (12 * dx**2)
         stiffness, damping = stiffness_at(n * dt), damping_at(n * dt)
-        left = mass / dt**2 + damping / (2 * dt)
-        u_new = (load(n * dt) + axial_stiffness * laplacian - stiffness * u
-                 + mass * (2 * u - u_old) / dt**2 + damping * u_old / (2 * dt)) / left
+        np.multiply(u, 2 * inertia - stiffness, out=u_new)
+        np.multiply(u_old, damping / (2 * dt) - inertia, out=scratch)
+        u_new += scratch
+        u_new += curvature
+        u_new += load(n * dt)
+        u_new /= inertia + damping / (2 * dt)
         u_new[:rim] = u_new[-rim:] = 0.0
-        u_old, u = u, u_new
+        u_old, u, u_new = u, u_new, u_old
     return u, steps * dt
+
+
+def _train_cells(edges, low, high):
+    """(first, stop) cell indices whose cells [edges[i], edges[i+1]] may overlap [low, high]."""
+    first = max(int(np.searchsorted(edges, low)) - 1, 0)
+    return first, min(int(np.searchsorted(edges, high)) + 1, edges.size - 1)
+
+
+def _covered(edges, dx, low, high):
+    """The fraction of each cell [edges[i], edges[i+1]] inside [low, high] (0 elsewhere),
+    computed only on the cells near it."""
+    fraction = np.zeros(edges.size - 1)
+    first, stop = _train_cells(edges, low, high)
+    fraction[first:stop] = np.clip(np.minimum(edges[first + 1:stop + 1], high)
+                                   - np.maximum(edges[first:stop], low), 0.0, None) / dx
+    return fraction
 
 
 def _ramp(t, ramp):
@@ -59,9 +90,7 @@ def integrate_fixed_frame(*, axial_stiffness, mass, stiffness, damping, half_len
 
     def covered(t):
         # Fraction of each cell under the train: a load that moves smoothly over the grid.
-        centre = speed * t
-        return np.clip(np.minimum(edges[1:], centre + half_length)
-                       - np.maximum(edges[:-1], centre - half_length), 0.0, None) / dx
+        return _covered(edges, dx, speed * t - half_length, speed * t + half_length)
 
     def load(t):
         return _ramp(t, ramp) * (theta0 + dtheta * np.cos(omega * t)) * covered(t)
@@ -103,11 +132,12 @@ def integrate_wheels(*, axial_stiffness, mass, stiffness, damping, speed, wavenu
     def load(t):
         density = np.zeros_like(x)
         if positions is None:  # density cos(κx) under the train, averaged over each cell
-            low = np.maximum(edges[:-1], speed * t - half_length)
-            high = np.minimum(edges[1:], speed * t + half_length)
-            inside = high > low
-            density[inside] = (np.sin(wavenumber * high[inside])
-                               - np.sin(wavenumber * low[inside])) / (wavenumber * dx)
+            first, stop = _train_cells(edges, speed * t - half_length, speed * t + half_length)
+            low = np.maximum(edges[first:stop], speed * t - half_length)
+            high = np.minimum(edges[first + 1:stop + 1], speed * t + half_length)
+            inside = np.flatnonzero(high > low)
+            density[first + inside] = (np.sin(wavenumber * high[inside])
+                                       - np.sin(wavenumber * low[inside])) / (wavenumber * dx)
         else:  # each wheel's point load on its two nodes (linear shape functions)
             where = np.asarray(positions) + speed * t
             force = np.cos(wavenumber * where)
@@ -152,23 +182,42 @@ def integrate_two_layers(*, axial_stiffness, rail_mass, sleeper_mass, fastening_
     b = fastening_damping / (2 * dt)
     d = sleeper_mass / dt**2 + (fastening_damping + ballast_damping) / (2 * dt)
     determinant = a * d - b * b
+    rail_rhs, sleeper_rhs, spring, relative, scratch = (np.zeros_like(x) for _ in range(5))
+    u_new, w_new = np.zeros_like(x), np.zeros_like(x)
     for n in range(steps):
         t = n * dt
         centre = speed * t
-        covered = np.clip(np.minimum(edges[1:], centre + half_length)
-                          - np.maximum(edges[:-1], centre - half_length), 0.0, None) / dx
-        load = _ramp(t, ramp) * (theta0 + dtheta * np.cos(omega * t)) * covered
-        laplacian = np.zeros_like(u)
-        laplacian[1:-1] = (u[2:] - 2 * u[1:-1] + u[:-2]) / dx**2
-        spring = fastening_stiffness * (u - w)
-        rail_rhs = (load + axial_stiffness * laplacian - spring
-                    + rail_mass * (2 * u - u_old) / dt**2
-                    + fastening_damping * (u_old - w_old) / (2 * dt))
-        sleeper_rhs = (spring - ballast_stiffness * w + sleeper_mass * (2 * w - w_old) / dt**2
-                       - fastening_damping * (u_old - w_old) / (2 * dt)
-                       + ballast_damping * w_old / (2 * dt))
-        u_new = (d * rail_rhs + b * sleeper_rhs) / determinant
-        w_new = (b * rail_rhs + a * sleeper_rhs) / determinant
+        # rail: load + EA·u_xx − k_f(u − w) + m_r(2u − u_old)/dt² + c_f(u_old − w_old)/(2dt)
+        np.add(u[2:], u[:-2], out=rail_rhs[1:-1])
+        np.multiply(u[1:-1], 2.0, out=scratch[1:-1])
+        rail_rhs[1:-1] -= scratch[1:-1]
+        rail_rhs *= axial_stiffness / dx**2  # (0 at the fixed ends)
+        np.subtract(u, w, out=spring)
+        spring *= fastening_stiffness
+        np.subtract(u_old, w_old, out=relative)
+        relative *= fastening_damping / (2 * dt)
+        rail_rhs -= spring
+        np.multiply(u, 2 * rail_mass / dt**2, out=scratch)
+        rail_rhs += scratch
+        np.multiply(u_old, rail_mass / dt**2, out=scratch)
+        rail_rhs -= scratch
+        rail_rhs += relative
+        rail_rhs += (_ramp(t, ramp) * (theta0 + dtheta * np.cos(omega * t))
+                     * _covered(edges, dx, centre - half_length, centre + half_length))
+        # sleepers: k_f(u − w) − k_b w + m_s(2w − w_old)/dt² − c_f(u_old − w_old)/(2dt)
+        #           + c_b w_old/(2dt)
+        np.multiply(w, 2 * sleeper_mass / dt**2 - ballast_stiffness, out=sleeper_rhs)
+        sleeper_rhs += spring
+        np.multiply(w_old, ballast_damping / (2 * dt) - sleeper_mass / dt**2, out=scratch)
+        sleeper_rhs += scratch
+        sleeper_rhs -= relative
+        np.multiply(rail_rhs, d / determinant, out=u_new)
+        np.multiply(sleeper_rhs, b / determinant, out=scratch)
+        u_new += scratch
+        np.multiply(rail_rhs, b / determinant, out=w_new)
+        np.multiply(sleeper_rhs, a / determinant, out=scratch)
+        w_new += scratch
         u_new[0] = u_new[-1] = w_new[0] = w_new[-1] = 0.0
-        u_old, u, w_old, w = u, u_new, w, w_new
+        u_old, u, u_new = u, u_new, u_old
+        w_old, w, w_new = w, w_new, w_old
     return x - speed * steps * dt, u, w, steps * dt
