@@ -48,6 +48,51 @@ def test_every_figure_loads_in_headless_chromium(small_run, tmp_path):
     assert loaded == total
 
 
+# Appended to a page of every figure's SVG inline: each figure's texts whose box, as the
+# browser lays them out in its own fonts, leaves the figure's canvas (its viewBox, in pt).
+TEXT_PROBE = """<script>
+window.addEventListener("load", () => {
+  const outside = [];
+  document.querySelectorAll("svg[data-figure]").forEach(svg => {
+    const canvas = svg.getBoundingClientRect(), box = svg.viewBox.baseVal;
+    const scale = box.width / canvas.width;
+    svg.querySelectorAll("text").forEach(text => {
+      const r = text.getBoundingClientRect();
+      const edges = [(r.left - canvas.left) * scale, (r.top - canvas.top) * scale,
+                     box.width - (r.right - canvas.left) * scale,
+                     box.height - (r.bottom - canvas.top) * scale];
+      if (Math.min(...edges) < -0.5) {
+        outside.push(svg.dataset.figure + ": " + text.textContent.trim() + " by "
+                     + (-Math.min(...edges)).toFixed(1) + " pt");
+      }
+    });
+  });
+  document.body.setAttribute("data-outside", JSON.stringify(outside));
+  document.body.setAttribute("data-figures", document.querySelectorAll("svg[data-figure]").length);
+});
+</script>"""
+
+
+@needs(CHROMIUM is not None, "Debian's chromium (package chromium)")
+def test_no_text_of_a_figure_lies_outside_its_canvas(small_run, tmp_path):
+    """Every figure's SVG inline in a page, as Chromium lays its texts out (DejaVu Sans, as
+    matplotlib measures them): each text's box lies within the figure's canvas (½ pt of
+    slack), so no label, title or legend is cut off where the SVG is shown (the figures are
+    drawn once, uncropped: their layout must keep every text inside)."""
+    figures = sorted((small_run / "results" / "figures").glob("*.svg"))
+    inline = [re.sub(r"^.*?<svg ", f'<svg data-figure="{path.stem}" ', path.read_text(), count=1,
+                     flags=re.S) for path in figures]
+    page = tmp_path / "figures.html"
+    page.write_text("<!DOCTYPE html><html><body>" + "".join(
+        f"<div>{svg}</div>" for svg in inline) + TEXT_PROBE + "</body></html>")
+    process = _dump_dom(page, tmp_path)
+    counted = re.search(r'data-figures="(\d+)"', process.stdout)
+    assert counted, process.stderr[-2000:]
+    assert int(counted.group(1)) == len(figures) >= 15
+    outside = re.search(r'data-outside="(.*?)"', process.stdout).group(1)
+    assert outside == "[]", outside.replace("&quot;", '"')
+
+
 @needs(PDFTOPPM is not None, "pdftoppm (Debian's poppler-utils)")
 def test_pdf_pages_render_to_images(small_run, tmp_path):
     pdf = small_run / "results" / "report" / "report.pdf"

@@ -60,12 +60,14 @@ def _pyplot():
 
 
 def save(figure, svg: str | Path) -> None:
-    """Write *figure* as SVG (vector, for HTML and PDF), deterministically, cropped to all it
-    draws (text placed beside the axes too); log axes labelled in plain text."""
+    """Write *figure* as SVG (vector, for HTML and PDF), deterministically; log axes labelled
+    in plain text.  On its own canvas, not cropped to what it draws (``bbox_inches="tight"``,
+    a tenth of the figures job): its constrained layout keeps every text inside it
+    (tests/test_reader.py reads each text's box in a browser)."""
     from longtrack.report.log_labels import plain_log_labels
 
     plain_log_labels(figure)
-    figure.savefig(svg, format="svg", bbox_inches="tight", metadata={"Date": None})
+    figure.savefig(svg, format="svg", metadata={"Date": None})
     _pyplot().close(figure)
 
 
@@ -108,7 +110,7 @@ def figure_fig1(profiles: pd.DataFrame, case: pd.Series,
     full.legend(loc="upper right")
     full.set_title(
         f"v = {case['speed_kmh']:.0f} km/h, k = {case['k'] / 1e6:.0f} MN/m², "
-        f"m = {case['m']:.1f} kg/m; assumed (not stated in the paper): "
+        f"m = {case['m']:.1f} kg/m;\nassumed (not stated in the paper): "
         f"c = {case['c']:.0f} N·s/m², L_s = {case['Ls']:.2f} m")
     zoom.set_title(f"detail {detail[0]:.0f}–{detail[1]:.0f} m (varying part on the right scale)")
     return figure
@@ -149,7 +151,7 @@ def figure_fig2(summary: pd.DataFrame, paper_method: pd.DataFrame | None = None,
     title = (f"v = {first['speed_kmh']:.0f} km/h, k = {first['k'] / 1e6:.0f} MN/m²; "
              "solid: exact (closed form)")
     if paper_method is not None:
-        title += f"; dashed: paper's Fourier method, {discretisation_text(paper_mode)}"
+        title += f";\ndashed: paper's Fourier method, {discretisation_text(paper_mode)}"
     axes.set_title(title)
     axes.set_xlim(summary["Ls"].min(), summary["Ls"].max())
     low, high = axes.get_ylim()
