@@ -80,15 +80,19 @@ def test_elastic_limit_is_the_closed_form_and_the_estimates_bound_the_error(mode
 
 @pytest.mark.parametrize("model", ["uniform", "axles", "axles_phased"])
 def test_every_ok_passage_in_the_elastic_limit_is_within_its_estimates(model):
-    """The issue's grid: damping 0, 100, 1000, 9033, 75,000 N·s/m² × L_s 0.3, 1.08, 5, 500 m,
+    """The issue's grid: damping (0, 100, 1000,) 9033, 75,000 N·s/m² × L_s 0.3, 1.08, 5, 500 m,
     u₀ = 1 m (the linear problem, whose closed form is independent): every 'ok' row within its
     own estimates of the closed form, the rest not 'ok'.  Lightly damped tracks send the waves
     the train radiates back from the passage's fixed ends (c = 100: max|u| 5.4 mm against the
     closed form's 2.0 mm, c = 1000: max|N| 16.5 % off, both 'ok' before the reflection
-    estimate); L_s = 500 m has a load period longer than half the passage."""
+    estimate); through absorbing ends (#31) they are answered, undamped too (measured: each
+    within 0.66 of its estimates); L_s = 500 m has a load period longer than half the
+    passage."""
     load = LOADS[model].build(185.0, None)
     statuses = {}
-    for damping in (0.0, 100.0, 1000.0, 9033.0, 75000.0):
+    # (the light dampings, each passage through absorbing ends, on fewer loads: their cost)
+    light = {"uniform": (0.0, 1000.0), "axles": (100.0,)}.get(model, ())
+    for damping in (*light, 9033.0, 75000.0):
         for length in (0.3, 1.08, 5.0, 500.0):
             case = paper_case(60.0, length, elastic_limit=1.0, foundation_damping=damping,
                               loaded_damping=damping)
@@ -101,11 +105,10 @@ def test_every_ok_passage_in_the_elastic_limit_is_within_its_estimates(model):
             for name, estimate in ESTIMATED:
                 error = abs(out[name][0] / closed[name][0] - 1)
                 assert error <= out[estimate][0], (damping, length, name, error)
-    assert all(statuses[damping, length] != "ok" for damping in (0.0, 100.0, 1000.0)
-               for length in (0.3, 1.08, 5.0, 500.0))
     if model != "axles_phased":  # each axle at its own phase on a 1 m grid: not within 10 %
-        assert "ok" in {statuses[damping, length] for damping in (9033.0, 75000.0)
-                        for length in (0.3, 1.08, 5.0)}
+        for dampings in (light, (9033.0, 75000.0)):  # the light ones answered too
+            assert "ok" in {statuses[damping, length] for damping in dampings
+                            for length in (0.3, 1.08, 5.0)}
     assert statuses[9033.0, 500.0] == "not_periodic"
 
 
@@ -332,16 +335,17 @@ def test_a_load_period_the_passage_cannot_hold_is_not_ok():
     assert list(summarise_cases(shorter, "nonlinear", options=options)["status"]) == ["ok"]
 
 
-def test_light_damping_gets_the_margins_its_echoes_need():
-    """passage_margin: 900 m where they damp the ends' echoes within the bound (the Fig. 2
-    peak's own c = 9033 N·s/m²); at c = 3000 N·s/m² (0.19 on 900 m: refused before #31) the
-    margin at which the reflection estimate is half the bound, and no more (1 % shorter is
-    above it); infinite on an undamped track, refused beyond MAX_BEYOND."""
-    from longtrack.solvers.nonlinear import MAX_BEYOND, passage_margin, reflection_estimate
+def test_light_damping_gets_the_ends_its_echoes_need():
+    """passage_ends: 900 m where they damp the ends' echoes within the bound (the Fig. 2
+    peak's own c = 9033 N·s/m²); at c = 3000 N·s/m² (0.19 on 900 m: refused before #31)
+    1500 m, enough alone; at c = 300 and undamped, 1500 m whose outer 1200 m absorb, as
+    steeply as the fixed ends' echo needs to be half the bound, and no more (1 % less steep
+    leaves it above)."""
+    from longtrack.solvers.passage import passage_ends, reflection_estimate
 
     peak = paper_case(60.0, 1.08)
     assert reflection_estimate(peak, 900.0, 900.0) <= 0.1
-    assert passage_margin(peak, 0.1) == 900.0
+    assert passage_ends(peak, 0.1) == (900.0, 0.0, 0.0)
 
     def damped(damping):
         return dataclasses.replace(peak, foundation_damping=np.full(1, damping),
@@ -349,12 +353,43 @@ def test_light_damping_gets_the_margins_its_echoes_need():
 
     light = damped(3000.0)
     assert reflection_estimate(light, 900.0, 900.0) == pytest.approx(0.19, abs=0.005)
-    margin = passage_margin(light, 0.1)
-    assert 900.0 < margin < MAX_BEYOND
-    assert reflection_estimate(light, margin, margin) <= 0.05
-    assert reflection_estimate(light, 0.99 * margin, 0.99 * margin) > 0.05
-    assert passage_margin(damped(0.0), 0.1) == np.inf
-    assert passage_margin(damped(100.0), 0.1) > MAX_BEYOND
+    assert passage_ends(light, 0.1) == (1500.0, 0.0, 0.0)
+    assert reflection_estimate(light, 1500.0, 1500.0) <= 0.05
+    for damping in (300.0, 0.0):
+        case = damped(damping)
+        margin, layer, steepest = passage_ends(case, 0.1)
+        assert (margin, layer) == (1500.0, 1200.0) and steepest > 0
+        assert reflection_estimate(case, margin, margin) > 0.1
+        assert reflection_estimate(case, margin, margin, layer, steepest) <= 0.05
+        assert reflection_estimate(case, margin, margin, layer, 0.99 * steepest) > 0.05
+
+
+@pytest.mark.parametrize(("damping", "elastic_limit"), [(300.0, 2e-3), (0.0, 1.0)])
+def test_what_the_absorbing_ends_leave_is_within_the_reflection_estimate(damping, elastic_limit):
+    """#31: the Fig. 2 peak on a lightly damped track (c = 300 N·s/m², slipping) and an
+    undamped one (in the elastic limit), 200 m of travel through the absorbing ends of
+    passage_ends, against the same passage on margins so long (13.9 km) that no echo can come
+    back within it (the bar's waves at c_w = 2264 m/s): the same grid and time step, so the
+    difference is the ends' echo alone.  It is within the row's reflection estimate (the
+    layer twice as long on the coarsest grid, twice the change; measured 1.9 % of 5 % at
+    c = 300, 9.3 % of 21.5 % undamped) for every value compared."""
+    from longtrack.solvers.nonlinear import track_resistances
+    from longtrack.solvers.passage import solve_passages
+    from longtrack.solvers.timedomain import integrate_passage
+
+    case = paper_case(60.0, 1.08, elastic_limit=elastic_limit, foundation_damping=damping,
+                      loaded_damping=damping)
+    options = NonlinearOptions(travel=200.0, grid_spacing=1.0, nonlinear_method="time_domain")
+    unloaded, loaded = track_resistances(case)
+    passages = solve_passages(case, UniformLoad(), options, unloaded, loaded)
+    causal = 0.5 * 2264.0 * (200.0 / (60 / 3.6) + 0.3) + 200.0
+    reference = integrate_passage(case, travel=200.0, unloaded=unloaded, loaded=loaded, dx=1.0,
+                                  behind=causal, ahead=causal)
+    errors = [abs(getattr(passages.results[0], name) / getattr(reference, name) - 1)
+              for name in ("u_total_max", "u_dyn_amp_max", "N_total_max", "N_tension_max",
+                           "N_compression_max")]
+    assert max(errors) <= passages.reflection
+    assert max(errors) > 1e-3  # an echo there is, and the estimate holds it
 
 
 def test_the_fig2_peak_with_light_damping_is_answered_by_a_passage_on_longer_margins(capsys):

@@ -285,7 +285,8 @@ def test_where_the_mixing_stalls_newton_finds_the_state_the_passage_creeps_to(na
     extrapolated to the state it tends to (:func:`_settled_limit`: after 2000 m its max|u| and
     creep are still 0.60 % and 1.3 % short of it braking, 0.14 % and 0.40 % at c = 1000):
     max|u| and the creep within 0.5 % (measured on 32 phases: 0.16 %, 0.18 % braking; 0.32 %,
-    0.48 % at c = 1000), each within the row's own estimate (1.7 %, 0.62 %; 1.4 %, 1.4 %)."""
+    0.48 % at c = 1000), each within the row's own estimate (1.7 %, 0.62 %; 1.4 %, 1.4 %).
+    At c = 1000 the time-domain row too, through absorbing ends (#31)."""
     if name.startswith("braking"):
         case = dataclasses.replace(ballast_case(0.75, stiffness=1e7, loaded=1e7),
                                    theta0=np.array([40000.0]))
@@ -301,6 +302,18 @@ def test_where_the_mixing_stalls_newton_finds_the_state_the_passage_creeps_to(na
             (out["residual_creep"], creep, out["creep_error_estimate"])):
         assert value == pytest.approx(reference, rel=stated(5e-3))
         assert abs(value - reference) <= estimate * abs(value)
+    if name.startswith("Fig. 2"):
+        # The solver's own passage, refused before (its echoes needed 4.5 km of margins),
+        # through absorbing ends: 'ok', and the two methods agree within 0.5 % and within
+        # the two rows' estimates (measured +0.31 %, +0.10 %).
+        passage = row(case, nonlinear_method="time_domain", travel=2000.0, grid_spacing=1.0)
+        assert passage["status"] == "ok"
+        for quantity, estimate in (("u_total_max", "error_estimate"),
+                                   ("residual_creep", "creep_error_estimate")):
+            difference = abs(passage[quantity] - out[quantity])
+            assert difference <= stated(5e-3) * out[quantity]
+            assert difference <= (passage[estimate] * passage[quantity]
+                                  + out[estimate] * out[quantity])
 
 
 def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):

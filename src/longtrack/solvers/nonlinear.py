@@ -24,9 +24,11 @@ above the sampled one.
 last, ``travel_change`` how much from the same record half-way through the travel to the last
 (both 0 for the constant load's steady state): on a slipping track the slip builds up over
 hundreds of periods, which consecutive periods cannot show.  ``reflection_estimate`` bounds
-the echo of the passage's fixed ends (known before it runs), ``creep_error_estimate`` the
-creep still to come.  A row is 'ok' only while every estimate is within ``solver.error_bound``
-('error_above_bound', or 'not_periodic' where a period, travel or creep change is over it).
+the echo of the passage's ends (the fixed ends', known before it runs; on a lightly damped
+track, through absorbing layers, also the layers' own, measured: :mod:`longtrack.solvers.
+passage`), ``creep_error_estimate`` the creep still to come.  A row is 'ok' only while every
+estimate is within ``solver.error_bound`` ('error_above_bound', or 'not_periodic' where a
+period, travel or creep change is over it).
 """
 
 from __future__ import annotations
@@ -57,15 +59,14 @@ from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.base import SingleCase, Solver
 from longtrack.solvers.options import (
     LOADS_IN_TIME,
-    RECORD_PERIODS,
     NonlinearOptions,
 )
 
 # The heavy parts (Numba's marches, SciPy's banded solver) are imported where they are called,
 # so that importing this module (the command line, the config check) loads neither.
 
-__all__ = ["reflection_estimate", "passage_margin", "MAX_BEYOND", "NonlinearSolver",
-           "summarise_nonlinear", "NONLINEAR_ESTIMATES", "varies", "track_resistances"]
+__all__ = ["NonlinearSolver", "summarise_nonlinear", "NONLINEAR_ESTIMATES", "varies",
+           "track_resistances"]
 
 #: The estimate columns (relative unless a unit is given in :attr:`NonlinearSolver.units`).
 NONLINEAR_ESTIMATES = ("error_estimate", "force_error_estimate", "grid_change", "period_change",
@@ -76,15 +77,6 @@ _LOG = logging.getLogger(__name__)
 _REASONS = logging.getLogger(REASON_LOGGER)
 #: Grid of the moving-frame steady state [m] (its coarse twin has twice the spacing).
 _STEADY_STEP = 0.25
-#: Track beyond the train's start and end of a passage [m] where that damps the ends' echoes
-#: to the error bound; lighter damping gets what it needs (:func:`passage_margin`).
-_BEYOND = 900.0
-#: The most track a passage may have beyond the train's start and end [m].
-MAX_BEYOND = 3000.0
-#: The passage's grids in units of its dx: three, for the grid estimate (:func:`_change`).
-_GRIDS = np.array([1.0, 1.5, 2.0])
-
-
 def varies(cases: Cases) -> np.ndarray:
     """Which cases have a varying load (Δθ ≠ 0 and ω ≠ 0): those run in the time domain; the
     rest are the constant load's steady state."""
@@ -173,44 +165,11 @@ def _change(fine: float, middle: float, coarse: float) -> float:
     return 2 * change / fine if fine > 0 else 2 * change
 
 
-def reflection_estimate(case: Cases, behind: float, ahead: float) -> float:
-    """How much of the response the waves reflected at the passage's fixed ends can add near
-    the train, relative to it [–]: known before the passage runs.
-
-    A wave leaving the train reaches an end at least *ahead* (or *behind*) metres away and
-    comes back at most at the bar's speed c_w = √(EA/m) (the train closing at v), so it has
-    been on its way at least t = 2·min(ahead, behind)/(c_w + v) and decays on the way like
-    e^{−c t/(2m)} (c the lighter of the damping outside and under the train; dispersion only
-    slows it, near the cut-off most).  Every later round trip takes as long again:
-    R/(1 − R), R = e^{−c t/(2m)} = e^{−d·min(ahead, behind)}; infinite for an undamped track.
-    """
-    returned = math.exp(-_echo_decay(case) * min(ahead, behind))
-    return returned / (1 - returned) if returned < 1 else math.inf
-
-
-def _echo_decay(case: Cases) -> float:
-    """d = c/(m·(c_w + v)) [1/m]: the ends' echo R = e^{−d·margin} (reflection_estimate)."""
-    ea, mass = float(case.axial_stiffness[0]), float(case.mass_per_length[0])
-    damping = min(float(case.foundation_damping[0]), float(case.loaded_damping[0]))
-    return damping / (mass * (math.sqrt(ea / mass) + float(case.speed[0])))
-
-
-def passage_margin(case: Cases, bound: float) -> float:
-    """The track [m] a passage needs beyond the train's start and end for the ends' echoes to
-    stay within *bound* (:func:`reflection_estimate`): 900 m where that is enough, else where
-    their round trip damps them to half of it (light damping, the Fig. 2 peak at c = 3000
-    N·s/m² with 0.19 on 900 m, answered on a longer grid); infinite for an undamped track."""
-    if reflection_estimate(case, _BEYOND, _BEYOND) <= bound:
-        return _BEYOND
-    decay = _echo_decay(case)
-    # (a part in 10⁶ more, so that rounding cannot leave the estimate a hair above the bound)
-    return -math.log(bound / (2 + bound)) / decay * (1 + 1e-6) if decay > 0 else math.inf
-
-
 def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
                ) -> tuple[str, dict]:
     """(status, values) of one case whose own status is 'ok'."""
     from longtrack.solvers.bilinear import MAX_POINTS, steady_points
+    from longtrack.solvers.passage import solve_passages
     from longtrack.solvers.periodic_chain import (
         TOO_LONG,
         WIDER,
@@ -219,7 +178,7 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
         with_wider_margins,
     )
     from longtrack.solvers.periodic_track import SingularHarmonics
-    from longtrack.solvers.timedomain import integrate_passage, passage_problem, time_domain_axles
+    from longtrack.solvers.timedomain import time_domain_axles
 
     if steady_points(float(case.half_length[0]), _STEADY_STEP) > MAX_POINTS:
         return STATUS_UNRESOLVED, {}
@@ -285,39 +244,25 @@ def _solve_one(case: Cases, load: LoadDistribution, options: NonlinearOptions
         dx = float(periodic.xi[1] - periodic.xi[0])
         sampled = (wide.sampling, wide.force_sampling)
     elif options.nonlinear_method == "time_domain":
-        # The record (the last RECORD_PERIODS load periods, each v·2π/ω of travel) must lie in
-        # the passage's second half, or it cannot show the passage settled.
-        period_travel = 2 * math.pi * float(case.speed[0]) / float(case.omega[0])
-        if RECORD_PERIODS * period_travel > options.travel / 2:
-            return STATUS_NOT_PERIODIC, {}
-        beyond = min(passage_margin(case, options.error_bound), MAX_BEYOND)
-        reflection = reflection_estimate(case, beyond, beyond)
-        if not reflection <= options.error_bound:  # the ends' echoes would swamp the record
-            _REASONS.info("the passage's fixed ends would echo back %.2g of the response even "
-                          "%g m beyond the train's start and end (at most %g): more than the "
-                          "error bound %g", reflection, beyond, MAX_BEYOND, options.error_bound)
-            return STATUS_ERROR_ABOVE_BOUND, {"reflection_estimate": reflection}
         unloaded, loaded = track_resistances(case)
+        outcome = solve_passages(case, load, options, unloaded, loaded)
+        if isinstance(outcome, tuple):
+            return outcome
         dx = options.grid_spacing
-        for spacing in _GRIDS * dx:
-            problem = passage_problem(case, options.travel, spacing, beyond, beyond,
-                                      unloaded.stiffness, loaded.stiffness)
-            if problem is not None:
-                _REASONS.info("%s", problem)
-                return STATUS_UNRESOLVED, {}
-        passages = [integrate_passage(case, travel=options.travel, load=load, unloaded=unloaded,
-                                      loaded=loaded, dx=spacing, behind=beyond, ahead=beyond)
-                    for spacing in _GRIDS * dx]
         fine, middle, coarse = (_passage_summary(result, part) for result, part in
-                                zip(passages, (static[0], static[0], static[1]), strict=True))
-        period_change = passages[0].period_change
-        travel_change = passages[0].travel_change
+                                zip(outcome.results, (static[0], static[0], static[1]),
+                                    strict=True))
+        period_change = outcome.results[0].period_change
+        travel_change = outcome.results[0].travel_change
+        reflection = outcome.reflection
         # Twice the change of the slip along the track behind the train (the creep read at
         # the window's rear end falls short where the response was still building up there:
         # the default study's peak row, 4.1 mm after 500 m of travel, 5.2 mm after 1000 m),
         # or what the response still changed over the travel's second half (#31: at c = 3000
-        # the first was 0.21 % and the creep 0.27 % short of the passage settled).
-        creep_error = max(2 * passages[0].creep_change, travel_change)
+        # the first was 0.21 % and the creep 0.27 % short of the passage settled), or what a
+        # longer absorbing layer changed it by.
+        creep_error = max(2 * outcome.results[0].creep_change, travel_change,
+                          outcome.layer_creep)
     grid_u = max(_change(fine[name], middle[name], coarse[name])
                  for name in ("u_static_max", "u_total_max", "u_dyn_amp_max"))
     if time_domain_axles(load, case)[0].size:

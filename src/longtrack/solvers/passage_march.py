@@ -39,18 +39,30 @@ def _cell_law(covered, stiffness, loaded_stiffness, plastic, loaded_plastic, dam
 @njit(cache=True)
 def _step_all(u, u_old, u_new, slip, stiffness, plastic, viscous, inertia,
               curvature):  # pragma: no cover - compiled
-    """Every inner node one step on (:func:`_node_step`) with one law and no load."""
+    """Every inner node one step on (:func:`_node_step`) with one law and no load.  (Given
+    views of the arrays for a part of the track: a loop from 1, never from a variable start,
+    keeps i − 1 ≥ 0 known to the compiler, which then vectorises it: 3× faster.)"""
     for i in range(1, u.size - 1):
         u_new[i], slip[i] = _node_step(u[i - 1], u[i], u[i + 1], u_old[i], slip[i], 0.0,
                                        stiffness, plastic, viscous, inertia, curvature)
 
 
 @njit(cache=True)
+def _step_damped(u, u_old, u_new, slip, stiffness, plastic, viscous, inertia,
+                 curvature):  # pragma: no cover - compiled
+    """:func:`_step_all` with each inner node's own viscous term viscous[i − 1] [N·s/m³]
+    (an absorbing layer's)."""
+    for i in range(1, u.size - 1):
+        u_new[i], slip[i] = _node_step(u[i - 1], u[i], u[i + 1], u_old[i], slip[i], 0.0,
+                                       stiffness, plastic, viscous[i - 1], inertia, curvature)
+
+
+@njit(cache=True)
 def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_damping,
           stiffness, loaded_stiffness, plastic, loaded_plastic, theta0, dtheta, omega,
           half_length, speed, ramp, record_from, earlier_from, period_steps, window_low,
-          axle_offsets, axle_phases, axle_weight, u_high, u_low, force_high, force_low,
-          final, final_slip):  # pragma: no cover - compiled
+          axle_offsets, axle_phases, axle_weight, layer_damping, u_high, u_low, force_high,
+          force_low, final, final_slip):  # pragma: no cover - compiled
     # The record: the first half of its periods from earlier_from (half-way through the
     # travel), the second half from record_from (the last periods).
     periods, bins = u_high.shape
@@ -70,6 +82,12 @@ def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_dampi
         0.0, stiffness, loaded_stiffness, plastic, loaded_plastic, damping, loaded_damping,
         damping_rate)
     slip_before = np.zeros(nodes)
+    # The absorbing layers: layer_damping[j] [N·s/m²] more damping at the j-th node from
+    # either fixed end (none beyond the array), as viscous terms c/(2·dt) of the nodes
+    # 1 … layers − 1 and, in their order, nodes − layers … nodes − 2.
+    layers = max(layer_damping.size, 1)
+    left_viscous = unloaded_viscous + layer_damping[1:] * damping_rate
+    right_viscous = left_viscous[::-1].copy()
     for step in range(steps):
         t = step * dt
         centre = speed * t
@@ -85,14 +103,21 @@ def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_dampi
                 point_load[node] += force * (1.0 - part)
             if 1 <= node + 1 < nodes - 1:
                 point_load[node + 1] += force * part
-        # Every node is stepped with the unloaded law first (one loop the compiler vectorises),
-        # then the nodes first … last − 1, the only ones the train can cover or an axle load,
-        # again from their slip before the step, with their own law and load.
+        # Every node is stepped with the unloaded law first (one loop the compiler vectorises;
+        # the absorbing layers' nodes with their own damping), then the nodes first … last − 1,
+        # the only ones the train can cover or an axle load (never in a layer), again from
+        # their slip before the step, with their own law and load.
         first = min(max(int(math.floor((centre - half_length - x0) / dx)) - 2, 1), nodes - 1)
         last = min(max(int(math.ceil((centre + half_length - x0) / dx)) + 3, first), nodes - 1)
         slip_before[:last - first] = slip[first:last]
-        _step_all(u, u_old, u_new, slip, unloaded_stiffness, unloaded_plastic,
-                  unloaded_viscous, inertia, curvature)
+        # (each part as views reaching one node beyond it either side)
+        inner = slice(layers - 1, nodes - layers + 1)
+        _step_all(u[inner], u_old[inner], u_new[inner], slip[inner], unloaded_stiffness,
+                  unloaded_plastic, unloaded_viscous, inertia, curvature)
+        for part, viscous in ((slice(0, layers + 1), left_viscous),
+                              (slice(nodes - layers - 1, nodes), right_viscous)):
+            _step_damped(u[part], u_old[part], u_new[part], slip[part], unloaded_stiffness,
+                         unloaded_plastic, viscous, inertia, curvature)
         for i in range(first, last):
             x = x0 + i * dx
             low = max(x - 0.5 * dx, centre - half_length)

@@ -15,7 +15,9 @@ axle meets the fixed imperfection at its own phase.  A load spread over the trai
 point at its own phase varies like cos κx in the fixed frame, which a grid of dx ≈ 0.5 m cannot
 carry at κ = 2π/L_s for L_s ≈ 1 m, and is left to the closed form.
 The grid reaches far enough behind and ahead that the waves reflected at its fixed
-ends come back damped.  The kernel, :mod:`longtrack.solvers.passage_march`, is compiled by Numba.
+ends come back damped, on a lightly damped track through absorbing layers: the outer part of
+each margin damped more with depth (:func:`layer_profile`).  The kernel,
+:mod:`longtrack.solvers.passage_march`, is compiled by Numba.
 """
 
 from __future__ import annotations
@@ -33,8 +35,8 @@ from longtrack.loads.shapes import LoadDistribution, UniformLoad
 from longtrack.solvers.options import CREEP_WINDOW, LOADS_IN_TIME, RECORD_PERIODS
 from longtrack.solvers.passage_march import march
 
-__all__ = ["TimeDomainResult", "integrate_passage", "passage_grid", "passage_problem",
-           "MAX_UPDATES", "MAX_PASSAGE_BYTES", "time_domain_axles"]
+__all__ = ["TimeDomainResult", "integrate_passage", "layer_profile", "passage_grid",
+           "passage_problem", "MAX_UPDATES", "MAX_PASSAGE_BYTES", "time_domain_axles"]
 
 #: Most node updates (time steps × nodes) of one integration: bounds its work up front.
 MAX_UPDATES = 2**35
@@ -181,6 +183,17 @@ class TimeDomainResult:
         return float(abs(peaks[-1] - peaks[-2]) / peaks[-1]) if peaks[-1] > 0 else 0.0
 
 
+def layer_profile(layer: float, peak: float, dx: float) -> np.ndarray:
+    """The extra damping [N·s/m²] of an absorbing layer *layer* [m] long at its nodes j·dx
+    from the fixed end (j = 0 the end itself): *peak*·(s/layer)² at the depth
+    s = layer − j·dx into it, rising from 0 smoothly (its slope too) so that the layer itself
+    reflects little; empty for no layer."""
+    if not (layer > 0 and peak > 0):
+        return np.zeros(0)
+    depth = layer - dx * np.arange(int(layer // dx) + 1)
+    return peak * (depth / layer) ** 2
+
+
 def passage_grid(case: Cases, travel: float, dx: float, behind: float, ahead: float,
                  stiffness: float, loaded_stiffness: float, courant: float = 0.9):
     """dt [s], time steps and nodes of a passage over *travel* [m] (see
@@ -223,7 +236,8 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
                       unloaded: Bilinear | None = None, loaded: Bilinear | None = None,
                       dx: float = 0.5, window: float = CREEP_WINDOW, behind: float = 900.0,
                       ahead: float = 900.0, ramp: float = 0.3, courant: float = 0.9,
-                      record_periods: int = RECORD_PERIODS) -> TimeDomainResult:
+                      record_periods: int = RECORD_PERIODS, layer: float = 0.0,
+                      layer_damping: float = 0.0) -> TimeDomainResult:
     """Run the train of *case* over *travel* [m] of track from rest and record the last
     *record_periods* periods of its varying load (or of 0.05 s each if it has none).
 
@@ -247,6 +261,10 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
         How far ahead of and behind the train the record reaches [m].
     behind, ahead : float
         Track beyond the train's start and end positions [m].
+    layer, layer_damping : float
+        The outer *layer* [m] of both margins absorbs: its damping rises by
+        *layer_damping*·(s/layer)² [N·s/m²] with the depth s into it, to the fixed end
+        (:func:`layer_profile`); none by default.  The train never reaches it.
     """
     if len(case) != 1:
         raise ValueError(f"integrate_passage takes one case, got {len(case)}")
@@ -257,6 +275,10 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
     for name, value in (("travel", travel), ("dx", dx), ("window", window), ("ramp", ramp)):
         if not (math.isfinite(value) and value > 0):
             raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    if not (0 <= layer <= min(behind, ahead) - 5 * dx and 0 <= layer_damping < math.inf):
+        raise ValueError(f"the absorbing layer must lie in the margins, 5 cells clear of the "
+                         f"train (0 ≤ layer ≤ {min(behind, ahead) - 5 * dx!r} m) with a finite "
+                         f"damping ≥ 0, got {layer!r} m, {layer_damping!r} N·s/m²")
     if unloaded is None and loaded is not None:
         raise ValueError("a loaded bilinear resistance needs the unloaded one too")
     loaded = loaded or unloaded
@@ -288,7 +310,8 @@ def integrate_passage(case: Cases, *, travel: float, load: LoadDistribution | No
           float(case.loaded_damping[0]), stiffness, loaded_stiffness, plastic, loaded_plastic,
           float(case.theta0[0]), float(case.dtheta[0]), omega, half, speed,
           ramp, record_from, earlier_from, period_steps, -half - window, offsets, phases,
-          axle_weight, u_high, u_low, force_high, force_low, final, final_slip)
+          axle_weight, layer_profile(layer, layer_damping, dx), u_high, u_low, force_high,
+          force_low, final, final_slip)
     earlier = np.maximum(u_high[:record_periods], -u_low[:record_periods]).max()
     u_high, u_low = u_high[record_periods:], u_low[record_periods:]
     force_high, force_low = force_high[record_periods:], force_low[record_periods:]
