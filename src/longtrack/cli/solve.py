@@ -357,7 +357,7 @@ def _nonlinear(args, cases, load) -> int:
         *((("change over the last period", shown("period_change", 1, ".2e"), "relative"),
            ("change over the travel's second half", shown("travel_change", 1, ".2e"),
             "relative"),
-           ("echo of the track's fixed ends", shown("reflection_estimate", 1, ".2e"),
+           ("echo of the passage's ends", shown("reflection_estimate", 1, ".2e"),
             "relative")) if passage else
           (("error estimate, residual creep", shown("creep_error_estimate", 1, ".2e"),
             "relative"),
