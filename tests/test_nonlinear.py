@@ -5,6 +5,7 @@ and the config checks."""
 
 import dataclasses
 import json
+import math
 
 import numpy as np
 import pytest
@@ -368,9 +369,9 @@ def test_light_damping_gets_the_ends_its_echoes_need():
 def test_what_the_absorbing_ends_leave_is_within_the_reflection_estimate(damping, elastic_limit):
     """#31: the Fig. 2 peak on a lightly damped track (c = 300 N·s/m², slipping) and an
     undamped one (in the elastic limit), 200 m of travel through the absorbing ends of
-    passage_ends, against the same passage on margins so long (13.9 km) that no echo can come
-    back within it (the bar's waves at c_w = 2264 m/s): the same grid and time step, so the
-    difference is the ends' echo alone.  It is within the row's reflection estimate (the
+    passage_ends, against the same passage on margins so long (14 km) that no echo can come
+    back within it (the bar's waves at most at c_w = √(EA/m)): the same grid and time step, so
+    the difference is the ends' echo alone.  It is within the row's reflection estimate (the
     layer twice as long on the coarsest grid, twice the change; measured 1.9 % of 5 % at
     c = 300, 9.3 % of 21.5 % undamped) for every value compared."""
     from longtrack.solvers.nonlinear import track_resistances
@@ -382,7 +383,8 @@ def test_what_the_absorbing_ends_leave_is_within_the_reflection_estimate(damping
     options = NonlinearOptions(travel=200.0, grid_spacing=1.0, nonlinear_method="time_domain")
     unloaded, loaded = track_resistances(case)
     passages = solve_passages(case, UniformLoad(), options, unloaded, loaded)
-    causal = 0.5 * 2264.0 * (200.0 / (60 / 3.6) + 0.3) + 200.0
+    wave_speed = math.sqrt(float(case.axial_stiffness[0]) / float(case.mass_per_length[0]))
+    causal = 0.5 * wave_speed * (200.0 / (60 / 3.6) + 0.3) + 200.0  # there and back in the run
     reference = integrate_passage(case, travel=200.0, unloaded=unloaded, loaded=loaded, dx=1.0,
                                   behind=causal, ahead=causal)
     errors = [abs(getattr(passages.results[0], name) / getattr(reference, name) - 1)

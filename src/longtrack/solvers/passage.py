@@ -5,9 +5,10 @@ absorb, its three grids, and the estimates of its row that are its own.
 The waves the train sends out come back from the passage's fixed ends.  On the paper's damping
 900 m of track beyond the train's start and end damp them on their way to within the error
 bound (:func:`reflection_estimate`, known before the passage runs).  On a lighter-damped track
-the outer 1200 m of margins of 1500 m absorb them: their damping rises with the depth into them
-(:func:`~longtrack.solvers.timedomain.layer_profile`) as far as the round trip then damps the
-fixed ends' echo to half the bound (:func:`passage_ends`).  A layer reflects a little itself,
+margins of 1500 m, and where those are not enough either their outer 1200 m absorb: their
+damping rises with the depth into them (:func:`~longtrack.solvers.timedomain.layer_profile`)
+as far as the round trip then damps the fixed ends' echo to half the bound
+(:func:`passage_ends`).  A layer reflects a little itself,
 where its damping changes: so the coarsest grid runs a second time with a layer twice as long
 and half as steep, and twice the change that makes is the layer's own echo, in the row's
 ``reflection_estimate`` beside the fixed ends'.
@@ -27,8 +28,7 @@ from longtrack.core.statuses import REASON_LOGGER, STATUS_NOT_PERIODIC, STATUS_U
 from longtrack.loads.shapes import LoadDistribution
 from longtrack.solvers.options import RECORD_PERIODS, NonlinearOptions
 
-__all__ = ["reflection_estimate", "passage_ends", "solve_passages", "Passages",
-           "PASSAGE_GRIDS"]
+__all__ = ["reflection_estimate", "passage_ends", "solve_passages", "Passages"]
 
 _REASONS = logging.getLogger(REASON_LOGGER)
 #: Track beyond the train's start and end of a passage [m] where that damps the ends' echoes
@@ -37,7 +37,7 @@ _BEYOND = 900.0
 #: On a lighter-damped track: the margins [m] and the absorbing layer in their outer part [m].
 _ABSORBING = (1500.0, 1200.0)
 #: The passage's grids in units of its dx: three, for the grid estimate.
-PASSAGE_GRIDS = np.array([1.0, 1.5, 2.0])
+_GRIDS = np.array([1.0, 1.5, 2.0])
 #: What a passage's values are compared in, for the absorbing layer's own echo.
 _COMPARED = ("u_total_max", "u_dyn_amp_max", "N_total_max", "N_tension_max",
              "N_compression_max")
@@ -121,7 +121,7 @@ def solve_passages(case: Cases, load: LoadDistribution, options: NonlinearOption
     beyond, layer, peak = passage_ends(case, options.error_bound)
     known = reflection_estimate(case, beyond, beyond, layer, peak)
     dx = options.grid_spacing
-    runs = [(spacing, beyond, layer, peak) for spacing in PASSAGE_GRIDS * dx]
+    runs = [(spacing, beyond, layer, peak) for spacing in _GRIDS * dx]
     if layer:  # the layer's own echo: the coarse grid again, its layer twice as long, half
         runs.append((runs[2][0], beyond + layer, 2 * layer, peak / 2))  # as steep
     for spacing, margin, _, _ in runs:
