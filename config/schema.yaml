@@ -218,6 +218,7 @@ $defs:
       spacing_m: {type: number, minimum: 0.05, maximum: 5, default: 0.5, description: "element length [m] (the estimates compare twice it)"}
       position_step_m: {type: number, exclusiveMinimum: 0, maximum: 5, default: 5.0, description: "the train's head every this many metres (UIC 774-3: at most 5)"}
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.05, description: "largest estimate, relative to its group's largest value, of an ok row"}
+      chunk_size: {type: integer, minimum: 1, maximum: 100000, default: 50, description: "bridges per job (each about a second on one core): a grid of thousands runs in chunks on 2 cores or a cluster, merged into one table"}
   irregularity_study:
     type: object
     additionalProperties: false

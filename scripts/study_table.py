@@ -1,22 +1,38 @@
-"""The table of one study of a kind made in one job (thin: longtrack.studies.kinds)."""
+"""The table of one study of a kind, made in one job or merged from its chunks' (thin:
+longtrack.studies.kinds, longtrack.studies.tables)."""
 
 import json
 import logging
 import time
 
-from longtrack.studies.kinds import STUDY_KINDS
-from longtrack.studies.tables import config_fingerprint, write_parquet
+from longtrack.studies.kinds import STUDY_KINDS, kind_chunk_ranges
+from longtrack.studies.tables import (
+    config_fingerprint,
+    kind_chunk_identity,
+    merge_kind_chunks,
+    write_parquet,
+)
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")
-params = snakemake.params  # noqa: F821
+params, chunks = snakemake.params, list(snakemake.input.chunks)  # noqa: F821
 kind = STUDY_KINDS[params.kind]
-started = time.perf_counter()
 settings = kind.settings(json.loads(params.config), params.study)
-table = kind.table(settings)
-seconds = time.perf_counter() - started
-write_parquet(table, snakemake.output.table, kind.units(settings),  # noqa: F821
-              {"config_sha256": config_fingerprint(params.config), "solve_seconds": seconds})
-logging.info("%s.%s: %d rows (%s) in %.1f s", params.kind, params.study, len(table),
-             ", ".join(f"{status}: {count}" for status, count
-                       in table["status"].value_counts().items()), seconds)
+fingerprint = config_fingerprint(params.config)
+if chunks:
+    identities = [kind_chunk_identity(params.kind, params.study, fingerprint, index, start, stop)
+                  for index, (start, stop) in enumerate(kind_chunk_ranges(params.kind,
+                                                                          settings))]
+    merged = merge_kind_chunks(identities, chunks, kind.units(settings),
+                               snakemake.output.table)  # noqa: F821
+    logging.info("%s.%s: %d chunks merged, %d rows", params.kind, params.study,
+                 merged["chunks"], merged["rows"])
+else:
+    started = time.perf_counter()
+    table = kind.table(settings)
+    seconds = time.perf_counter() - started
+    write_parquet(table, snakemake.output.table, kind.units(settings),  # noqa: F821
+                  {"config_sha256": fingerprint, "solve_seconds": seconds})
+    logging.info("%s.%s: %d rows (%s) in %.1f s", params.kind, params.study, len(table),
+                 ", ".join(f"{status}: {count}" for status, count
+                           in table["status"].value_counts().items()), seconds)

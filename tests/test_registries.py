@@ -3,6 +3,7 @@ study; every list of choices (schema, command line, config check) comes from the
 the parameter table drives the study columns and the command line; rules depend on the modules
 their scripts import."""
 
+import ast
 import copy
 import json
 import subprocess
@@ -230,8 +231,10 @@ def test_a_role_bound_to_a_missing_study_is_a_config_error():
 
 def _runtime_modules(script: Path) -> set[str]:
     """Files of the longtrack modules importing the script's own imports really loads."""
-    imports = [line for line in script.read_text().splitlines()
-               if line.startswith(("import longtrack", "from longtrack"))]
+    source = script.read_text()
+    imports = [ast.get_source_segment(source, node) for node in ast.parse(source).body
+               if isinstance(node, ast.Import | ast.ImportFrom)
+               and (getattr(node, "module", None) or node.names[0].name).startswith("longtrack")]
     code = "\n".join(imports) + "\nimport sys\nprint('\\n'.join(sorted(m.__file__ for n, m " \
                                 "in sys.modules.items() if n.split('.')[0] == 'longtrack')))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,

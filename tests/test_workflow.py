@@ -675,3 +675,38 @@ def test_a_kinds_table_depends_on_every_module_it_runs_and_not_on_the_other_kind
     assert str(source / "core" / "bridge.py") in inputs["bridges"] - inputs["irregularity"]
     assert str(source / "irregularity" / "rms.py") in inputs["irregularity"] - inputs["bridges"]
     assert str(source / "studies" / "tables.py") in inputs["irregularity"] & inputs["bridges"]
+
+
+def test_a_bridges_study_of_several_chunks_is_their_merge_bit_for_bit(tmp_path):
+    """#34: a bridges study in chunks (chunk_size 1: two bridges, two jobs) is made by a job
+    per chunk and merged: the table is the one the whole grid gives in one go, bit for bit,
+    with the chunks in its metadata; a chunk made under another config is refused by the
+    merge, removed, and named."""
+    import pyarrow.parquet as pq
+
+    from longtrack.studies.kinds import STUDY_KINDS, prepare_config
+    from longtrack.studies.tables import StaleChunks, kind_chunk_identity, merge_kind_chunks
+
+    copy_workflow(tmp_path)
+    config = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+    config["bridges"] = {"chunked": {"deck_length_m": [30, 60], "bearing_stiffness_N_m": [3e8],
+                                     "spacing_m": 1.0, "chunk_size": 1}}
+    (tmp_path / "config" / "config.yaml").write_text(yaml.safe_dump(config))
+    process = snakemake(tmp_path, "results/bridges/chunked.parquet")
+    assert process.stderr.count("rule kind_chunk:") == 2
+    merged = tmp_path / "results" / "bridges" / "chunked.parquet"
+    metadata = pq.read_schema(merged).metadata
+    assert json.loads(metadata[b"longtrack.chunks"]) == 2
+    prepare_config(config, ROOT / "config" / "schema.yaml")
+    kind = STUDY_KINDS["bridges"]
+    settings = kind.settings(config, "chunked")
+    pd.testing.assert_frame_equal(pd.read_parquet(merged), kind.table(settings),
+                                  check_exact=True)
+    chunks = sorted((tmp_path / "results" / "bridges" / "chunked" / "chunks").glob("*.parquet"))
+    assert [path.name for path in chunks] == ["0.parquet", "1.parquet"]
+    other = [kind_chunk_identity("bridges", "chunked", "another config", index, index,
+                                 index + 1) for index in range(2)]
+    with pytest.raises(StaleChunks, match="chunk 0 .* made for config_sha256"):
+        merge_kind_chunks(other, chunks, kind.units(settings), tmp_path / "again.parquet")
+    assert not any(path.exists() for path in chunks)
+    assert not (tmp_path / "again.parquet").exists()

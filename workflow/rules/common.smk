@@ -7,6 +7,7 @@ from longtrack.studies.kinds import (
     STUDY_KINDS,
     bind_kind_roles,
     default_names,
+    kind_chunk_ranges,
     kind_table,
     prepare_config,
     table_kinds,
@@ -63,6 +64,13 @@ KIND_ROLES = [
     (kind, role, name) for kind in TABLE_STUDIES
     for role, name in bind_kind_roles(config, kind).items()
 ]
+# The studies of a kind made by chunk (the bridges) with more than one chunk: (kind, name) ->
+# each chunk's (start, stop) rows, each made by its own job (rule kind_chunk) and merged by
+# rule study_table; a study of one chunk is made by rule study_table directly.
+KIND_CHUNKS = {
+    (kind, name): ranges for kind, names in TABLE_STUDIES.items() for name in names
+    if len(ranges := kind_chunk_ranges(kind, STUDY_KINDS[kind].settings(config, name))) > 1
+}
 
 
 def library(script):
@@ -71,8 +79,15 @@ def library(script):
     return script_modules(Path(workflow.basedir) / "scripts" / script)
 
 
-def kind_library(kind):
-    """The library modules rule study_table's script imports for a table of *kind*, without
-    the other kinds' table modules (longtrack.workflow.kind_script_modules)."""
-    return kind_script_modules(Path(workflow.basedir) / "scripts" / "study_table.py", kind)
+def kind_library(kind, script="study_table.py"):
+    """The library modules *script* imports for a table of *kind*, without the other kinds'
+    table modules (longtrack.workflow.kind_script_modules)."""
+    return kind_script_modules(Path(workflow.basedir) / "scripts" / script, kind)
+
+
+def kind_chunks(kind, name):
+    """The chunk files of study *name* of *kind* that rule study_table merges (none where
+    the study is made in one job)."""
+    return [PATHS["kind_chunk"].format(kind=kind, name=name, chunk=index)
+            for index in range(len(KIND_CHUNKS.get((kind, name), ())))]
 

@@ -5,6 +5,7 @@ resistance preset — with its envelopes, their error estimates and the code's c
 from __future__ import annotations
 
 import itertools
+import math
 
 import pandas as pd
 
@@ -15,7 +16,7 @@ from longtrack.solvers.track_bridge_train import envelope_value, estimated_envel
 from longtrack.studies.config import ConfigError, axis_values
 
 __all__ = ["BRIDGE_AXES", "BRIDGE_ROLES", "CHECK_NAMES", "bridge_settings", "check_bridges",
-           "bridge_units", "bridge_table", "bridge_models"]
+           "bridge_units", "bridge_table", "bridge_models", "bridge_count"]
 
 #: Config axis → (table column, unit): the grid's axes, in the order they vary.
 BRIDGE_AXES = {
@@ -55,7 +56,7 @@ def bridge_settings(config: dict, name: str) -> dict:
     constants = ("deck_EA_N", "deck_alpha_per_K", "fixed_bearing", "deck_count",
                  "expansion_devices",
                  "expansion_device_stiffness_N_m", "train_length_m", "embankment_m",
-                 "spacing_m", "position_step_m", "tolerance")
+                 "spacing_m", "position_step_m", "tolerance", "chunk_size")
     return {"name": name, "axes": axes, **{key: study[key] for key in constants},
             "max_cases": int(config["max_cases"])}
 
@@ -80,6 +81,11 @@ def bridge_models(settings: dict):
                                      "expansion_device_stiffness_N_m"])
 
 
+def bridge_count(settings: dict) -> int:
+    """How many bridges the grid of *settings* holds (the rows of its table)."""
+    return math.prod(len(values) for values in settings["axes"].values())
+
+
 def check_bridges(config: dict, name: str) -> None:
     """Every bridge of study *name* buildable (each value within its model's range), the
     presets known, the train fitting on the embankments and the grid within ``max_cases``;
@@ -91,9 +97,7 @@ def check_bridges(config: dict, name: str) -> None:
     if unknown:
         raise ConfigError(f"{where}.resistance: unknown preset {unknown[0]!r}; known: "
                           f"{', '.join(RESISTANCE_PRESETS)}")
-    size = 1
-    for values in settings["axes"].values():
-        size *= len(values)
+    size = bridge_count(settings)
     if size > settings["max_cases"]:
         raise ConfigError(f"{where}: {size:,} bridges is more than max_cases = "
                           f"{settings['max_cases']:,}; shorten its axes or raise max_cases")
@@ -122,11 +126,12 @@ def bridge_units(settings: dict) -> dict[str, str]:
             **{f"utilisation_{name}": "-" for name in CHECK_NAMES}, "status": "-"}
 
 
-def bridge_table(settings: dict) -> pd.DataFrame:
-    """One row per bridge of the grid: its axis values, the envelopes (magnitudes) with
-    their estimates, each of the code's checks (pass, utilisation) and the status."""
+def bridge_table(settings: dict, start: int = 0, stop: int | None = None) -> pd.DataFrame:
+    """One row per bridge of the grid (those *start* … *stop* − 1 of :func:`bridge_models`'
+    order: a chunk): its axis values, the envelopes (magnitudes) with their estimates, each
+    of the code's checks (pass, utilisation) and the status."""
     rows = []
-    for point, model in bridge_models(settings):
+    for point, model in itertools.islice(bridge_models(settings), start, stop):
         result = estimated_envelope(model, settings["train_length_m"], "braking",
                                     settings["position_step_m"], settings["spacing_m"],
                                     settings["tolerance"], point["braking_N_m"])

@@ -10,9 +10,11 @@ a whole config.
 
 Every kind but the grid is one job per study (the rule ``study_table``): the kind's
 ``settings`` from the job's params, its ``table`` from them, written with its ``units`` to
-``results/<kind>/<name>.parquet``.  A job's params are the config sections of the kind's
-``sections`` and the study (:func:`longtrack.workflow.kind_params`); the report reads the
-study bound to each of the kind's ``roles``.  A new kind is a module with those functions, one
+``results/<kind>/<name>.parquet``; a kind with a ``size`` (the bridges) in chunks of
+``chunk_size`` rows, a job each (rule ``kind_chunk``), which that job merges.  A job's params
+are the config sections of the kind's ``sections`` and the study
+(:func:`longtrack.workflow.kind_params`); the report reads the study bound to each of the
+kind's ``roles``.  A new kind is a module with those functions, one
 row here, its section in ``config/schema.yaml`` and its use in the report: the rule, its
 params, ``rule all`` and the report's inputs follow.
 """
@@ -28,6 +30,7 @@ import pandas as pd
 from longtrack.core.registry import Registry
 from longtrack.studies.bridges import (
     BRIDGE_ROLES,
+    bridge_count,
     bridge_settings,
     bridge_table,
     bridge_units,
@@ -53,8 +56,8 @@ from longtrack.studies.paths import PATHS
 from longtrack.studies.roles import ROLES, bind_study_roles
 from longtrack.studies.settings import SHARED_SECTIONS, STUDY_SECTIONS, study_settings
 
-__all__ = ["StudyKind", "STUDY_KINDS", "GRID", "table_kinds", "kind_table", "default_names",
-           "bind_kind_roles", "check_config", "prepare_config"]
+__all__ = ["StudyKind", "STUDY_KINDS", "GRID", "table_kinds", "kind_chunk_ranges", "kind_table",
+           "default_names", "bind_kind_roles", "check_config", "prepare_config"]
 
 
 @dataclass(frozen=True)
@@ -78,9 +81,14 @@ class StudyKind:
     units : callable
         ``units(settings) -> {column: unit}`` of the kind's table (SI).
     table : callable or None
-        ``table(settings) -> DataFrame``, the kind's table in one job, a ``status`` column
-        among its columns (:data:`~longtrack.core.statuses.STATUSES`); None for the parameter
-        grid, solved by chunk.
+        ``table(settings) -> DataFrame``, the kind's table, a ``status`` column among its
+        columns (:data:`~longtrack.core.statuses.STATUSES`); None for the parameter grid,
+        solved by chunk.
+    size : callable or None
+        ``size(settings) -> int``, the rows of a study of a kind made by chunk of
+        ``settings["chunk_size"]`` rows, each ``table(settings, start, stop)`` in a job of its
+        own (rule ``kind_chunk``) and merged (rule ``study_table``); None: the table in one
+        job.
     mem_mb, runtime_min : int
         The job's resources for a scheduler (MB, minutes).
     """
@@ -91,7 +99,8 @@ class StudyKind:
     sections: tuple[str, ...]
     roles: Mapping[str, str]
     units: Callable[[dict], dict[str, str]]
-    table: Callable[[dict], pd.DataFrame] | None = None
+    table: Callable[..., pd.DataFrame] | None = None
+    size: Callable[[dict], int] | None = None
     mem_mb: int = 1000
     runtime_min: int = 30
 
@@ -109,13 +118,23 @@ STUDY_KINDS: Registry[StudyKind] = Registry("study kind", {
     "bridges": StudyKind(
         "track–bridge interaction (UIC 774-3) over deck length, bearing stiffness, "
         "temperatures, braking and resistance", bridge_settings, check_bridges, ("max_cases",),
-        BRIDGE_ROLES, bridge_units, table=bridge_table, runtime_min=60),
+        BRIDGE_ROLES, bridge_units, table=bridge_table, size=bridge_count, runtime_min=60),
 })
 
 
 def table_kinds() -> list[str]:
-    """The kinds made by one job per study (all but the grid)."""
+    """The kinds made by one job per study (all but the grid), or by chunk (``size``)."""
     return [key for key, kind in STUDY_KINDS.items() if kind.table is not None]
+
+
+def kind_chunk_ranges(key: str, settings: Mapping) -> list[tuple[int, int]]:
+    """(start, stop) of each chunk of a study of kind *key* made by chunk (none for a kind
+    made in one job)."""
+    kind = STUDY_KINDS[key]
+    if kind.size is None:
+        return []
+    rows, size = kind.size(settings), settings["chunk_size"]
+    return [(start, min(start + size, rows)) for start in range(0, rows, size)]
 
 
 def kind_table(key: str, name: str) -> str:

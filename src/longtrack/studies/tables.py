@@ -1,5 +1,6 @@
-"""Parquet tables of studies: atomic writes with units, chunk identities, the streamed merge
-that solves stale chunks again, and the check that a summary belongs to its config."""
+"""Parquet tables of studies: atomic writes with units, chunk identities (the parameter grid's
+and the other kinds' made by chunk), the streamed merge that refuses stale chunks, and the check
+that a summary belongs to its config."""
 
 from __future__ import annotations
 
@@ -22,7 +23,7 @@ from longtrack.studies.settings import chunk_count, study_size
 
 __all__ = ["ROW_GROUP_ROWS", "StaleChunks", "write_parquet", "config_fingerprint", "chunk_range",
            "write_chunk", "write_study", "chunk_problem", "merge_study", "summary_problem",
-           "solved_on"]
+           "solved_on", "kind_chunk_identity", "write_kind_chunk", "merge_kind_chunks"]
 
 _UMASK = os.umask(0)
 os.umask(_UMASK)
@@ -170,42 +171,32 @@ class StaleChunks(ValueError):
     run solves each again in its own job."""
 
 
-def merge_study(settings: dict, name: str, fingerprint: str, paths, output) -> dict:
-    """Merge the chunk files *paths* (in chunk order) of study *name* into *output*, streamed
-    row group by row group (memory does not grow with the study).
+def _remove_stale(problems: dict, paths: list[Path], what: str) -> None:
+    """Remove the chunk files with *problems* (index → why) and raise :class:`StaleChunks`
+    naming each; nothing where there are none."""
+    if not problems:
+        return
+    for index in problems:
+        paths[index].unlink(missing_ok=True)
+    raise StaleChunks(
+        f"{what}: {len(problems)} chunk file(s) cannot be merged, removed; run again and their "
+        "jobs solve them again: " + "; ".join(f"chunk {index} ({paths[index]}) is {problem}"
+                                              for index, problem in problems.items()))
 
-    Every chunk is verified first (:func:`chunk_problem`); the merge solves nothing: chunks
-    that are stale, foreign or truncated are removed and :class:`StaleChunks` names each and
-    why (a rerun solves them again, each by its own job), and no summary is written.  Returns
-    the summary's metadata (study, config fingerprint, chunks, cases, solve time [s], the
-    machines its chunks were solved on).
-    """
-    paths = [Path(path) for path in paths]
-    if len(paths) != chunk_count(settings):
-        raise ConfigError(f"studies.{name}: {len(paths)} chunk files for "
-                          f"{chunk_count(settings)} chunks")
-    problems = {index: problem for index, path in enumerate(paths)
-                if (problem := chunk_problem(settings, index, name, fingerprint, path))}
-    if problems:
-        for index in problems:
-            paths[index].unlink(missing_ok=True)
-        raise StaleChunks(
-            f"study {name}: {len(problems)} chunk file(s) cannot be merged, removed; run again "
-            "and their jobs solve them again: " + "; ".join(
-                f"chunk {index} ({paths[index]}) is {problem}"
-                for index, problem in problems.items()))
+
+def _concatenate(paths: list[Path], units: dict, metadata: dict, output) -> dict:
+    """The verified chunk files *paths* into *output* with *units* and *metadata* (plus the
+    chunks' solve time [s] and the machines they were solved on), streamed row group by row
+    group (memory does not grow with the study); returns that metadata."""
     seconds, machines = 0.0, set()
     for path in paths:
         chunk = _metadata(path)
         seconds += float(chunk.get("solve_seconds", 0.0))
         machines.update(chunk.get("machines", []))
-    metadata = {"study": name, "config_sha256": fingerprint, "chunks": len(paths),
-                "cases": study_size(settings), "solve_seconds": seconds,
-                "machines": sorted(machines)}
+    metadata = {**metadata, "solve_seconds": seconds, "machines": sorted(machines)}
     output = Path(output)
     output.parent.mkdir(parents=True, exist_ok=True)
-    schema = _schema_with_units(pq.read_schema(paths[0]).remove_metadata(),
-                                study_units(settings), metadata)
+    schema = _schema_with_units(pq.read_schema(paths[0]).remove_metadata(), units, metadata)
     temporary = _temporary(output)
     try:
         with pq.ParquetWriter(temporary, schema, use_dictionary=_string_columns(schema),
@@ -227,6 +218,77 @@ def merge_study(settings: dict, name: str, fingerprint: str, paths, output) -> d
         Path(temporary).unlink(missing_ok=True)
         raise
     return metadata
+
+
+def merge_study(settings: dict, name: str, fingerprint: str, paths, output) -> dict:
+    """Merge the chunk files *paths* (in chunk order) of study *name* into *output*, streamed
+    row group by row group (memory does not grow with the study).
+
+    Every chunk is verified first (:func:`chunk_problem`); the merge solves nothing: chunks
+    that are stale, foreign or truncated are removed and :class:`StaleChunks` names each and
+    why (a rerun solves them again, each by its own job), and no summary is written.  Returns
+    the summary's metadata (study, config fingerprint, chunks, cases, solve time [s], the
+    machines its chunks were solved on).
+    """
+    paths = [Path(path) for path in paths]
+    if len(paths) != chunk_count(settings):
+        raise ConfigError(f"studies.{name}: {len(paths)} chunk files for "
+                          f"{chunk_count(settings)} chunks")
+    _remove_stale({index: problem for index, path in enumerate(paths)
+                   if (problem := chunk_problem(settings, index, name, fingerprint, path))},
+                  paths, f"study {name}")
+    return _concatenate(paths, study_units(settings),
+                        {"study": name, "config_sha256": fingerprint, "chunks": len(paths),
+                         "cases": study_size(settings)}, output)
+
+
+def kind_chunk_identity(kind: str, name: str, fingerprint: str, index: int, start: int,
+                        stop: int) -> dict:
+    """What a chunk file of study *name* of kind *kind* says it is in its metadata: rows
+    *start* … *stop* − 1, chunk *index*, under the config *fingerprint*."""
+    return {"kind": kind, "study": name, "config_sha256": fingerprint, "chunk": index,
+            "start": start, "stop": stop}
+
+
+def write_kind_chunk(table, path, units: dict, identity: dict, seconds: float) -> None:
+    """A chunk of a study of a kind made by chunk, with its *identity*
+    (:func:`kind_chunk_identity`) and its solve time *seconds* [s] in the metadata."""
+    write_parquet(table, path, units,
+                  {**identity, "solve_seconds": seconds, "machines": [solved_on()]})
+
+
+def _kind_chunk_problem(path: Path, identity: dict) -> str | None:
+    """Why the chunk file at *path* is not the chunk *identity* names, or None."""
+    try:
+        metadata = _metadata(path)
+        rows = pq.ParquetFile(path).metadata.num_rows
+    except (OSError, pa.ArrowException, ValueError) as error:
+        return f"unreadable ({type(error).__name__}: {error})"
+    wrong = [f"{key} {metadata.get(key)!r} (expected {value!r})"
+             for key, value in identity.items() if metadata.get(key) != value]
+    if wrong:
+        return "made for " + ", ".join(wrong)
+    if rows != identity["stop"] - identity["start"]:
+        return f"its {rows} rows are not the chunk's {identity['stop'] - identity['start']}"
+    return None
+
+
+def merge_kind_chunks(identities: list[dict], paths, units: dict, output) -> dict:
+    """Merge the chunk files *paths* of a study of a kind made by chunk, each verified against
+    its identity (:func:`kind_chunk_identity`, in chunk order) first, as :func:`merge_study`
+    does: a stale, foreign or truncated one is removed and :class:`StaleChunks` raised.
+    Returns the table's metadata (kind, study, config fingerprint, chunks, rows, solve time
+    [s], machines)."""
+    paths = [Path(path) for path in paths]
+    first = identities[0]
+    _remove_stale({index: problem for index, (path, identity)
+                   in enumerate(zip(paths, identities, strict=True))
+                   if (problem := _kind_chunk_problem(path, identity))},
+                  paths, f"{first['kind']}.{first['study']}")
+    return _concatenate(paths, units,
+                        {"kind": first["kind"], "study": first["study"],
+                         "config_sha256": first["config_sha256"], "chunks": len(paths),
+                         "rows": identities[-1]["stop"]}, output)
 
 
 def summary_problem(path, fingerprint: str) -> str | None:
