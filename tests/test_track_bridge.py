@@ -550,6 +550,40 @@ def test_the_bridge_command_and_a_study_take_several_decks(capsys):
     assert "--decks: must be a whole number of decks, 1–20" in capsys.readouterr().err
 
 
+def test_the_bridge_command_takes_decks_that_differ(capsys):
+    """#34: per-deck values, comma-separated, left to right (``--deck-length 30,60
+    --fixed-bearing left,right --bearing-stiffness 6e8,1e9 --deck-dT 35,20``): the library's
+    two different decks, every envelope equal; a count that does not match is refused in
+    one line naming the option."""
+    import json
+
+    from longtrack.cli import main
+    from longtrack.core.statuses import STATUS_EXIT_CODES
+    from longtrack.solvers.track_bridge_train import envelope_value, estimated_envelope
+
+    code = main(["bridge", "--json", "--spacing", "1.0", "--train-length", "100",
+                 "--deck-length", "30,60", "--fixed-bearing", "left,right",
+                 "--bearing-stiffness", "6e8,1e9", "--deck-dT", "35,20"])
+    output = json.loads(capsys.readouterr().out)
+    decks = (Deck(30.0, 210e9 * 0.74, temperature_change=35.0, fixed_bearing="left",
+                  bearing_stiffness=600e6),
+             Deck(60.0, 210e9 * 0.74, temperature_change=20.0, fixed_bearing="right",
+                  bearing_stiffness=1e9))
+    expected = estimated_envelope(TrackBridge(decks), train_length=100.0, spacing=1.0)
+    assert output["status"] == expected.status and code == STATUS_EXIT_CODES[expected.status]
+    assert output["decks"] == 2 and output["deck_length_m"] == [30.0, 60.0]
+    assert output["fixed_bearing"] == ["left", "right"]
+    for name, (column, unit) in ENVELOPE_COLUMNS.items():
+        assert output[json_key(column, unit)] == abs(envelope_value(expected.envelope, name))
+    for argv, message in (
+            (["--deck-length", "30,60", "--bearing-stiffness", "6e8,1e9,2e9"],
+             "--bearing-stiffness: 3 values, but --deck-length gives 2 decks"),
+            (["--decks", "3", "--deck-length", "30,60"], "--deck-length: 2 values for --decks 3")):
+        assert main(["bridge", *argv]) == 2
+        error = capsys.readouterr().err
+        assert message in error and len(error.strip().splitlines()) == 1
+
+
 def test_the_bridge_command_and_a_study_take_a_deck_without_a_fixed_bearing(capsys):
     """``--fixed-bearing none`` and a study's ``fixed_bearing: none``: the library's deck on
     movable bearings only, its bearing force 0, the row ok."""

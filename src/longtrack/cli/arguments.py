@@ -254,6 +254,21 @@ def _stiffness_or_rigid(text: str) -> float:
     return _number("positive")(text)
 
 
+def _per_deck(parse):
+    """An argparse type: one value (every deck's) or comma-separated values, one per deck,
+    each read by *parse*."""
+    def values(text: str) -> tuple:
+        return tuple(parse(part.strip()) for part in text.split(","))
+    return values
+
+
+def _bearing_place(text: str) -> str:
+    """An argparse type: which end of a deck its fixed bearing holds."""
+    if text not in ("left", "right", "both", "none"):
+        raise argparse.ArgumentTypeError(f"must be left, right, both or none, got {text!r}")
+    return text
+
+
 def _add_bridge_command(commands) -> None:
     """``longtrack bridge``: one track–bridge case of UIC 774-3's staged analysis (SI flags)."""
     from longtrack.core.bridge import RESISTANCE_PRESETS, STEEL_EXPANSION
@@ -263,19 +278,24 @@ def _add_bridge_command(commands) -> None:
         "bridge", help="the track across one deck (UIC 774-3): temperature, then the train at "
                        "every position in both directions; envelopes and the code's checks")
     add = bridge.add_argument
-    add("--deck-length", type=_number("positive"), default=60.0, help="L_d [m] (60)")
-    add("--decks", type=_deck_count, default=1, metavar="N",
-        help="N such decks in a row, each on its own bearings (1)")
-    add("--bearing-stiffness", type=_stiffness_or_rigid, default=600e6,
-        help="K of the fixed bearing with its pier [N/m], or inf for a rigid one (6e8)")
-    add("--fixed-bearing", choices=("left", "right", "both", "none"), default="left",
-        help="which end of the deck the fixed bearing holds; none: movable bearings only, the "
-             "deck held by the track alone (left)")
+    each = ("; one value for every deck, or one per deck separated by commas (decks that "
+            "differ, left to right)")
+    add("--deck-length", type=_per_deck(_number("positive")), default=(60.0,),
+        help="L_d [m] (60)" + each)
+    add("--decks", type=_deck_count, default=None, metavar="N",
+        help="N decks in a row, each on its own bearings (1, or as many as the per-deck "
+             "values)")
+    add("--bearing-stiffness", type=_per_deck(_stiffness_or_rigid), default=(600e6,),
+        help="K of the fixed bearing with its pier [N/m], or inf for a rigid one (6e8)" + each)
+    add("--fixed-bearing", type=_per_deck(_bearing_place), default=("left",),
+        help="which end of the deck the fixed bearing holds: left, right, both or none "
+             "(movable bearings only, the deck held by the track alone) (left)" + each)
     add("--deck-EA", type=_number("positive"), default=210e9 * 0.74,
         help="E_d·A_d of the deck [N] (1.554e11: steel, 0.74 m²)")
     add("--deck-alpha", type=_number("positive"), default=STEEL_EXPANSION,
         help=f"α_d of the deck [1/K] ({STEEL_EXPANSION:g}, steel)")
-    add("--deck-dT", type=_number("any"), default=35.0, help="ΔT_d of the deck [K] (35)")
+    add("--deck-dT", type=_per_deck(_number("any")), default=(35.0,),
+        help="ΔT_d of the deck [K] (35)" + each)
     add("--deck-EI", type=_number("positive"), default=None,
         help="E_d·I_d of the deck [N·m²]: its bending under the train's 80 kN/m (none)")
     add("--deck-top", type=_number("nonnegative"), default=0.0, metavar="E_TOP",

@@ -23,14 +23,40 @@ _KEYS = {name: json_key(column, unit) for name, (column, unit) in ENVELOPE_COLUM
 _STRESS_KEYS = {name: key for name, key in _KEYS.items() if "." in name}
 
 
+#: The options that take a value per deck (CLI flag → argparse name).
+_PER_DECK = {"--deck-length": "deck_length", "--bearing-stiffness": "bearing_stiffness",
+             "--fixed-bearing": "fixed_bearing", "--deck-dT": "deck_dT"}
+
+
+def _per_deck(args) -> dict[str, tuple]:
+    """Each per-deck option's value for every deck, left to right: one value for all, or
+    one per deck (their count --decks where given)."""
+    counts = {flag: len(getattr(args, name)) for flag, name in _PER_DECK.items()}
+    several = {flag: count for flag, count in counts.items() if count > 1}
+    if args.decks is not None:
+        wrong = [flag for flag, count in several.items() if count != args.decks]
+        if wrong:
+            raise ValueError(f"{wrong[0]}: {several[wrong[0]]} values for --decks "
+                             f"{args.decks}; give one value for every deck or one per deck")
+    elif len(set(several.values())) > 1:
+        (first, one), (second, other) = list(several.items())[:2]
+        raise ValueError(f"{second}: {other} values, but {first} gives {one} decks; give "
+                         "each per-deck option one value for every deck or one per deck")
+    decks = args.decks or max(several.values(), default=1)
+    return {name: getattr(args, name) * (decks if len(getattr(args, name)) == 1 else 1)
+            for name in _PER_DECK.values()}
+
+
 def _model(args) -> TrackBridge:
     unloaded, loaded = RESISTANCE_PRESETS[args.resistance]
     if (args.deck_top or args.deck_bearing) and args.deck_EI is None:
         raise ValueError("--deck-top and --deck-bearing go with --deck-EI")
-    deck = Deck(args.deck_length, args.deck_EA, args.deck_alpha, args.deck_dT,
-                args.fixed_bearing, args.bearing_stiffness, args.deck_EI, args.deck_top,
-                args.deck_bearing)
-    decks = (deck,) * args.decks
+    each = _per_deck(args)
+    decks = tuple(Deck(length, args.deck_EA, args.deck_alpha, heated, bearing, stiffness,
+                       args.deck_EI, args.deck_top, args.deck_bearing)
+                  for length, stiffness, bearing, heated in zip(
+                      each["deck_length"], each["bearing_stiffness"], each["fixed_bearing"],
+                      each["deck_dT"], strict=True))
     return TrackBridge(decks, rail_temperature_change=args.rail_dT,
                        embankment_length=args.embankment, resistance=unloaded,
                        loaded_resistance=loaded,
@@ -53,8 +79,9 @@ def bridge_command(args) -> int:
     worst = envelope.combined["compression"]
     checks = envelope.checks(model)
     output = {
-        "deck_length_m": args.deck_length, "decks": args.decks,
-        "bearing_stiffness_N_m": args.bearing_stiffness,
+        "deck_length_m": [deck.length for deck in model.decks], "decks": len(model.decks),
+        "bearing_stiffness_N_m": [deck.bearing_stiffness for deck in model.decks],
+        "fixed_bearing": [deck.fixed_bearing or "none" for deck in model.decks],
         "load_case": args.load_case, "resistance": args.resistance,
         "expansion_devices": args.expansion_devices,
         "expansion_device_stiffness_N_m": args.device_stiffness,
@@ -72,7 +99,8 @@ def bridge_command(args) -> int:
     if result.status != STATUS_OK:
         return no_answer("bridge", result.status, "an envelope's estimate exceeds its "
                          "tolerance or a position did not settle: give a smaller --spacing")
-    rows = [("deck", f"{args.decks} × {args.deck_length:g} m, ΔT_d {args.deck_dT:g} K", ""),
+    rows = [("decks", " + ".join(f"{deck.length:g} m (ΔT_d {deck.temperature_change:g} K)"
+                                 for deck in model.decks), ""),
             ("positions (both directions)", f"{envelope.positions}", "")]
     for name, key in _STRESS_KEYS.items():
         rows.append((f"rail stress, {name.replace('.', ' ')}", f"{output[key] / 1e6:.2f}",
