@@ -98,6 +98,23 @@ def test_slurm_profile_dry_run():
     assert "solve_chunk" in process.stdout
 
 
+def test_every_rule_a_profile_gives_resources_to_is_a_rule_of_the_workflow():
+    """A profile's set-resources for a rule the workflow does not have is silently ignored by
+    Snakemake (the SLURM profile's 'figure' after the rule became 'figures': its jobs ran on
+    the default memory): each name must be a rule of the Snakefile or workflow/rules."""
+    import re
+
+    import yaml
+
+    sources = [ROOT / "Snakefile", *sorted((ROOT / "workflow" / "rules").glob("*.smk"))]
+    rules = {name for path in sources
+             for name in re.findall(r"^rule (\w+):", path.read_text(), re.M)}
+    assert {"solve_chunk", "figures", "report"} <= rules
+    for profile in sorted((ROOT / "profiles").glob("*/config.yaml")):
+        named = set((yaml.safe_load(profile.read_text()) or {}).get("set-resources") or {})
+        assert named <= rules, (profile, named - rules)
+
+
 FAKE_SUBMIT = """#!/bin/bash
 # A stand-in for sbatch: run the job script in the background with an empty environment, so a
 # job that needed anything but its declared inputs and its own script would fail.

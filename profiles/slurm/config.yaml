@@ -24,7 +24,7 @@ set-resources:
   solve_profiles:
     mem_mb: 2000
     runtime: 30
-  figure:
+  figures:                      # every figure in one job
     mem_mb: 1500
     runtime: 10
   report:
