@@ -88,6 +88,10 @@ def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_dampi
     layers = max(layer_damping.size, 1)
     left_viscous = unloaded_viscous + layer_damping[1:] * damping_rate
     right_viscous = left_viscous[::-1].copy()
+    # The parts of the track stepped by one loop each, as views reaching one node beyond
+    # them either side: between the layers, and the two layers.
+    inner = slice(layers - 1, nodes - layers + 1)
+    left, right = slice(0, layers + 1), slice(nodes - layers - 1, nodes)
     for step in range(steps):
         t = step * dt
         centre = speed * t
@@ -110,12 +114,9 @@ def march(x0, dx, nodes, steps, dt, axial_stiffness, mass, damping, loaded_dampi
         first = min(max(int(math.floor((centre - half_length - x0) / dx)) - 2, 1), nodes - 1)
         last = min(max(int(math.ceil((centre + half_length - x0) / dx)) + 3, first), nodes - 1)
         slip_before[:last - first] = slip[first:last]
-        # (each part as views reaching one node beyond it either side)
-        inner = slice(layers - 1, nodes - layers + 1)
         _step_all(u[inner], u_old[inner], u_new[inner], slip[inner], unloaded_stiffness,
                   unloaded_plastic, unloaded_viscous, inertia, curvature)
-        for part, viscous in ((slice(0, layers + 1), left_viscous),
-                              (slice(nodes - layers - 1, nodes), right_viscous)):
+        for part, viscous in ((left, left_viscous), (right, right_viscous)):
             _step_damped(u[part], u_old[part], u_new[part], slip[part], unloaded_stiffness,
                          unloaded_plastic, viscous, inertia, curvature)
         for i in range(first, last):
