@@ -365,6 +365,19 @@ def test_light_damping_gets_the_ends_its_echoes_need():
         assert reflection_estimate(case, margin, margin, layer, 0.99 * steepest) > 0.05
 
 
+def test_the_layer_profiles_mean_is_the_one_its_echo_estimate_takes():
+    """The absorbing layer's damping profile (timedomain.layer_profile) averages over its
+    length to LAYER_PROFILE_MEAN of its peak, the fraction reflection_estimate integrates it
+    by before the passage runs: the trapezoid rule on 1 m nodes of a 1200 m layer, whose error
+    for s² is (dx/L)²/6 of the peak."""
+    from longtrack.solvers.options import LAYER_PROFILE_MEAN
+    from longtrack.solvers.timedomain import layer_profile
+
+    profile = layer_profile(1200.0, 2.0e4, 1.0)
+    mean = (profile.sum() - 0.5 * (profile[0] + profile[-1])) / (profile.size - 1) / 2.0e4
+    assert abs(mean - LAYER_PROFILE_MEAN) <= (1.0 / 1200.0) ** 2 / 6 * (1 + 1e-9)
+
+
 @pytest.mark.parametrize(("damping", "elastic_limit"), [(300.0, 2e-3), (0.0, 1.0)])
 def test_what_the_absorbing_ends_leave_is_within_the_reflection_estimate(damping, elastic_limit):
     """#31: the Fig. 2 peak on a lightly damped track (c = 300 N·s/m², slipping) and an

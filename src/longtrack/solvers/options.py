@@ -34,6 +34,10 @@ NONLINEAR_METHODS = ("periodic", "time_domain")
 CREEP_WINDOW = 300.0
 #: Load periods a passage records at its end.
 RECORD_PERIODS = 2
+#: An absorbing layer's extra damping over its length, as a fraction of its peak: the mean of
+#: (s/layer)² over the depth s (:func:`longtrack.solvers.timedomain.layer_profile`), which the
+#: echo's decay through the layer is known from before a passage runs.
+LAYER_PROFILE_MEAN = 1 / 3
 #: The load models (:data:`longtrack.loads.LOADS`) the passage takes: each axle's force is
 #: spread over the two nodes either side of it, so its phase needs no finer grid; a load each
 #: point of the train meets at its own phase varies like cos κx, which it would.

@@ -26,7 +26,7 @@ from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
 from longtrack.core.statuses import REASON_LOGGER, STATUS_NOT_PERIODIC, STATUS_UNRESOLVED
 from longtrack.loads.shapes import LoadDistribution
-from longtrack.solvers.options import RECORD_PERIODS, NonlinearOptions
+from longtrack.solvers.options import LAYER_PROFILE_MEAN, RECORD_PERIODS, NonlinearOptions
 
 __all__ = ["reflection_estimate", "passage_ends", "solve_passages", "Passages"]
 
@@ -66,12 +66,14 @@ def reflection_estimate(case: Cases, behind: float, ahead: float, layer: float =
     been on its way at least t = 2·min(ahead, behind)/(c_w + v) and decays on the way like
     e^{−c t/(2m)} (c the lighter of the damping outside and under the train; dispersion only
     slows it, near the cut-off most).  Through an absorbing *layer* [m] whose damping rises to
-    *peak* [N·s/m²] as (s/layer)², there and back, it decays by e^{−peak·layer/(3m(c_w + v))}
-    more.  Every later round trip takes as long again: R/(1 − R); infinite for an undamped
-    track without a layer.  (What the layer itself reflects is measured, not known before:
+    *peak* [N·s/m²] as (s/layer)², its mean ⅓·peak (:data:`~longtrack.solvers.options.
+    LAYER_PROFILE_MEAN`), there and back, it decays by e^{−peak·layer/(3m(c_w + v))} more.
+    Every later round trip takes as long again: R/(1 − R); infinite for an undamped track
+    without a layer.  (What the layer itself reflects is measured, not known before:
     :func:`solve_passages`.)
     """
-    exponent = _echo_decay(case) * min(ahead, behind) + peak * layer / (3 * _closing(case))
+    exponent = (_echo_decay(case) * min(ahead, behind)
+                + LAYER_PROFILE_MEAN * peak * layer / _closing(case))
     returned = math.exp(-exponent)
     return returned / (1 - returned) if returned < 1 else math.inf
 
@@ -89,7 +91,7 @@ def passage_ends(case: Cases, bound: float) -> tuple[float, float, float]:
     if needed <= 0:  # the longer margins alone damp the echo enough
         return margin, 0.0, 0.0
     # (a part in 10⁶ more, so that rounding cannot leave the estimate a hair above it)
-    return margin, layer, 3 * _closing(case) * needed / layer * (1 + 1e-6)
+    return margin, layer, _closing(case) * needed / (LAYER_PROFILE_MEAN * layer) * (1 + 1e-6)
 
 
 def _relative_change(value: float, other: float) -> float:

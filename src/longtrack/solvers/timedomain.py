@@ -187,7 +187,8 @@ def layer_profile(layer: float, peak: float, dx: float) -> np.ndarray:
     """The extra damping [N·s/m²] of an absorbing layer *layer* [m] long at its nodes j·dx
     from the fixed end (j = 0 the end itself): *peak*·(s/layer)² at the depth
     s = layer − j·dx into it, rising from 0 smoothly (its slope too) so that the layer itself
-    reflects little; empty for no layer."""
+    reflects little, its mean over the layer LAYER_PROFILE_MEAN·peak (tested); empty for no
+    layer."""
     if not (layer > 0 and peak > 0):
         return np.zeros(0)
     depth = layer - dx * np.arange(int(layer // dx) + 1)
