@@ -23,15 +23,19 @@ _KEYS = {name: json_key(column, unit) for name, (column, unit) in ENVELOPE_COLUM
 _STRESS_KEYS = {name: key for name, key in _KEYS.items() if "." in name}
 
 
-#: The options that take a value per deck (CLI flag → argparse name).
-_PER_DECK = {"--deck-length": "deck_length", "--bearing-stiffness": "bearing_stiffness",
-             "--fixed-bearing": "fixed_bearing", "--deck-dT": "deck_dT"}
+#: The options that take a value per deck, in the order _model reads them.
+_PER_DECK = ("--deck-length", "--bearing-stiffness", "--fixed-bearing", "--deck-dT")
+
+
+def _dest(flag: str) -> str:
+    """The name argparse keeps *flag*'s value under."""
+    return flag[2:].replace("-", "_")
 
 
 def _per_deck(args) -> dict[str, tuple]:
-    """Each per-deck option's value for every deck, left to right: one value for all, or
-    one per deck (their count --decks where given)."""
-    counts = {flag: len(getattr(args, name)) for flag, name in _PER_DECK.items()}
+    """Each per-deck option's value for every deck, left to right (by flag): one value for
+    all, or one per deck (their count --decks where given)."""
+    counts = {flag: len(getattr(args, _dest(flag))) for flag in _PER_DECK}
     several = {flag: count for flag, count in counts.items() if count > 1}
     if args.decks is not None:
         wrong = [flag for flag, count in several.items() if count != args.decks]
@@ -43,8 +47,8 @@ def _per_deck(args) -> dict[str, tuple]:
         raise ValueError(f"{second}: {other} values, but {first} gives {one} decks; give "
                          "each per-deck option one value for every deck or one per deck")
     decks = args.decks or max(several.values(), default=1)
-    return {name: getattr(args, name) * (decks if len(getattr(args, name)) == 1 else 1)
-            for name in _PER_DECK.values()}
+    return {flag: getattr(args, _dest(flag)) * (decks if counts[flag] == 1 else 1)
+            for flag in _PER_DECK}
 
 
 def _model(args) -> TrackBridge:
@@ -54,9 +58,7 @@ def _model(args) -> TrackBridge:
     each = _per_deck(args)
     decks = tuple(Deck(length, args.deck_EA, args.deck_alpha, heated, bearing, stiffness,
                        args.deck_EI, args.deck_top, args.deck_bearing)
-                  for length, stiffness, bearing, heated in zip(
-                      each["deck_length"], each["bearing_stiffness"], each["fixed_bearing"],
-                      each["deck_dT"], strict=True))
+                  for length, stiffness, bearing, heated in zip(*each.values(), strict=True))
     return TrackBridge(decks, rail_temperature_change=args.rail_dT,
                        embankment_length=args.embankment, resistance=unloaded,
                        loaded_resistance=loaded,
