@@ -5,13 +5,8 @@ import json
 import logging
 import time
 
-from longtrack.studies.kinds import STUDY_KINDS, kind_chunk_ranges
-from longtrack.studies.tables import (
-    config_fingerprint,
-    kind_chunk_identity,
-    merge_kind_chunks,
-    write_parquet,
-)
+from longtrack.studies.kinds import STUDY_KINDS, kind_chunk_identities
+from longtrack.studies.tables import config_fingerprint, merge_kind_chunks, write_parquet
 
 logging.basicConfig(filename=snakemake.log[0], level=logging.INFO,  # noqa: F821
                     format="%(asctime)s %(message)s")
@@ -20,11 +15,9 @@ kind = STUDY_KINDS[params.kind]
 settings = kind.settings(json.loads(params.config), params.study)
 fingerprint = config_fingerprint(params.config)
 if chunks:
-    identities = [kind_chunk_identity(params.kind, params.study, fingerprint, index, start, stop)
-                  for index, (start, stop) in enumerate(kind_chunk_ranges(params.kind,
-                                                                          settings))]
-    merged = merge_kind_chunks(identities, chunks, kind.units(settings),
-                               snakemake.output.table)  # noqa: F821
+    merged = merge_kind_chunks(kind_chunk_identities(params.kind, params.study, fingerprint,
+                                                     settings),
+                               chunks, kind.units(settings), snakemake.output.table)  # noqa: F821
     logging.info("%s.%s: %d chunks merged, %d rows", params.kind, params.study,
                  merged["chunks"], merged["rows"])
 else:

@@ -55,9 +55,11 @@ from longtrack.studies.irregularity import (
 from longtrack.studies.paths import PATHS
 from longtrack.studies.roles import ROLES, bind_study_roles
 from longtrack.studies.settings import SHARED_SECTIONS, STUDY_SECTIONS, study_settings
+from longtrack.studies.tables import kind_chunk_identity
 
-__all__ = ["StudyKind", "STUDY_KINDS", "GRID", "table_kinds", "kind_chunk_ranges", "kind_table",
-           "default_names", "bind_kind_roles", "check_config", "prepare_config"]
+__all__ = ["StudyKind", "STUDY_KINDS", "GRID", "table_kinds", "kind_chunk_ranges",
+           "kind_chunk_identities", "kind_table", "default_names", "bind_kind_roles",
+           "check_config", "prepare_config"]
 
 
 @dataclass(frozen=True)
@@ -135,6 +137,15 @@ def kind_chunk_ranges(key: str, settings: Mapping) -> list[tuple[int, int]]:
         return []
     rows, size = kind.size(settings), settings["chunk_size"]
     return [(start, min(start + size, rows)) for start in range(0, rows, size)]
+
+
+def kind_chunk_identities(key: str, name: str, fingerprint: str, settings: Mapping
+                          ) -> list[dict]:
+    """What each chunk of study *name* of kind *key* under the config *fingerprint* is
+    (:func:`~longtrack.studies.tables.kind_chunk_identity`): the chunk's job writes it, the
+    merge checks it."""
+    return [kind_chunk_identity(key, name, fingerprint, index, start, stop)
+            for index, (start, stop) in enumerate(kind_chunk_ranges(key, settings))]
 
 
 def kind_table(key: str, name: str) -> str:
