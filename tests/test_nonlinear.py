@@ -427,19 +427,27 @@ def test_the_fig2_peak_with_light_damping_is_answered_by_a_passage_on_longer_mar
         assert error <= stated(5e-3) and error <= estimate
 
 
-def test_where_no_periodic_state_is_found_the_advised_passage_answers(capsys):
-    """#31: u₀ = 0.5 mm at L_s = 5 m is `no_periodic_state` (its fixed point on the slip does
-    not settle, even by continuation), whose advice is to solve it as a passage: the passage
-    of 2000 m on 1 m cells is 'ok', its max|u| within 3 % of the tester's settled passage
-    (79.9 mm; measured −2.0 %, the response still rising over the travel's second half) and
-    within the row's estimate (9.8 %, that rise)."""
+def test_where_scipys_newton_stalled_the_periodic_state_answers_and_the_passage_agrees(capsys):
+    """#31: u₀ = 0.5 mm at L_s = 5 m (θ₀ = 4844 N/m over r_max = 3 kN/m: the rail slips far
+    ahead of the train) was `no_periodic_state`: on 16 lines SciPy's Newton–Krylov stalled at
+    a residual of 1.7·10⁻³.  Newton's method on the map's exact derivative reaches it: the
+    periodic state (32 phases) is 'ok', its max|u| within 0.1 % of the tester's settled
+    passage (79.9 mm, given to 0.06 %; measured −0.013 %) and within its own estimate
+    (0.13 %).  The passage, no_periodic_state's advice, answers too: of 2000 m on 1 m cells,
+    'ok', within 3 % (measured −2.0 %, the response still rising over the travel's second
+    half) and within its estimate (9.8 %, that rise)."""
     from longtrack.cli import main
     from longtrack.core.statuses import STATUS_ADVICE
 
+    case = ["solve", "--foundation", "bilinear", "--Ls", "5", "--u0", "0.0005", "--json"]
+    assert main([*case, "--phases", "32"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    error = abs(out["u_total_max_m"] / 79.9e-3 - 1)
+    assert out["status"] == "ok"
+    assert error <= stated(1e-3) and error <= out["error_estimate"]
     assert "as a passage (nonlinear_method time_domain)" in STATUS_ADVICE["no_periodic_state"]
-    assert main(["solve", "--foundation", "bilinear", "--Ls", "5", "--u0", "0.0005",
-                 "--nonlinear-method", "time_domain", "--travel", "2000", "--dx", "1",
-                 "--json"]) == 0
+    assert main([*case, "--nonlinear-method", "time_domain", "--travel", "2000",
+                 "--dx", "1"]) == 0
     out = json.loads(capsys.readouterr().out)
     error = abs(out["u_total_max_m"] / 79.9e-3 - 1)
     assert out["status"] == "ok"

@@ -11,6 +11,7 @@ import pytest
 from accuracy import stated
 
 import longtrack as lt
+import longtrack.solvers.fixed_point as fixed_point
 import longtrack.solvers.periodic as periodic
 import longtrack.solvers.periodic_chain as periodic_chain
 import longtrack.solvers.periodic_grid as periodic_grid
@@ -241,9 +242,9 @@ def _mix_three_steps(monkeypatch) -> None:
                         lambda *args, **kwargs: solve(*args, **{**kwargs, "max_iterations": 3}))
 
 
-def test_newton_krylov_reaches_the_fixed_point_the_mixing_reaches(monkeypatch):
+def test_newton_reaches_the_fixed_point_the_mixing_reaches(monkeypatch):
     """The Fig. 2 peak on the bilinear track, its mixing stopped after three steps at every
-    level so that Newton–Krylov finds each state from there: the same fixed point as the
+    level so that Newton's method finds each state from there: the same fixed point as the
     mixing's own (both to the residual 1e-9), max|u|, max|N| and the creep within 1e-8
     (measured ≤ 2.1e-9)."""
     case = fig2_peak_case()
@@ -278,7 +279,7 @@ def _settled_limit(case) -> tuple[float, float]:
 @pytest.mark.parametrize("name", ["braking at twice the resistance", "Fig. 2 peak, c = 1000"])
 def test_where_the_mixing_stalls_newton_finds_the_state_the_passage_creeps_to(name):
     """Two cases of #31 whose fixed point the Anderson mixing (and the continuation in Δθ) could
-    not find, answered now by Newton–Krylov on the slip: braking at twice the track's
+    not find, answered now by Newton's method on the slip: braking at twice the track's
     resistance (θ₀ = 40 kN/m on r_max = 20 kN/m, L_s = 0.75 m: the rail creeps 348 mm), and
     the paper's Fig. 2 peak with c = 1000 N·s/m² (creep 47 mm).  Against the time-domain
     passage (an independent method: explicit differences in the fixed frame, from rest),
@@ -318,7 +319,7 @@ def test_where_the_mixing_stalls_newton_finds_the_state_the_passage_creeps_to(na
 
 def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     """The caps are checked before anything is allocated ('unresolved'); a fixed point that
-    does not settle (three steps of the mixing, no Newton–Krylov), or slip that reaches beyond
+    does not settle (three steps of the mixing, no Newton's method), or slip that reaches beyond
     the largest margin, is 'no_periodic_state',
     and the job's log says at which resolution and with what residual (#31: it said only
     'not_converged')."""
@@ -334,13 +335,45 @@ def test_statuses_where_no_periodic_state_is_found(monkeypatch, caplog):
     monkeypatch.undo()
     caplog.clear()
     _mix_three_steps(monkeypatch)
-    monkeypatch.setattr(periodic, "NEWTON_EVALUATIONS", 0)
+    monkeypatch.setattr(fixed_point, "NEWTON_EVALUATIONS", 0)
     with caplog.at_level("INFO", logger=REASON_LOGGER):
         out = row(case)
     assert out["status"] == "no_periodic_state" and np.isnan(out["u_total_max"])
     assert ("did not settle at 16 phases, 4 lines, margins 50 m behind and 50 m ahead, even "
             "by continuation in the varying load: residual") in caplog.text
     assert "after 3 evaluations" in caplog.text
+
+
+def test_the_fixed_points_derivative_is_its_maps(monkeypatch):
+    """Newton's method takes the slip map's derivative from the march (a point's slip follows
+    the displacement where its line last slipped, and is fixed where it has not): at the
+    Fig. 2 peak's fixed point on its first level, J·δ matches the map's own change
+    G(u_p + δ) − G(u_p) for random δ of 10⁻⁹ m, and for a uniform one, within 10⁻⁶ of its
+    size (measured ≤ 2.6·10⁻⁷: the few points whose step changes between elastic and
+    slipping), where neither J = I nor J = 0 comes within 10 %."""
+    case = fig2_peak_case()
+    unloaded, loaded = resistances(case)
+    solved = []
+
+    def keep(mapped, slip, *args):
+        found = fixed_point.fixed_point(mapped, slip, *args)
+        solved.append((mapped, found[0]))
+        return found
+
+    monkeypatch.setattr(periodic, "fixed_point", keep)
+    state = periodic.periodic_state(case, LOADS["uniform"].build(185.0, None), unloaded,
+                                    loaded, periodic.PeriodicResolution(4, 4, substeps=4))
+    assert state.status == "ok"
+    mapped, slip = solved[0]
+    new, _, linearise = mapped(slip)
+    product = linearise()
+    rng = np.random.default_rng(7)
+    for direction in (*(rng.standard_normal(slip.shape) * 1e-9 for _ in range(3)),
+                      np.full(slip.shape, 1e-9)):
+        change = mapped(slip + direction)[0] - new
+        size = np.max(np.abs(change))
+        assert np.max(np.abs(product(direction) - change)) <= stated(1e-6) * size
+        assert np.max(np.abs(direction - change)) > 0.1 * size and size > 0.1e-9
 
 
 def test_anderson_mixing_solves_a_slow_linear_fixed_point():
@@ -469,7 +502,7 @@ def test_a_fixed_point_that_diverges_is_reached_by_continuation_in_the_varying_l
         monkeypatch):
     """#31: the Fig. 2 peak with c = 3000 N·s/m² (L_s = 1.08 m, k = 6 MN/m², 60 km/h) was
     'no_periodic_state': its fixed point on the slip diverged at the first level.  Stepping
-    Δθ through 1/4, 1/2, 3/4 of itself, each from the last (or, since, by Newton–Krylov where
+    Δθ through 1/4, 1/2, 3/4 of itself, each from the last (or, since, by Newton's method where
     the mixing stalls: its first level alone is then 'ok'), the row is 'ok' and meets the
     tester's independent settled passage (43.04 mm, creep 41.04 mm, its last 1000 m unchanged
     to 1e-5) within its own estimates (8.2 %, 6.5 %), and within 1 % (measured +0.81 %,
@@ -486,8 +519,8 @@ def test_a_fixed_point_that_diverges_is_reached_by_continuation_in_the_varying_l
     unloaded, loaded = resistances(case)
     load = LOADS["uniform"].build(185.0, None)
     first = periodic.PeriodicResolution(4, 4, substeps=4)
-    assert solve(case, load, unloaded, loaded, first).status == "ok"  # by Newton–Krylov
-    monkeypatch.setattr(periodic, "NEWTON_EVALUATIONS", 0)  # the mixing alone, no continuation
+    assert solve(case, load, unloaded, loaded, first).status == "ok"  # by Newton's method
+    monkeypatch.setattr(fixed_point, "NEWTON_EVALUATIONS", 0)  # the mixing alone, no continuation
     assert solve(case, load, unloaded, loaded, first).status == "not_converged"
 
 

@@ -45,7 +45,7 @@ from longtrack.core.cases import Cases
 from longtrack.core.resistance import Bilinear
 from longtrack.core.statuses import STATUS_NOT_CONVERGED, STATUS_OK
 from longtrack.loads.shapes import LoadDistribution
-from longtrack.solvers.anderson import Anderson
+from longtrack.solvers.fixed_point import fixed_point
 from longtrack.solvers.periodic_grid import (
     MAX_PERIODIC_BYTES,
     PeriodicResolution,
@@ -65,18 +65,10 @@ from longtrack.solvers.segmented import segmented_evaluator
 __all__ = ["PeriodicResolution", "PeriodicState", "periodic_state", "periodic_problem",
            "MAX_PERIODIC_BYTES", "FIXED_POINT_TOLERANCE"]
 
-#: Growth of the fixed point's residual over its best at which the mixing starts again.
-_RESTART = 100.0
 #: How far either side of a kink (train end, axle) its one-sided values are read [m].
 _SIDE = 1e-7
 #: The fixed point on the slip stops when no slip changes by more than this × max|u|.
 FIXED_POINT_TOLERANCE = 1e-9
-#: Anderson steps without halving its best residual after which Newton–Krylov takes over.
-_STALL = 100
-#: Most evaluations of the map Newton–Krylov may make (bounds a case's work).
-NEWTON_EVALUATIONS = 2000
-#: Most Newton steps (each some LGMRES products and a line search).
-_NEWTON_STEPS = 100
 _LOG = logging.getLogger(__name__)
 
 
@@ -110,8 +102,8 @@ class PeriodicState:
     harmonics : ndarray (harmonic, node)
         W_n of u on *xi* [m] (u = Σ W_n e^{inωt} over n = −(lines/2 − 1) … lines/2 − 1).
     iterations : int
-        Evaluations of the fixed point's map on the slip (Anderson's steps, then any
-        Newton–Krylov's).
+        Evaluations of the fixed point's map on the slip and of its derivative (Anderson's
+        steps, then any of Newton's method).
     smallest_pivot : float
         Smallest pivot of the harmonic systems relative to their largest diagonal term [–].
     residual : float
@@ -222,13 +214,17 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
 
     march_bound = modulus_bound(march_linear)
 
-    def on_march_points(part, size):
-        """u's harmonics at the first *size* points where the lines are marched, from the slip's
-        response *part* at the nodes: the closed form's exactly, the slip's response linearly
-        between the nodes (the nodes a point after them too, so that every point is made as
-        on the whole grid)."""
+    def interpolated(part, size):
+        """The slip's response *part* at the nodes linearly at the first *size* points where
+        the lines are marched (the nodes a point after them too, so that every point is made
+        as on the whole grid)."""
         used = min(-(-(size - 1) // substeps) + 2, nodes)
-        return march_linear[:, :size] + between_nodes(part[:, :used])[:, :size]
+        return between_nodes(part[:, :used])[:, :size]
+
+    def on_march_points(part, size):
+        """u's harmonics at the first *size* march points: the closed form's exactly, the
+        slip's response *part* interpolated."""
+        return march_linear[:, :size] + interpolated(part, size)
 
     def march(harmonics):
         # Ahead of the foremost point where some line could slip, no line has slipped: the
@@ -240,26 +236,45 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         could = np.flatnonzero(march_stiffness * bound * (1 + 1e-9) > plastic)
         front = int(could[-1]) + 1 if could.size else 0
         out = np.zeros((marched.size, lines))
+        source = np.full((marched.size, lines), -1, dtype=np.int32)
         reach = march_lines(samples(on_march_points(part, front), march_shift[:, :front],
                                     lines), march_stiffness[:front], plastic[:front],
-                            out[:front])
-        return out[::substeps], reach
+                            out[:front], source[:front])
+        return out[::substeps], reach, source[::substeps].copy()
+
+    def derivative(source):
+        """J·δ, the map's derivative at the slip whose march gave *source*: each point's
+        slip follows the displacement where its line last slipped (the march point
+        *source*), and is fixed where it has not."""
+        held = source >= 0
+        points, line = source[held], np.nonzero(held)[1]
+        size = int(points.max()) + 1 if points.size else 0
+
+        def product(direction):
+            out = np.zeros_like(direction)
+            if size:
+                part = track.slip_response(harmonics_of(direction, shift, count))
+                out[held] = samples(interpolated(part, size), march_shift[:, :size],
+                                    lines)[points, line]
+            return out
+        return product
 
     def displacement(slip):
         return linear + track.slip_response(harmonics_of(slip, shift, count))
 
     def mapped(slip):
-        return march(displacement(slip))
+        new, reach, source = march(displacement(slip))
+        return new, reach, lambda: derivative(source)
 
     if initial is None:
         slip = np.zeros((nodes, lines))
     else:  # one march over the displacement of a coarser solution of the same case
         start = np.zeros((count, nodes), dtype=complex)
         start[:initial.harmonics.shape[0]] = interpolate(xi, initial.xi, initial.harmonics)
-        slip, _ = march(start)
+        slip, _, _ = march(start)
     scale = max(float(np.max(np.abs(static))) + float(np.max(np.abs(dynamic))), 1e-300)
-    slip, reach, residual, taken = _fixed_point(mapped, slip, scale, tolerance, max_iterations,
-                                         resolution.depth)
+    slip, reach, residual, taken = fixed_point(mapped, slip, scale, tolerance, max_iterations,
+                                        resolution.depth)
     status = STATUS_OK if residual <= tolerance else STATUS_NOT_CONVERGED
     harmonics = displacement(slip)
     slip_part = harmonics - linear
@@ -302,66 +317,3 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         force_sampling=peak_sampling(force, np.where(force_high >= -force_low, force_high_error,
                                                  force_low_error), nodes),
         iterations=taken, smallest_pivot=track.smallest_pivot, residual=residual, status=status)
-
-
-def _fixed_point(mapped, slip: np.ndarray, scale: float, tolerance: float, max_iterations: int,
-                 depth: int) -> tuple[np.ndarray, tuple[int, int], float, int]:
-    """The slip u_p = G(u_p) (*mapped*: march ← displacement ← slip) from *slip*, to
-    max|G(u_p) − u_p| ≤ *tolerance* × *scale*: (slip, the march's reach in it, that residual
-    relative to *scale*, evaluations of G).
-
-    Anderson mixing first (restarted from its best iterate where it diverges); where it stalls
-    (its best residual not halved in :data:`_STALL` steps) or runs out of *max_iterations*,
-    Newton–Krylov on F(u_p) = G(u_p) − u_p from its best iterate (SciPy's ``newton_krylov``,
-    LGMRES on finite-difference Jacobian products, Armijo line search; at most
-    :data:`NEWTON_EVALUATIONS` evaluations of G), the same residual's test.  The map is
-    piecewise linear (each step of a line elastic or slipping), so where the mixing's
-    contraction fails (braking at twice the resistance: residual 0.11 after 500 steps) Newton's
-    steps still find its fixed point — a periodic state the passage is seen to creep to
-    (tests/test_periodic.py)."""
-    mixing = Anderson(slip.size, depth)
-    residual, best, halved = math.inf, (math.inf, slip, (-1, -1)), 0
-    for taken in range(1, max_iterations + 1):
-        new, reach = mapped(slip)
-        difference = new - slip
-        residual = float(np.max(np.abs(difference))) / scale
-        if residual <= tolerance:
-            return new, reach, residual, taken
-        if not residual < _RESTART * best[0]:  # the mixing diverges: start it again from the
-            mixing = Anderson(slip.size, depth)  # best iterate, a plain step first
-            slip = best[1]
-            continue
-        if residual < best[0]:
-            halved = taken if residual < best[0] / 2 else halved
-            best = (residual, new, reach)
-        if taken - halved > _STALL:
-            break
-        slip = mixing.step(new.ravel(), difference.ravel()).reshape(slip.shape)
-    if not NEWTON_EVALUATIONS:
-        return best[1], best[2], best[0], taken
-    from scipy.optimize import NoConvergence, newton_krylov
-
-    evaluations = [taken]
-
-    def remainder(flat):
-        if evaluations[0] >= taken + NEWTON_EVALUATIONS:
-            raise _OutOfEvaluations(flat)
-        evaluations[0] += 1
-        values = flat.reshape(slip.shape)
-        return (mapped(values)[0] - values).ravel() / scale
-
-    try:
-        found = newton_krylov(remainder, best[1].ravel(), f_tol=tolerance, method="lgmres",
-                              line_search="armijo", maxiter=_NEWTON_STEPS)
-    except (NoConvergence, _OutOfEvaluations) as stopped:
-        found = stopped.args[0]
-    found = found.reshape(slip.shape)
-    new, reach = mapped(found)
-    residual = float(np.max(np.abs(new - found))) / scale
-    if residual > best[0]:
-        return best[1], best[2], best[0], evaluations[0] + 1
-    return new, reach, residual, evaluations[0] + 1
-
-
-class _OutOfEvaluations(Exception):
-    """Newton–Krylov has used its evaluations of the map (args[0]: the iterate it was at)."""

@@ -12,6 +12,7 @@ from longtrack.core.cases import Cases
 from longtrack.solvers.periodic_track import REFINE
 
 __all__ = ["PeriodicResolution", "periodic_problem", "MAX_PERIODIC_BYTES", "ANDERSON_DEPTH",
+           "NEWTON_BASIS",
            "LINES", "FEWEST_LINES", "MAX_LINES", "SUBSTEPS", "FIRST_MARGIN", "finest_lines",
            "lines_problem"]
 
@@ -21,6 +22,10 @@ MAX_PERIODIC_BYTES = 2**31
 #: L_s = 20 m on 64 lines the fixed point failed within 1500 iterations remembering 8 and 20,
 #: took 688 remembering 28 and 291 remembering 32).
 ANDERSON_DEPTH = 8
+#: Most GMRES products with the map's derivative one Newton step of the fixed point takes (its
+#: Krylov basis, unrestarted: at u₀ = 0.5 mm, L_s = 5 m on 16 lines 40 reached a relative
+#: residual of only 0.2–0.98 and Newton stalled at 4e-3; 150 reach 10⁻²–10⁻⁶ in about 90).
+NEWTON_BASIS = 150
 #: Material lines (phases) per period at the finest level, at least: harmonics 0 … 7.  They set
 #: the accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak), so each level below
 #: takes half the lines above it, at least FEWEST_LINES, and the estimate sees them (#31: with
@@ -96,7 +101,10 @@ class PeriodicResolution:
     def memory(self, nodes: int) -> int:
         """Bytes a solve on *nodes* grid points takes at most (fields, history, harmonics)."""
         harmonics = self.lines // 2
-        fields = nodes * self.lines * (2 * self.depth + 8 + 3 * self.substeps)
+        # the mixing's history, then (freed) Newton's Krylov basis and its few vectors; the
+        # march's slip and its source (4 bytes) at every march point
+        solver = max(2 * self.depth, NEWTON_BASIS + 4)
+        fields = nodes * self.lines * (solver + 8 + 3 * self.substeps + self.substeps // 2)
         return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * REFINE * self.lines
 
 

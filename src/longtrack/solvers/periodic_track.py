@@ -37,12 +37,14 @@ class SingularHarmonics(ArithmeticError):
 
 
 @njit(cache=True)
-def march_lines(displacement, stiffness, plastic, slip):  # pragma: no cover - compiled
+def march_lines(displacement, stiffness, plastic, slip, source):  # pragma: no cover - compiled
     """u_p on every (node, line) from u there, each line marched from the last node (ahead,
-    no slip) to the first; returns the lowest and highest node where a line slipped (−1, −1
-    if none)."""
+    no slip) to the first; *source* on each the node where its line last slipped (−1 if it
+    has not: the march's derivative, u_p there following u at that node); returns the lowest
+    and highest node where a line slipped (−1, −1 if none)."""
     nodes, lines = displacement.shape
     carried = np.zeros(lines)
+    slipped_at = np.full(lines, -1)
     rearmost, foremost = -1, -1
     for i in range(nodes - 1, -1, -1):
         for q in range(lines):
@@ -50,10 +52,12 @@ def march_lines(displacement, stiffness, plastic, slip):  # pragma: no cover - c
                                              plastic[i])
             if new != carried[q]:
                 rearmost = i
+                slipped_at[q] = i
                 if foremost < 0:
                     foremost = i
             carried[q] = new
             slip[i, q] = new
+            source[i, q] = slipped_at[q]
     return rearmost, foremost
 
 
