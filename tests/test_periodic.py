@@ -137,6 +137,25 @@ def test_the_slips_response_has_transparent_ends():
     assert np.abs(responses[0] - responses[1]).max() <= 1e-9 * scale
 
 
+def test_the_newton_preconditioner_inverts_the_slipping_lines_derivative():
+    """Track.slipping_inverse(f) is (f·R − I)⁻¹, R the slip's response per harmonic, f a share
+    of the lines slipping at each node (here varying along the grid, 0 to 1): applied to
+    (f·R − I)·x it gives x back to 3·10⁻¹¹ of its size (measured 4.8·10⁻¹²; x zero at the
+    rear node, whose response keeps the frozen slip pattern), and with f = 0 it is −I."""
+    case = fig2_peak_case()
+    h = 1.08 / 16
+    xi = -92.5 - 50 + h * np.arange(int(round(285 / h)) + 1)
+    track = Track(case, xi, (np.abs(xi) < 92.5) * 1.0, 8)
+    rng = np.random.default_rng(3)
+    x = rng.standard_normal((8, xi.size)) + 1j * rng.standard_normal((8, xi.size))
+    x[:, 0] = 0
+    share = np.clip((xi + 142.5) / 200, 0, 1)
+    image = share * track.slip_response(x.copy()) - x
+    error = np.abs(track.slipping_inverse(share)(image) - x).max()
+    assert error <= stated(3e-11) * np.abs(x).max()
+    assert np.abs(track.slipping_inverse(np.zeros(xi.size))(x) + x).max() <= 1e-10 * np.abs(x).max()
+
+
 def _passage(case, model, travel, dx=0.5):
     unloaded, loaded = resistances(case)
     return integrate_passage(case, travel=travel, load=LOADS[model].build(185.0, None),
@@ -246,7 +265,7 @@ def test_newton_reaches_the_fixed_point_the_mixing_reaches(monkeypatch):
     """The Fig. 2 peak on the bilinear track, its mixing stopped after three steps at every
     level so that Newton's method finds each state from there: the same fixed point as the
     mixing's own (both to the residual 1e-9), max|u|, max|N| and the creep within 1e-8
-    (measured ≤ 2.1e-9)."""
+    (measured ≤ 2.2e-9)."""
     case = fig2_peak_case()
     mixed = row(case, phases=32)
     _mix_three_steps(monkeypatch)
@@ -366,7 +385,7 @@ def test_the_fixed_points_derivative_is_its_maps(monkeypatch):
     assert state.status == "ok"
     mapped, slip = solved[0]
     new, _, linearise = mapped(slip)
-    product = linearise()
+    product, _ = linearise()
     rng = np.random.default_rng(7)
     for direction in (*(rng.standard_normal(slip.shape) * 1e-9 for _ in range(3)),
                       np.full(slip.shape, 1e-9)):

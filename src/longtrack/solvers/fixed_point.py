@@ -69,7 +69,10 @@ def _newton(mapped, slip: np.ndarray, scale: float, tolerance: float, taken: int
 
     Each step solves (J − I)·δ = −F by GMRES on G's exact derivative J (the march's: a
     point's slip follows the displacement where its line last slipped; the track's response is
-    linear) with a basis of at most :data:`NEWTON_BASIS`, to a relative residual
+    linear) with a basis of at most :data:`NEWTON_BASIS`, preconditioned on the right by
+    *linearise*'s approximate inverse (the lines slipping at each node, as if all harmonics
+    slipped alike: :meth:`~longtrack.solvers.periodic_track.Track.slipping_inverse`), to a
+    relative residual
     min(0.1, max|F|/scale) that tightens as F falls (no closer than a tenth of what the
     tolerance needs), then halves the step until ‖F‖₂ falls (at most :data:`_HALVINGS`
     times; judged by max|F| instead, the full steps at the Fig. 2 peak with c = 1000 N·s/m²,
@@ -88,7 +91,7 @@ def _newton(mapped, slip: np.ndarray, scale: float, tolerance: float, taken: int
         # the tolerance needs no closer solve than tolerance/residual (the map is piecewise
         # linear: near its fixed point a step's error is the solve's)
         accuracy = max(min(0.1, residual), 0.1 * tolerance / residual)
-        step, products = _newton_step(linearise(), new - slip, accuracy,
+        step, products = _newton_step(*linearise(), new - slip, accuracy,
                                       max(1, min(NEWTON_BASIS, budget - evaluations - 1)))
         evaluations += products
         for _ in range(_HALVINGS + 1):
@@ -107,10 +110,12 @@ def _newton(mapped, slip: np.ndarray, scale: float, tolerance: float, taken: int
     return new, reach, residual, evaluations
 
 
-def _newton_step(product, remainder: np.ndarray, rtol: float, basis: int
+def _newton_step(product, precondition, remainder: np.ndarray, rtol: float, basis: int
                  ) -> tuple[np.ndarray, int]:
     """(δ, products taken): δ solving (J − I)·δ = −F for F = *remainder* to the relative
-    residual *rtol* by GMRES on at most *basis* products with J (*product*), unrestarted."""
+    residual *rtol* by GMRES on at most *basis* products with J (*product*), unrestarted,
+    preconditioned on the right by *precondition* (≈ (J − I)⁻¹): δ = M·y, (J − I)·M·y = −F,
+    so that the residual GMRES measures is the system's own."""
     from scipy.sparse.linalg import LinearOperator, gmres
 
     products = 0
@@ -118,9 +123,9 @@ def _newton_step(product, remainder: np.ndarray, rtol: float, basis: int
     def matvec(flat):
         nonlocal products
         products += 1
-        direction = flat.reshape(remainder.shape)
+        direction = precondition(flat.reshape(remainder.shape))
         return (product(direction) - direction).ravel()
 
     operator = LinearOperator((remainder.size,) * 2, matvec=matvec, dtype=float)
-    step, _ = gmres(operator, -remainder.ravel(), rtol=rtol, restart=basis, maxiter=1)
-    return step.reshape(remainder.shape), products
+    solved, _ = gmres(operator, -remainder.ravel(), rtol=rtol, restart=basis, maxiter=1)
+    return precondition(solved.reshape(remainder.shape)), products

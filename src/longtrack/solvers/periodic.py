@@ -243,9 +243,9 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         return out[::substeps], reach, source[::substeps].copy()
 
     def derivative(source):
-        """J·δ, the map's derivative at the slip whose march gave *source*: each point's
-        slip follows the displacement where its line last slipped (the march point
-        *source*), and is fixed where it has not."""
+        """(J·δ, ≈ (J − I)⁻¹·δ): the map's derivative at the slip whose march gave *source*
+        (each point's slip follows the displacement where its line last slipped, the march
+        point *source*, and is fixed where it has not) and its preconditioner."""
         held = source >= 0
         points, line = source[held], np.nonzero(held)[1]
         size = int(points.max()) + 1 if points.size else 0
@@ -257,7 +257,19 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
                 out[held] = samples(interpolated(part, size), march_shift[:, :size],
                                     lines)[points, line]
             return out
-        return product
+
+        # the share of the lines slipping at each node: their last slip within two cells
+        # ahead of it (at u₀ = 0.5 mm, L_s = 5 m: 1455 products within one, 1361 within two,
+        # 1656 within four, 2883 counting every line that has slipped)
+        here = (source >= 0) & (source < (np.arange(nodes)[:, None] + 2) * substeps)
+        inverse = track.slipping_inverse(here.mean(axis=1))
+
+        def precondition(direction):
+            """≈ (J − I)⁻¹·direction: the harmonics by Track.slipping_inverse, the rest
+            (the Nyquist line pattern, which the track does not answer) by −I."""
+            harmonics = harmonics_of(direction, shift, count)
+            return (samples(inverse(harmonics) + harmonics, shift, lines) - direction)
+        return product, precondition
 
     def displacement(slip):
         return linear + track.slip_response(harmonics_of(slip, shift, count))

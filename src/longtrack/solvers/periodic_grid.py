@@ -23,9 +23,10 @@ MAX_PERIODIC_BYTES = 2**31
 #: took 688 remembering 28 and 291 remembering 32).
 ANDERSON_DEPTH = 8
 #: Most GMRES products with the map's derivative one Newton step of the fixed point takes (its
-#: Krylov basis, unrestarted: at u₀ = 0.5 mm, L_s = 5 m on 16 lines 40 reached a relative
-#: residual of only 0.2–0.98 and Newton stalled at 4e-3; 150 reach 10⁻²–10⁻⁶ in about 90).
-NEWTON_BASIS = 150
+#: Krylov basis, unrestarted).  Preconditioned (Track.slipping_inverse), 40 solve the case of
+#: u₀ = 0.5 mm at L_s = 5 m (32 phases) in 1395 products; unpreconditioned, 40 reached a
+#: relative residual of only 0.2–0.98 and Newton stalled at 4e-3, and 150 took 2852.
+NEWTON_BASIS = 40
 #: Material lines (phases) per period at the finest level, at least: harmonics 0 … 7.  They set
 #: the accuracy too (16 and 32 lines differ by 0.55 % at the Fig. 2 peak), so each level below
 #: takes half the lines above it, at least FEWEST_LINES, and the estimate sees them (#31: with
@@ -105,7 +106,10 @@ class PeriodicResolution:
         # march's slip and its source (4 bytes) at every march point
         solver = max(2 * self.depth, NEWTON_BASIS + 4)
         fields = nodes * self.lines * (solver + 8 + 3 * self.substeps + self.substeps // 2)
-        return 8 * fields + 16 * nodes * harmonics * 8 + 8 * nodes * REFINE * self.lines
+        # complex per harmonic and node: the track's system and factors, the harmonics in
+        # use, and the Newton steps' preconditioner (Track.slipping_inverse) with its factors
+        systems = 8 + 4
+        return 8 * fields + 16 * nodes * harmonics * systems + 8 * nodes * REFINE * self.lines
 
 
 def periodic_problem(case: Cases, resolution: PeriodicResolution) -> str | None:

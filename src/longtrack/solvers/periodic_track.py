@@ -132,7 +132,7 @@ class Track:
         rho = np.exp(1j * np.arange(harmonics) * kappa * h)
         particular = 1.0 / (low_out / rho + diag_out + up_out * rho)
         self.rear_factor = 1 - low_out * (1 / rho - 1 / behind) * particular
-        self.lower = lower
+        self.lower, self.diagonal, self.upper = lower, diagonal, upper
         self.ratio, self.pivot = _factor(lower, diagonal, upper)
         with np.errstate(invalid="ignore", divide="ignore"):
             smallest = float(np.min(np.abs(self.pivot)) / np.max(np.abs(diagonal)))
@@ -146,6 +146,25 @@ class Track:
         rhs = -self.stiffness * slip_harmonics
         rhs[:, 0] *= self.rear_factor
         return _solve(self.lower, self.ratio, self.pivot, rhs)
+
+
+    def slipping_inverse(self, fraction: np.ndarray):
+        """An inverse of (J − I) on harmonics for the fixed point's Newton steps, were a
+        *fraction* of the lines at each node slipping there (J = fraction·R, R the slip's
+        response −A⁻¹·k per harmonic, A the system's matrix): (fraction·R − I)⁻¹ =
+        −k⁻¹·A·(A + k·fraction)⁻¹·k, one more tridiagonal system per harmonic.  Where the
+        lines slip the track's own response to their slip is nearly the slip (its long waves
+        barely resisted) and J − I nearly singular: this is what keeps GMRES short there."""
+        ratio, pivot = _factor(self.lower, self.diagonal + self.stiffness * fraction,
+                               self.upper)
+
+        def apply(harmonics):
+            solved = _solve(self.lower, ratio, pivot, harmonics * self.stiffness)
+            out = self.diagonal * solved
+            out[:, 1:] += self.lower[:, 1:] * solved[:, :-1]
+            out[:, :-1] += self.upper[:, :-1] * solved[:, 1:]
+            return -out / self.stiffness
+        return apply
 
 
 def samples(harmonics: np.ndarray, shift: np.ndarray, lines: int) -> np.ndarray:
