@@ -16,8 +16,10 @@ __all__ = ["fixed_point", "NEWTON_EVALUATIONS"]
 
 #: Growth of the fixed point's residual over its best at which the mixing starts again.
 _RESTART = 100.0
-#: Anderson steps without halving its best residual after which Newton's method takes over.
-_STALL = 100
+#: Anderson steps without halving its best residual after which Newton's method takes over
+#: (since Newton is preconditioned 30, not 100: at u₀ = 0.5 mm, L_s = 5 m 318 evaluations of
+#: the map where the mixing had spent 802 stalling, for 1435 products against 1361).
+_STALL = 30
 #: Most evaluations of the map and its derivative Newton's method may make (bounds a case's
 #: work).
 NEWTON_EVALUATIONS = 2000
