@@ -74,9 +74,8 @@ def _newton(mapped, slip: np.ndarray, scale: float, tolerance: float, taken: int
     linear) with a basis of at most :data:`NEWTON_BASIS`, preconditioned on the right by
     *linearise*'s approximate inverse (the lines slipping at each node, as if all harmonics
     slipped alike: :meth:`~longtrack.solvers.periodic_track.Track.slipping_inverse`), to a
-    relative residual
-    min(0.1, max|F|/scale) that tightens as F falls (no closer than a tenth of what the
-    tolerance needs), then halves the step until ‖F‖₂ falls (at most :data:`_HALVINGS`
+    relative residual min(0.1, max|F|/scale) that tightens as F falls (no closer than a tenth
+    of what the tolerance needs), then halves the step until ‖F‖₂ falls (at most :data:`_HALVINGS`
     times; judged by max|F| instead, the full steps at the Fig. 2 peak with c = 1000 N·s/m²,
     which change where lines slip, were refused down to 1/16 and Newton crept).  Each product
     with J costs about one evaluation of G; at most :data:`NEWTON_EVALUATIONS` of both.  It

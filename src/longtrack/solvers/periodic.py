@@ -261,14 +261,14 @@ def periodic_state(case: Cases, load: LoadDistribution, unloaded: Bilinear, load
         # the share of the lines slipping at each node: their last slip within two cells
         # ahead of it (at u₀ = 0.5 mm, L_s = 5 m: 1455 products within one, 1361 within two,
         # 1656 within four, 2883 counting every line that has slipped)
-        here = (source >= 0) & (source < (np.arange(nodes)[:, None] + 2) * substeps)
+        here = held & (source < (np.arange(nodes)[:, None] + 2) * substeps)
         inverse = track.slipping_inverse(here.mean(axis=1))
 
         def precondition(direction):
             """≈ (J − I)⁻¹·direction: the harmonics by Track.slipping_inverse, the rest
             (the Nyquist line pattern, which the track does not answer) by −I."""
             harmonics = harmonics_of(direction, shift, count)
-            return (samples(inverse(harmonics) + harmonics, shift, lines) - direction)
+            return samples(inverse(harmonics) + harmonics, shift, lines) - direction
         return product, precondition
 
     def displacement(slip):
